@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml | $(PY)
 ## demo: create .venv, install, and verify the paper's approach function
 demo: $(STAMP)
 	$(VENV)/bin/friwalk-verify derive --check
-	$(VENV)/bin/friwalk-verify check 'pi/2*tanh(l)'; test $$? -le 1
+	$(VENV)/bin/friwalk-verify check 'pi/2*tanh(l)'
 
 ## test: create or update .venv and run the whole test suite
 test: $(STAMP)

@@ -1,0 +1,56 @@
+r"""The sympy symbols and the normalised model shared by every derivation.
+
+``l`` (meaning :math:`\tilde l`) is :func:`friwalk_verify.approach_function.l_symbol`; the
+heading error :math:`\tilde\theta` is :func:`theta_symbol`.  :func:`normalised_rhs` is the
+normalised Frenet model of :mod:`friwalk_verify.conventions`; the obligation ``a-frenet-model``
+(:mod:`friwalk_verify.derivations.frenet`) derives it from the Cartesian unicycle.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import sympy
+
+from friwalk_verify.approach_function import l_symbol
+from friwalk_verify.errors import InvalidArgument
+
+__all__ = [
+    "l_symbol",
+    "theta_symbol",
+    "delta_function",
+    "normalised_rhs",
+    "check_delta_expr",
+]
+
+
+def theta_symbol() -> sympy.Symbol:
+    r"""The heading-error symbol ``theta`` (meaning :math:`\tilde\theta`), real."""
+    return sympy.Symbol("theta", real=True)
+
+
+def delta_function() -> sympy.Expr:
+    r"""A generic approach function :math:`\delta(\tilde l)` (an undefined sympy function)."""
+    return sympy.Function("delta", real=True)(l_symbol())
+
+
+def normalised_rhs(l: Any, theta: Any, u: Any, kappa: Any = 0) -> tuple[sympy.Expr, sympy.Expr]:
+    r"""Symbolic normalised Frenet model (paper, eq. ``kin``, in units of ``R`` and ``v/R``).
+
+    .. math::
+
+        \tilde l' = \sin\tilde\theta,\qquad
+        \tilde\theta' = u - \frac{\kappa\cos\tilde\theta}{1-\kappa\tilde l}
+    """
+    return sympy.sin(theta), u - kappa * sympy.cos(theta) / (1 - kappa * l)
+
+
+def check_delta_expr(delta_expr: Any, name: str = "delta_expr") -> sympy.Expr:
+    """Return ``delta_expr`` as a sympy expression in ``l`` only, or raise ``InvalidArgument``."""
+    if not isinstance(delta_expr, sympy.Expr):
+        raise InvalidArgument(name, delta_expr, "a sympy expression in l")
+    extra = delta_expr.free_symbols - {l_symbol()}
+    if extra:
+        names = ", ".join(sorted(str(s) for s in extra))
+        raise InvalidArgument(name, str(delta_expr), f"an expression in l only (found {names})")
+    return delta_expr
