@@ -21,6 +21,7 @@ __all__ = [
     "delta_function",
     "normalised_rhs",
     "check_delta_expr",
+    "check_kappa",
 ]
 
 
@@ -46,11 +47,19 @@ def normalised_rhs(l: Any, theta: Any, u: Any, kappa: Any = 0) -> tuple[sympy.Ex
 
 
 def check_delta_expr(delta_expr: Any, name: str = "delta_expr") -> sympy.Expr:
-    """Return ``delta_expr`` as a sympy expression in ``l`` only, or raise ``InvalidArgument``."""
+    """Return ``delta_expr`` if it is a sympy expression, else raise ``InvalidArgument``.
+
+    The expression is read as a function of ``l``; any other free symbol is a parameter.
+    """
     if not isinstance(delta_expr, sympy.Expr):
         raise InvalidArgument(name, delta_expr, "a sympy expression in l")
-    extra = delta_expr.free_symbols - {l_symbol()}
-    if extra:
-        names = ", ".join(sorted(str(s) for s in extra))
-        raise InvalidArgument(name, str(delta_expr), f"an expression in l only (found {names})")
     return delta_expr
+
+
+def check_kappa(kappa: Any) -> sympy.Expr:
+    """Return the curvature ``kappa`` as a sympy expression; a real number or a sympy
+    expression is accepted (never text: user text goes through ``expression.parse_expression``).
+    """
+    if isinstance(kappa, bool) or not isinstance(kappa, int | float | sympy.Expr):
+        raise InvalidArgument("kappa", kappa, "a real number or a sympy expression")
+    return sympy.sympify(kappa)

@@ -1,0 +1,102 @@
+"""The baseline a user would otherwise write: one ``scipy.integrate.solve_ivp`` run per trajectory.
+
+Exact semantics: integrate the arc ``l' = sin theta, theta' = u`` with a terminal event on the
+manifold ``sin((theta + delta(l))/2) = 0`` and on the ball, then the sliding motion
+``l' = -sin delta(l)`` with a terminal event on the ball (``rtol=1e-10``, ``atol=1e-12``).
+Sampled-data semantics: one ``solve_ivp`` per hold interval (zero-order hold).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+__all__ = ["exact_time", "sampled_run"]
+
+RTOL, ATOL = 1e-10, 1e-12
+
+
+def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: float = 200.0,
+               max_events: int = 64) -> float:
+    """Time to enter ``max(|l|, |theta|) <= ball`` under the path-following law (inf if not)."""
+    value, slope = delta.value, delta.slope
+    t, l, th = 0.0, float(l0), float(th0)
+    sb = math.sin(ball / 2)
+
+    def in_ball(_t, y):
+        return max(abs(y[0]) - ball, abs(math.sin(y[1] / 2)) - sb)
+
+    in_ball.terminal = True
+    in_ball.direction = -1
+    for _ in range(max_events):
+        if max(abs(l), abs(math.remainder(th, 2 * math.pi))) <= ball:
+            return t
+        e = math.remainder(th + float(value(l)), 2 * math.pi)
+        ueq = float(slope(l)) * math.sin(float(value(l)))
+        if abs(e) < 1e-9 and abs(ueq) < 1:
+            def slide(_t, y):
+                return [-math.sin(float(value(y[0])))]
+
+            def edge(_t, y):
+                return max(abs(y[0]), abs(float(value(y[0])))) - ball
+
+            edge.terminal = True
+
+            def leave(_t, y):  # the manifold stops being feasible: |u_eq| = 1
+                return abs(float(slope(y[0])) * math.sin(float(value(y[0])))) - 1.0
+
+            leave.terminal = True
+            sol = solve_ivp(lambda _t, y: [-math.sin(float(value(y[0])))], (t, max_time), [l],
+                            events=[edge, leave], rtol=RTOL, atol=ATOL)
+            if sol.t_events[0].size:
+                return float(sol.t_events[0][0])
+            if not sol.t_events[1].size:
+                return math.inf
+            t, l = float(sol.t_events[1][0]), float(sol.y_events[1][0][0])
+            th = -float(value(l))
+            e, ueq = 0.0, float(slope(l)) * math.sin(float(value(l)))
+        u = -1.0 if e > 0 else 1.0
+        if abs(e) < 1e-9:  # leaving M at an infeasible point: turn at the limit
+            u = 1.0 if ueq > 0 else -1.0
+
+        def arc(_t, y, u=u):
+            return [math.sin(y[1]), u]
+
+        def hit(_t, y):
+            return math.sin((y[1] + float(value(y[0]))) / 2)
+
+        hit.terminal = True
+        # e crosses its branch 2 pi k upwards when turning left, downwards when turning right;
+        # sin(E/2) has slope sign (-1)^k there
+        k = round((th + float(value(l))) / (2 * math.pi))
+        hit.direction = u * (-1.0) ** k
+        sol = solve_ivp(arc, (t, t + 2 * math.pi + 0.2), [l, th], events=[hit, in_ball],
+                        rtol=RTOL, atol=ATOL, max_step=0.05)
+        if sol.t_events[1].size and (not sol.t_events[0].size
+                                     or sol.t_events[1][0] <= sol.t_events[0][0]):
+            return float(sol.t_events[1][0])
+        if not sol.t_events[0].size:
+            return math.inf
+        t = float(sol.t_events[0][0])
+        l = float(sol.y_events[0][0][0])
+        th = -float(value(l))
+    return math.inf
+
+
+def sampled_run(delta, l0: float, th0: float, *, h: float, steps: int) -> np.ndarray:
+    """States after each of ``steps`` zero-order-hold intervals of length ``h`` (shape (K+1, 2))."""
+    out = np.empty((steps + 1, 2))
+    y = np.array([l0, th0], dtype=float)
+    out[0] = y
+    for k in range(steps):
+        l, th = y
+        e = math.remainder(th + float(delta.value(l)), 2 * math.pi)
+        ueq = float(delta.slope(l)) * math.sin(float(delta.value(l)))
+        u = float(np.clip(np.round(ueq - e / h), -1, 1))
+        sol = solve_ivp(lambda _t, z, u=u: [math.sin(z[1]), u], (0.0, h), y, rtol=1e-8,
+                        atol=1e-10)
+        y = sol.y[:, -1]
+        out[k + 1] = y
+    return out

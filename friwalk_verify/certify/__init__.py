@@ -1,0 +1,10 @@
+"""Interval certificates with python-flint ``arb`` balls.
+
+* :mod:`.interval`: enclosures of sympy trees (natural extension ∩ mean-value form), including
+  ``Abs``, ``sign``, ``Min``, ``Max`` and their piecewise derivatives;
+* :mod:`.branch_and_bound`: certified maxima, sign certificates, level sets;
+* :mod:`.origin`: the sign next to the origin from the leading Taylor term;
+* :mod:`.hypotheses`: the hypotheses of ``th:StabProof`` (corrected and printed readings);
+* :mod:`.feasibility`: the turn demand against the turning limit, the largest feasible gain;
+* :mod:`.lyapunov`: ``dV/dtau < 0`` on the manifold and the Controlled branches.
+"""

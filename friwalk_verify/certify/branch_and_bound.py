@@ -1,0 +1,385 @@
+r"""Branch and bound over an interval of the real line, with certified (interval) bounds.
+
+An *objective* maps a box ``[a, b]`` and a precision (bits) to floats ``(lower, upper)`` that
+enclose the range of a real function ``g`` on the box, rounded outwards (so they are rigorous
+bounds, not estimates).  On top of it:
+
+* :func:`maximise` returns a certified upper bound of :math:`\max g` that is within a tolerance
+  of a certified lower bound (attained at a reported point);
+* :func:`certify_sign` proves ``g < 0`` (or ``g <= 0``) on an interval, or refutes it with a
+  point where the interval value certifies the opposite, or says why it could not decide;
+* :func:`level_set` covers an interval with boxes certified ``g <= c`` or ``g > c`` and small
+  undecided boxes around the crossings, from which the maximal sub-intervals where ``g > c``
+  are read off with endpoints to a tolerance.
+
+Where 53 bits cannot decide (cancellation such as ``1 - tanh(30)**2``), a box is re-evaluated at
+doubled precision, up to :data:`MAX_PRECISION` bits, before it is split.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from flint import arb
+
+from friwalk_verify.certify.interval import Interval, RealFunction, working_precision
+
+__all__ = [
+    "Objective",
+    "signed",
+    "abs_max",
+    "maximise",
+    "Maximum",
+    "certify_sign",
+    "SignCertificate",
+    "level_set",
+    "LevelSet",
+    "MAX_PRECISION",
+]
+
+MAX_PRECISION = 424
+_INF = math.inf
+
+#: ``objective(lo, hi, prec) -> (lower, upper)`` of the function's range on ``[lo, hi]``.
+Objective = Callable[[float, float, int], tuple[float, float]]
+
+
+def _outward(end: arb, direction: float) -> float:
+    """The exact endpoint ``end`` as a float, rounded outwards by at most one ulp."""
+    value = float(end)
+    if not end.is_finite():
+        return value
+    if arb(value) == end:  # exactly representable: no rounding happened
+        return value
+    return math.nextafter(value, direction)
+
+
+def _down(x: Interval) -> float:
+    if not x.defined:
+        return -_INF
+    return _outward(x.lo, -_INF)
+
+
+def _up(x: Interval) -> float:
+    if not x.defined:
+        return _INF
+    return _outward(x.hi, _INF)
+
+
+def _eval(fn: RealFunction, lo: float, hi: float, prec: int) -> Interval:
+    with working_precision(prec):
+        return fn.point(lo) if lo == hi else fn.enclose(lo, hi)
+
+
+def signed(fn: RealFunction, scale: int = 1) -> Objective:
+    """The objective ``scale * f`` (``scale`` is ``+1`` or ``-1``)."""
+
+    def objective(lo: float, hi: float, prec: int) -> tuple[float, float]:
+        y = _eval(fn, lo, hi, prec)
+        if not y.defined:
+            return -_INF, _INF
+        a, b = _down(y), _up(y)
+        return (a, b) if scale > 0 else (-b, -a)
+
+    return objective
+
+
+def abs_max(fns: Sequence[RealFunction]) -> Objective:
+    """The objective ``max_i |f_i|`` (the worst case over a few functions)."""
+
+    def objective(lo: float, hi: float, prec: int) -> tuple[float, float]:
+        low, high = 0.0, 0.0
+        for fn in fns:
+            y = _eval(fn, lo, hi, prec)
+            if not y.defined:
+                return 0.0, _INF
+            a, b = _down(y), _up(y)
+            high = max(high, abs(a), abs(b))
+            low = max(low, 0.0 if a <= 0.0 <= b else min(abs(a), abs(b)))
+        return low, high
+
+    return objective
+
+
+def _split(lo: float, hi: float) -> float | None:
+    mid = 0.5 * (lo + hi)
+    return mid if lo < mid < hi else None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Maximum:
+    """Result of :func:`maximise`.
+
+    Attributes
+    ----------
+    upper : float
+        Certified upper bound of ``max g`` on the interval (``inf`` if none was found).
+    lower : float
+        Certified lower bound of ``max g``: ``g(argmax) >= lower``.
+    argmax : float
+        The point whose certified value gives ``lower`` (the best estimate of the maximiser).
+    converged : bool
+        ``upper - lower <= tol`` was reached within the box budget.
+    boxes : int
+        Number of boxes evaluated.
+    """
+
+    upper: float
+    lower: float
+    argmax: float
+    converged: bool
+    boxes: int
+
+
+def maximise(
+    objective: Objective,
+    lo: float,
+    hi: float,
+    *,
+    tol: float = 1e-9,
+    max_boxes: int = 200_000,
+    initial: int = 64,
+) -> Maximum:
+    """Certified maximum of ``g`` on ``[lo, hi]`` by best-first branch and bound.
+
+    The box with the largest upper bound is split until that bound is within ``tol`` of the
+    best certified point value; boxes whose upper bound is below that value are discarded.
+    """
+    best_lower, best_x = -_INF, lo
+    heap: list[tuple[float, float, float, int]] = []
+    boxes = 0
+
+    def visit_point(x: float, prec: int) -> None:
+        nonlocal best_lower, best_x, boxes
+        boxes += 1
+        a, _ = objective(x, x, prec)
+        if a > best_lower:
+            best_lower, best_x = a, x
+
+    def push(a: float, b: float, prec: int) -> None:
+        nonlocal boxes
+        boxes += 1
+        _, upper = objective(a, b, prec)
+        heapq.heappush(heap, (-upper, a, b, prec))
+
+    edges = [lo + (hi - lo) * i / initial for i in range(initial + 1)]
+    edges[-1] = hi
+    for x in edges:
+        visit_point(x, 53)
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        if a < b:
+            push(a, b, 53)
+    converged = False
+    while heap and boxes < max_boxes:
+        neg_upper, a, b, prec = heap[0]
+        if -neg_upper - best_lower <= tol:
+            converged = True
+            break
+        heapq.heappop(heap)
+        if -neg_upper <= best_lower:
+            continue
+        mid = _split(a, b)
+        if mid is None or (b - a) <= 1e-12 * max(1.0, abs(a)):
+            if prec >= MAX_PRECISION or not math.isfinite(neg_upper):
+                heapq.heappush(heap, (neg_upper, a, b, prec))
+                break
+            push(a, b, 2 * prec)
+            visit_point(a, 2 * prec)
+            continue
+        visit_point(mid, prec)
+        push(a, mid, prec)
+        push(mid, b, prec)
+    if not heap:
+        converged = True
+    upper = max([-h[0] for h in heap], default=best_lower)
+    upper = max(upper, best_lower)
+    return Maximum(upper=upper, lower=best_lower, argmax=best_x, converged=converged, boxes=boxes)
+
+
+@dataclass(frozen=True, kw_only=True)
+class SignCertificate:
+    """Result of :func:`certify_sign` for the claim ``g < 0`` (or ``g <= 0``) on ``[lo, hi]``.
+
+    Attributes
+    ----------
+    status : str
+        ``"proved"``, ``"refuted"`` or ``"inconclusive"``.
+    bound : float
+        The largest certified upper bound of ``g`` over the boxes that were decided.
+    counterexample : float or None
+        For ``"refuted"``: a point where ``g >= 0`` (strict claim) or ``g > 0`` is certified.
+    value : tuple of float or None
+        The certified enclosure ``(lower, upper)`` of ``g`` at the counterexample.
+    undecided : tuple of (float, float)
+        Boxes that could not be decided (for ``"inconclusive"``).
+    boxes : int
+        Number of boxes evaluated.
+    """
+
+    status: str
+    bound: float
+    counterexample: float | None = None
+    value: tuple[float, float] | None = None
+    undecided: tuple[tuple[float, float], ...] = ()
+    boxes: int = 0
+
+
+def certify_sign(
+    objective: Objective,
+    lo: float,
+    hi: float,
+    *,
+    strict: bool = True,
+    min_width: float = 1e-9,
+    max_boxes: int = 100_000,
+) -> SignCertificate:
+    """Prove ``g < 0`` (``strict``) or ``g <= 0`` on ``[lo, hi]``, or refute it at a point."""
+    stack: list[tuple[float, float, int]] = [(lo, hi, 53)]
+    bound = -_INF
+    boxes = 0
+    undecided: list[tuple[float, float]] = []
+
+    def holds(upper: float) -> bool:
+        return upper < 0.0 if strict else upper <= 0.0
+
+    def fails(lower: float) -> bool:
+        return lower >= 0.0 if strict else lower > 0.0
+
+    while stack:
+        if boxes >= max_boxes:
+            undecided.extend((a, b) for a, b, _ in stack)
+            break
+        a, b, prec = stack.pop()
+        boxes += 1
+        low, upper = objective(a, b, prec)
+        if holds(upper):
+            bound = max(bound, upper)
+            continue
+        mid = _split(a, b)
+        x = a if mid is None else mid
+        p_low, p_up = objective(x, x, prec)
+        boxes += 1
+        if fails(p_low):
+            return SignCertificate(
+                status="refuted", bound=bound, counterexample=x, value=(p_low, p_up), boxes=boxes
+            )
+        if not holds(p_up) and prec < MAX_PRECISION and math.isfinite(p_low):
+            stack.append((a, b, 2 * prec))  # the point value itself is undecided: more bits
+            continue
+        if mid is None or b - a <= min_width:
+            undecided.append((a, b))
+            continue
+        stack.append((mid, b, prec))
+        stack.append((a, mid, prec))
+    if undecided:
+        return SignCertificate(
+            status="inconclusive", bound=bound, undecided=tuple(undecided[:10]), boxes=boxes
+        )
+    return SignCertificate(status="proved", bound=bound, boxes=boxes)
+
+
+@dataclass(frozen=True, kw_only=True)
+class LevelSet:
+    """Result of :func:`level_set`: where ``g > level`` on ``[lo, hi]``.
+
+    Attributes
+    ----------
+    intervals : tuple of (float, float)
+        The maximal sub-intervals where ``g > level``; each endpoint is the midpoint of the
+        undecided region around the crossing, so it is within ``tolerance`` of the true one.
+    tolerance : float
+        Largest half-width of an undecided region at an endpoint.
+    decided : bool
+        Every undecided region is narrower than the requested resolution and borders a
+        certified ``g > level`` box on one side and ``g <= level`` on the other.
+    boxes : int
+        Number of boxes evaluated.
+    """
+
+    intervals: tuple[tuple[float, float], ...]
+    tolerance: float
+    decided: bool
+    boxes: int
+
+
+def level_set(
+    objective: Objective,
+    lo: float,
+    hi: float,
+    *,
+    level: float = 1.0,
+    resolution: float = 1e-7,
+    max_boxes: int = 200_000,
+) -> LevelSet:
+    """Cover ``[lo, hi]`` by boxes certified ``g <= level`` (F), ``g > level`` (I) or undecided (U).
+
+    Runs ``... F U I I U F ...`` give the infeasible intervals; an undecided run that is not
+    between an F and an I box (a tangency, or ``g`` undefined) makes the result undecided.
+    """
+    stack: list[tuple[float, float, int]] = [(lo, hi, 53)]
+    labelled: list[tuple[float, float, str]] = []
+    boxes = 0
+    while stack:
+        a, b, prec = stack.pop()
+        boxes += 1
+        low, upper = objective(a, b, prec)
+        if upper <= level:
+            labelled.append((a, b, "F"))
+            continue
+        if low > level:
+            labelled.append((a, b, "I"))
+            continue
+        mid = _split(a, b)
+        if mid is None or b - a <= resolution or boxes >= max_boxes:
+            if prec < MAX_PRECISION and boxes < max_boxes and mid is not None:
+                p_low, p_up = objective(mid, mid, prec)
+                if p_low <= level < p_up:  # the point value is undecided too: more bits
+                    stack.append((a, b, 2 * prec))
+                    continue
+            labelled.append((a, b, "U"))
+            continue
+        stack.append((mid, b, prec))
+        stack.append((a, mid, prec))
+    labelled.sort()
+    starts: list[float] = []  # merged consecutive boxes of the same label
+    ends: list[float] = []
+    tags: list[str] = []
+    for a, b, tag in labelled:
+        if tags and tags[-1] == tag:
+            ends[-1] = b
+        else:
+            starts.append(a)
+            ends.append(b)
+            tags.append(tag)
+    n = len(tags)
+    intervals: list[tuple[float, float]] = []
+    tolerance = 0.0
+    decided = True
+    for i in range(n):
+        if tags[i] != "U":
+            continue
+        left = tags[i - 1] if i > 0 else "edge"
+        right = tags[i + 1] if i + 1 < n else "edge"
+        width = ends[i] - starts[i]
+        between = {left, right} == {"F", "I"} or ("edge" in (left, right) and "I" in (left, right))
+        if not between or width > 10 * resolution:
+            decided = False
+        tolerance = max(tolerance, width / 2)
+    # Read off the I runs, extending each endpoint to the middle of an adjacent U run (to the
+    # domain edge when that U run is the first or the last).
+    for i in range(n):
+        if tags[i] != "I":
+            continue
+        start, stop = starts[i], ends[i]
+        if i > 0 and tags[i - 1] == "U":
+            start = starts[0] if i - 1 == 0 else 0.5 * (starts[i - 1] + ends[i - 1])
+        if i + 1 < n and tags[i + 1] == "U":
+            stop = ends[i + 1] if i + 1 == n - 1 else 0.5 * (starts[i + 1] + ends[i + 1])
+        if intervals and start <= intervals[-1][1] + 10 * resolution:
+            intervals[-1] = (intervals[-1][0], stop)
+        else:
+            intervals.append((start, stop))
+    return LevelSet(intervals=tuple(intervals), tolerance=tolerance, decided=decided, boxes=boxes)

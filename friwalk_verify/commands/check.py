@@ -1,0 +1,137 @@
+"""``friwalk-verify check EXPR``: verify an approach function δ(l̃) and report.
+
+Exit status: 0 verified, 1 refuted (or infeasible under ``--require-feasible``), 2 input error,
+3 inconclusive.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+HELP = "verify an approach function delta(l): theorem hypotheses, feasibility, Lyapunov"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``check``."""
+    parser.add_argument(
+        "expression", metavar="EXPR", help="delta as an expression in l, e.g. 'pi/2*tanh(l)'"
+    )
+    parser.add_argument(
+        "--domain",
+        nargs=2,
+        type=float,
+        metavar=("LO", "HI"),
+        default=(-10.0, 10.0),
+        help="interval of normalised distance l = l/R examined (default: -10 10)",
+    )
+    parser.add_argument(
+        "--curvature",
+        type=float,
+        metavar="K",
+        default=None,
+        help="bound on the path curvature |c| in 1/m (adds the path term of u_eq)",
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--report", metavar="DIR", default=None, help="write Markdown and figures")
+    parser.add_argument(
+        "--require-feasible", action="store_true", help="exit 1 unless the manifold is feasible"
+    )
+    parser.add_argument("--no-simulation", action="store_true", help="skip simulation evidence")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the simulation sample")
+    parser.add_argument(
+        "--sample", type=int, default=200, help="number of simulated initial states"
+    )
+
+
+def _table(rows: list[tuple[str, str, str, str]]) -> str:
+    header = ("obligation", "status", "method", "margin")
+    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(4)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True))]
+    lines.append("  ".join("-" * w for w in widths))
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
+    return "\n".join(line.rstrip() for line in lines)
+
+
+def _num(value: object, spec: str = ".9g") -> str:
+    return format(value, spec) if isinstance(value, int | float) else str(value)
+
+
+def _human(data: dict) -> str:
+    lo, hi = data["domain"]
+    out = [
+        f"delta(l) = {data['expression']}   domain l in [{lo:g}, {hi:g}]"
+        + (f"   curvature |c| <= {data['curvature']:g} 1/m" if data["curvature"] else ""),
+        "",
+    ]
+    from friwalk_verify.report import summary_rows
+
+    out.append(_table(summary_rows(data)))
+    notes = [
+        f"  {group}.{name}: {row['status']}: {row['detail']}"
+        for group in ("hypotheses", "lyapunov")
+        for name, row in data[group].items()
+        if row["status"] in ("refuted", "inconclusive")
+    ]
+    if notes:
+        out += ["", "why not proved:", *notes]
+    out.append("")
+    out.append(
+        f"turn demand: max |u_eq| <= {_num(data['turn_demand_bound'])} (certified); "
+        f"best estimate {_num(data['turn_demand_max'])} at l = "
+        f"{_num(data['turn_demand_argmax'], '.6g')}"
+    )
+    if data["infeasible_intervals"]:
+        ivs = ", ".join(f"[{a:.6f}, {b:.6f}]" for a, b in data["infeasible_intervals"])
+        ivm = ", ".join(f"[{a:.4f}, {b:.4f}]" for a, b in data["infeasible_intervals_m"])
+        out.append(f"infeasible (|u_eq| > 1) on l in {ivs}  (= {ivm} m)")
+    gain = data.get("largest_feasible_gain")
+    if gain and gain.get("status") == "proved":
+        out.append(
+            f"largest feasible gain k of delta(k*l): {gain['k_feasible']:.7g} "
+            f"(k = {gain['k_infeasible']:.7g} is infeasible)"
+        )
+    sim = data.get("simulation") or {}
+    if sim.get("counterexamples"):
+        first = ", ".join(f"({a:.4f}, {b:.4f})" for a, b in sim["counterexamples"][:3])
+        out.append(
+            f"warning: {len(sim['counterexamples'])} simulated start(s) did not converge, e.g. "
+            f"(l, theta) = {first}; the proved obligations do not cover the reaching phase"
+        )
+    out.append(f"verdict: {data['verdict']}   feasible: {'yes' if data['feasible'] else 'no'}")
+    return "\n".join(out)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``check``; returns the exit status."""
+    from friwalk_verify.cli import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.verification import verify
+
+    report = verify(
+        args.expression,
+        domain=tuple(args.domain),
+        curvature=args.curvature,
+        simulation=not args.no_simulation,
+        seed=args.seed,
+        sample=args.sample,
+    )
+    data = report.to_dict()
+    if args.report:
+        from pathlib import Path
+
+        from friwalk_verify.plotting.check import write_report
+
+        write_report(report, Path(args.report))
+    if args.json:
+        sys.stdout.write(report.to_json() + "\n")
+    else:
+        sys.stdout.write(_human(data) + "\n")
+        if args.report:
+            sys.stdout.write(f"report written to {args.report}\n")
+    if data["verdict"] == "refuted":
+        return EXIT_REFUTED
+    if args.require_feasible and not data["feasible"]:
+        return EXIT_REFUTED
+    if data["verdict"] == "inconclusive":
+        return EXIT_INCONCLUSIVE
+    return EXIT_OK

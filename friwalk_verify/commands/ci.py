@@ -1,0 +1,116 @@
+"""``friwalk-verify ci``: check every δ candidate of a project file; exit 1 when one fails.
+
+The config is ``--config FILE``, else ``friwalk.toml``, else the ``[tool.friwalk-verify]`` table
+of ``pyproject.toml``, in the current directory.  Prints one table (candidate × property, with
+the measured value, the bound and how it was obtained), optionally writes JUnit XML, and shows a
+progress bar on stderr unless ``CI`` is set or stderr is not a terminal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from typing import IO, Any
+
+HELP = "check the delta candidates of a project file (friwalk.toml / pyproject.toml) for CI"
+
+_MARK = {"passed": "PASS", "failed": "FAIL", "xfailed": "XFAIL", "xpassed": "XPASS",
+         "error": "ERROR"}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", metavar="FILE", default=None,
+                        help="project file (default: ./friwalk.toml, else ./pyproject.toml)")
+    parser.add_argument("--junit", metavar="FILE", default=None,
+                        help="also write JUnit XML, one test case per candidate x property")
+    parser.add_argument("--json", metavar="FILE", default=None,
+                        help="also write the results as JSON")
+    parser.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+
+
+def _in_ci() -> bool:
+    return os.environ.get("CI", "").strip().lower() not in ("", "0", "false", "no")
+
+
+class _Progress:
+    """A one-line progress bar on a terminal; silent elsewhere."""
+
+    def __init__(self, total: int, stream: IO[str], enabled: bool) -> None:
+        self.total, self.done, self.stream, self.enabled = total, 0, stream, enabled
+
+    def __call__(self, label: str) -> None:
+        self.done += 1
+        if not self.enabled:
+            return
+        width = 24
+        filled = round(width * self.done / max(self.total, 1))
+        bar = "#" * filled + "." * (width - filled)
+        self.stream.write(f"\r[{bar}] {self.done}/{self.total} {label[:40]:<40}")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.enabled:
+            self.stream.write("\r" + " " * 80 + "\r")
+            self.stream.flush()
+
+
+def format_table(result: Any) -> str:
+    """The candidate × property table of a :class:`~friwalk_verify.properties.ProjectResult`."""
+    header = ("candidate", "property", "measured", "required", "obtained", "result")
+    rows = [header]
+    for c in result.candidates:
+        for p in c.properties:
+            rows.append((c.name + (" (expect fail)" if c.expect == "fail" else ""), p.name,
+                         p.measured_text, p.bound, p.status.value, _MARK[p.outcome]))
+    widths = [max(len(r[i]) for r in rows) for i in range(len(header))]
+    lines = ["  ".join(cell.ljust(w) for cell, w in zip(r, widths, strict=True)).rstrip()
+             for r in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    notes = [f"  {p.candidate}.{p.name}: {p.detail}" for p in result.properties
+             if p.outcome in ("failed", "xpassed", "error", "xfailed") and p.detail]
+    if notes:
+        lines += ["", "details:"] + notes
+    return "\n".join(lines)
+
+
+def _summary(result: Any) -> str:
+    counts: dict[str, int] = {}
+    for p in result.properties:
+        counts[p.outcome] = counts.get(p.outcome, 0) + 1
+    parts = [f"{counts[k]} {k}" for k in _MARK if counts.get(k)]
+    bad = [c.name for c in result.candidates if not c.ok]
+    verdict = "OK" if result.ok else f"FAILED (candidates: {', '.join(bad)})"
+    return f"{', '.join(parts)}: {verdict}"
+
+
+def run(args: argparse.Namespace) -> int:
+    import json
+    from pathlib import Path
+
+    from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.junit import write_junit
+    from friwalk_verify.project_config import find_project_file, load_project
+    from friwalk_verify.properties import evaluate_project
+
+    path = Path(args.config) if args.config else find_project_file(Path("."))
+    config = load_project(path)
+    total = sum(len(c.requirements) for c in config.candidates)
+    show = not args.no_progress and not _in_ci() and sys.stderr.isatty()
+    progress = _Progress(total, sys.stderr, show)
+    try:
+        result = evaluate_project(config, progress=progress)
+    finally:
+        progress.close()
+    n = len(config.candidates)
+    print(f"friwalk-verify ci: {path} ({n} candidate{'s' * (n != 1)}, "
+          f"{total} propert{'ies' if total != 1 else 'y'})")
+    print(format_table(result))
+    print(_summary(result))
+    if args.junit:
+        print(f"wrote {write_junit(result, args.junit)}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result.to_dict(), indent=2) + "\n",
+                                   encoding="utf-8")
+        print(f"wrote {args.json}")
+    return EXIT_OK if result.ok else EXIT_REFUTED

@@ -1,0 +1,54 @@
+"""``friwalk-verify derive``: regenerate ``proofs/`` from the symbolic derivations, or check it."""
+
+from __future__ import annotations
+
+import argparse
+
+HELP = "regenerate proofs/ from the symbolic derivations (or --check it) and print the table"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--out DIR`` (default ``proofs``) and ``--check``."""
+    parser.add_argument(
+        "--out",
+        default="proofs",
+        metavar="DIR",
+        help="directory of the generated Markdown (default: proofs)",
+    )
+    parser.add_argument(
+        "--check",
+        action="store_true",
+        help="do not write; exit 1 if DIR differs from a fresh regeneration or a status "
+        "differs from the recorded one",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Derive every obligation, print the table, then write or check ``args.out``."""
+    from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.derivations.proofs_io import check_proofs, write_proofs
+    from friwalk_verify.derivations.registry import derive_all
+    from friwalk_verify.derivations.render import render_table
+    from friwalk_verify.errors import InvalidArgument
+
+    if not isinstance(args.out, str) or not args.out.strip():
+        raise InvalidArgument("--out", args.out, "a directory path")
+    obligations = derive_all()
+    print(render_table(obligations))
+    findings = sum(len(ob.findings) for ob in obligations)
+    print(
+        f"\n'refuted' = some statement printed in the paper does not hold ({findings} findings, "
+        f"listed in {args.out}/README.md); it is not a failure of the toolkit."
+    )
+    if not args.check:
+        write_proofs(args.out, obligations)
+        print(f"\nwrote {len(obligations) + 1} files to {args.out}/")
+        return EXIT_OK
+    diffs = check_proofs(args.out, obligations)
+    if diffs:
+        print(f"\nderive --check: {len(diffs)} difference(s) against {args.out}/:")
+        for line in diffs:
+            print(f"  {line}")
+        return EXIT_REFUTED
+    print(f"\nderive --check: {args.out}/ matches a fresh regeneration; statuses as recorded.")
+    return EXIT_OK

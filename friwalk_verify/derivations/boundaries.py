@@ -1,0 +1,227 @@
+r"""Obligation ``d-boundaries``: the boundary functions of eq. ``Boundary``, derived.
+
+Each boundary function is the first integral of one manoeuvre (obligation ``c-manoeuvres``)
+shifted so that its zero set passes through a chosen point: :math:`\sigma_R` (Turn Right) and
+:math:`\sigma_L` (Turn Left) through the origin, :math:`\sigma_N` (Turn Left) and
+:math:`\sigma_P` (Turn Right) through the corner points where the approach line meets
+:math:`\sigma_R = 0` and :math:`\sigma_L = 0`.  The approach line for a constant approach angle
+:math:`\delta \in (0, \pi)` is :math:`\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta`
+(:func:`friwalk_verify.conventions.approach_heading`).  The numeric functions of
+:mod:`friwalk_verify.boundaries` are compared with the derived ones.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import sympy
+
+from friwalk_verify import boundaries as numeric
+from friwalk_verify.conventions import TURN_DEMAND, Action
+from friwalk_verify.derivations.manoeuvres import first_integral, lie_derivative
+from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.symbols import l_symbol, theta_symbol
+from friwalk_verify.derivations.tools import is_identity, num, tex
+from friwalk_verify.outcomes import Status
+
+__all__ = ["derive", "derived_boundaries", "paper_boundaries", "delta_symbol"]
+
+
+def delta_symbol() -> sympy.Symbol:
+    r"""The constant approach angle :math:`\delta`, taken in :math:`(0, \pi)`."""
+    return sympy.Symbol("delta", positive=True)
+
+
+def paper_boundaries() -> dict[str, sympy.Expr]:
+    """eq. ``Boundary`` as printed."""
+    l, th, d = l_symbol(), theta_symbol(), delta_symbol()
+    cos = sympy.cos
+    return {
+        "sigma_R": l + 1 - cos(th),
+        "sigma_L": l - 1 + cos(th),
+        "sigma_N": l + 1 - 2 * cos(d) + cos(th),
+        "sigma_P": l - 1 + 2 * cos(d) - cos(th),
+    }
+
+
+def corner_points() -> dict[str, tuple[sympy.Expr, sympy.Expr]]:
+    r"""Where the approach line meets the Controlled branches, solved from
+    :math:`\sigma_R = 0` at :math:`\tilde\theta = +\delta` (``l < 0``) and
+    :math:`\sigma_L = 0` at :math:`\tilde\theta = -\delta` (``l > 0``)."""
+    l, th, d = l_symbol(), theta_symbol(), delta_symbol()
+    p = paper_boundaries()
+    (l_r,) = sympy.solve(p["sigma_R"].subs(th, d), l)
+    (l_l,) = sympy.solve(p["sigma_L"].subs(th, -d), l)
+    return {"right": (l_r, d), "left": (l_l, -d)}
+
+
+def derived_boundaries() -> dict[str, sympy.Expr]:
+    """The boundary functions built from the first integrals and their anchor points."""
+    l, th = l_symbol(), theta_symbol()
+    h_r = first_integral(Action.TURN_RIGHT)
+    h_l = first_integral(Action.TURN_LEFT)
+    corners = corner_points()
+
+    def at(h: sympy.Expr, point: tuple[sympy.Expr, sympy.Expr]) -> sympy.Expr:
+        return h.subs({l: point[0], th: point[1]}, simultaneous=True)
+
+    origin = (sympy.Integer(0), sympy.Integer(0))
+    return {
+        "sigma_R": h_r - at(h_r, origin),
+        "sigma_L": h_l - at(h_l, origin),
+        # sigma_N: the Turn Left curve through the right corner; sigma_P: the Turn Right curve
+        # through the left corner, with the paper's orientation (sign) of each.
+        "sigma_N": h_l - at(h_l, corners["right"]),
+        "sigma_P": h_r - at(h_r, corners["left"]),
+    }
+
+
+#: Which manoeuvre keeps each boundary function constant.
+CONSERVED_BY: dict[str, Action] = {
+    "sigma_R": Action.TURN_RIGHT,
+    "sigma_L": Action.TURN_LEFT,
+    "sigma_N": Action.TURN_LEFT,
+    "sigma_P": Action.TURN_RIGHT,
+}
+
+_NUMERIC = {
+    "sigma_R": lambda l, t, d: numeric.sigma_right(l, t),
+    "sigma_L": lambda l, t, d: numeric.sigma_left(l, t),
+    "sigma_N": numeric.sigma_negative,
+    "sigma_P": numeric.sigma_positive,
+}
+
+
+def derive() -> Obligation:
+    """Derive and decide the obligation ``d-boundaries``."""
+    l, th, d = l_symbol(), theta_symbol(), delta_symbol()
+    printed = paper_boundaries()
+    derived = derived_boundaries()
+    ok_eq = all(is_identity(derived[k], printed[k]) for k in printed)
+    ok_cons = all(
+        sympy.simplify(lie_derivative(printed[k], TURN_DEMAND[a])) == 0
+        for k, a in CONSERVED_BY.items()
+    )
+    d1 = Result(
+        id="d.1",
+        title="Each boundary function is constant along its manoeuvre",
+        statement=r"$\sigma_R$, $\sigma_P$ are constant along Turn Right and $\sigma_L$, "
+        r"$\sigma_N$ along Turn Left; built from the first integrals of c.1 and the anchor "
+        r"points, they coincide with eq. `Boundary` as printed.",
+        status=Status.PROVED if ok_eq and ok_cons else Status.INCONCLUSIVE,
+        method="sympy: first integrals shifted to their anchor points, simplify(derived - "
+        "printed) == 0, Lie derivatives == 0",
+        steps=tuple(
+            rf"$\{k} = {tex(derived[k])}$, constant along {CONSERVED_BY[k].name}."
+            for k in sorted(derived)
+        ),
+        why="" if ok_eq and ok_cons else "an identity did not simplify",
+    )
+    origin = {l: 0, th: 0}
+    ok_origin = all(printed[k].subs(origin) == 0 for k in ("sigma_R", "sigma_L"))
+    d2 = Result(
+        id="d.2",
+        title=r"$\sigma_R$ and $\sigma_L$ pass through the origin",
+        statement=r"$\sigma_R(0, 0) = \sigma_L(0, 0) = 0$: the Controlled branches "
+        r"$\sigma_R = 0$, $\tilde\theta \in (0, \pi)$ (Turn Right) and $\sigma_L = 0$, "
+        r"$\tilde\theta \in (-\pi, 0)$ (Turn Left) end at the origin.",
+        status=Status.PROVED if ok_origin else Status.REFUTED,
+        method="sympy: exact substitution",
+        steps=(),
+        counterexample=() if ok_origin else (("point", "(0, 0)"),),
+    )
+    corners = corner_points()
+    checks = []
+    for name, (lc, _) in sorted(corners.items()):
+        k = "sigma_N" if name == "right" else "sigma_P"
+        for sign in (1, -1):
+            checks.append(sympy.simplify(printed[k].subs({l: lc, th: sign * d})) == 0)
+    ok_corner = all(checks) and is_identity(corners["right"][0], sympy.cos(d) - 1)
+    d3 = Result(
+        id="d.3",
+        title=r"$\sigma_N$ and $\sigma_P$ pass through the corner points",
+        statement=r"The approach line meets $\sigma_R = 0$ at $(\cos\delta - 1, \delta)$ and "
+        r"$\sigma_L = 0$ at $(1 - \cos\delta, -\delta)$; $\sigma_N$ vanishes at "
+        r"$(\cos\delta - 1, \pm\delta)$ and $\sigma_P$ at $(1 - \cos\delta, \pm\delta)$.",
+        status=Status.PROVED if ok_corner else Status.INCONCLUSIVE,
+        method="sympy: solve sigma = 0 on the approach line, exact substitution",
+        steps=(
+            rf"right corner: $\tilde l = {tex(corners['right'][0])}$ at "
+            rf"$\tilde\theta = \delta$; left corner: $\tilde l = {tex(corners['left'][0])}$ "
+            r"at $\tilde\theta = -\delta$.",
+        ),
+        why="" if ok_corner else "a corner identity did not simplify",
+    )
+    # numeric implementation against the derived functions (deterministic grid)
+    grid_l = np.linspace(-3.0, 3.0, 7)
+    grid_t = np.linspace(-math.pi, math.pi, 9)
+    grid_d = (math.pi / 6, math.pi / 3, math.pi / 2, 2.5)
+    worst = 0.0
+    for k, expr in derived.items():
+        f = sympy.lambdify((l, th, d), expr, "math")
+        for lv, tv, dv in itertools.product(grid_l, grid_t, grid_d):
+            worst = max(worst, abs(float(_NUMERIC[k](lv, tv, dv)) - f(lv, tv, dv)))
+    d4 = Result(
+        id="d.4",
+        title="`friwalk_verify.boundaries` implements the derived functions",
+        statement=r"The numeric $\sigma_R, \sigma_L, \sigma_N, \sigma_P$ agree with d.1.",
+        status=Status.SAMPLED if worst < 1e-12 else Status.REFUTED,
+        method="evaluation on a 7 x 9 x 4 grid of (l, theta, delta)",
+        steps=("largest absolute difference "
+               + ("below 1e-12." if worst < 1e-12 else f"{num(worst, 3)}."),),
+        counterexample=() if worst < 1e-12 else (("largest difference", num(worst)),),
+        why="a finite grid of points, not a proof (the functions are typed independently)",
+    )
+    # trajectory E as printed: turn right until theta = +delta, go straight, turn left
+    delta_fig = math.pi / 3
+    l_e = 2.0
+    rate = math.sin(delta_fig)  # l' = sin(theta) on the printed straight line
+    # the straight segment at +delta would have to end on the Turn Left branch sigma_L = 0,
+    # theta in (-pi, 0); and it approaches the path only if l < 0 (l' = sin(delta) > 0)
+    on_turn_left_branch = bool(sympy.Interval.open(-sympy.pi, 0).contains(sympy.pi / 3))
+    printed_ok = rate < 0 and on_turn_left_branch
+    d5 = Result(
+        id="d.5",
+        title="The paper's approach line of trajectory E",
+        statement=r"As printed (Sec. Hybrid Solution): Turn Right `until it is oriented "
+        r"towards the path, with $\tilde\theta = \delta$', then Go Straight, then a final "
+        r"Turn Left (Controlled state), for $\delta = \pi/3$.",
+        status=Status.PROVED if printed_ok else Status.REFUTED,
+        method="l' = sin(theta) on the straight segment; the Turn Left Controlled branch "
+        "(sigma_L = 0) has theta in (-pi, 0)",
+        steps=(
+            r"A final Turn Left into the origin rides $\sigma_L = 0$, "
+            r"$\tilde\theta \in (-\pi, 0)$, where $\tilde l = 1 - \cos\tilde\theta > 0$; a "
+            r"Go Straight at $\tilde\theta = \delta > 0$ cannot end on it.",
+            r"On the left of the path ($\tilde l > 0$) a straight segment at "
+            r"$\tilde\theta = +\delta$ moves away: $\tilde l' = \sin\delta > 0$; on the "
+            r"right ($\tilde l < 0$) it approaches, but then the final Controlled manoeuvre is "
+            r"the Turn Right branch $\sigma_R = 0$, $\tilde\theta \in (0, \pi)$, not a Turn "
+            r"Left. Either way the printed sequence is inconsistent.",
+            r"With the conventions ($\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta$) E "
+            r"is consistent: straight at $-\delta$ from $\tilde l > 0$, onto "
+            r"$\sigma_L = 0$ at $(1 - \cos\delta, -\delta)$ (d.3), then Turn Left.",
+        ),
+        counterexample=()
+        if printed_ok
+        else (
+            ("delta", "pi/3"),
+            ("state on the straight segment", f"l_tilde = {num(l_e)}, theta_tilde = pi/3"),
+            ("d l_tilde / d tau", f"sin(pi/3) = {num(rate)} > 0 (moving away)"),
+        ),
+        paper_statement=True,
+    )
+    return Obligation(
+        id="d-boundaries",
+        title="Boundary functions of the approach automaton",
+        label="eq:Boundary",
+        statement=r"$\sigma_R$, $\sigma_L$, $\sigma_N$, $\sigma_P$ for a constant approach "
+        r"angle $\delta \in (0, \pi)$: invariance, anchor points, numeric implementation, "
+        r"and the approach line.",
+        steps=(r"Approach line: $\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta$.",),
+        results=(d1, d2, d3, d4, d5),
+        method="sympy (symbolic); second route: sigma evaluated along scipy-integrated "
+        "manoeuvres and at Hypothesis points (tests/test_derivations_boundaries.py)",
+    )

@@ -1,0 +1,292 @@
+r"""Obligation ``f-feasibility``: the equivalent control on the approach manifold.
+
+The walker is steered to the manifold :math:`\tilde\theta = -\delta(\tilde l)`
+(:func:`friwalk_verify.conventions.approach_heading`).  Staying on it requires
+:math:`\frac{d}{d\tau}\bigl(\tilde\theta + \delta(\tilde l)\bigr) = 0`; solving for the turn
+demand gives the equivalent (sliding) control
+
+.. math::
+
+    u_{eq}(\tilde l) = \delta'(\tilde l)\sin\delta(\tilde l)
+        + \frac{\kappa\cos\delta(\tilde l)}{1-\kappa\tilde l},
+
+feasible where :math:`|u_{eq}| \le 1` (the paper's :math:`|\dot\delta| \le v/R`, proof of
+``th:StabProof``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import sympy
+
+from friwalk_verify.derivations.symbols import (
+    check_delta_expr,
+    check_kappa,
+    delta_function,
+    l_symbol,
+    normalised_rhs,
+    theta_symbol,
+)
+
+__all__ = ["turn_demand_expression", "generic_turn_demand"]
+
+
+def generic_turn_demand(kappa: Any = 0) -> sympy.Expr:
+    r"""Derive :math:`u_{eq}` for a generic :math:`\delta(\tilde l)` and curvature ``kappa``.
+
+    The invariance condition :math:`\dot{\tilde\theta} + \delta'(\tilde l)\,\dot{\tilde l} = 0`
+    is imposed on the normalised model at :math:`\tilde\theta = -\delta(\tilde l)` and solved for
+    ``u`` (it is linear in ``u``, so the solution is unique).
+    """
+    l, theta = l_symbol(), theta_symbol()
+    u = sympy.Symbol("u", real=True)
+    delta = delta_function()
+    dl, dtheta = normalised_rhs(l, theta, u, kappa)
+    invariance = (dtheta + sympy.diff(delta, l) * dl).subs(theta, -delta)
+    # The condition is affine in u: invariance = a*u + b with a free of u and non-zero.
+    a = sympy.diff(invariance, u)
+    b = invariance.subs(u, 0)
+    if a.has(u) or sympy.simplify(a) == 0:  # pragma: no cover - the model is affine in u
+        raise AssertionError("the invariance condition is not affine in u")
+    return -b / a
+
+
+def turn_demand_expression(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
+    r"""Equivalent turn demand :math:`u_{eq}(\tilde l)` on :math:`\tilde\theta = -\delta(\tilde l)`.
+
+    .. math::
+
+        u_{eq} = \delta'(\tilde l)\sin\delta(\tilde l)
+            + \frac{\kappa\cos\delta(\tilde l)}{1-\kappa\tilde l}
+
+    Derived (not typed): :func:`generic_turn_demand` solves the invariance condition of the
+    manifold for ``u``, then ``delta_expr`` is substituted for the generic :math:`\delta`.
+
+    Parameters
+    ----------
+    delta_expr : sympy.Expr
+        :math:`\delta` as an expression in :func:`~friwalk_verify.approach_function.l_symbol`.
+    kappa : number or sympy.Expr
+        Normalised path curvature :math:`\kappa = c R` (``0``: straight path).
+
+    Returns
+    -------
+    sympy.Expr
+        :math:`u_{eq}` as an expression in ``l`` (and in ``kappa`` if it is symbolic).
+
+    Raises
+    ------
+    InvalidArgument
+        If ``delta_expr`` is not a sympy expression, or ``kappa`` is neither a real number nor
+        a sympy expression.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> from friwalk_verify.approach_function import l_symbol
+    >>> l = l_symbol()
+    >>> turn_demand_expression(sympy.pi / 2 * sympy.tanh(l))
+    pi*(1 - tanh(l)**2)*sin(pi*tanh(l)/2)/2
+    """
+    delta_expr = check_delta_expr(delta_expr)
+    kappa = check_kappa(kappa)
+    generic = generic_turn_demand(kappa)
+    return generic.subs(delta_function(), delta_expr).doit()
+
+
+#: A curved-path state where the paper's straight-path condition holds but the manifold is
+#: infeasible: paper's delta, kappa = 9/10 (path radius R/0.9 > R), l_tilde = 3/10.
+CURVED_COUNTEREXAMPLE: dict[str, sympy.Rational] = {
+    "kappa": sympy.Rational(9, 10),
+    "l": sympy.Rational(3, 10),
+}
+
+
+def paper_maximum() -> dict[str, float]:
+    r"""Max of :math:`|u_{eq}|` for :math:`\delta = \tfrac{\pi}{2}\tanh\tilde l` by two routes.
+
+    Route 1: the stationary point of :math:`u_{eq}` in :math:`t = \tanh\tilde l` by
+    ``sympy.nsolve`` (30 digits).  Route 2: dense sampling of :math:`u_{eq}(\tilde l)` on
+    :math:`[0, 6]` (odd function).  Returns both maximisers and maxima, and the largest
+    feasible gain :math:`k` in :math:`\tfrac{\pi}{2}\tanh(k\tilde l)` (:math:`1/\max`, by the
+    scaling :math:`u_k(\tilde l) = k\,u_1(k\tilde l)`).
+    """
+    import numpy as np
+
+    l = l_symbol()
+    t = sympy.Symbol("t", real=True)
+    u = turn_demand_expression(sympy.pi / 2 * sympy.tanh(l))
+    u_t = u.subs(sympy.tanh(l), t)
+    t_star = sympy.nsolve(sympy.diff(u_t, t), t, 0.5, prec=30)
+    l_star = sympy.atanh(t_star)
+    u_star = u_t.subs(t, t_star)
+    grid = np.linspace(0.0, 6.0, 600_001)
+    values = sympy.lambdify(l, u, "numpy")(grid)
+    i = int(np.argmax(values))
+    return {
+        "l_root": float(l_star),
+        "u_root": float(u_star),
+        "l_grid": float(grid[i]),
+        "u_grid": float(values[i]),
+        "k_max": float(1 / u_star),
+    }
+
+
+def derive() -> Any:
+    """Derive and decide the obligation ``f-feasibility``."""
+    from friwalk_verify.derivations.obligation import Obligation, Result
+    from friwalk_verify.derivations.tools import is_identity, num, tex
+    from friwalk_verify.outcomes import Status
+
+    l = l_symbol()
+    kappa = sympy.Symbol("kappa", real=True)
+    d = delta_function()
+    dp = sympy.diff(d, l)
+    u_eq = generic_turn_demand(kappa)
+    ok_f1 = is_identity(u_eq, dp * sympy.sin(d) + kappa * sympy.cos(d) / (1 - kappa * l))
+    f1 = Result(
+        id="f.1",
+        title="Equivalent control on the approach manifold",
+        statement=r"Staying on $\tilde\theta = -\delta(\tilde l)$ requires "
+        r"$u_{eq} = \delta'\sin\delta + \dfrac{\kappa\cos\delta}{1 - \kappa\tilde l}$; the "
+        r"manifold is feasible where $|u_{eq}| \le 1$.",
+        status=Status.PROVED if ok_f1 else Status.INCONCLUSIVE,
+        method="sympy: invariance condition d/dtau (theta + delta(l)) = 0, affine in u, solved",
+        steps=(
+            r"$\frac{d}{d\tau}(\tilde\theta + \delta) = u - "
+            r"\frac{\kappa\cos\tilde\theta}{1 - \kappa\tilde l} + \delta'\sin\tilde\theta = 0$ "
+            r"at $\tilde\theta = -\delta$:",
+            rf"$$u_{{eq}} = {tex(u_eq)}$$",
+        ),
+        why="" if ok_f1 else "simplify did not reach the closed form",
+    )
+    # f.2: the paper's |delta_dot| <= v/R on a straight path
+    t_, v, R = sympy.Symbol("t", real=True), sympy.Symbol("v", positive=True), sympy.Symbol(
+        "R", positive=True
+    )
+    theta = theta_symbol()
+    # delta_dot = delta'(l) * d l/dt = delta' * (v/R) sin(theta) (l = l_tilde = distance / R)
+    delta_dot = dp * (v / R) * normalised_rhs(l, theta, 0)[0]
+    on_manifold = delta_dot.subs(theta, -d)
+    ratio = sympy.simplify(on_manifold * R / v)
+    ok_f2 = is_identity(ratio, -generic_turn_demand(0))
+    f2 = Result(
+        id="f.2",
+        title=r"The paper's $|\dot\delta| \le v/R$ in terms of $\tilde l$ (straight path)",
+        statement=r"On a straight path, on the manifold, $\tfrac{R}{v}\dot\delta = "
+        r"-\delta'(\tilde l)\sin\delta(\tilde l) = -u_{eq}$: the paper's condition is "
+        r"$|\delta'\sin\delta| \le 1$, i.e. exactly $|u_{eq}| \le 1$.",
+        status=Status.PROVED if ok_f2 else Status.INCONCLUSIVE,
+        method="sympy: chain rule d delta/dt = delta'(l) (v/R) sin(theta) at theta = -delta",
+        steps=(
+            rf"$$\tfrac{{R}}{{v}}\dot\delta = {tex(ratio)}$$",
+            r"The paper's gloss `instantaneous curvatures that are less than $R$' should read "
+            r"radii of curvature not less than $R$ (curvature at most $1/R$).",
+        ),
+        why="" if ok_f2 else "simplify did not reach the closed form",
+    )
+    del t_
+    # f.3: curvature: the paper's condition is not sufficient
+    paper = sympy.pi / 2 * sympy.tanh(l)
+    pt = CURVED_COUNTEREXAMPLE
+    straight_part = (sympy.diff(paper, l) * sympy.sin(paper)).subs(l, pt["l"])
+    u_curved = turn_demand_expression(paper, pt["kappa"]).subs(l, pt["l"])
+    sufficient = not (bool(abs(straight_part) <= 1) and bool(abs(u_curved) > 1))
+    f3 = Result(
+        id="f.3",
+        title="On a curved path the paper's condition is not sufficient",
+        statement=r"As printed (proof of `th:StabProof`): if $|\dot\delta| \le v/R$ the "
+        r"vehicle remains on the manifold; on a path of curvature $c(s)$ (the paper's "
+        r"problem includes arcs and clothoids) the condition is "
+        r"$\bigl|\delta'\sin\delta + \kappa\cos\delta/(1 - \kappa\tilde l)\bigr| \le 1$.",
+        status=Status.PROVED if sufficient else Status.REFUTED,
+        method="f.1 evaluated exactly for the paper's delta on a path with |kappa| < 1",
+        steps=(
+            r"$\omega = \dot{\tilde\theta} + c\gamma$, so $|\omega| \le v/R$ is "
+            r"$|u_{eq}| \le 1$ with the curvature term of f.1, not $|\dot\delta| \le v/R$.",
+        ),
+        counterexample=()
+        if sufficient
+        else (
+            ("delta", "pi/2 tanh(l_tilde)"),
+            ("kappa, l_tilde", f"{pt['kappa']}, {pt['l']}"),
+            ("|R delta_dot / v| = |delta' sin delta|", num(abs(straight_part))),
+            ("u_eq (curved)", num(u_curved)),
+        ),
+        paper_statement=True,
+    )
+    # f.4: the paper's example is feasible on a straight path (symbolic bound)
+    tt = sympy.Symbol("t", nonnegative=True)
+    u_paper = turn_demand_expression(paper)
+    u_t = sympy.simplify(u_paper.subs(sympy.tanh(l), tt))
+    odd = is_identity(u_t.subs(tt, -tt), -u_t)
+    bound = sympy.pi**2 / 4 * tt * (1 - tt**2)  # sin(x) <= x for x >= 0
+    crit = sympy.solve(sympy.diff(bound, tt), tt)
+    bmax = sympy.simplify(max((bound.subs(tt, c) for c in crit if c.is_nonnegative),
+                              key=lambda e: float(e)))
+    ok_f4 = (
+        odd
+        and is_identity(u_t, sympy.pi / 2 * (1 - tt**2) * sympy.sin(sympy.pi * tt / 2))
+        and bool(bmax < 1)
+    )
+    f4 = Result(
+        id="f.4",
+        title=r"$\tfrac{\pi}{2}\tanh\tilde l$ is feasible on a straight path",
+        statement=r"For $\delta = \tfrac{\pi}{2}\tanh\tilde l$, "
+        r"$|u_{eq}| \le \pi^2/(6\sqrt 3) \approx 0.9497 < 1$ for all $\tilde l$.",
+        status=Status.PROVED if ok_f4 else Status.INCONCLUSIVE,
+        method="sympy: t = tanh(l), oddness, sin(x) <= x, calculus on t(1 - t^2), exact "
+        "comparison",
+        steps=(
+            rf"With $t = \tanh\tilde l \in (-1, 1)$: $u_{{eq}} = {tex(u_t)}$, odd in $t$.",
+            r"For $t \in [0, 1)$: $0 \le \sin(\pi t/2) \le \pi t/2$, so "
+            rf"$0 \le u_{{eq}} \le {tex(bound)}$.",
+            rf"Its maximum on $[0, 1]$ (stationary point $t = {tex(crit[-1])}$) is "
+            rf"${tex(bmax)} \approx {num(bmax)} < 1$.",
+        ),
+        why="" if ok_f4 else "the bound could not be established",
+        paper_statement=True,
+    )
+    m = paper_maximum()
+    k = sympy.Symbol("k", positive=True)
+    scaled = turn_demand_expression(sympy.pi / 2 * sympy.tanh(k * l))
+    scaling = is_identity(scaled, k * u_paper.subs(l, k * l))
+    agree = (
+        scaling
+        and abs(m["u_root"] - m["u_grid"]) < 1e-9
+        and abs(m["l_root"] - m["l_grid"]) < 1e-4
+    )
+    f5 = Result(
+        id="f.5",
+        title="Largest turn demand of the paper's example",
+        statement=r"$\max|u_{eq}| \approx "
+        + num(m["u_root"], 4)
+        + r"$ at $|\tilde l| \approx "
+        + num(m["l_root"], 4)
+        + r"$; the largest feasible $k$ in $\tfrac{\pi}{2}\tanh(k\tilde l)$ is $\approx "
+        + num(m["k_max"], 5)
+        + "$.",
+        status=Status.SAMPLED if agree else Status.INCONCLUSIVE,
+        method="numeric: nsolve of du/dt = 0 (t = tanh l, 30 digits) and dense sampling "
+        "(600001 points on [0, 6]) agree",
+        steps=(
+            f"root: l_tilde = {num(m['l_root'], 8)}, u = {num(m['u_root'], 8)}; "
+            f"grid: l_tilde = {num(m['l_grid'], 5)}, u = {num(m['u_grid'], 8)}.",
+            r"Scaling (sympy identity): $u_k(\tilde l) = k\,u_1(k\tilde l)$, so "
+            r"$k_{\max} = 1/\max|u_1|$.",
+        ),
+        why="two numeric routes, not an interval certificate (the bound of f.4 is the proof "
+        "of feasibility)" if agree else "the two numeric routes disagree",
+    )
+    return Obligation(
+        id="f-feasibility",
+        title="Feasibility of the approach manifold",
+        label="th:StabProof (|delta_dot| <= v/R)",
+        statement=r"The equivalent (sliding) control on $\tilde\theta = -\delta(\tilde l)$, the "
+        r"paper's feasibility condition in terms of $\tilde l$, and its curved-path form.",
+        steps=(),
+        results=(f1, f2, f3, f4, f5),
+        method="sympy (symbolic) and numeric root finding; second route: trajectories held on "
+        "the manifold by the derived control (tests/test_derivations_feasibility.py)",
+    )

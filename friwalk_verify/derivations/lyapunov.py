@@ -1,0 +1,308 @@
+r"""Obligation ``e-lyapunov``: :math:`V = (\tilde l^2 + \tilde\theta^2)/2` along the automaton.
+
+Along the normalised model :math:`\dot V = \tilde l\sin\tilde\theta + \tilde\theta\,\tilde\theta'`.
+On the approach manifold :math:`\tilde\theta = -\delta(\tilde l)` (the walker's equivalent
+control keeps it there) this is
+
+.. math::
+
+    \dot V = -\sin\delta(\tilde l)\,\bigl(\tilde l + \delta(\tilde l)\,\delta'(\tilde l)\bigr),
+
+and on the *Controlled* branches of ``eq:Boundary`` it is a function of :math:`\tilde\theta`
+alone (paper, proof of ``th:StabProof``).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import sympy
+
+from friwalk_verify.derivations.feasibility import generic_turn_demand
+from friwalk_verify.derivations.symbols import (
+    check_delta_expr,
+    check_kappa,
+    delta_function,
+    l_symbol,
+    normalised_rhs,
+    theta_symbol,
+)
+
+__all__ = [
+    "lyapunov_function",
+    "lyapunov_derivative",
+    "generic_manifold_lyapunov_derivative",
+    "manifold_lyapunov_derivative",
+    "controlled_branch_lyapunov_derivatives",
+    "CONTROLLED_BRANCHES",
+]
+
+#: The Controlled branches: name -> (turn demand u, l on the branch as a function of theta,
+#: open theta interval).  sigma_R = l + 1 - cos(theta) = 0 is ridden with Turn Right for
+#: theta in (0, pi); sigma_L = l - 1 + cos(theta) = 0 with Turn Left for theta in (-pi, 0).
+CONTROLLED_BRANCHES: dict[str, tuple[int, str, tuple[str, str]]] = {
+    "sigma_R": (-1, "cos(theta) - 1", ("0", "pi")),
+    "sigma_L": (+1, "1 - cos(theta)", ("-pi", "0")),
+}
+
+
+def _branch_l(name: str) -> sympy.Expr:
+    r""":math:`\tilde l` on a Controlled branch, from :math:`\sigma = 0` (``eq:Boundary``)."""
+    l, theta = l_symbol(), theta_symbol()
+    sigma = {"sigma_R": l + 1 - sympy.cos(theta), "sigma_L": l - 1 + sympy.cos(theta)}[name]
+    (solution,) = sympy.solve(sigma, l)
+    return solution
+
+
+def lyapunov_function() -> sympy.Expr:
+    r""":math:`V = (\tilde l^2 + \tilde\theta^2)/2` (``eq: Lyapunov function``)."""
+    l, theta = l_symbol(), theta_symbol()
+    return (l**2 + theta**2) / 2
+
+
+def lyapunov_derivative(u: Any, kappa: Any = 0) -> sympy.Expr:
+    r""":math:`\dot V` along the normalised model for turn demand ``u`` and curvature ``kappa``."""
+    l, theta = l_symbol(), theta_symbol()
+    dl, dtheta = normalised_rhs(l, theta, u, kappa)
+    v = lyapunov_function()
+    return sympy.diff(v, l) * dl + sympy.diff(v, theta) * dtheta
+
+
+def generic_manifold_lyapunov_derivative(kappa: Any = 0) -> sympy.Expr:
+    r""":math:`\dot V` on :math:`\tilde\theta = -\delta(\tilde l)` for a generic :math:`\delta`.
+
+    The equivalent control of :func:`~friwalk_verify.derivations.feasibility.generic_turn_demand`
+    is substituted into :func:`lyapunov_derivative`, then :math:`\tilde\theta = -\delta`.
+    """
+    theta = theta_symbol()
+    u_eq = generic_turn_demand(kappa)
+    vdot = lyapunov_derivative(u_eq, kappa).subs(theta, -delta_function())
+    return sympy.factor(sympy.simplify(vdot))
+
+
+def manifold_lyapunov_derivative(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
+    r""":math:`\dot V` on the approach manifold :math:`\tilde\theta = -\delta(\tilde l)`.
+
+    .. math:: \dot V = -\sin\delta\,(\tilde l + \delta\,\delta')
+
+    It does not depend on the curvature: the equivalent control cancels it.
+
+    Parameters
+    ----------
+    delta_expr : sympy.Expr
+        :math:`\delta` as an expression in :func:`~friwalk_verify.approach_function.l_symbol`.
+    kappa : number or sympy.Expr
+        Normalised path curvature (default ``0``, a straight path).
+
+    Returns
+    -------
+    sympy.Expr
+        :math:`\dot V` as an expression in ``l``.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> from friwalk_verify.approach_function import l_symbol
+    >>> l = l_symbol()
+    >>> manifold_lyapunov_derivative(2 * l)
+    -5*l*sin(2*l)
+    """
+    delta_expr = check_delta_expr(delta_expr)
+    generic = generic_manifold_lyapunov_derivative(check_kappa(kappa))
+    return generic.subs(delta_function(), delta_expr).doit()
+
+
+def controlled_branch_lyapunov_derivatives() -> dict[str, sympy.Expr]:
+    r""":math:`\dot V` as a function of :math:`\tilde\theta` on the two Controlled branches.
+
+    * ``"sigma_R"``: :math:`\sigma_R = 0` ridden with Turn Right (``u = -1``),
+      :math:`\tilde\theta \in (0, \pi)`:
+      :math:`\dot V = (\cos\tilde\theta - 1)\sin\tilde\theta - \tilde\theta`;
+    * ``"sigma_L"``: :math:`\sigma_L = 0` ridden with Turn Left (``u = +1``),
+      :math:`\tilde\theta \in (-\pi, 0)`:
+      :math:`\dot V = (1 - \cos\tilde\theta)\sin\tilde\theta + \tilde\theta`.
+
+    Both are negative on their open intervals (obligation ``e-lyapunov``).  The expressions are
+    in :func:`~friwalk_verify.derivations.symbols.theta_symbol` (straight path).
+
+    Examples
+    --------
+    >>> sorted(controlled_branch_lyapunov_derivatives())
+    ['sigma_L', 'sigma_R']
+    """
+    l = l_symbol()
+    out: dict[str, sympy.Expr] = {}
+    for name, (u, _, _) in CONTROLLED_BRANCHES.items():
+        out[name] = lyapunov_derivative(u).subs(l, _branch_l(name))
+    return out
+
+
+def _value(expr: sympy.Expr, point: dict[sympy.Symbol, Any]) -> sympy.Expr:
+    return sympy.nsimplify(expr.subs(point, simultaneous=True))
+
+
+def derive() -> Any:
+    """Derive and decide the obligation ``e-lyapunov``."""
+    from friwalk_verify.conventions import TURN_DEMAND, Action
+    from friwalk_verify.derivations.obligation import Obligation, Result
+    from friwalk_verify.derivations.signs import branch_vdot_negative
+    from friwalk_verify.derivations.tools import is_identity, num, tex
+    from friwalk_verify.outcomes import Status
+
+    l, th = l_symbol(), theta_symbol()
+    half = sympy.Rational(1, 2)
+    # e.1: each manoeuvre, with a point of each sign
+    rows, ok_e1 = [], True
+    witnesses = {
+        Action.TURN_RIGHT: ((2, half), (-1, half)),
+        Action.TURN_LEFT: ((-2, -half), (1, -half)),
+        Action.GO_STRAIGHT: ((1, half), (1, -half)),
+    }
+    for action, (pos, neg) in witnesses.items():
+        vd = lyapunov_derivative(TURN_DEMAND[action])
+        vp = vd.subs({l: pos[0], th: pos[1]})
+        vn = vd.subs({l: neg[0], th: neg[1]})
+        ok_e1 = ok_e1 and bool(vp > 0) and bool(vn < 0)
+        rows.append(
+            rf"{action.name}: $\dot V = {tex(vd)}$; at $({tex(pos[0])}, {tex(pos[1])})$ "
+            rf"$\dot V = {tex(vp)} \approx {num(vp)} > 0$, at $({tex(neg[0])}, {tex(neg[1])})$ "
+            rf"$\dot V \approx {num(vn)} < 0$."
+        )
+    e1 = Result(
+        id="e.1",
+        title="V along each manoeuvre: closed form, not sign-definite",
+        statement=r"On a straight path $\dot V = \tilde l\sin\tilde\theta + u\,\tilde\theta$; "
+        r"for each of $u = -1, +1, 0$ it takes both signs.",
+        status=Status.PROVED if ok_e1 else Status.INCONCLUSIVE,
+        method="sympy: chain rule; exact values at witness points, signs by sympy comparison",
+        steps=tuple(rows),
+        why="" if ok_e1 else "a witness did not have the expected sign",
+    )
+    # e.2: Controlled branches
+    branches = controlled_branch_lyapunov_derivatives()
+    ok_e2 = branch_vdot_negative(branches["sigma_R"], th, +1) and branch_vdot_negative(
+        branches["sigma_L"], th, -1
+    )
+    e2 = Result(
+        id="e.2",
+        title="V decreases on the Controlled branches",
+        statement=r"On $\sigma_R = 0$ with Turn Right, $\dot V = (\cos\tilde\theta - 1)"
+        r"\sin\tilde\theta - \tilde\theta < 0$ for $\tilde\theta \in (0, \pi)$; on "
+        r"$\sigma_L = 0$ with Turn Left, $\dot V = (1 - \cos\tilde\theta)\sin\tilde\theta + "
+        r"\tilde\theta < 0$ for $\tilde\theta \in (-\pi, 0)$ (the paper's claim for the "
+        r"Controlled state).",
+        status=Status.PROVED if ok_e2 else Status.INCONCLUSIVE,
+        method="sympy: substitution of the branch; signs from cos <= 1, sin on the interval "
+        "(solveset) and sympy's assumption system",
+        steps=(
+            rf"$\sigma_R$: $\dot V = {tex(branches['sigma_R'])}$.",
+            rf"$\sigma_L$: $\dot V = {tex(branches['sigma_L'])}$.",
+        ),
+        why="" if ok_e2 else "the sign could not be decided",
+        paper_statement=True,
+    )
+    # e.3: Straight state on the approach line theta = -sign(l) delta
+    d = sympy.Symbol("delta", positive=True)
+    lp = sympy.Symbol("l_p", positive=True)
+    vd_s = lyapunov_derivative(0)
+    right = sympy.simplify(vd_s.subs({l: lp, th: -d}))
+    left = sympy.simplify(vd_s.subs({l: -lp, th: d}))
+    ok_e3 = is_identity(right, -lp * sympy.sin(d)) and is_identity(left, -lp * sympy.sin(d))
+    e3 = Result(
+        id="e.3",
+        title="V decreases in the Straight state",
+        statement=r"On the approach line $\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta$ "
+        r"with Go Straight, $\dot V = -|\tilde l|\sin\delta < 0$ for $\tilde l \neq 0$, "
+        r"$\delta \in (0, \pi)$.",
+        status=Status.PROVED if ok_e3 else Status.INCONCLUSIVE,
+        method="sympy: substitution, simplify; sin(delta) > 0 on (0, pi)",
+        steps=(rf"$\tilde l > 0$: $\dot V = {tex(right)}$; $\tilde l < 0$: "
+               rf"$\dot V = {tex(left)}$ with $|\tilde l| = l_p$.",),
+        why="" if ok_e3 else "simplify did not reach the closed form",
+    )
+    # e.4: the Turning state: a point where V increases (paper's proof claims all cases)
+    pt = {l: 2, th: half}
+    vt = lyapunov_derivative(TURN_DEMAND[Action.TURN_RIGHT]).subs(pt)
+    increases = bool(vt > 0)
+    e4 = Result(
+        id="e.4",
+        title="The paper's Lyapunov argument does not cover the approach (Turning) phase",
+        statement=r"As printed (proof of `th:StabProof`): $\dot V$ negative definite in the "
+        r"Controlled state and on the manifold `proves the convergence towards the origin from "
+        r"any initial condition'.",
+        status=Status.REFUTED if increases else Status.INCONCLUSIVE,
+        method="exact evaluation of V' along Turn Right at a state of the Turning state",
+        steps=(
+            r"At $(\tilde l, \tilde\theta) = (2, 1/2)$ the walker is left of the path heading "
+            r"away from it ($\tilde\theta > -\delta$ for every $\delta \in (0, \pi)$, and for "
+            r"$\delta(\tilde l) = \tfrac{\pi}{2}\tanh\tilde l$); the Turning state turns right "
+            r"(trajectory E), and along Turn Right",
+            rf"$$\dot V = {tex(vt)} \approx {num(vt)} > 0.$$",
+            r"So $V$ is not a Lyapunov function of the closed loop: convergence from the "
+            r"Turning state needs another argument (e.g. the finite duration of the turn), "
+            r"which the paper does not give.",
+        ),
+        counterexample=(("state", "l_tilde = 2, theta_tilde = 1/2, action TURN_RIGHT"),
+                        ("V_dot", f"2 sin(1/2) - 1/2 = {num(vt)}")),
+        why="" if increases else "the witness did not increase V",
+        paper_statement=True,
+    )
+    # e.5: on the manifold theta = -delta(l), generic delta, any curvature
+    dgen = delta_function()
+    kappa = sympy.Symbol("kappa", real=True)
+    vm = manifold_lyapunov_derivative(dgen)
+    target = -sympy.sin(dgen) * (l + dgen * sympy.diff(dgen, l))
+    ok_e5 = is_identity(vm, target) and is_identity(
+        manifold_lyapunov_derivative(dgen, kappa), target
+    )
+    e5 = Result(
+        id="e.5",
+        title="V on the approach manifold",
+        statement=r"On $\tilde\theta = -\delta(\tilde l)$, held by the equivalent control "
+        r"(f.1), $\dot V = -\sin\delta\,(\tilde l + \delta\,\delta')$, for any curvature "
+        r"$\kappa$.",
+        status=Status.PROVED if ok_e5 else Status.INCONCLUSIVE,
+        method="sympy: u_eq of f.1 substituted into V', theta = -delta(l), simplify",
+        steps=(rf"$$\dot V = {tex(vm)}$$",),
+        why="" if ok_e5 else "simplify did not reach the closed form",
+    )
+    # e.6: as printed, theta = +delta(l): V' for the paper's example
+    l1 = sympy.Integer(1)
+    paper = sympy.pi / 2 * sympy.tanh(l)
+    vplus = manifold_lyapunov_derivative(-dgen).subs(dgen, paper).doit()
+    v_at = vplus.subs(l, l1)
+    printed_ok = bool(v_at < 0)
+    e6 = Result(
+        id="e.6",
+        title=r"V on the manifold as printed, $\tilde\theta = +\delta(\tilde l)$",
+        statement=r"As printed: $\dot V$ is negative definite `whenever "
+        r"$\tilde\theta = \delta(\tilde l)$', for the paper's "
+        r"$\delta = \tfrac{\pi}{2}\tanh\tilde l$.",
+        status=Status.PROVED if printed_ok else Status.REFUTED,
+        method="e.5 with delta -> -delta, evaluated exactly at l_tilde = 1",
+        steps=(
+            r"On $\tilde\theta = +\delta$: $\dot V = \sin\delta\,(\tilde l + \delta\delta')$;",
+            rf"$$\dot V = {tex(vplus)}$$",
+            r"With the conventions' reading $\tilde\theta = -\delta(\tilde l)$ the claim holds "
+            r"(g.4).",
+        ),
+        counterexample=()
+        if printed_ok
+        else (
+            ("state", "l_tilde = 1, theta_tilde = +pi/2 tanh(1)"),
+            ("V_dot", num(v_at)),
+        ),
+        paper_statement=True,
+    )
+    return Obligation(
+        id="e-lyapunov",
+        title="The Lyapunov function along the automaton",
+        label="eq: Lyapunov function, th:StabProof",
+        statement=r"$V = (\tilde l^2 + \tilde\theta^2)/2$: $\dot V$ in each manoeuvre, in the "
+        r"Straight and Turning states, on the Controlled branches and on the approach manifold.",
+        steps=(r"$\dot V = \tilde l\,\tilde l' + \tilde\theta\,\tilde\theta'$ along the "
+               r"normalised model (a.5).",),
+        results=(e1, e2, e3, e4, e5, e6),
+        method="sympy (symbolic); second route: V differentiated numerically along integrated "
+        "trajectories (tests/test_derivations_lyapunov.py)",
+    )

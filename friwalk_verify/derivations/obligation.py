@@ -1,0 +1,175 @@
+r"""An obligation: one named piece of the paper, derived, decided and rendered into ``proofs/``.
+
+An :class:`Obligation` groups :class:`Result` objects (its sub-results).  Each result carries its
+own :class:`~friwalk_verify.outcomes.Status`; the obligation's status summarises them
+(:func:`summarise`).  A ``REFUTED`` result whose ``paper_statement`` flag is set is a *finding
+about the paper* (a statement printed in the paper that does not hold), never a failure of the
+toolkit.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
+
+from friwalk_verify.outcomes import Status
+
+__all__ = ["Result", "Obligation", "summarise", "STATUS_ORDER"]
+
+#: Display order of statuses (also the order of the counts in the index table).
+STATUS_ORDER: tuple[Status, ...] = (
+    Status.PROVED,
+    Status.REFUTED,
+    Status.INCONCLUSIVE,
+    Status.SAMPLED,
+    Status.NOT_RUN,
+)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Result:
+    r"""One decided statement inside an obligation.
+
+    Attributes
+    ----------
+    id : str
+        Short id, unique inside the obligation, e.g. ``"a.3"``.
+    title : str
+        One line.
+    statement : str
+        The statement, Markdown with LaTeX math (``$...$`` / ``$$...$$``).
+    status : Status
+        The verdict.
+    method : str
+        How it was decided, e.g. ``"sympy: simplify(lhs - rhs) == 0"``.
+    steps : tuple of str
+        Derivation steps (Markdown with LaTeX), in order.
+    counterexample : tuple of (str, str)
+        For ``REFUTED``: the point and the values there, as ``(name, value)`` text pairs.
+    why : str
+        For ``INCONCLUSIVE`` / ``SAMPLED``: why it is not a proof; otherwise an optional note.
+    paper_statement : bool
+        ``True`` when the statement is the paper's, as printed (a refutation is a finding).
+    """
+
+    id: str
+    title: str
+    statement: str
+    status: Status
+    method: str
+    steps: tuple[str, ...] = ()
+    counterexample: tuple[tuple[str, str], ...] = ()
+    why: str = ""
+    paper_statement: bool = False
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary (``status`` is the enum's string value)."""
+        return {
+            "id": self.id,
+            "title": self.title,
+            "statement": self.statement,
+            "status": self.status.value,
+            "method": self.method,
+            "steps": list(self.steps),
+            "counterexample": {k: v for k, v in self.counterexample},
+            "why": self.why,
+            "paper_statement": self.paper_statement,
+        }
+
+    def __post_init__(self) -> None:
+        if self.status is Status.REFUTED and not self.counterexample:
+            raise ValueError(f"result {self.id}: a REFUTED result must carry its counterexample")
+        if self.status is Status.INCONCLUSIVE and not self.why:
+            raise ValueError(f"result {self.id}: an INCONCLUSIVE result must say why")
+
+
+def summarise(statuses: Iterable[Status]) -> Status:
+    """The status of an obligation from those of its results.
+
+    ``REFUTED`` if any result is refuted (some statement, usually the paper's as printed, does
+    not hold), else ``INCONCLUSIVE`` if any is, else ``PROVED`` if at least one result is proved
+    (sampled results are then cross-checks), else ``SAMPLED``; ``NOT_RUN`` for no results.
+    """
+    present = set(statuses)
+    if not present:
+        return Status.NOT_RUN
+    for status in (Status.REFUTED, Status.INCONCLUSIVE, Status.PROVED, Status.SAMPLED):
+        if status in present:
+            return status
+    return Status.NOT_RUN
+
+
+@dataclass(frozen=True, kw_only=True)
+class Obligation:
+    r"""A named obligation (issue 2, item 3): statement, derivation, verdicts.
+
+    Attributes
+    ----------
+    id : str
+        The obligation id, also its file name in ``proofs/`` (``<id>.md``).
+    title : str
+        One line.
+    label : str
+        The paper's equation/theorem label(s) it concerns, e.g. ``"eq:kin"``.
+    statement : str
+        What is derived, Markdown with LaTeX math.
+    steps : tuple of str
+        The shared derivation steps (Markdown with LaTeX).
+    results : tuple of Result
+        The decided sub-results.
+    method : str
+        The overall method (each result states its own).
+    """
+
+    id: str
+    title: str
+    label: str
+    statement: str
+    steps: tuple[str, ...]
+    results: tuple[Result, ...]
+    method: str
+
+    def __post_init__(self) -> None:
+        ids = [r.id for r in self.results]
+        if len(set(ids)) != len(ids):
+            raise ValueError(f"obligation {self.id}: duplicate result ids {ids}")
+
+    @property
+    def status(self) -> Status:
+        """The summary status (:func:`summarise` of the results)."""
+        return summarise(r.status for r in self.results)
+
+    @property
+    def counts(self) -> str:
+        """E.g. ``"4 proved, 1 refuted"`` (in :data:`STATUS_ORDER`)."""
+        count = Counter(r.status for r in self.results)
+        return ", ".join(f"{count[s]} {s.value}" for s in STATUS_ORDER if count[s])
+
+    @property
+    def findings(self) -> tuple[Result, ...]:
+        """The refuted statements of the paper."""
+        return tuple(
+            r for r in self.results if r.paper_statement and r.status is Status.REFUTED
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary, with the summary status and every result."""
+        return {
+            "id": self.id,
+            "title": self.title,
+            "label": self.label,
+            "statement": self.statement,
+            "status": self.status.value,
+            "method": self.method,
+            "steps": list(self.steps),
+            "results": [r.to_dict() for r in self.results],
+        }
+
+    def result(self, result_id: str) -> Result:
+        """The result with id ``result_id`` (``KeyError`` if absent)."""
+        for r in self.results:
+            if r.id == result_id:
+                return r
+        raise KeyError(result_id)

@@ -1,0 +1,237 @@
+r"""Obligation ``g-theorem-1``: Theorem 1 (``th:StabProof``) as printed, and as corrected.
+
+Printed hypotheses on :math:`\delta(\tilde l)`, for all :math:`\tilde l \neq 0`:
+
+* P1: :math:`\delta` continuous;
+* P2: :math:`\delta(\tilde l) \in (-\pi, \pi)`;
+* P3: :math:`-\operatorname{sign}(\tilde l)\,\partial\delta/\partial\tilde l \ge 0`;
+* P4: :math:`\tilde l\,\delta(\tilde l) > 0`.
+
+P1 and P4 force :math:`\delta(0) = 0`; P3 makes :math:`\delta` non-increasing on
+:math:`(0, \infty)`, so :math:`\delta(\tilde l) \le 0` there, against P4: no :math:`\delta`
+satisfies them, and the paper's own example violates P3.  The toolkit verifies the corrected
+hypotheses :data:`CORRECTED_HYPOTHESES` (names used by the ``check`` command), with the walker
+steered to :math:`\tilde\theta = -\delta(\tilde l)`.
+"""
+
+from __future__ import annotations
+
+import sympy
+
+from friwalk_verify.derivations.lyapunov import manifold_lyapunov_derivative
+from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.signs import manifold_vdot_negative_under_h2_h4, sin_sign_on
+from friwalk_verify.derivations.symbols import delta_function, l_symbol
+from friwalk_verify.derivations.tools import num, tex
+from friwalk_verify.outcomes import Status
+
+__all__ = ["derive", "CORRECTED_HYPOTHESES", "PRINTED_HYPOTHESES", "example_hypotheses"]
+
+#: The hypotheses as printed in ``th:StabProof``.
+PRINTED_HYPOTHESES: dict[str, str] = {
+    "P1": r"$\delta$ continuous",
+    "P2": r"$\delta(\tilde l) \in (-\pi, \pi)$",
+    "P3": r"$-\operatorname{sign}(\tilde l)\,\partial\delta/\partial\tilde l \ge 0$",
+    "P4": r"$\tilde l\,\delta(\tilde l) > 0$ for $\tilde l \neq 0$",
+}
+
+#: The corrected hypotheses the toolkit verifies (the ``check`` command uses these names).
+CORRECTED_HYPOTHESES: dict[str, str] = {
+    "continuous": r"H1: $\delta$ continuous, and $C^1$ where the manifold is used",
+    "bounded": r"H2: $|\delta(\tilde l)| < \pi$",
+    "monotone": r"H3: $\delta'(\tilde l) \ge 0$ ($|\delta|$ non-decreasing in $|\tilde l|$)",
+    "sign": r"H4: $\tilde l\,\delta(\tilde l) > 0$ for $\tilde l \neq 0$",
+}
+
+
+def example_hypotheses(delta_expr: sympy.Expr) -> dict[str, bool | None]:
+    r"""Decide H1-H4 symbolically for ``pi/2 tanh``-like expressions (``None``: undecided).
+
+    H1 by ``continuous_domain``; H3 by the sign of :math:`\delta'` rewritten with ``cosh``;
+    H4 by the sign of :math:`\delta` at a positive and at a negative symbol; H2 from H3 and the
+    limits at :math:`\pm\infty` (a monotone function lies between its limits).
+    """
+    from sympy.calculus.util import continuous_domain
+
+    l = l_symbol()
+    p = sympy.Symbol("p", positive=True)
+    n = sympy.Symbol("n", negative=True)
+    cont = continuous_domain(delta_expr, l, sympy.S.Reals) == sympy.S.Reals
+    slope = sympy.simplify(sympy.diff(delta_expr, l).rewrite(sympy.cosh))
+    mono = slope.is_nonnegative
+    sign = (delta_expr.subs(l, p).is_positive and delta_expr.subs(l, n).is_negative) or (
+        False if (delta_expr.subs(l, p).is_negative or delta_expr.subs(l, n).is_positive) else None
+    )
+    lim_hi = sympy.limit(delta_expr, l, sympy.oo)
+    lim_lo = sympy.limit(delta_expr, l, -sympy.oo)
+    bounded = None
+    if mono:
+        bounded = bool(abs(lim_hi) <= sympy.pi and abs(lim_lo) <= sympy.pi and
+                       slope.is_positive)  # strictly monotone: the limits are not attained
+    return {"continuous": cont, "bounded": bounded, "monotone": mono, "sign": sign}
+
+
+def derive() -> Obligation:
+    """Derive and decide the obligation ``g-theorem-1``."""
+    l = l_symbol()
+    paper = sympy.pi / 2 * sympy.tanh(l)
+    slope = sympy.diff(paper, l)
+    # g.1: the printed hypotheses are inconsistent
+    g1 = Result(
+        id="g.1",
+        title="The printed hypotheses admit some delta",
+        statement=r"Implicit in `th:StabProof`: some $\delta$ satisfies P1-P4 (the theorem is "
+        r"not vacuous).",
+        status=Status.REFUTED,
+        method="deductive proof (continuity, mean value theorem)",
+        steps=(
+            r"P4: $\delta > 0$ on $(0, \infty)$ and $\delta < 0$ on $(-\infty, 0)$; with P1, "
+            r"$\delta(0) = \lim_{\tilde l \to 0^+}\delta \ge 0$ and "
+            r"$\delta(0) = \lim_{\tilde l \to 0^-}\delta \le 0$, so $\delta(0) = 0$.",
+            r"P3 at $\tilde l > 0$: $\delta' \le 0$. For $0 < \varepsilon < \tilde l$ the mean "
+            r"value theorem gives $\delta(\tilde l) - \delta(\varepsilon) = "
+            r"\delta'(\xi)(\tilde l - \varepsilon) \le 0$; letting $\varepsilon \to 0$, "
+            r"$\delta(\tilde l) \le \delta(0) = 0$, against P4.",
+            r"So P1-P4 are mutually inconsistent: `$-\operatorname{sign}(\tilde l)$' makes "
+            r"$|\delta|$ non-*increasing* in $|\tilde l|$, which no odd-signed continuous "
+            r"$\delta$ can be. The intended clause is $\operatorname{sign}(\tilde l)\,"
+            r"\partial\delta/\partial\tilde l \ge 0$ on each side, i.e. H3.",
+        ),
+        counterexample=(
+            ("every continuous delta with P3 and P4",
+             "delta(0) = 0 and delta(1) <= delta(0) = 0, so P4 fails at l_tilde = 1"),
+        ),
+        paper_statement=True,
+    )
+    # g.2: the paper's example against the printed hypotheses
+    p3_at_1 = (-slope).subs(l, 1)
+    g2 = Result(
+        id="g.2",
+        title=r"The paper's example satisfies the printed hypotheses",
+        statement=r"As printed: $\delta = \tfrac{\pi}{2}\tanh\tilde l$ satisfies P1-P4 (it is "
+        r"the paper's `always feasible' example of the theorem).",
+        status=Status.REFUTED if bool(p3_at_1 < 0) else Status.PROVED,
+        method="sympy: exact evaluation of P3 at l_tilde = 1",
+        steps=(rf"$-\operatorname{{sign}}(\tilde l)\,\delta'(\tilde l) = {tex(-slope)}$ for "
+               r"$\tilde l > 0$: negative everywhere on $(0, \infty)$.",),
+        counterexample=(
+            ("l_tilde", "1"),
+            ("-sign(l) d delta / d l",
+             f"{sympy.sstr(p3_at_1)} = {num(p3_at_1)} < 0 (P3 fails)"),
+        ),
+        paper_statement=True,
+    )
+    # g.3: corrected hypotheses hold for the example, and fail for its negation
+    verdict = example_hypotheses(paper)
+    neg = example_hypotheses(-paper)
+    ok_g3 = all(verdict.values()) and neg["sign"] is False
+    g3 = Result(
+        id="g.3",
+        title="The corrected hypotheses are consistent: the paper's example satisfies them",
+        statement=r"$\tfrac{\pi}{2}\tanh\tilde l$ satisfies H1-H4 (`continuous`, `bounded`, "
+        r"`monotone`, `sign`); its negation violates H4.",
+        status=Status.PROVED if ok_g3 else Status.INCONCLUSIVE,
+        method="sympy: continuous_domain, sign of delta' = pi/(2 cosh^2), signs of tanh at "
+        "positive/negative symbols, limits at +-oo",
+        steps=(
+            rf"$\delta' = {tex(sympy.simplify(slope.rewrite(sympy.cosh)))} > 0$; "
+            r"$\lim_{\tilde l\to\pm\infty}\delta = \pm\pi/2$, so $|\delta| < \pi/2 < \pi$.",
+            "decided: " + ", ".join(f"{k} = {v}" for k, v in verdict.items())
+            + "; negation: " + ", ".join(f"{k} = {v}" for k, v in neg.items()) + ".",
+        ),
+        why="" if ok_g3 else "a hypothesis could not be decided symbolically",
+    )
+    # g.4: H2-H4 imply V' < 0 on the manifold
+    d = delta_function()
+    vdot = manifold_lyapunov_derivative(d)
+    ok_g4, sides = manifold_vdot_negative_under_h2_h4(vdot)
+    v_ex = manifold_lyapunov_derivative(paper).subs(l, 1)
+    ok_g4 = ok_g4 and sin_sign_on(0, sympy.pi) == 1 and bool(v_ex < 0)
+    g4 = Result(
+        id="g.4",
+        title=r"H2-H4 imply $\dot V < 0$ on the manifold",
+        statement=r"If $|\delta| < \pi$, $\delta' \ge 0$ and $\tilde l\,\delta > 0$, then on "
+        r"$\tilde\theta = -\delta(\tilde l)$: $\dot V = -\sin\delta\,(\tilde l + \delta\delta') "
+        r"< 0$ for every $\tilde l \neq 0$ (any curvature, e.5).",
+        status=Status.PROVED if ok_g4 else Status.INCONCLUSIVE,
+        method="sympy: e.5, then per side of l: sin(delta) signed by solveset on (0, pi) and "
+        "sin(-x) = -sin(x), delta delta' signed by H3-H4, product by the assumption system",
+        steps=(
+            r"$\tilde l > 0$: $\delta \in (0, \pi)$, $\sin\delta > 0$, $\delta\delta' \ge 0$: "
+            rf"${tex(sides[1])} < 0$.",
+            r"$\tilde l < 0$: $\delta \in (-\pi, 0)$, $\sin\delta < 0$, $\delta\delta' \le 0$: "
+            rf"${tex(sides[-1])} < 0$.",
+            rf"Example at $\tilde l = 1$: $\dot V \approx {num(v_ex)} < 0$.",
+        ),
+        why="" if ok_g4 else "a sign could not be decided",
+    )
+    # g.5: the negated example is destabilising on its manifold
+    v_neg = manifold_lyapunov_derivative(-d)
+    ok_g5, _ = manifold_vdot_negative_under_h2_h4(-v_neg)
+    g5 = Result(
+        id="g.5",
+        title=r"The negation of an admissible $\delta$ is destabilising",
+        statement=r"If $\delta$ satisfies H2-H4, then on the manifold of $-\delta$ "
+        r"(i.e. $\tilde\theta = +\delta$) $\dot V > 0$ for $\tilde l \neq 0$; in particular "
+        r"for $-\tfrac{\pi}{2}\tanh\tilde l$.",
+        status=Status.PROVED if ok_g5 else Status.INCONCLUSIVE,
+        method="sympy: e.5 with delta -> -delta, sign decided as in g.4",
+        steps=(rf"$$\dot V = {tex(v_neg)}$$",),
+        why="" if ok_g5 else "a sign could not be decided",
+    )
+    # g.6: on the manifold, convergence needs only H1, H2, H4
+    # d/dtau (l^2/2) = l * l' = -l sin(delta(l)); per side, sin(delta) has the sign of l
+    # (H2 + H4 and the sign of sin on (0, pi) / (-pi, 0))
+    ok_g6 = True
+    for kw, lo, hi in (({"positive": True}, 0, sympy.pi), ({"negative": True}, -sympy.pi, 0)):
+        l_side = sympy.Symbol("l_s", **kw)
+        s_kw = {"positive": True} if sin_sign_on(lo, hi) > 0 else {"negative": True}
+        s_side = sympy.Symbol("s_s", **s_kw)
+        ok_g6 = ok_g6 and bool((-l_side * s_side).is_negative) and sin_sign_on(lo, hi) != 0
+    g6 = Result(
+        id="g.6",
+        title="On the manifold, H1, H2, H4 already give convergence",
+        statement=r"On $\tilde\theta = -\delta(\tilde l)$: $\tilde l' = -\sin\delta(\tilde l)$ "
+        r"and $\tfrac{d}{d\tau}\tfrac{\tilde l^2}{2} = -\tilde l\sin\delta(\tilde l) < 0$ for "
+        r"$\tilde l \neq 0$; so $\tilde l \to 0$ and $\tilde\theta = -\delta(\tilde l) \to 0$. "
+        r"H3 is needed only for the paper's $V$ to decrease (g.4).",
+        status=Status.PROVED if ok_g6 else Status.INCONCLUSIVE,
+        method="sympy sign inference; monotone bounded l converges to an equilibrium, and "
+        "sin(delta(l*)) = 0 with H2, H4 forces l* = 0; continuity (H1) gives theta -> 0",
+        steps=(),
+        why="" if ok_g6 else "a sign could not be decided",
+    )
+    g7 = Result(
+        id="g.7",
+        title="Asymptotic stability of the hybrid closed loop",
+        statement=r"As printed: the origin of $(\tilde l, \tilde\theta)$ is asymptotically "
+        r"stable for the hybrid controller.",
+        status=Status.INCONCLUSIVE,
+        method="not decided by the derivations",
+        steps=(
+            r"Covered here: the Controlled branches (e.2), the Straight state (e.3), the "
+            r"manifold (g.4, g.6) and its feasibility (f).",
+            r"Not covered: reaching the manifold from the Turning state, where $V$ can "
+            r"increase (e.4); departures from infeasible parts of the manifold (the proof's "
+            r"third paragraph, which also uses smoothness and oddness of $\delta$ that are "
+            r"not hypotheses); the switching (chattering) realisation of the sliding motion.",
+        ),
+        why="the approach phase and the switching realisation need the hybrid simulation and "
+        "certification of later issues; the printed proof does not close them",
+        paper_statement=True,
+    )
+    return Obligation(
+        id="g-theorem-1",
+        title="Theorem 1 as printed, and the corrected hypotheses",
+        label="th:StabProof",
+        statement=r"The printed hypotheses checked for consistency and against the paper's "
+        r"example $\delta = \tfrac{\pi}{2}\tanh\tilde l$; the corrected hypotheses H1-H4 and "
+        r"what they prove.",
+        steps=tuple(f"{k}: {v}." for k, v in PRINTED_HYPOTHESES.items())
+        + tuple(f"`{k}` {v}." for k, v in CORRECTED_HYPOTHESES.items())
+        + (r"The walker is steered to $\tilde\theta = -\delta(\tilde l)$ "
+           r"(`conventions.approach_heading`).",),
+        results=(g1, g2, g3, g4, g5, g6, g7),
+        method="deduction and sympy; second route: sampled hypotheses and trajectories "
+        "(tests/test_derivations_theorem.py)",
+    )

@@ -1,0 +1,132 @@
+"""The paper's figures, regenerated from the toolkit's own computations (issue 6).
+
+Each figure has a pure function computing its data (a frozen result object the tests check)
+and a plot function taking that result and an optional ``ax``.  :func:`make_figures` writes
+every figure as PNG and PDF with byte-identical output (:mod:`._output`).
+
+===================  ==========================================  ===========================
+name                 data                                        module
+===================  ==========================================  ===========================
+``rf``               frames, ``l``, ``theta``, ``theta_d``       :mod:`.rf`
+``PhasePortBicchi``  trajectories A-F, ``delta = pi/3``          :mod:`.approach`
+``PhasePortTurning`` Turning curves, Straight line               :mod:`.turning`
+``Boundaries``       sigma_R/L/N/P and the partition             :mod:`.partition`
+``VarDelta``         phase portrait, ``pi/2 tanh(l)``            :mod:`.following`
+``ExampleStab``      an infeasible delta: Cartesian + phase      :mod:`.following`
+``PathVehicle``      generic path from ``(1, 5, 0)``             :mod:`.path_run`
+``Errors``           ``l(t)``, ``theta_tilde(t)`` of that run    :mod:`.path_run`
+===================  ==========================================  ===========================
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+__all__ = ["FIGURES", "FigureSpec", "pending_figures", "make_figures"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class FigureSpec:
+    """Where a figure's compute and plot functions live, and what they need."""
+
+    name: str
+    module: str
+    compute: str
+    plot: str
+    requires: tuple[str, ...] = ()
+
+    def functions(self) -> tuple[Callable[[], Any], Callable[..., Any]]:
+        """The compute and plot functions."""
+        mod = importlib.import_module(f"friwalk_verify.figures.{self.module}")
+        return getattr(mod, self.compute), getattr(mod, self.plot)
+
+
+_SIM = ("friwalk_verify.simulation",)
+
+#: Every figure of the paper, in the paper's order.
+FIGURES: dict[str, FigureSpec] = {
+    s.name: s
+    for s in (
+        FigureSpec(name="rf", module="rf", compute="frames_figure", plot="plot_frames"),
+        FigureSpec(name="PhasePortBicchi", module="approach", compute="approach_portrait",
+                   plot="plot_approach_portrait", requires=_SIM),
+        FigureSpec(name="PhasePortTurning", module="turning", compute="turning_portrait",
+                   plot="plot_turning_portrait"),
+        FigureSpec(name="Boundaries", module="partition", compute="boundary_partition",
+                   plot="plot_boundary_partition"),
+        FigureSpec(name="VarDelta", module="following", compute="var_delta_portrait",
+                   plot="plot_var_delta", requires=_SIM),
+        FigureSpec(name="ExampleStab", module="following", compute="example_stab",
+                   plot="plot_example_stab", requires=_SIM),
+        FigureSpec(name="PathVehicle", module="path_run", compute="path_run",
+                   plot="plot_path_vehicle", requires=_SIM + ("friwalk_verify.paths",)),
+        FigureSpec(name="Errors", module="path_run", compute="path_run", plot="plot_errors",
+                   requires=_SIM + ("friwalk_verify.paths",)),
+    )
+}
+
+
+def pending_figures() -> dict[str, str]:
+    """Figures that cannot be drawn yet: name -> the missing module."""
+    out = {}
+    for spec in FIGURES.values():
+        for module in spec.requires + (f"friwalk_verify.figures.{spec.module}",):
+            try:
+                importlib.import_module(module)
+            except ModuleNotFoundError as exc:
+                if exc.name is None or not module.startswith(exc.name):
+                    raise
+                out[spec.name] = module
+                break
+    return out
+
+
+def make_figures(
+    out_dir: str | Path, names: Iterable[str] | None = None, *, skip_pending: bool = False
+) -> dict[str, tuple[Path, Path]]:
+    """Write the figures ``names`` (default: all) into ``out_dir`` as PNG and PDF.
+
+    Returns
+    -------
+    dict
+        Figure name -> ``(png_path, pdf_path)``.
+
+    Raises
+    ------
+    InvalidArgument
+        For an unknown figure name.
+    RuntimeError
+        If a requested figure's dependency is missing and ``skip_pending`` is false.
+    """
+    from friwalk_verify.errors import InvalidArgument
+    from friwalk_verify.figures._output import save
+
+    wanted = list(FIGURES) if names is None else list(names)
+    for name in wanted:
+        if name not in FIGURES:
+            raise InvalidArgument("figure", name, "one of " + ", ".join(FIGURES))
+    pending = pending_figures()
+    blocked = [n for n in wanted if n in pending]
+    if blocked and not skip_pending:
+        raise RuntimeError(
+            "figures pending on missing modules: "
+            + ", ".join(f"{n} ({pending[n]})" for n in blocked)
+        )
+    cache: dict[tuple[str, str], Any] = {}
+    out: dict[str, tuple[Path, Path]] = {}
+    for name in wanted:
+        if name in pending:
+            continue
+        spec = FIGURES[name]
+        compute, plot = spec.functions()
+        key = (spec.module, spec.compute)
+        if key not in cache:
+            cache[key] = compute()
+        result = cache[key]
+        out[name] = save(functools.partial(plot, result), Path(out_dir), name)
+    return out

@@ -1,0 +1,69 @@
+"""Writing figures with byte-identical output: fixed style, no timestamps, no tool versions."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+__all__ = ["STYLE", "style", "new_axes", "save"]
+
+#: The rc parameters every figure is drawn with (independent of the user's matplotlibrc).
+STYLE: dict[str, Any] = {
+    "figure.dpi": 100,
+    "savefig.dpi": 150,
+    "font.size": 9,
+    "axes.grid": False,
+    "lines.linewidth": 1.2,
+    "figure.constrained_layout.use": True,
+    "pdf.fonttype": 42,
+    "svg.hashsalt": "friwalk",
+    "path.simplify": False,
+}
+
+
+@contextmanager
+def style() -> Iterator[None]:
+    """matplotlib's defaults plus :data:`STYLE`, on the Agg backend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    with plt.style.context("default"), matplotlib.rc_context(STYLE):  # type: ignore[arg-type]
+        yield
+
+
+def new_axes(ax: Any = None, *, ncols: int = 1, size: tuple[float, float] = (4.5, 3.4)) -> Any:
+    """``ax`` if given, else fresh axes on a new figure (a tuple of them when ``ncols > 1``)."""
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, ncols, figsize=(size[0] * ncols, size[1]))
+    return tuple(axes) if ncols > 1 else axes
+
+
+def save(plot: Callable[[], Any], out_dir: Path, name: str) -> tuple[Path, Path]:
+    """Draw with ``plot()`` (returning any artist or axes) and write ``name.png``/``name.pdf``.
+
+    PNG metadata drops the ``Software`` key; PDF metadata drops the dates, producer and creator,
+    so that regenerating a figure gives the same bytes.
+    """
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with style():
+        handles = plot()
+        first = handles[0] if isinstance(handles, tuple | list) else handles
+        fig = first.figure if hasattr(first, "figure") else plt.gcf()
+        png, pdf = out_dir / f"{name}.png", out_dir / f"{name}.pdf"
+        fig.savefig(png, format="png", metadata={"Software": None})
+        fig.savefig(
+            pdf, format="pdf",
+            metadata={"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
+        )
+        plt.close(fig)
+    return png, pdf

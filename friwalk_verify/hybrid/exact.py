@@ -1,0 +1,318 @@
+r"""Exact (continuous-time) semantics, vectorised over a batch of initial states.
+
+On a straight path every manoeuvre is an arc of radius ``R`` or a line (``kinematics.arc_flow``),
+so between switches the trajectory is analytic:
+
+* the **approach automaton** (constant ``delta``) is solved in closed form
+  (:func:`~friwalk_verify.hybrid.approach_automaton.plan_approach`): it reaches the origin exactly;
+* the **path-following law** (``delta(l)``) alternates arcs and sliding stretches.  On an arc the
+  manifold crossing is the first root of ``g(tau) = u e(tau)`` going from negative to
+  non-negative, bracketed on a grid of ``ARC_GRID`` points over one revolution (``e`` changes by
+  ``2 pi`` per revolution, so the root exists) and bisected to rounding; the entry into the
+  convergence ball is found in closed form from the arc's invariant (``sigma_R`` or
+  ``sigma_L``).  On the manifold the motion is the Filippov sliding motion, timed by quadrature
+  (:class:`~friwalk_verify.hybrid.path_following.ManifoldTable`).
+
+**Converged** means: the state enters the ball ``max(|l|, |theta|) <= ball`` (default
+``1e-3``), or, for the approach automaton, reaches the origin; ``time`` (= normalised arc length,
+since ``|v| = 1`` in normalised units) is measured to that event.  Every trajectory stops after
+``max_events`` switches (reported as ``zeno``) or at ``max_time``: the engine never hangs.
+A grid cell can hide a pair of crossings closer than ``2 pi/ARC_GRID`` (a graze); the
+independent ``solve_ivp`` cross-check in the tests is the guard against that.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.conventions import Action
+from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
+from friwalk_verify.hybrid.modes import Mode
+from friwalk_verify.hybrid.path_following import (
+    ManifoldTable,
+    equivalent_control,
+    heading_error,
+    switching_demand,
+)
+from friwalk_verify.kinematics import arc_flow
+
+__all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GRID"]
+
+#: Bracketing grid points per revolution for the manifold crossing on an arc.
+ARC_GRID = 128
+_CHUNK = 4096
+_TWO_PI = 2.0 * math.pi
+_ACTION = {-1: Action.TURN_RIGHT, 0: Action.GO_STRAIGHT, 1: Action.TURN_LEFT}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Segment:
+    """One manoeuvre of one trajectory: ``mode``, ``action``, start time/state, duration.
+
+    ``demand`` is the turn demand of an arc (``-1, 0, +1``) or ``None`` for a sliding stretch.
+    """
+
+    mode: Mode
+    action: Action
+    t0: float
+    duration: float
+    l0: float
+    theta0: float
+    demand: int | None
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExactBatch:
+    """Per-trajectory outcomes of an exact run (arrays ``(N,)``)."""
+
+    converged: np.ndarray
+    time: np.ndarray
+    switches: np.ndarray
+    final: np.ndarray
+    zeno: np.ndarray
+    segments: list[list[Segment]] | None = field(default=None, repr=False)
+
+
+def approach_exact(states: np.ndarray, approach_angle: float, *, record: bool = False
+                   ) -> ExactBatch:
+    """The approach automaton from each state ``(N, 2)``: closed form, ends at the origin."""
+    plan = plan_approach(states[:, 0], states[:, 1], approach_angle)
+    n = len(states)
+    count = ((plan.turn_angle > 0).astype(int) + (plan.straight_length > 0)
+             + (plan.control_angle > 0))
+    segs = None
+    if record:
+        segs = []
+        for i in range(n):
+            l, th, t = float(states[i, 0]), float(states[i, 1]), 0.0
+            out = []
+            for mode, action, dur, u in plan_segments(plan, i):
+                out.append(Segment(mode=mode, action=action, t0=t, duration=dur, l0=l,
+                                   theta0=th, demand=u))
+                l, th = (float(x) for x in arc_flow(l, th, u, dur))
+                t += dur
+            segs.append(out)
+    return ExactBatch(converged=np.ones(n, bool), time=plan.length,
+                      switches=np.maximum(count - 1, 0), final=np.zeros((n, 2)),
+                      zeno=np.zeros(n, bool), segments=segs)
+
+
+def _ball_entry(l0: np.ndarray, th0: np.ndarray, u: np.ndarray, eps: float) -> np.ndarray:
+    """First time an arc with demand ``u`` enters ``max(|l|, |wrap theta|) <= eps`` (or inf).
+
+    Along the arc ``l = c + u w`` with ``w = 1 - cos theta`` and ``c`` invariant; the entry is
+    the first boundary point of the ball set, one of ``theta = +-eps`` or ``l = +-eps``.
+    """
+    w0 = 1.0 - np.cos(th0)
+    c = l0 - u * w0
+    cands = [np.full(l0.shape, eps), np.full(l0.shape, -eps)]
+    for sign in (1.0, -1.0):
+        w = u * (sign * eps - c)
+        ok = (w >= 0) & (w <= 1.0 - math.cos(min(eps, math.pi)))
+        a = np.arccos(np.clip(1.0 - w, -1.0, 1.0))
+        cands += [np.where(ok, a, np.nan), np.where(ok, -a, np.nan)]
+    best = np.full(l0.shape, np.inf)
+    for th in cands:
+        l = c + u * (1.0 - np.cos(th))
+        valid = np.isfinite(th) & (np.abs(th) <= eps * (1 + 1e-12)) & (
+            np.abs(l) <= eps * (1 + 1e-12) + 1e-15)
+        tau = np.mod(u * (th - th0), _TWO_PI)
+        best = np.where(valid, np.minimum(best, tau), best)
+    return best
+
+
+def _value(delta: ApproachFunction, x: np.ndarray) -> np.ndarray:
+    """``delta(x)`` without the defensive copy of :meth:`ApproachFunction.value` (hot path)."""
+    out = np.asarray(delta._value(x), dtype=float)
+    return out if out.shape == x.shape else delta.value(x)
+
+
+def _manifold_crossing(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.ndarray,
+                       e0: np.ndarray) -> np.ndarray:
+    """First tau in (0, 2 pi + 0.1] where ``u e(tau)`` goes from < 0 to >= 0 (inf if none).
+
+    ``e(tau) = e0 + u tau + delta(l(tau)) - delta(l0)`` on the arc ``l = l0 - u (cos theta -
+    cos theta0)`` (``u = +-1``).  Bracket on the grid, then bisection and a safeguarded Newton
+    polish (``g' = 1 + u delta'(l) sin theta``).
+    """
+    d0 = _value(delta, l0)
+    c0, s0 = np.cos(th0), np.sin(th0)
+    grid = np.linspace(0.0, _TWO_PI + 0.1, ARC_GRID + 1)[1:]
+    cg, sg = np.cos(grid), np.sin(grid)
+    # An arc that starts on M (leaving it, or crossing it at an infeasible point) starts with
+    # g decreasing from 0: e' = u - u_eq has the sign of -u there.  So it counts as negative.
+    start_neg = ((u * e0) < 0) | (e0 == 0)
+    k = np.zeros(len(l0), dtype=int)
+    has = np.zeros(len(l0), dtype=bool)
+    for a in range(0, len(l0), _CHUNK):  # chunks keep the (n, ARC_GRID) arrays in cache
+        b = min(a + _CHUNK, len(l0))
+        ua = u[a:b, None]
+        cos_th = c0[a:b, None] * cg - (u[a:b] * s0[a:b])[:, None] * sg
+        lg = l0[a:b, None] - ua * (cos_th - c0[a:b, None])
+        values = ((u * e0 - u * d0)[a:b, None] + grid) + ua * _value(delta, lg)
+        seen = np.logical_or.accumulate(np.column_stack([start_neg[a:b],
+                                                         values[:, :-1] < 0]), axis=1)
+        fired = (values >= 0) & seen
+        has[a:b] = fired.any(axis=1)
+        k[a:b] = np.argmax(fired, axis=1)
+    hi = grid[k]
+    lo = np.where(k > 0, grid[np.maximum(k - 1, 0)], 0.0)
+
+    def g(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        th = th0 + u * tau
+        l = l0 - u * (np.cos(th) - c0)
+        return u * e0 + tau + u * (_value(delta, l) - d0), l, th
+
+    for _ in range(14):
+        mid = 0.5 * (lo + hi)
+        pos = g(mid)[0] >= 0
+        hi = np.where(pos, mid, hi)
+        lo = np.where(pos, lo, mid)
+    tau = 0.5 * (lo + hi)
+    for _ in range(4):
+        val, l, th = g(tau)
+        slope = 1.0 + u * delta.slope(l) * np.sin(th)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(slope > 0, tau - val / slope, 0.5 * (lo + hi))
+        inside = (step >= lo) & (step <= hi)
+        lo = np.where(val < 0, tau, lo)
+        hi = np.where(val >= 0, tau, hi)
+        tau = np.where(inside, step, 0.5 * (lo + hi))
+    return np.where(has, tau, np.inf)
+
+
+def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float = 1e-3,
+                    max_time: float = 200.0, max_events: int = 64, record: bool = False,
+                    table: ManifoldTable | None = None) -> ExactBatch:
+    """The path-following law from each state ``(N, 2)``, exactly (see the module docstring)."""
+    n = len(states)
+    l = states[:, 0].astype(float).copy()
+    th = np.mod(states[:, 1].astype(float) + math.pi, _TWO_PI) - math.pi
+    if table is None:
+        extent = float(np.max(np.abs(l), initial=0.0)) + 4.0
+        table = ManifoldTable.build(delta, ball=ball, extent=extent)
+    t = np.zeros(n)
+    switches = np.full(n, -1)
+    events = np.zeros(n, int)
+    converged = np.zeros(n, bool)
+    done = np.zeros(n, bool)
+    zeno = np.zeros(n, bool)
+    sliding = np.zeros(n, bool)
+    # demand of the current arc (+-1); e0 is the error at the arc's start (0 after leaving M)
+    e = heading_error(delta, l, th)
+    u = switching_demand(e)
+    e0 = e.copy()
+    inside = np.maximum(np.abs(l), np.abs(th)) <= ball
+    converged |= inside
+    done |= inside
+    on_m = (e == 0) & (np.abs(equivalent_control(delta, l)) < 1)
+    sliding |= on_m & ~done
+    segs: list[list[Segment]] | None = [[] for _ in range(n)] if record else None
+    while True:
+        active = np.flatnonzero(~done)
+        if active.size == 0:
+            break
+        over = events[active] >= max_events
+        if over.any():
+            zeno[active[over]] = True
+            done[active[over]] = True
+            active = active[~over]
+        events[active] += 1
+        switches[active] += 1
+        arc = active[~sliding[active]]
+        sl = active[sliding[active]]
+        if arc.size:
+            _step_arc(delta, arc, l, th, t, u, e0, sliding, done, converged, ball, max_time,
+                      segs)
+        if sl.size:
+            _step_slide(delta, table, sl, l, th, t, u, e0, sliding, done, converged, max_time,
+                        segs)
+    final = np.column_stack([l, np.mod(th + math.pi, _TWO_PI) - math.pi])
+    time = np.where(converged, t, np.inf)
+    return ExactBatch(converged=converged, time=time, switches=np.maximum(switches, 0),
+                      final=final, zeno=zeno, segments=segs)
+
+
+def _log(segs, idx, mode, demand, t0, dur, l0, th0) -> None:
+    if segs is None:
+        return
+    for j in range(len(idx)):
+        d = None if demand is None else int(demand[j])
+        action = Action.GO_STRAIGHT if d is None else _ACTION[d]
+        segs[idx[j]].append(Segment(mode=mode, action=action, t0=float(t0[j]),
+                                    duration=float(dur[j]), l0=float(l0[j]),
+                                    theta0=float(th0[j]), demand=d))
+
+
+def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, max_time, segs):
+    l0, th0, uu = l[idx], th[idx], u[idx].astype(float)
+    tau_m = _manifold_crossing(delta, l0, th0, uu, e0[idx])
+    tau_b = _ball_entry(l0, th0, uu, ball)
+    tau_t = max_time - t[idx]
+    tau = np.minimum(np.minimum(tau_m, tau_b), tau_t)
+    _log(segs, idx, Mode.TURNING, u[idx], t[idx], tau, l0, th0)
+    th1 = th0 + uu * tau
+    l1 = l0 - uu * (np.cos(th1) - np.cos(th0))
+    th1 = np.mod(th1 + math.pi, _TWO_PI) - math.pi
+    l[idx], th[idx], t[idx] = l1, th1, t[idx] + tau
+    hit_ball = (tau_b <= tau_m) & (tau_b <= tau_t)
+    timeout = (tau_t < np.minimum(tau_m, tau_b)) | ~np.isfinite(tau)
+    hit_m = ~hit_ball & ~timeout
+    converged[idx[hit_ball]] = True
+    done[idx[hit_ball | timeout]] = True
+    m = idx[hit_m]
+    if m.size:
+        # put the state exactly on M and decide: slide (|u_eq| < 1) or cross (turn at limit)
+        th[m] = -delta.value(l[m])
+        ueq = equivalent_control(delta, l[m])
+        feasible = np.abs(ueq) < 1
+        sliding[m[feasible]] = True
+        cross = m[~feasible]
+        u[cross] = np.where(ueq[~feasible] > 0, 1, -1)
+        e0[cross] = 0.0
+
+
+def _step_slide(delta, table, idx, l, th, t, u, e0, sliding, done, converged, max_time, segs):
+    l0 = l[idx]
+    l_end, dur, reason = table.slide(l0)
+    tau_t = max_time - t[idx]
+    timeout = dur > tau_t
+    _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0, -delta.value(l0))
+    # on a timeout, find the point on M reached at max_time (bisection on the sliding time)
+    if timeout.any():
+        k = np.flatnonzero(timeout)
+        target = np.where(np.isfinite(l_end[k]) & (reason[k] != 2), l_end[k],
+                          l0[k] - np.sign(np.sin(delta.value(l0[k]))) * 1e-12)
+        lo, hi = l0[k].copy(), target
+        if np.any(reason[k] == 2):
+            hi = np.where(reason[k] == 2, _far_point(table, l0[k]), hi)
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            before = table.duration(l0[k], mid) <= tau_t[k]
+            lo = np.where(before, mid, lo)
+            hi = np.where(before, hi, mid)
+        l_end = l_end.copy()
+        l_end[k] = lo
+        dur = np.where(timeout, tau_t, dur)
+    l[idx] = l_end
+    th[idx] = -delta.value(l_end)
+    t[idx] = t[idx] + dur
+    conv = (reason == 0) & ~timeout
+    converged[idx[conv]] = True
+    leave = (reason == 1) & ~timeout
+    done[idx[~leave]] = True
+    lv = idx[leave]
+    sliding[lv] = False
+    ueq = equivalent_control(delta, l[lv])
+    u[lv] = np.where(ueq > 0, 1, -1)
+    e0[lv] = 0.0
+
+
+def _far_point(table: ManifoldTable, l0: np.ndarray) -> np.ndarray:
+    """The equilibrium cell's inner edge in the sliding direction (for timeout bisection)."""
+    l_end, _, _ = table.slide(l0)
+    return l_end

@@ -1,0 +1,472 @@
+r"""Hybrid approach length against the optimum, over sampled states and approach angles.
+
+For each sampled state ``(l_tilde, theta_tilde)`` and each constant approach angle ``delta``:
+
+.. math:: \rho(\tilde l, \tilde\theta; \delta) =
+    \frac{L_{\mathrm{hybrid}}(\tilde l, \tilde\theta; \delta)}{L^\star(\tilde l, \tilde\theta)}
+    \;\ge\; 1,
+
+with ``L*`` the closed-form Dubins-to-line optimum (:mod:`~friwalk_verify.optimal.dubins_line`)
+and ``L_hybrid`` the approach automaton's length, from the simulator (issue #4,
+:func:`friwalk_verify.simulation.simulate`) and/or its closed form
+(:mod:`~friwalk_verify.optimal.approach_length`).  When both are available they are compared
+state by state.  The paper's statement (after Balluchi et al., Sec. "Generalised Hybrid
+Solution") that ``delta = pi/2`` gives the minimum-length approach is checked on the sample:
+``rho(., pi/2) = 1`` on every state and ``rho(., pi/2) <= rho(., delta)`` for every ``delta``.
+This is **sampled evidence** (``Status.SAMPLED``), or a refutation with the counterexample.
+
+:func:`ocp_cross_check` checks the numerical OCP (:mod:`~friwalk_verify.optimal.ocp`) against the
+closed form and detects OCP local optima by multi-start.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.optimal.approach_length import check_approach_angle, hybrid_approach_path
+from friwalk_verify.optimal.dubins_line import candidate_paths, dubins_to_line
+from friwalk_verify.outcomes import Outcome, Status
+
+__all__ = [
+    "sample_states",
+    "DeltaRow",
+    "Comparison",
+    "compare_approach",
+    "OcpCrossCheck",
+    "ocp_cross_check",
+    "simulation_available",
+]
+
+#: Ratios within this of 1 count as "at the optimum" (floating-point noise of closed forms).
+EQUAL_TOLERANCE = 1e-9
+#: OCP vs closed form: relative disagreement that counts as a different (local) optimum.
+OCP_TOLERANCE = 1e-3
+
+
+def simulation_available() -> bool:
+    """Whether the simulator of issue #4 (``friwalk_verify.simulation``) is importable."""
+    return importlib.util.find_spec("friwalk_verify.simulation") is not None
+
+
+def sample_states(
+    n: int, *, seed: int, l_range: tuple[float, float] = (2.0, 6.0)
+) -> np.ndarray:
+    """``n`` seeded states, ``|l_tilde|`` uniform in ``l_range``, random side, heading uniform.
+
+    Returns shape ``(n, 2)``: columns ``(l_tilde, theta_tilde)``.
+    """
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise InvalidArgument("n", n, "a positive integer")
+    lo, hi = (float(v) for v in l_range)
+    if not 0.0 <= lo < hi or not math.isfinite(hi):
+        raise InvalidArgument("l_range", l_range, "0 <= lo < hi, finite")
+    rng = np.random.default_rng(seed)
+    side = rng.choice([-1.0, 1.0], n)
+    return np.column_stack([side * rng.uniform(lo, hi, n), rng.uniform(-math.pi, math.pi, n)])
+
+
+@dataclass(frozen=True, kw_only=True)
+class DeltaRow:
+    """Statistics of ``rho`` for one approach angle over the states where it is defined."""
+
+    delta: float
+    n: int
+    mean: float
+    median: float
+    minimum: float
+    maximum: float
+    at_optimum: float  # fraction of states with rho <= 1 + EQUAL_TOLERANCE
+
+    def to_dict(self) -> dict[str, float]:
+        """JSON-ready dictionary."""
+        return {k: float(v) for k, v in self.__dict__.items()}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Comparison:
+    """Result of :func:`compare_approach`.
+
+    Attributes
+    ----------
+    states : ndarray, shape (N, 2)
+        Sampled ``(l_tilde, theta_tilde)``.
+    deltas : ndarray, shape (D,)
+        Approach angles (rad).
+    optimal_length : ndarray, shape (N,)
+        Closed-form optimum ``L*``.
+    hybrid_length : ndarray, shape (D, N)
+        Hybrid length used for the ratio (simulator if run, else closed form); NaN where the
+        hybrid route did not give one (outside the closed form's region, or not converged).
+    closed_form_length : ndarray, shape (D, N)
+        The closed-form hybrid length (NaN outside its region).
+    simulated_length : ndarray or None, shape (D, N)
+        The simulator's length, if it was run.
+    hybrid_source : str
+        ``"simulate"`` or ``"closed-form"``.
+    rows : tuple of DeltaRow
+        One row per ``delta``.
+    balluchi : Outcome
+        The check that ``delta = pi/2`` is the minimum-length approach on the sample.
+    routes : Outcome
+        Agreement of the simulator and the closed form (``NOT_RUN`` without the simulator).
+    """
+
+    states: np.ndarray
+    deltas: np.ndarray
+    optimal_length: np.ndarray
+    hybrid_length: np.ndarray
+    closed_form_length: np.ndarray
+    simulated_length: np.ndarray | None
+    hybrid_source: str
+    rows: tuple[DeltaRow, ...]
+    balluchi: Outcome
+    routes: Outcome
+    seed: int | None = None
+
+    @property
+    def ratio(self) -> np.ndarray:
+        """``rho = L_hybrid / L*``, shape ``(D, N)``."""
+        return self.hybrid_length / self.optimal_length[None, :]
+
+    def table(self) -> str:
+        """A Markdown table of the per-delta statistics."""
+        lines = [
+            "| delta (deg) | states | mean ratio | median | min | max | at optimum |",
+            "| ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
+        ]
+        for r in self.rows:
+            lines.append(
+                f"| {math.degrees(r.delta):.1f} | {r.n} | {r.mean:.4f} | {r.median:.4f} | "
+                f"{r.minimum:.4f} | {r.maximum:.4f} | {100 * r.at_optimum:.1f}% |"
+            )
+        return "\n".join(lines)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary (deterministic for a given seed)."""
+        return {
+            "n_states": int(self.states.shape[0]),
+            "seed": self.seed,
+            "hybrid_source": self.hybrid_source,
+            "rows": [r.to_dict() for r in self.rows],
+            "balluchi": self.balluchi.to_dict(),
+            "routes": self.routes.to_dict(),
+        }
+
+
+def _simulated_lengths(states: np.ndarray, delta: float) -> np.ndarray:
+    from friwalk_verify.simulation import simulate  # issue #4
+
+    out = np.full(states.shape[0], np.nan)
+    for i, (l, th) in enumerate(states):
+        traj = simulate(approach_angle=delta, l=float(l), theta=float(th), mode="exact")
+        if traj.converged:
+            out[i] = float(traj.length)
+    return out
+
+
+def _rows(deltas: np.ndarray, ratio: np.ndarray) -> tuple[DeltaRow, ...]:
+    rows = []
+    for d, r in zip(deltas, ratio):
+        r = r[np.isfinite(r)]
+        if r.size == 0:
+            rows.append(DeltaRow(delta=float(d), n=0, mean=math.nan, median=math.nan,
+                                 minimum=math.nan, maximum=math.nan, at_optimum=math.nan))
+            continue
+        rows.append(
+            DeltaRow(
+                delta=float(d),
+                n=int(r.size),
+                mean=float(r.mean()),
+                median=float(np.median(r)),
+                minimum=float(r.min()),
+                maximum=float(r.max()),
+                at_optimum=float(np.mean(r <= 1.0 + EQUAL_TOLERANCE)),
+            )
+        )
+    return tuple(rows)
+
+
+def _balluchi(states: np.ndarray, deltas: np.ndarray, hybrid: np.ndarray, opt: np.ndarray,
+              source: str) -> Outcome:
+    half = np.flatnonzero(np.isclose(deltas, math.pi / 2, rtol=0.0, atol=1e-12))
+    method = f"sampled states, hybrid length ({source}) vs closed-form Dubins-to-line optimum"
+    if half.size == 0:
+        return Outcome(status=Status.NOT_RUN, method=method, detail="pi/2 not among the deltas")
+    h = hybrid[half[0]]
+    ok = np.isfinite(h)
+    ratio = h / opt
+    excess = np.where(ok, ratio - 1.0, -np.inf)
+    worst = int(np.argmax(excess))
+    if ok.any() and excess[worst] > EQUAL_TOLERANCE:
+        l, th = states[worst]
+        return Outcome(
+            status=Status.REFUTED,
+            method=method,
+            margin=-float(excess[worst]),
+            counterexample={"l": float(l), "theta": float(th), "hybrid_length": float(h[worst]),
+                            "optimal_length": float(opt[worst])},
+            detail="delta = pi/2 is longer than the optimum at this state",
+        )
+    # pi/2 no longer than any other delta in the set, state by state
+    others = np.where(np.isfinite(hybrid), hybrid, np.inf)
+    beaten = (others < h[None, :] - EQUAL_TOLERANCE * opt[None, :]) & ok[None, :]
+    if beaten.any():
+        k, i = np.argwhere(beaten)[0]
+        return Outcome(
+            status=Status.REFUTED,
+            method=method,
+            counterexample={"l": float(states[i, 0]), "theta": float(states[i, 1]),
+                            "delta": float(deltas[k]), "length": float(hybrid[k, i]),
+                            "length_pi_2": float(h[i])},
+            detail="another delta is shorter than pi/2 at this state",
+        )
+    return Outcome(
+        status=Status.SAMPLED,
+        method=method,
+        margin=float(-np.max(excess[ok])) if ok.any() else None,
+        detail=f"hybrid(pi/2) equals the optimum (within {EQUAL_TOLERANCE:g} relative) on "
+        f"{int(ok.sum())} of {ok.size} sampled states and is no longer than any other delta; "
+        f"{int((~ok).sum())} states had no hybrid length",
+    )
+
+
+def _routes(closed: np.ndarray, simulated: np.ndarray | None, states: np.ndarray,
+            deltas: np.ndarray, tolerance: float) -> Outcome:
+    method = "simulate(mode='exact') vs closed-form Turning-Straight-Controlled length"
+    if simulated is None:
+        return Outcome(status=Status.NOT_RUN, method=method,
+                       detail="friwalk_verify.simulation is not available")
+    both = np.isfinite(closed) & np.isfinite(simulated)
+    diff = np.where(both, np.abs(closed - simulated), -np.inf)
+    k, i = np.unravel_index(int(np.argmax(diff)), diff.shape)
+    if both.any() and diff[k, i] > tolerance:
+        return Outcome(
+            status=Status.REFUTED,
+            method=method,
+            margin=-float(diff[k, i]),
+            counterexample={"l": float(states[i, 0]), "theta": float(states[i, 1]),
+                            "delta": float(deltas[k]), "closed_form": float(closed[k, i]),
+                            "simulated": float(simulated[k, i])},
+            detail=f"the two routes disagree by more than {tolerance:g}",
+        )
+    return Outcome(
+        status=Status.SAMPLED,
+        method=method,
+        margin=float(tolerance - diff[k, i]) if both.any() else None,
+        detail=f"{int(both.sum())} (state, delta) pairs agree within {tolerance:g}",
+    )
+
+
+def compare_approach(
+    states: np.ndarray,
+    deltas: Sequence[float],
+    *,
+    hybrid: str = "auto",
+    route_tolerance: float = 1e-6,
+    seed: int | None = None,
+) -> Comparison:
+    """Compare the hybrid approach with the optimum on ``states`` for each ``delta``.
+
+    Parameters
+    ----------
+    states : ndarray, shape (N, 2)
+        Initial ``(l_tilde, theta_tilde)``, ``l != 0``.
+    deltas : sequence of float
+        Constant approach angles in ``(0, pi)`` rad.
+    hybrid : {"auto", "simulate", "closed-form"}
+        Source of the hybrid length; ``"auto"`` uses the simulator if it is importable (and then
+        also compares it with the closed form).
+    route_tolerance : float
+        Largest accepted difference between simulator and closed form (normalised length).
+    seed : int, optional
+        Recorded in the result (the seed that produced ``states``).
+    """
+    states = np.asarray(states, dtype=float)
+    if states.ndim != 2 or states.shape[1] != 2 or states.shape[0] < 1:
+        raise InvalidArgument("states", states.shape, "an array of shape (N, 2)")
+    if np.any(states[:, 0] == 0.0) or not np.all(np.isfinite(states)):
+        raise InvalidArgument("states", "l == 0 or non-finite", "finite states with l != 0")
+    deltas_arr = np.array([check_approach_angle(float(d)) for d in deltas])
+    if deltas_arr.size == 0:
+        raise InvalidArgument("deltas", list(deltas), "at least one approach angle")
+    if hybrid not in ("auto", "simulate", "closed-form"):
+        raise InvalidArgument("hybrid", hybrid, '"auto", "simulate" or "closed-form"')
+    use_sim = hybrid == "simulate" or (hybrid == "auto" and simulation_available())
+
+    opt = np.array([dubins_to_line(l, th).length for l, th in states])
+    closed = np.full((deltas_arr.size, states.shape[0]), np.nan)
+    for k, d in enumerate(deltas_arr):
+        for i, (l, th) in enumerate(states):
+            path = hybrid_approach_path(l, th, d)
+            if path is not None:
+                closed[k, i] = path.length
+    simulated = np.stack([_simulated_lengths(states, d) for d in deltas_arr]) if use_sim else None
+    used = simulated if simulated is not None else closed
+    source = "simulate" if simulated is not None else "closed-form"
+    ratio = used / opt[None, :]
+    return Comparison(
+        states=states,
+        deltas=deltas_arr,
+        optimal_length=opt,
+        hybrid_length=used,
+        closed_form_length=closed,
+        simulated_length=simulated,
+        hybrid_source=source,
+        rows=_rows(deltas_arr, ratio),
+        balluchi=_balluchi(states, deltas_arr, used, opt, source),
+        routes=_routes(closed, simulated, states, deltas_arr, route_tolerance),
+        seed=seed,
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class OcpCrossCheck:
+    """The OCP against the closed form, with multi-start local-optimum detection.
+
+    Attributes
+    ----------
+    states : ndarray, shape (N, 2)
+    closed_form : ndarray, shape (N,)
+        Closed-form optimum.
+    ocp_length : ndarray, shape (N,)
+        OCP length warm-started from the closed form (NaN on failure).
+    statuses : tuple of str
+        Solver status of each warm-started solve (``"optimal"`` or IPOPT's status).
+    relative_error : ndarray, shape (N,)
+        ``|ocp - closed| / closed`` (NaN on failure).
+    local_optima : tuple of dict
+        Converged solves (any start) whose length exceeds the closed form by more than
+        ``OCP_TOLERANCE`` relative: the OCP stopped in a worse local optimum.
+    below_closed_form : tuple of dict
+        Converged solves shorter than the closed form by more than ``OCP_TOLERANCE``: these
+        would refute the closed form.
+    failures : tuple of dict
+        Solves that did not converge (state, start, IPOPT status).
+    outcome : Outcome
+    """
+
+    states: np.ndarray
+    closed_form: np.ndarray
+    ocp_length: np.ndarray
+    statuses: tuple[str, ...]
+    relative_error: np.ndarray
+    local_optima: tuple[dict[str, Any], ...]
+    below_closed_form: tuple[dict[str, Any], ...]
+    failures: tuple[dict[str, Any], ...]
+    starts: tuple[str, ...]
+    outcome: Outcome
+    iterations: np.ndarray = field(repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary."""
+        finite = self.relative_error[np.isfinite(self.relative_error)]
+        return {
+            "n_states": int(self.states.shape[0]),
+            "starts": list(self.starts),
+            "converged": int(np.isfinite(self.ocp_length).sum()),
+            "max_relative_error": float(finite.max()) if finite.size else None,
+            "median_iterations": float(np.median(self.iterations)),
+            "local_optima": list(self.local_optima),
+            "below_closed_form": list(self.below_closed_form),
+            "failures": list(self.failures),
+            "outcome": self.outcome.to_dict(),
+        }
+
+
+def _starts(l: float, th: float, multistart: bool) -> list[tuple[str, Any]]:
+    starts: list[tuple[str, Any]] = [("closed-form", dubins_to_line(l, th))]
+    if not multistart:
+        return starts
+    others = candidate_paths(l, th)
+    if len(others) > 1:
+        starts.append(("second-word", others[1]))
+    hyb = hybrid_approach_path(l, th, math.pi / 3) if l != 0.0 else None
+    if hyb is not None:
+        starts.append(("hybrid-pi/3", list(zip(hyb.controls, hyb.durations))))
+    starts.append(("cold", "cold"))
+    return starts
+
+
+def ocp_cross_check(
+    states: np.ndarray, *, multistart: bool = False, settings: Any = None
+) -> OcpCrossCheck:
+    """Solve the OCP from each state and compare with the closed form.
+
+    With ``multistart`` every state is also solved from the second-shortest extremal word, the
+    hybrid manoeuvre at ``delta = pi/3`` and a cold straight-line guess; every converged length
+    that differs from the closed form by more than ``OCP_TOLERANCE`` is reported.
+    """
+    from friwalk_verify.optimal.ocp import solve_approach_ocp
+
+    states = np.asarray(states, dtype=float)
+    closed = np.array([dubins_to_line(l, th).length for l, th in states])
+    ocp = np.full(states.shape[0], np.nan)
+    iters = np.zeros(states.shape[0], dtype=int)
+    statuses: list[str] = []
+    local, below, failures = [], [], []
+    labels: list[str] = []
+    for i, (l, th) in enumerate(states):
+        for label, start in _starts(float(l), float(th), multistart):
+            if label not in labels:
+                labels.append(label)
+            res = solve_approach_ocp(float(l), float(th), warm_start=start, settings=settings)
+            if label == "closed-form":
+                statuses.append(res.status)
+                iters[i] = res.iterations
+            if not res.success:
+                failures.append({"l": float(l), "theta": float(th), "start": label,
+                                 "status": res.status})
+                continue
+            assert res.length is not None
+            if label == "closed-form":
+                ocp[i] = res.length
+            rel = (res.length - closed[i]) / max(closed[i], 1e-12)
+            entry = {"l": float(l), "theta": float(th), "start": label,
+                     "ocp_length": res.length, "closed_form": float(closed[i])}
+            if rel > OCP_TOLERANCE:
+                local.append(entry)
+            elif rel < -OCP_TOLERANCE:
+                below.append(entry)
+    rel_err = np.abs(ocp - closed) / np.maximum(closed, 1e-12)
+    warm_fail = [f for f in failures if f["start"] == "closed-form"]
+    warm_local = [e for e in local if e["start"] == "closed-form"]
+    method = "CasADi/IPOPT direct multiple shooting vs closed-form Dubins-to-line optimum"
+    if below:
+        outcome = Outcome(status=Status.REFUTED, method=method, counterexample=below[0],
+                          detail="the OCP found a path shorter than the closed form")
+    elif warm_fail or warm_local:
+        outcome = Outcome(
+            status=Status.INCONCLUSIVE,
+            method=method,
+            detail=f"{len(warm_fail)} warm-started solves failed and {len(warm_local)} ended in "
+            "a worse local optimum",
+        )
+    else:
+        outcome = Outcome(
+            status=Status.SAMPLED,
+            method=method,
+            margin=float(OCP_TOLERANCE - np.nanmax(rel_err)),
+            detail=f"{states.shape[0]} states: warm-started OCP within {OCP_TOLERANCE:g} relative "
+            f"of the closed form; {len(local)} local optima from other starts, "
+            f"{len(failures)} failed solves (reported, not used)",
+        )
+    return OcpCrossCheck(
+        states=states,
+        closed_form=closed,
+        ocp_length=ocp,
+        statuses=tuple(statuses),
+        relative_error=rel_err,
+        local_optima=tuple(local),
+        below_closed_form=tuple(below),
+        failures=tuple(failures),
+        starts=tuple(labels),
+        outcome=outcome,
+        iterations=iters,
+    )

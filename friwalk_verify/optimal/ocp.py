@@ -1,0 +1,413 @@
+r"""The minimum-length approach to a straight path by direct multiple shooting (CasADi + IPOPT).
+
+Normalised unicycle on a straight path (paper, eq. ``kin``; :mod:`friwalk_verify.conventions`):
+
+.. math::
+
+    \min_{u(\cdot),\,T} T \quad\text{s.t.}\quad
+    \tilde l' = \sin\tilde\theta,\ \tilde\theta' = u,\ |u| \le 1,\
+    (\tilde l, \tilde\theta)(0) = (\tilde l_0, \tilde\theta_0),\
+    \tilde l(T) = 0,\ \sin(\tilde\theta(T)/2) = 0.
+
+At unit speed length equals time.  The terminal heading condition ``sin(theta/2) = 0`` accepts
+every ``theta = 2 pi k`` with a non-zero gradient.  The control is piecewise constant on ``N``
+shooting intervals whose **durations are free** (``0 <= h_k <= h_max``, ``T = sum h_k``), so
+the solver can put the bang-bang switches on interval boundaries; each interval is integrated by
+``M`` RK4 steps.  After a solve, the controls are re-integrated by the exact arc flow and the
+terminal defect is reported; a solve is an answer only if IPOPT returns ``Solve_Succeeded``
+**and** that defect is below ``defect_tolerance``.  Anything else is a failure carrying IPOPT's
+``return_status`` (never a length).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from friwalk_verify.conventions import TURN_DEMAND, wrap_angle
+from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.optimal.dubins_line import DubinsLinePath, check_state, dubins_to_line
+
+__all__ = [
+    "OcpSettings",
+    "OptimalApproach",
+    "solve_approach_ocp",
+    "warm_start_pieces",
+    "exact_rollout",
+]
+
+
+@dataclass(frozen=True, kw_only=True)
+class OcpSettings:
+    """Discretisation and solver options of the straight-path OCP.
+
+    Attributes
+    ----------
+    phases : int
+        Number of control phases, each of free duration (one per piece of the warm start).
+    per_phase : int
+        Shooting intervals per phase (uniform within a phase); ``N = phases * per_phase``.
+    substeps : int
+        RK4 steps ``M`` per interval.
+    max_length : float
+        Upper bound on each phase's normalised duration (raised to twice the warm start's
+        length when that is larger).
+    max_iter : int
+        IPOPT iteration limit.
+    tol : float
+        IPOPT convergence tolerance.
+    defect_tolerance : float
+        Largest accepted terminal error of the exact re-integration (normalised units).
+    """
+
+    phases: int = 4
+    per_phase: int = 12
+    substeps: int = 2
+    max_length: float = 20.0
+    max_iter: int = 300
+    tol: float = 1e-10
+    defect_tolerance: float = 1e-5
+
+    def __post_init__(self) -> None:
+        for name in ("phases", "per_phase", "substeps", "max_iter"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise InvalidArgument(name, value, "a positive integer")
+        for name in ("max_length", "tol", "defect_tolerance"):
+            value = getattr(self, name)
+            if not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
+                raise InvalidArgument(name, value, "a positive finite number")
+
+
+@dataclass(frozen=True, kw_only=True)
+class OptimalApproach:
+    """Result of one OCP solve.
+
+    Attributes
+    ----------
+    l, theta : float
+        Initial state (``theta`` wrapped to ``[-pi, pi)``).
+    success : bool
+        ``True`` iff IPOPT returned ``Solve_Succeeded`` and the exact re-integration of the
+        controls ends on the path within ``defect_tolerance``.
+    status : str
+        ``"optimal"`` on success, else IPOPT's return status (or ``"Defect_Check_Failed"``).
+    return_status : str
+        IPOPT's return status, verbatim (``solver.stats()["return_status"]``).
+    iterations : int
+        IPOPT iterations (``solver.stats()["iter_count"]``).
+    length : float or None
+        Optimal normalised length; ``None`` unless ``success``.
+    ts : ndarray, shape (N + 1,)
+        Normalised times of the shooting nodes.
+    ys : ndarray, shape (N + 1, 2)
+        Node states ``(l_tilde, theta_tilde)`` (heading not wrapped).
+    controls, durations : ndarray, shape (N,)
+        Turn demand and duration of each interval.
+    defect : float
+        Terminal error of the exact re-integration of ``controls`` over ``durations``.
+    warm_start : str
+        Where the initial guess came from (``"dubins"``, ``"hybrid"``, ``"pieces"``, ``"cold"``).
+    solve_seconds : float
+        Wall time of the IPOPT call (not part of :meth:`to_dict`, which is deterministic).
+    """
+
+    l: float
+    theta: float
+    success: bool
+    status: str
+    return_status: str
+    iterations: int
+    length: float | None
+    ts: np.ndarray
+    ys: np.ndarray
+    controls: np.ndarray
+    durations: np.ndarray
+    defect: float
+    warm_start: str
+    solve_seconds: float = field(default=0.0, compare=False)
+
+    def to_dict(self, *, trajectory: bool = False) -> dict[str, Any]:
+        """JSON-ready dictionary; the trajectory arrays only if ``trajectory``."""
+        out: dict[str, Any] = {
+            "l": self.l,
+            "theta": self.theta,
+            "status": self.status,
+            "length": self.length,
+            "solver": {
+                "name": "ipopt",
+                "return_status": self.return_status,
+                "iterations": self.iterations,
+                "success": self.success,
+            },
+            "defect": self.defect,
+            "warm_start": self.warm_start,
+        }
+        if trajectory:
+            out["ts"] = self.ts.tolist()
+            out["ys"] = self.ys.tolist()
+            out["controls"] = self.controls.tolist()
+        return out
+
+
+def exact_rollout(
+    l: float, theta: float, controls: np.ndarray, durations: np.ndarray
+) -> np.ndarray:
+    """States at the interval ends under piecewise-constant ``u``, by the exact flow.
+
+    For ``u != 0`` the motion is an arc of radius ``1/|u|``:
+    ``l(h) = l_0 - (cos(theta_0 + u h) - cos(theta_0))/u``; for ``u = 0`` a straight line.
+    Returns shape ``(N + 1, 2)``.
+    """
+    out = np.empty((len(controls) + 1, 2))
+    out[0] = l, theta
+    for k, (u, h) in enumerate(zip(controls, durations)):
+        th1 = theta + u * h
+        if abs(u * h) > 1e-9:
+            l = l - (math.cos(th1) - math.cos(theta)) / u
+        else:  # second-order expansion of the arc, exact as u h -> 0
+            l = l + h * math.sin(theta + u * h / 2.0)
+        theta = th1
+        out[k + 1] = l, theta
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _solver(phases: int, per_phase: int, substeps: int, max_iter: int, tol: float, warm: bool) -> Any:
+    import casadi as ca
+
+    x = ca.SX.sym("x", 2)
+    u = ca.SX.sym("u")
+    h = ca.SX.sym("h")
+
+    def rhs(state: Any) -> Any:
+        return ca.vertcat(ca.sin(state[1]), u)
+
+    step = h / substeps
+    xk = x
+    for _ in range(substeps):
+        k1 = rhs(xk)
+        k2 = rhs(xk + step / 2 * k1)
+        k3 = rhs(xk + step / 2 * k2)
+        k4 = rhs(xk + step * k3)
+        xk = xk + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    flow = ca.Function("flow", [x, u, h], [xk])
+
+    n = phases * per_phase
+    X = ca.SX.sym("X", 2, n + 1)
+    U = ca.SX.sym("U", n)
+    P = ca.SX.sym("P", phases)  # phase durations
+    p = ca.SX.sym("p", 2)  # initial state
+    H = ca.repmat((P / per_phase).T, per_phase, 1)  # (per_phase, phases), column = phase
+    H = ca.reshape(H, 1, n)
+    ends = flow.map(n)(X[:, :n], U.T, H)
+    g = ca.vertcat(
+        X[:, 0] - p,
+        ca.reshape(ends - X[:, 1:], 2 * n, 1),
+        X[0, n],
+        ca.sin(X[1, n] / 2),
+    )
+    w = ca.vertcat(ca.reshape(X, 2 * (n + 1), 1), U, P)
+    nlp = {"x": w, "f": ca.sum1(P), "g": g, "p": p}
+    opts: dict[str, Any] = {
+        "ipopt.print_level": 0,
+        "print_time": False,
+        "ipopt.sb": "yes",
+        "ipopt.max_iter": max_iter,
+        "ipopt.tol": tol,
+        "error_on_fail": False,
+    }
+    if warm:  # a small initial barrier keeps IPOPT near a good primal guess
+        opts["ipopt.mu_init"] = 1e-3
+    return ca.nlpsol("approach_ocp", "ipopt", nlp, opts)
+
+
+Pieces = Sequence[tuple[float, float]]
+
+
+def warm_start_pieces(source: Any) -> tuple[list[tuple[float, float]], str]:
+    """``[(u, duration), ...]`` and a label from a warm-start source.
+
+    ``source`` is a :class:`DubinsLinePath`, a hybrid ``Trajectory`` (its ``segments`` and
+    ``switch_times``, issue #4), or a sequence of ``(u, duration)`` pieces.
+    """
+    if isinstance(source, DubinsLinePath):
+        return list(zip(map(float, source.controls), source.durations)), "dubins"
+    if hasattr(source, "segments") and hasattr(source, "switch_times"):
+        edges = [0.0, *map(float, source.switch_times), float(source.ts[-1])]
+        pieces = [
+            (float(TURN_DEMAND.get(action, 0)), max(edges[i + 1] - edges[i], 0.0))
+            for i, action in enumerate(source.segments)
+        ]
+        return pieces, "hybrid"
+    return [(float(u), float(t)) for u, t in source], "pieces"
+
+
+def _merge(pieces: Pieces) -> list[tuple[float, float]]:
+    out: list[tuple[float, float]] = []
+    for u, t in pieces:
+        if t <= 1e-12:
+            continue
+        if out and abs(out[-1][0] - u) < 1e-9:
+            out[-1] = (u, out[-1][1] + t)
+        else:
+            out.append((u, t))
+    return out
+
+
+def _initial_guess(
+    l: float, theta: float, pieces: Pieces, phases: int, per_phase: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """One phase per piece; unused phases get zero duration (and are fixed there)."""
+    merged = _merge(pieces) or [(0.0, 1e-3)]
+    if len(merged) > phases:
+        raise InvalidArgument("warm_start", len(merged), f"at most {phases} control pieces")
+    used = np.zeros(phases, dtype=bool)
+    used[: len(merged)] = True
+    phase_u = np.array([u for u, _ in merged] + [0.0] * (phases - len(merged)))
+    phase_t = np.array([t for _, t in merged] + [0.0] * (phases - len(merged)))
+    controls = np.repeat(phase_u, per_phase)
+    durations = np.repeat(phase_t / per_phase, per_phase)
+    return controls, phase_t, exact_rollout(l, theta, controls, durations), used
+
+
+def _cold_guess(
+    l: float, theta: float, phases: int, per_phase: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Straight-line interpolation from the initial state to the origin, ``u = 0``."""
+    n = phases * per_phase
+    total = abs(l) + math.pi
+    s = np.linspace(0.0, 1.0, n + 1)[:, None]
+    ys = (1.0 - s) * np.array([[l, theta]])
+    return np.zeros(n), np.full(phases, total / phases), ys, np.ones(phases, dtype=bool)
+
+
+def solve_approach_ocp(
+    l: float,
+    theta: float,
+    *,
+    warm_start: Any = "dubins",
+    settings: OcpSettings | None = None,
+    refine: bool = True,
+) -> OptimalApproach:
+    """Solve the minimum-length approach to a straight path numerically.
+
+    Parameters
+    ----------
+    l, theta : float
+        Initial ``(l_tilde, theta_tilde)``.
+    warm_start : {"dubins", "cold"}, DubinsLinePath, Trajectory or sequence of (u, duration)
+        Initial guess: the closed-form optimum (default), a straight-line "cold" guess, a hybrid
+        trajectory (issue #4's ``Trajectory``), or explicit control pieces.
+    settings : OcpSettings, optional
+        Discretisation and solver options.
+    refine : bool
+        If the converged controls are fractional somewhere (a switch inside an interval),
+        re-solve once from their rounded bang/singular structure and keep the shorter result.
+
+    Returns
+    -------
+    OptimalApproach
+        ``length`` is set only on success; a failure carries IPOPT's ``return_status``.
+    """
+    l, theta = check_state(l, theta)
+    settings = settings or OcpSettings()
+    phases, per_phase = settings.phases, settings.per_phase
+    if isinstance(warm_start, str):
+        if warm_start == "dubins":
+            pieces, label = warm_start_pieces(dubins_to_line(l, theta))
+            guess = _initial_guess(l, theta, pieces, phases, per_phase)
+        elif warm_start == "cold":
+            label, guess = "cold", _cold_guess(l, theta, phases, per_phase)
+        else:
+            raise InvalidArgument("warm_start", warm_start, '"dubins", "cold" or a trajectory')
+    else:
+        pieces, label = warm_start_pieces(warm_start)
+        guess = _initial_guess(l, theta, pieces, phases, per_phase)
+    result = _solve(l, theta, guess, label, settings)
+    if refine and result.success:
+        pieces = _bang_pieces(result.controls, result.durations)
+        if pieces is not None and len(pieces) <= phases:
+            again = _solve(l, theta, _initial_guess(l, theta, pieces, phases, per_phase),
+                           label, settings)
+            if again.success and again.length is not None and result.length is not None \
+                    and again.length < result.length:
+                return replace(again, iterations=result.iterations + again.iterations,
+                               solve_seconds=result.solve_seconds + again.solve_seconds)
+    return result
+
+
+def _bang_pieces(controls: np.ndarray, durations: np.ndarray) -> list[tuple[float, float]] | None:
+    """Pieces of ``u`` rounded to ``{-1, 0, 1}`` if some interval has a fractional control.
+
+    A bang-bang or singular switch that falls inside a shooting interval shows up as a
+    fractional ``u`` there; re-solving with one phase per rounded piece puts the switch on a
+    phase boundary.  ``None`` if all controls are already (numerically) in ``{-1, 0, 1}``.
+    """
+    rounded = np.rint(np.clip(controls, -1.0, 1.0))
+    if np.max(np.abs(controls - rounded) * (durations > 1e-9)) < 1e-3:
+        return None
+    return _merge(list(zip(rounded.tolist(), durations.tolist())))
+
+
+def _solve(
+    l: float,
+    theta: float,
+    guess: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    label: str,
+    settings: OcpSettings,
+) -> OptimalApproach:
+    phases, per_phase = settings.phases, settings.per_phase
+    n = phases * per_phase
+    controls0, phase_t0, ys0, used = guess
+    t_max = max(settings.max_length, 2.0 * float(phase_t0.sum()))
+    warm = label != "cold"
+    solver = _solver(phases, per_phase, settings.substeps, settings.max_iter, settings.tol, warm)
+    w0 = np.concatenate([ys0.reshape(-1), controls0, phase_t0])
+    inf = np.inf
+    u_bound = np.repeat(np.where(used, 1.0, 0.0), per_phase)
+    lbw = np.concatenate([np.full(2 * (n + 1), -inf), -u_bound, np.zeros(phases)])
+    ubw = np.concatenate([np.full(2 * (n + 1), inf), u_bound, np.where(used, t_max, 0.0)])
+    started = time.perf_counter()
+    sol = solver(x0=w0, p=[l, theta], lbx=lbw, ubx=ubw, lbg=0.0, ubg=0.0)
+    seconds = time.perf_counter() - started
+    stats = solver.stats()
+    return_status = str(stats.get("return_status", "unknown"))
+    iterations = int(stats.get("iter_count", -1))
+
+    w = np.asarray(sol["x"]).ravel()
+    ys = w[: 2 * (n + 1)].reshape(n + 1, 2)
+    controls = w[2 * (n + 1) : 2 * (n + 1) + n]
+    phase_t = w[2 * (n + 1) + n :]
+    durations = np.repeat(phase_t / per_phase, per_phase)
+    rollout = exact_rollout(l, theta, controls, durations)
+    if np.all(np.isfinite(rollout)):
+        defect = float(max(abs(rollout[-1, 0]), abs(float(wrap_angle(rollout[-1, 1])))))
+    else:
+        defect = math.inf
+    solved = return_status == "Solve_Succeeded"
+    success = solved and defect <= settings.defect_tolerance
+    status = "optimal" if success else (return_status if not solved else "Defect_Check_Failed")
+    ts = np.concatenate([[0.0], np.cumsum(durations)])
+    return OptimalApproach(
+        l=l,
+        theta=theta,
+        success=success,
+        status=status,
+        return_status=return_status,
+        iterations=iterations,
+        length=float(phase_t.sum()) if success else None,
+        ts=ts,
+        ys=ys,
+        controls=controls,
+        durations=durations,
+        defect=defect,
+        warm_start=label,
+        solve_seconds=seconds,
+    )

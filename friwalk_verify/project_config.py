@@ -1,0 +1,599 @@
+r"""The project file: δ candidates and the properties a team's CI requires of each.
+
+A project keeps its configuration either in ``friwalk.toml`` (top level) or in the
+``[tool.friwalk-verify]`` table of its ``pyproject.toml``::
+
+    seed = 0                       # default seed of the sampled properties
+    samples = 64                   # default sample size of the sampled properties
+
+    [walker]                       # any field of conventions.WalkerParameters
+    axle_length = 0.6
+    speed = 0.5
+
+    [[candidate]]
+    name = "paper"
+    delta = "pi/2*tanh(l)"         # delta(l_tilde); the walker is steered to theta_tilde = -delta
+    domain = [-10.0, 10.0]         # l_tilde interval the claims are made on
+    curvature = 0.2                # optional: path curvature bound |c| <= 0.2 1/m
+    expect = "pass"                # or "fail": expected to fail (strict, like pytest xfail)
+    require.verified = true
+    require.feasible = true
+    require.turn_demand_margin = 0.1                         # 1 - max |u_eq| >= 0.1
+    require.converged_fraction = { min = 0.99, samples = 64, seed = 1 }
+    require.switching_rate = { max = 40.0, sample_rate = 50.0, samples = 8 }
+    require.length_ratio = { max = 2.0, samples = 16 }
+
+The file is read with :mod:`tomllib`; every unknown key and every bad value raises a
+:class:`ConfigError` (an :class:`~friwalk_verify.errors.InvalidArgument`) whose message names
+the file, the line, the key and the value.  :mod:`tomllib` gives no line numbers, so
+:class:`KeyLines` scans the text once more and maps every key path to its line.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any, Final
+
+from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.errors import InvalidArgument
+
+__all__ = [
+    "ConfigError",
+    "KeyLines",
+    "Requirement",
+    "Candidate",
+    "ProjectConfig",
+    "PROPERTIES",
+    "find_project_file",
+    "load_project",
+    "loads_project",
+]
+
+#: The properties a candidate may require, in the order they are evaluated and reported.
+PROPERTIES: Final[tuple[str, ...]] = (
+    "verified",
+    "feasible",
+    "turn_demand_margin",
+    "converged_fraction",
+    "switching_rate",
+    "length_ratio",
+)
+_BOOLEAN: Final = ("verified", "feasible")
+_LOWER: Final = ("turn_demand_margin", "converged_fraction")  # bound is a minimum
+_SAMPLED: Final = ("converged_fraction", "switching_rate", "length_ratio")
+_PYPROJECT_TABLE: Final = ("tool", "friwalk-verify")
+_DEFAULT_SAMPLES: Final = 64
+
+
+class ConfigError(InvalidArgument):
+    """A bad project file: names the file, the line, the key and the value.
+
+    Examples
+    --------
+    >>> str(ConfigError("walker.speed", 0.0, "a non-zero speed", file="friwalk.toml", line=4))
+    'friwalk.toml:4: walker.speed=0.0: expected a non-zero speed'
+    """
+
+    def __init__(
+        self, name: str, value: Any, expected: str, *, file: str, line: int | None
+    ) -> None:
+        super().__init__(name, value, expected)
+        self.file = file
+        self.line = line
+        where = f"{file}:{line}" if line is not None else f"{file}"
+        self.args = (f"{where}: {self.args[0]}",)
+
+
+# --------------------------------------------------------------------------------------------
+# Key -> line, by a second scan of the (already valid) TOML text
+# --------------------------------------------------------------------------------------------
+
+_BARE = re.compile(r"[A-Za-z0-9_-]+")
+
+
+class KeyLines:
+    """Line numbers (1-based) of every key, array element and table header of a TOML text.
+
+    Paths are tuples of keys and array indices, as in the parsed document: the second
+    ``[[candidate]]`` is ``("candidate", 1)``, its ``require.feasible`` is
+    ``("candidate", 1, "require", "feasible")``.  The text must already be valid TOML.
+
+    Examples
+    --------
+    >>> lines = KeyLines('a = 1\\n[[c]]\\nx = 1\\n[[c]]\\nx.y = [\\n  1,\\n  2]\\n')
+    >>> lines.line(("c", 1, "x", "y", 1)), lines.line(("c", 0, "x")), lines.line(("zz",))
+    (7, 3, None)
+    """
+
+    def __init__(self, text: str) -> None:
+        self._s = text
+        self._i = 0
+        self._line = 1
+        self._lines: dict[tuple[Any, ...], int] = {}
+        try:
+            self._document()
+        except (IndexError, ValueError):  # pragma: no cover - tomllib accepted the text
+            pass
+
+    def line(self, path: tuple[Any, ...]) -> int | None:
+        """The line of ``path``, else of its nearest recorded ancestor, else ``None``."""
+        for n in range(len(path), 0, -1):
+            if path[:n] in self._lines:
+                return self._lines[path[:n]]
+        return None
+
+    # -- scanning --------------------------------------------------------------------------
+    def _peek(self, k: int = 0) -> str:
+        j = self._i + k
+        return self._s[j] if j < len(self._s) else ""
+
+    def _advance(self, n: int = 1) -> None:
+        self._line += self._s.count("\n", self._i, self._i + n)
+        self._i += n
+
+    def _record(self, path: tuple[Any, ...]) -> None:
+        self._lines.setdefault(path, self._line)
+
+    def _skip(self, newlines: bool) -> None:
+        while self._i < len(self._s):
+            c = self._peek()
+            if c in " \t\r" or (newlines and c == "\n"):
+                self._advance()
+            elif c == "#":
+                end = self._s.find("\n", self._i)
+                self._advance((len(self._s) if end < 0 else end) - self._i)
+            else:
+                return
+
+    def _key(self) -> list[str]:
+        parts = []
+        while True:
+            self._skip(newlines=False)
+            c = self._peek()
+            if c in "\"'":
+                parts.append(self._string())
+            else:
+                m = _BARE.match(self._s, self._i)
+                if m is None:
+                    raise ValueError("bad key")
+                parts.append(m.group())
+                self._advance(m.end() - self._i)
+            self._skip(newlines=False)
+            if self._peek() != ".":
+                return parts
+            self._advance()
+
+    def _string(self) -> str:
+        q = self._peek()
+        if self._s.startswith(q * 3, self._i):
+            end = self._s.find(q * 3, self._i + 3)
+            while q == '"' and end > 0 and _escaped(self._s, end):
+                end = self._s.find(q * 3, end + 1)
+            while self._peek(end - self._i + 3) == q:  # up to two quotes end the content
+                end += 1
+            value = self._s[self._i + 3 : end]
+            self._advance(end + 3 - self._i)
+            return value
+        end = self._s.find(q, self._i + 1)
+        while q == '"' and _escaped(self._s, end):
+            end = self._s.find(q, end + 1)
+        value = self._s[self._i + 1 : end]
+        self._advance(end + 1 - self._i)
+        return value
+
+    def _value(self, path: tuple[Any, ...]) -> None:
+        c = self._peek()
+        if c in "\"'":
+            self._string()
+        elif c == "[":
+            self._advance()
+            index = 0
+            while True:
+                self._skip(newlines=True)
+                if self._peek() == "]":
+                    self._advance()
+                    return
+                self._record(path + (index,))
+                self._value(path + (index,))
+                self._skip(newlines=True)
+                if self._peek() == ",":
+                    self._advance()
+                index += 1
+        elif c == "{":
+            self._advance()
+            while True:
+                self._skip(newlines=False)
+                if self._peek() == "}":
+                    self._advance()
+                    return
+                self._assignment(path)
+                self._skip(newlines=False)
+                if self._peek() == ",":
+                    self._advance()
+        else:
+            m = re.compile(r"[^,\]}#\n]*").match(self._s, self._i)
+            assert m is not None
+            self._advance(m.end() - self._i)
+
+    def _assignment(self, table: tuple[Any, ...]) -> None:
+        parts = self._key()
+        for n in range(1, len(parts) + 1):
+            self._record(table + tuple(parts[:n]))
+        self._skip(newlines=False)
+        if self._peek() != "=":
+            raise ValueError("expected =")
+        self._advance()
+        self._skip(newlines=False)
+        self._value(table + tuple(parts))
+
+    def _document(self) -> None:
+        table: tuple[Any, ...] = ()
+        arrays: dict[tuple[Any, ...], int] = {}  # resolved array-of-tables path -> count
+        while True:
+            self._skip(newlines=True)
+            if self._i >= len(self._s):
+                return
+            if self._peek() != "[":
+                self._assignment(table)
+                continue
+            double = self._s.startswith("[[", self._i)
+            self._advance(2 if double else 1)
+            parts = self._key()
+            self._advance(2 if double else 1)
+            resolved: list[Any] = []
+            for n, part in enumerate(parts):
+                resolved.append(part)
+                key = tuple(resolved)
+                if double and n == len(parts) - 1:
+                    arrays[key] = arrays.get(key, 0) + 1
+                    self._record(key)
+                    resolved.append(arrays[key] - 1)
+                elif key in arrays:
+                    resolved.append(arrays[key] - 1)
+                self._record(tuple(resolved))
+            table = tuple(resolved)
+
+
+def _escaped(s: str, j: int) -> bool:
+    """Whether the character at ``j`` is preceded by an odd number of backslashes."""
+    n = 0
+    while j - 1 - n >= 0 and s[j - 1 - n] == "\\":
+        n += 1
+    return n % 2 == 1
+
+
+# --------------------------------------------------------------------------------------------
+# The data model
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, kw_only=True)
+class Requirement:
+    """One required property of a candidate.
+
+    Attributes
+    ----------
+    name : str
+        One of :data:`PROPERTIES`.
+    bound : float or None
+        ``None`` for ``verified`` / ``feasible``; a minimum for ``turn_demand_margin`` and
+        ``converged_fraction``; a maximum for ``switching_rate`` (steady-state switches per
+        second in sampled-data mode, at most ``sample_rate``) and ``length_ratio`` (path length
+        to convergence over the minimum length, ``optimal.dubins_line``).
+    samples, seed : int
+        Sample size and seed of the sampled properties (``0`` / unused otherwise).
+    sample_rate : float or None
+        Controller sample rate in Hz, for ``switching_rate``.
+    l_range, theta_range : tuple of float or None
+        Box the initial states ``(l_tilde, theta_tilde)`` are drawn from (sampled properties);
+        default: the candidate's domain and ``[-pi, pi)``.
+    line : int or None
+        Where the requirement is written, for messages.
+    """
+
+    name: str
+    bound: float | None = None
+    samples: int = 0
+    seed: int = 0
+    sample_rate: float | None = None
+    l_range: tuple[float, float] | None = None
+    theta_range: tuple[float, float] | None = None
+    line: int | None = None
+
+    @property
+    def lower(self) -> bool:
+        """Whether the bound is a minimum (else a maximum, or none)."""
+        return self.name in _LOWER
+
+    def bound_text(self) -> str:
+        """``"verified"``, ``">= 0.1"``, ``"<= 2"``: the requirement as a table cell."""
+        if self.name == "verified":
+            return "verified"
+        if self.name == "feasible":
+            return "feasible"
+        return f"{'>=' if self.lower else '<='} {self.bound:g}"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Candidate:
+    """A named approach function and what CI requires of it.
+
+    Attributes
+    ----------
+    name : str
+        Unique within the project.
+    delta : ApproachFunction
+        ``delta(l_tilde)``; the walker is steered to ``theta_tilde = -delta`` (conventions).
+    domain : tuple of float
+        ``(low, high)``, the ``l_tilde`` interval of the claims.
+    curvature : float or None
+        Bound ``|c| <= curvature`` (1/m) on the path curvature (normalised ``kappa = c R``);
+        ``None`` is a straight path.
+    expect : str
+        ``"pass"``, or ``"fail"`` when at least one requirement is expected to fail.
+    requirements : tuple of Requirement
+        In the order of :data:`PROPERTIES`.
+    """
+
+    name: str
+    delta: ApproachFunction
+    domain: tuple[float, float]
+    curvature: float | None
+    expect: str
+    requirements: tuple[Requirement, ...]
+    line: int | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProjectConfig:
+    """A whole project file, validated."""
+
+    source: str
+    params: WalkerParameters
+    seed: int
+    samples: int
+    candidates: tuple[Candidate, ...]
+
+
+# --------------------------------------------------------------------------------------------
+# Validation
+# --------------------------------------------------------------------------------------------
+
+
+class _Checker:
+    """Turns the parsed mapping into the data model; every error carries file and line."""
+
+    def __init__(self, source: str, lines: KeyLines, root: tuple[Any, ...]) -> None:
+        self.source = source
+        self.lines = lines
+        self.root = root
+
+    def fail(self, path: tuple[Any, ...], value: Any, expected: str) -> ConfigError:
+        return ConfigError(
+            _dotted(self.root + path), value, expected, file=self.source,
+            line=self.lines.line(self.root + path),
+        )
+
+    def table(self, path: tuple[Any, ...], value: Any, allowed: tuple[str, ...]) -> Mapping:
+        if not isinstance(value, Mapping):
+            raise self.fail(path, value, "a table")
+        for key in value:
+            if key not in allowed:
+                raise self.fail(path + (key,), value[key], f"a known key: {', '.join(allowed)}")
+        return value
+
+    def number(self, path: tuple[Any, ...], value: Any, *, low: float | None = None,
+               high: float | None = None, strict_low: bool = False) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.fail(path, value, "a number")
+        if not math.isfinite(value):
+            raise self.fail(path, value, "a finite number")
+        if low is not None and (value < low or (strict_low and value == low)):
+            raise self.fail(path, value, f"a number {'>' if strict_low else '>='} {low:g}")
+        if high is not None and value > high:
+            raise self.fail(path, value, f"a number <= {high:g}")
+        return float(value)
+
+    def integer(self, path: tuple[Any, ...], value: Any, *, low: int) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or value < low:
+            raise self.fail(path, value, f"an integer >= {low}")
+        return int(value)
+
+    def interval(self, path: tuple[Any, ...], value: Any) -> tuple[float, float]:
+        if not isinstance(value, list) or len(value) != 2:
+            raise self.fail(path, value, "a pair [low, high]")
+        low = self.number(path + (0,), value[0])
+        high = self.number(path + (1,), value[1])
+        if not low < high:
+            raise self.fail(path, value, "a pair [low, high] with low < high")
+        return (low, high)
+
+    def walker(self, value: Any) -> WalkerParameters:
+        names = tuple(f.name for f in fields(WalkerParameters))
+        table = self.table(("walker",), value, names)
+        for key, item in table.items():
+            self.number(("walker", key), item)
+        try:
+            return WalkerParameters(**table)
+        except InvalidArgument as exc:
+            raise self.fail(("walker", exc.name), exc.value, exc.expected) from None
+
+    def requirement(self, path: tuple[Any, ...], name: str, value: Any, *, domain: tuple,
+                    seed: int, samples: int) -> Requirement | None:
+        line = self.lines.line(self.root + path)
+        if name in _BOOLEAN:
+            if not isinstance(value, bool):
+                raise self.fail(path, value, "true or false")
+            return Requirement(name=name, line=line) if value else None
+        word = "min" if name in _LOWER else "max"
+        allowed = (word,) + (("samples", "seed", "l_range", "theta_range") if name in _SAMPLED
+                             else ())
+        if name == "switching_rate":
+            allowed += ("sample_rate",)
+        spec: Mapping[str, Any] = value if isinstance(value, Mapping) else {word: value}
+        if isinstance(value, Mapping):
+            self.table(path, value, allowed)
+            if word not in value:
+                raise self.fail(path, dict(value), f"a table with the bound '{word}'")
+        at = path + (word,) if isinstance(value, Mapping) else path
+        if name == "turn_demand_margin":
+            bound = self.number(at, spec[word], low=0.0, high=1.0)
+        elif name == "converged_fraction":
+            bound = self.number(at, spec[word], low=0.0, high=1.0)
+        else:
+            bound = self.number(at, spec[word], low=0.0, strict_low=True)
+        if name not in _SAMPLED:
+            return Requirement(name=name, bound=bound, line=line)
+        n = self.integer(path + ("samples",), spec.get("samples", samples), low=1)
+        s = self.integer(path + ("seed",), spec.get("seed", seed), low=0)
+        rate = None
+        if name == "switching_rate":
+            rate = self.number(path + ("sample_rate",), spec.get("sample_rate", 50.0), low=0.0,
+                               strict_low=True)
+        l_range = (self.interval(path + ("l_range",), spec["l_range"]) if "l_range" in spec
+                   else domain)
+        theta_range = (self.interval(path + ("theta_range",), spec["theta_range"])
+                       if "theta_range" in spec else (-math.pi, math.pi))
+        return Requirement(name=name, bound=bound, samples=n, seed=s, sample_rate=rate,
+                           l_range=l_range, theta_range=theta_range, line=line)
+
+    def candidate(self, index: int, value: Any, *, seed: int, samples: int) -> Candidate:
+        path: tuple[Any, ...] = ("candidate", index)
+        table = self.table(path, value, ("name", "delta", "domain", "curvature", "expect",
+                                         "require"))
+        for key in ("name", "delta", "require"):
+            if key not in table:
+                raise self.fail(path, f"<candidate {index + 1}>", f"a candidate with '{key}'")
+        name = table["name"]
+        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.+-]+", name):
+            raise self.fail(path + ("name",), name, "a name of letters, digits and _ . + -")
+        text = table["delta"]
+        if not isinstance(text, str):
+            raise self.fail(path + ("delta",), text, "an expression in l, as a string")
+        try:
+            delta = ApproachFunction.parse(text)
+        except InvalidArgument as exc:
+            raise self.fail(path + ("delta",), text, f"a valid expression in l ({exc})") from None
+        domain = (self.interval(path + ("domain",), table["domain"]) if "domain" in table
+                  else (-10.0, 10.0))
+        curvature = None
+        if "curvature" in table:
+            curvature = self.number(path + ("curvature",), table["curvature"], low=0.0)
+        expect = table.get("expect", "pass")
+        if expect not in ("pass", "fail"):
+            raise self.fail(path + ("expect",), expect, "'pass' or 'fail'")
+        require = self.table(path + ("require",), table["require"], PROPERTIES)
+        reqs = []
+        for prop in PROPERTIES:
+            if prop in require:
+                req = self.requirement(path + ("require", prop), prop, require[prop],
+                                       domain=domain, seed=seed, samples=samples)
+                if req is not None:
+                    reqs.append(req)
+        if not reqs:
+            raise self.fail(path + ("require",), dict(require), "at least one required property")
+        return Candidate(name=name, delta=delta, domain=domain, curvature=curvature,
+                         expect=expect, requirements=tuple(reqs),
+                         line=self.lines.line(self.root + path))
+
+    def project(self, data: Any) -> ProjectConfig:
+        table = self.table((), data, ("seed", "samples", "walker", "candidate"))
+        seed = self.integer(("seed",), table.get("seed", 0), low=0)
+        samples = self.integer(("samples",), table.get("samples", _DEFAULT_SAMPLES), low=1)
+        params = self.walker(table.get("walker", {}))
+        raw = table.get("candidate")
+        if not isinstance(raw, list) or not raw:
+            raise self.fail(("candidate",), raw, "one or more [[candidate]] tables")
+        candidates = tuple(self.candidate(i, c, seed=seed, samples=samples)
+                           for i, c in enumerate(raw))
+        seen: dict[str, int] = {}
+        for i, c in enumerate(candidates):
+            if c.name in seen:
+                raise self.fail(("candidate", i, "name"), c.name,
+                                f"a unique name (candidate[{seen[c.name]}] has it too)")
+            seen[c.name] = i
+        return ProjectConfig(source=self.source, params=params, seed=seed, samples=samples,
+                             candidates=candidates)
+
+
+def _dotted(path: tuple[Any, ...]) -> str:
+    out = ""
+    for part in path:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            part = part if _BARE.fullmatch(part) else f'"{part}"'
+            out += f".{part}" if out else part
+    return out or "<top level>"
+
+
+def loads_project(text: str, *, source: str = "<string>", pyproject: bool = False) -> ProjectConfig:
+    """Validate a project file given as text.
+
+    Parameters
+    ----------
+    text : str
+        TOML.
+    source : str
+        The file name used in messages.
+    pyproject : bool
+        Read the ``[tool.friwalk-verify]`` table instead of the top level.
+
+    Raises
+    ------
+    ConfigError
+        For invalid TOML, an unknown key or a bad value (names file, line, key and value).
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        m = re.search(r"at line (\d+)", str(exc))
+        line = int(m.group(1)) if m else None
+        bad = text.splitlines()[line - 1].strip() if line and line <= len(text.splitlines()) else ""
+        raise ConfigError("text", bad, f"valid TOML ({exc})", file=source, line=line) from None
+    lines = KeyLines(text)
+    root: tuple[Any, ...] = ()
+    if pyproject:
+        root = _PYPROJECT_TABLE
+        tool = data.get("tool", {})
+        if not isinstance(tool, Mapping) or "friwalk-verify" not in tool:
+            raise ConfigError("tool.friwalk-verify", None, "a [tool.friwalk-verify] table",
+                              file=source, line=None)
+        data = tool["friwalk-verify"]
+    return _Checker(source, lines, root).project(data)
+
+
+def load_project(path: str | Path) -> ProjectConfig:
+    """Read and validate ``friwalk.toml``, or the ``[tool.friwalk-verify]`` table of a
+    ``pyproject.toml`` (chosen by the file name)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InvalidArgument("--config", str(p), f"a readable file ({exc.strerror})") from None
+    return loads_project(text, source=str(p), pyproject=p.name == "pyproject.toml")
+
+
+def find_project_file(directory: str | Path = ".") -> Path:
+    """``friwalk.toml`` if present, else a ``pyproject.toml`` with ``[tool.friwalk-verify]``."""
+    d = Path(directory)
+    if (d / "friwalk.toml").is_file():
+        return d / "friwalk.toml"
+    pyproject = d / "pyproject.toml"
+    if pyproject.is_file():
+        try:
+            data = tomllib.loads(pyproject.read_text(encoding="utf-8"))
+        except (OSError, tomllib.TOMLDecodeError):
+            return pyproject  # load_project reports what is wrong with it
+        if "friwalk-verify" in data.get("tool", {}):
+            return pyproject
+    raise InvalidArgument(
+        "--config", None,
+        f"a friwalk.toml or a pyproject.toml with [tool.friwalk-verify] in {d.resolve()}",
+    )

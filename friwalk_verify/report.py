@@ -1,0 +1,276 @@
+"""One report object: JSON is the machine truth, Markdown is rendered from that JSON.
+
+:class:`Report` is a frozen titled mapping that any subsystem can reuse (``to_dict``,
+``to_json``, ``to_markdown``).  :class:`VerificationReport` is the result of
+:func:`friwalk_verify.verification.verify`; its Markdown is rendered from ``to_dict()`` only, so
+the two can never disagree.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from friwalk_verify.outcomes import Outcome, _plain
+
+__all__ = ["Report", "VerificationReport", "render_outcome_table"]
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return f"{value:.9g}"
+    if isinstance(value, Mapping):
+        return ", ".join(f"{k}={_fmt(v)}" for k, v in value.items())
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_fmt(v) for v in value) + "]"
+    return str(value)
+
+
+def render_outcome_table(rows: Mapping[str, Mapping[str, Any]]) -> str:
+    """A Markdown table of outcome dictionaries (name → ``Outcome.to_dict()``)."""
+    lines = [
+        "| obligation | status | method | margin | counterexample |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for name, row in rows.items():
+        lines.append(
+            f"| {name} | {row.get('status')} | {row.get('method', '')} | "
+            f"{_fmt(row.get('margin'))} | {_fmt(row.get('counterexample'))} |"
+        )
+    return "\n".join(lines)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Report:
+    """A titled, JSON-ready mapping with a generic Markdown rendering.
+
+    Attributes
+    ----------
+    title : str
+        The heading of the Markdown rendering.
+    data : mapping
+        The content; must be JSON-serialisable after :func:`outcomes._plain`.
+    """
+
+    title: str
+    data: Mapping[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The content as plain JSON-ready Python values."""
+        return _plain(dict(self.data))
+
+    def to_json(self, *, indent: int | None = 2) -> str:
+        """Deterministic JSON (sorted keys)."""
+        return json.dumps(self.to_dict(), indent=indent, sort_keys=True)
+
+    def to_markdown(self) -> str:
+        """Generic rendering: one section per top-level key."""
+        out = [f"# {self.title}", ""]
+        for key, value in self.to_dict().items():
+            out.append(f"## {key}")
+            out.append("")
+            out.append("```json")
+            out.append(json.dumps(value, indent=2, sort_keys=True))
+            out.append("```")
+            out.append("")
+        return "\n".join(out)
+
+
+@dataclass(frozen=True, kw_only=True)
+class VerificationReport:
+    """Everything ``friwalk-verify check`` establishes about one approach function.
+
+    Attributes
+    ----------
+    expression : str
+        The approach function δ(l̃) (canonical text).
+    verdict : str
+        ``"verified"`` (every stability obligation proved), ``"refuted"`` (one refuted) or
+        ``"inconclusive"``.
+    feasible : bool
+        ``max |u_eq| <= 1`` on the domain is *proved* (curvature term included if given).
+    domain : (float, float)
+        The interval of l̃ examined.
+    hypotheses, printed_theorem : mapping of str to Outcome
+        The corrected and the printed reading of the theorem's hypotheses.
+    lyapunov : mapping of str to Outcome
+        ``manifold``, ``sigma_R``, ``sigma_L``.
+    feasibility : Outcome
+        The feasibility claim with its certificate.
+    turn_demand_bound, turn_demand_max, turn_demand_argmax : float
+        Certified upper bound of max |u_eq|, best estimate, and where it is attained.
+    infeasible_intervals : tuple of (float, float)
+        Maximal sub-intervals where |u_eq| > 1, in l̃.
+    endpoint_tolerance : float
+        Accuracy of those endpoints (l̃).
+    largest_feasible_gain : mapping or None
+        The gain certificate of the family δ(k l̃).
+    curvature : float or None
+        The path curvature bound K (1/m), if any.
+    simulation : mapping or None
+        Simulation evidence (status ``"not run"`` with why when unavailable).
+    parameters : mapping
+        The walker's parameters (``WalkerParameters.to_dict()``).
+    """
+
+    expression: str
+    verdict: str
+    feasible: bool
+    domain: tuple[float, float]
+    hypotheses: Mapping[str, Outcome]
+    printed_theorem: Mapping[str, Outcome]
+    lyapunov: Mapping[str, Outcome]
+    feasibility: Outcome
+    turn_demand_bound: float
+    turn_demand_max: float
+    turn_demand_argmax: float
+    infeasible_intervals: tuple[tuple[float, float], ...]
+    endpoint_tolerance: float
+    largest_feasible_gain: Mapping[str, Any] | None
+    curvature: float | None
+    simulation: Mapping[str, Any] | None
+    parameters: Mapping[str, float]
+    elapsed: Mapping[str, float] = field(default_factory=dict, compare=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON object of ``friwalk-verify check --json``."""
+        radius = float(self.parameters["turning_radius"])
+        return _plain(
+            {
+                "expression": self.expression,
+                "verdict": self.verdict,
+                "feasible": self.feasible,
+                "turn_demand_bound": self.turn_demand_bound,
+                "turn_demand_max": self.turn_demand_max,
+                "turn_demand_argmax": self.turn_demand_argmax,
+                "infeasible_intervals": [list(iv) for iv in self.infeasible_intervals],
+                "infeasible_intervals_m": [
+                    [a * radius, b * radius] for a, b in self.infeasible_intervals
+                ],
+                "endpoint_tolerance": self.endpoint_tolerance,
+                "domain": list(self.domain),
+                "curvature": self.curvature,
+                "feasibility": self.feasibility.to_dict(),
+                "hypotheses": {k: v.to_dict() for k, v in self.hypotheses.items()},
+                "printed_theorem": {k: v.to_dict() for k, v in self.printed_theorem.items()},
+                "lyapunov": {k: v.to_dict() for k, v in self.lyapunov.items()},
+                "largest_feasible_gain": self.largest_feasible_gain,
+                "simulation": self.simulation,
+                "parameters": dict(self.parameters),
+            }
+        )
+
+    def to_json(self, *, indent: int | None = 2) -> str:
+        """Deterministic JSON (sorted keys)."""
+        return json.dumps(self.to_dict(), indent=indent, sort_keys=True)
+
+    def summary_rows(self) -> list[tuple[str, str, str, str]]:
+        """``(obligation, status, method, margin)`` rows for the human table."""
+        return summary_rows(self.to_dict())
+
+    def to_markdown(self, *, figures: Mapping[str, str] | None = None) -> str:
+        """Markdown rendered from :meth:`to_dict` (optionally linking figure files)."""
+        return render_markdown(self.to_dict(), figures=figures)
+
+
+def summary_rows(data: Mapping[str, Any]) -> list[tuple[str, str, str, str]]:
+    """Rows of the stdout table, from the JSON dictionary."""
+    rows: list[tuple[str, str, str, str]] = []
+
+    def short(method: str) -> str:
+        return method.split(",")[0].split(";")[0]
+
+    for group, prefix in (("hypotheses", ""), ("lyapunov", "V' < 0: ")):
+        for name, row in data[group].items():
+            rows.append((prefix + name, row["status"], short(row["method"]), _fmt(row["margin"])))
+    feas = data["feasibility"]
+    rows.append(
+        ("feasible |u_eq| <= 1", feas["status"], short(feas["method"]), _fmt(feas["margin"]))
+    )
+    for name, row in data["printed_theorem"].items():
+        if name == "printed_monotone":
+            rows.append(
+                ("printed: " + name, row["status"], short(row["method"]), _fmt(row["margin"]))
+            )
+    sim = data.get("simulation")
+    if sim is not None:
+        rows.append(
+            (
+                "simulation",
+                sim["status"],
+                sim.get("method", ""),
+                _fmt(sim.get("converged_fraction")),
+            )
+        )
+    return rows
+
+
+def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | None = None) -> str:
+    """The Markdown report of ``check`` from its JSON dictionary."""
+    lo, hi = data["domain"]
+    out = [
+        f"# friwalk-verify check: `{data['expression']}`",
+        "",
+        f"**Verdict: {data['verdict']}** (every stability obligation proved = verified).  "
+        f"**Feasible: {'yes' if data['feasible'] else 'no'}** on l̃ ∈ [{lo:g}, {hi:g}]"
+        + (f" with path curvature |c| ≤ {data['curvature']:g} 1/m" if data["curvature"] else "")
+        + ".",
+        "",
+        "## Turn demand on the approach manifold",
+        "",
+        f"* certified bound: max |u_eq| ≤ {_fmt(data['turn_demand_bound'])}",
+        f"* best estimate: {_fmt(data['turn_demand_max'])} at l̃ = "
+        f"{_fmt(data['turn_demand_argmax'])}",
+    ]
+    if data["infeasible_intervals"]:
+        out.append(
+            "* infeasible (|u_eq| > 1) on l̃ ∈ "
+            + ", ".join(f"[{a:.7f}, {b:.7f}]" for a, b in data["infeasible_intervals"])
+            + f" (endpoints ± {data['endpoint_tolerance']:.1e}); in metres: "
+            + ", ".join(f"[{a:.6f}, {b:.6f}] m" for a, b in data["infeasible_intervals_m"])
+        )
+    else:
+        out.append("* no infeasible interval")
+    gain = data.get("largest_feasible_gain")
+    if gain:
+        out.append(
+            f"* largest feasible gain k of δ(k·l̃): {_fmt(gain.get('k_feasible'))} "
+            f"(certified feasible; {_fmt(gain.get('k_infeasible'))} certified infeasible)"
+        )
+    out += [
+        "",
+        "## Theorem th:StabProof, corrected reading",
+        "",
+        render_outcome_table(data["hypotheses"]),
+    ]
+    out += ["", "## Printed reading", "", render_outcome_table(data["printed_theorem"])]
+    out += ["", "## Lyapunov decrease", "", render_outcome_table(data["lyapunov"])]
+    out += ["", "## Feasibility", "", render_outcome_table({"feasible": data["feasibility"]})]
+    out += ["", "## Details", ""]
+    for group in ("hypotheses", "printed_theorem", "lyapunov"):
+        for name, row in data[group].items():
+            out.append(f"* **{group}.{name}** ({row['status']}): {row['detail']}")
+    sim = data.get("simulation")
+    out += ["", "## Simulation evidence", ""]
+    if sim is None:
+        out.append("not requested")
+    else:
+        out.append(f"status: {sim['status']}; {sim.get('detail', '')}")
+        if sim.get("counterexamples"):
+            out.append("")
+            out.append("Initial states (l̃, θ̃) that did not converge (sampled, not a proof):")
+            out += [f"* ({a:.6f}, {b:.6f})" for a, b in sim["counterexamples"]]
+    if figures:
+        out += ["", "## Figures", ""]
+        out += [f"![{name}]({path})" for name, path in figures.items()]
+    p = data["parameters"]
+    out += [
+        "",
+        f"Walker: R = {p['turning_radius']:g} m, v = {p['speed']:g} m/s (assumed defaults).",
+        "",
+    ]
+    return "\n".join(out)

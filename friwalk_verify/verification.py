@@ -1,0 +1,273 @@
+r"""``verify``: one approach function δ(l̃) in, one ``VerificationReport`` out.
+
+The stability obligations of Theorem ``th:StabProof`` (corrected reading; the walker is steered
+to :math:`\tilde\theta = -\delta(\tilde l)`) are the four hypotheses of
+:mod:`friwalk_verify.certify.hypotheses` and the three Lyapunov certificates of
+:mod:`friwalk_verify.certify.lyapunov`.  The verdict is
+
+* ``"verified"`` when every one of them is *proved*;
+* ``"refuted"`` when one of them is refuted (with its counterexample);
+* ``"inconclusive"`` otherwise.
+
+Feasibility against the turning limit (:mod:`friwalk_verify.certify.feasibility`) is reported
+beside the verdict: the paper's argument covers infeasible stretches too.  Simulation evidence
+(:func:`friwalk_verify.simulation.simulate_batch`) is attached when that module is available.
+
+Examples
+--------
+>>> report = verify("pi/2*tanh(l)", simulation=False, gain=False)
+>>> report.verdict, report.feasible, round(report.turn_demand_max, 4)
+('verified', True, 0.8355)
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from friwalk_verify.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import Outcome, Status
+from friwalk_verify.report import VerificationReport
+
+__all__ = ["verify", "largest_feasible_gain", "check_domain", "STABILITY_OBLIGATIONS"]
+
+#: The obligations whose proofs make a δ "verified".
+STABILITY_OBLIGATIONS = (
+    "hypotheses.continuous",
+    "hypotheses.bounded",
+    "hypotheses.monotone",
+    "hypotheses.sign",
+    "lyapunov.manifold",
+    "lyapunov.sigma_R",
+    "lyapunov.sigma_L",
+)
+
+
+def check_domain(domain: Any) -> tuple[float, float]:
+    """Return ``(lo, hi)`` as floats with ``lo < hi``, both finite, or raise ``InvalidArgument``."""
+    try:
+        lo, hi = (float(v) for v in domain)
+    except (TypeError, ValueError):
+        raise InvalidArgument("domain", domain, "two numbers LO HI") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)) or lo >= hi:
+        raise InvalidArgument("domain", domain, "finite LO < HI")
+    if max(abs(lo), abs(hi)) > 1e6:
+        raise InvalidArgument("domain", domain, "|LO|, |HI| <= 1e6 (normalised l)")
+    return lo, hi
+
+
+def _check_curvature(curvature: Any) -> float | None:
+    if curvature is None:
+        return None
+    if isinstance(curvature, bool) or not isinstance(curvature, int | float):
+        raise InvalidArgument("curvature", curvature, "a number (1/m)")
+    if not math.isfinite(curvature) or curvature < 0:
+        raise InvalidArgument("curvature", curvature, "a finite bound |c| <= K >= 0 in 1/m")
+    return float(curvature)
+
+
+def _simulation_evidence(
+    delta: ApproachFunction,
+    domain: tuple[float, float],
+    params: WalkerParameters,
+    seed: int,
+    sample: int,
+) -> dict[str, Any]:
+    """Convergence over seeded initial states (sampled evidence, never a proof)."""
+    method = "simulate_batch(mode='exact'), seeded uniform initial states"
+    try:
+        from friwalk_verify.simulation import simulate_batch
+    except ImportError as exc:
+        return {
+            "status": Status.NOT_RUN.value,
+            "method": method,
+            "detail": f"the simulator is not available ({exc})",
+        }
+    rng = np.random.default_rng(seed)
+    lo, hi = max(domain[0], -5.0), min(domain[1], 5.0)
+    states = np.column_stack([rng.uniform(lo, hi, sample), rng.uniform(-math.pi, math.pi, sample)])
+    try:
+        result = simulate_batch(delta=delta, initial_states=states, mode="exact", params=params)
+    except Exception as exc:  # a simulator failure is reported, never hidden or turned into data
+        return {
+            "status": Status.NOT_RUN.value,
+            "method": method,
+            "detail": f"simulate_batch failed: {type(exc).__name__}: {exc}",
+        }
+    counter = np.asarray(result.counterexamples, dtype=float).reshape(-1, 2)
+    fraction = float(result.converged_fraction)
+    return {
+        "status": Status.SAMPLED.value,
+        "method": method,
+        "n": int(result.n),
+        "seed": seed,
+        "initial_l": [lo, hi],
+        "initial_theta": [-math.pi, math.pi],
+        "converged_fraction": fraction,
+        "counterexamples": counter[:20].tolist(),
+        "detail": f"{fraction:.1%} of {int(result.n)} seeded initial states converged"
+        " (straight path)"
+        + (f"; {len(counter)} did not (first ones listed)" if len(counter) else ""),
+    }
+
+
+def _gain_dict(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> dict[str, Any]:
+    from friwalk_verify.certify.feasibility import largest_feasible_gain as certify_gain
+
+    cert = certify_gain(delta_expr, domain, kappa_max=kappa_max)
+    return {
+        **cert.outcome.to_dict(),
+        "k_feasible": cert.k_feasible,
+        "k_infeasible": cert.k_infeasible,
+    }
+
+
+def largest_feasible_gain(
+    delta: Any,
+    *,
+    domain: tuple[float, float] = (-10.0, 10.0),
+    curvature: float | None = None,
+    params: WalkerParameters | None = None,
+) -> dict[str, Any]:
+    """The largest gain ``k`` with :math:`\\max|u_{eq}| \\le 1` for the family δ(k·l̃).
+
+    Returns the certificate as a dictionary: ``status``, ``k_feasible`` (certified feasible),
+    ``k_infeasible`` (certified infeasible), ``method``, ``detail``.
+    """
+    af = as_approach_function(delta)
+    domain = check_domain(domain)
+    params = params or WalkerParameters()
+    kappa = (_check_curvature(curvature) or 0.0) * params.turning_radius
+    return _gain_dict(af.expr, domain, kappa)
+
+
+def verify(
+    delta: Any,
+    *,
+    domain: tuple[float, float] = (-10.0, 10.0),
+    curvature: float | None = None,
+    params: WalkerParameters | None = None,
+    simulation: bool = True,
+    seed: int = 0,
+    sample: int = 200,
+    gain: bool = True,
+) -> VerificationReport:
+    """Verify an approach function δ(l̃) against Theorem ``th:StabProof`` and the turning limit.
+
+    Parameters
+    ----------
+    delta : str, sympy.Expr or ApproachFunction
+        δ in the variable ``l`` (normalised distance l̃); text goes through the allow-list
+        parser.
+    domain : (float, float)
+        The interval of l̃ on which every claim is made.
+    curvature : float or None
+        Bound K (1/m) on the path curvature |c|; adds the path term of ``u_eq`` (κ = K·R).
+    params : WalkerParameters or None
+        Walker parameters (default: the documented assumed rollator).
+    simulation : bool
+        Attach simulation evidence (seeded, ``sample`` initial states).
+    seed, sample : int
+        Seed and size of the simulation sample.
+    gain : bool
+        Also bracket the largest feasible gain k of δ(k·l̃).
+
+    Returns
+    -------
+    VerificationReport
+    """
+    from friwalk_verify.certify.feasibility import certify_feasibility
+    from friwalk_verify.certify.hypotheses import HYPOTHESES, PRINTED_HYPOTHESES, check_hypotheses
+    from friwalk_verify.certify.lyapunov import lyapunov_outcomes
+
+    af = as_approach_function(delta)
+    domain = check_domain(domain)
+    curvature = _check_curvature(curvature)
+    if params is None:
+        params = WalkerParameters()
+    elif not isinstance(params, WalkerParameters):
+        raise InvalidArgument("params", params, "a WalkerParameters")
+    if isinstance(sample, bool) or not isinstance(sample, int) or not 1 <= sample <= 100_000:
+        raise InvalidArgument("sample", sample, "an integer in [1, 100000]")
+    kappa = (curvature or 0.0) * params.turning_radius
+    elapsed: dict[str, float] = {}
+
+    t0 = time.perf_counter()
+    feas = certify_feasibility(af.expr, domain, kappa_max=kappa)
+    elapsed["feasibility"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    found = check_hypotheses(af.expr, domain)
+    elapsed["hypotheses"] = time.perf_counter() - t0
+    hypotheses = {name: found[name] for name in HYPOTHESES}
+    printed = {name: found[name] for name in PRINTED_HYPOTHESES}
+
+    t0 = time.perf_counter()
+    lyapunov = lyapunov_outcomes(af.expr, domain)
+    elapsed["lyapunov"] = time.perf_counter() - t0
+
+    gain_cert = None
+    if gain:
+        t0 = time.perf_counter()
+        gain_cert = _gain_dict(af.expr, domain, kappa)
+        elapsed["gain"] = time.perf_counter() - t0
+
+    sim = None
+    if simulation:
+        t0 = time.perf_counter()
+        sim = _simulation_evidence(af, domain, params, seed, sample)
+        elapsed["simulation"] = time.perf_counter() - t0
+
+    obligations: list[Outcome] = list(hypotheses.values()) + list(lyapunov.values())
+    if any(o.status is Status.REFUTED for o in obligations):
+        verdict = "refuted"
+    elif all(o.status is Status.PROVED for o in obligations):
+        verdict = "verified"
+    else:
+        verdict = "inconclusive"
+    return VerificationReport(
+        expression=af.text,
+        verdict=verdict,
+        feasible=feas.outcome.status is Status.PROVED,
+        domain=domain,
+        hypotheses=hypotheses,
+        printed_theorem=printed,
+        lyapunov=lyapunov,
+        feasibility=feas.outcome,
+        turn_demand_bound=feas.bound,
+        turn_demand_max=feas.maximum,
+        turn_demand_argmax=feas.argmax,
+        infeasible_intervals=feas.infeasible_intervals,
+        endpoint_tolerance=feas.endpoint_tolerance,
+        largest_feasible_gain=gain_cert,
+        curvature=curvature,
+        simulation=sim,
+        parameters=params.to_dict(),
+        elapsed=elapsed,
+    )
+
+
+def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.ndarray]:
+    """Sampled curves for the figures of ``check --report`` (display only, not evidence).
+
+    Returns ``l``, ``delta``, ``u_eq`` (worst case over the curvature bound) on ``n`` points of
+    the domain, and the Controlled-branch curves ``sigma_R``/``sigma_L`` as ``theta`` arrays.
+    """
+    from friwalk_verify.kinematics import turn_demand_on_manifold
+
+    af = as_approach_function(report.expression)
+    lo, hi = report.domain
+    l = np.linspace(lo, hi, n)
+    delta = af.value(l)
+    slope = af.slope(l)
+    kappa = (report.curvature or 0.0) * float(report.parameters["turning_radius"])
+    u = turn_demand_on_manifold(delta, slope, l, kappa)
+    if kappa:
+        u_other = turn_demand_on_manifold(delta, slope, l, -kappa)
+        u = np.where(np.abs(u_other) > np.abs(u), u_other, u)
+    return {"l": l, "delta": delta, "u_eq": u}

@@ -1,0 +1,149 @@
+"""``verify`` and ``friwalk-verify check``: verdicts, JSON keys, exit codes, report files."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import types
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from friwalk_verify.cli import main
+from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.verification import verify
+
+PY = sys.executable
+KEYS = {
+    "verdict",
+    "feasible",
+    "turn_demand_bound",
+    "turn_demand_max",
+    "turn_demand_argmax",
+    "infeasible_intervals",
+    "domain",
+    "hypotheses",
+    "printed_theorem",
+    "lyapunov",
+    "simulation",
+    "parameters",
+}
+
+
+@pytest.fixture(scope="module")
+def paper_report():
+    return verify("pi/2*tanh(l)", simulation=False)
+
+
+def test_paper_delta_verified_and_feasible(paper_report) -> None:
+    data = paper_report.to_dict()
+    assert KEYS <= set(data)
+    assert data["verdict"] == "verified" and data["feasible"] is True
+    assert data["turn_demand_bound"] == pytest.approx(0.8355, abs=1e-4)
+    assert abs(data["turn_demand_argmax"]) == pytest.approx(0.5836, abs=1e-3)
+    assert data["domain"] == [-10.0, 10.0]
+    assert set(data["hypotheses"]) == {"continuous", "bounded", "monotone", "sign"}
+    assert set(data["printed_theorem"]) == {"continuous", "bounded", "printed_monotone", "sign"}
+    assert data["printed_theorem"]["printed_monotone"]["status"] == "refuted"
+    assert {row["status"] for row in data["lyapunov"].values()} == {"proved"}
+    assert data["largest_feasible_gain"]["k_feasible"] == pytest.approx(1.1968, abs=1e-4)
+    json.loads(paper_report.to_json())  # serialisable
+    md = paper_report.to_markdown()
+    assert "verified" in md and "printed_monotone" in md
+
+
+def test_negation_refuted_and_gain_125_verified_but_infeasible() -> None:
+    neg = verify("-pi/2*tanh(l)", simulation=False, gain=False)
+    assert neg.verdict == "refuted"
+    fast = verify("pi/2*tanh(1.25*l)", simulation=False, gain=False)
+    assert fast.verdict == "verified" and fast.feasible is False
+    ivs = fast.to_dict()["infeasible_intervals"]
+    assert len(ivs) == 2 and ivs[0][1] < -0.36 and ivs[1][0] > 0.36
+    assert ivs[0][0] < -0.5 < ivs[0][1] and ivs[1][0] < 0.5 < ivs[1][1]
+    metres = fast.to_dict()["infeasible_intervals_m"]
+    assert metres[1][0] == pytest.approx(ivs[1][0] * 0.3)
+
+
+def test_input_errors_name_the_argument() -> None:
+    with pytest.raises(InvalidArgument, match="domain"):
+        verify("l", domain=(1.0, -1.0))
+    with pytest.raises(InvalidArgument, match="curvature"):
+        verify("l", curvature=-1.0)
+
+
+def test_simulation_not_run_without_simulator_and_wired_when_present(monkeypatch) -> None:
+    calls = {}
+
+    class Batch:
+        def __init__(self, n: int) -> None:
+            self.n = n
+            self.converged_fraction = 1.0
+            self.counterexamples = np.zeros((0, 2))
+
+    def simulate_batch(*, delta, initial_states, mode, params):
+        calls["shape"] = initial_states.shape
+        calls["mode"] = mode
+        calls["delta"] = delta.text
+        return Batch(len(initial_states))
+
+    fake = types.ModuleType("friwalk_verify.simulation")
+    fake.simulate_batch = simulate_batch
+    monkeypatch.setitem(sys.modules, "friwalk_verify.simulation", fake)
+    report = verify("pi/2*tanh(l)", gain=False, sample=50, seed=3)
+    assert calls == {"shape": (50, 2), "mode": "exact", "delta": "pi*tanh(l)/2"}
+    assert report.simulation["status"] == "sampled evidence"
+    assert report.simulation["converged_fraction"] == 1.0
+    monkeypatch.setitem(sys.modules, "friwalk_verify.simulation", None)  # import fails
+    missing = verify("pi/2*tanh(l)", gain=False)
+    assert missing.simulation["status"] == "not run"
+
+
+@pytest.mark.parametrize(
+    ("args", "code"),
+    [
+        (["pi/2*tanh(l)"], 0),
+        (["--", "-pi/2*tanh(l)"], 1),
+        (["pi/2*tanh(1.25*l)"], 0),
+        (["pi/2*tanh(1.25*l)", "--require-feasible"], 1),
+        (["sign(l)*acos(Max(1 - 0.9*Abs(l), 0.2))"], 3),
+        (["l.real"], 2),
+        (["l", "--domain", "1", "-1"], 2),
+    ],
+)
+def test_exit_codes(args: list[str], code: int, capsys) -> None:
+    assert main(["check", "--no-simulation", *args]) == code
+    captured = capsys.readouterr()
+    if code == 2:
+        assert "Traceback" not in captured.err and len(captured.err.strip().splitlines()) == 1
+
+
+def test_json_output_is_one_object(capsys) -> None:
+    assert main(["check", "pi/2*tanh(l)", "--json", "--no-simulation", "--curvature", "0.1"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert KEYS <= set(data) and data["curvature"] == 0.1
+    assert data["turn_demand_bound"] > 0.8355  # the path term adds to the demand
+
+
+def test_report_dir_is_deterministic(tmp_path: Path, paper_report) -> None:
+    from friwalk_verify.plotting.check import write_report
+
+    a = write_report(paper_report, tmp_path / "a")
+    b = write_report(paper_report, tmp_path / "b")
+    assert set(a) == {"delta", "turn_demand", "phase_portrait"}
+    for name in a:
+        assert a[name].read_bytes() == b[name].read_bytes()
+    md = (tmp_path / "a" / "check.md").read_text()
+    assert "turn_demand.png" in md
+    assert json.loads((tmp_path / "a" / "check.json").read_text())["verdict"] == "verified"
+
+
+def test_package_import_stays_light() -> None:
+    code = (
+        "import sys, friwalk_verify; "
+        "print(any(m in sys.modules for m in ('sympy', 'flint', 'matplotlib'))); "
+        "print(callable(friwalk_verify.verify))"
+    )
+    out = subprocess.run([PY, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["False", "True"]

@@ -1,0 +1,101 @@
+"""``friwalk-verify derive``: the committed proofs/ match a fresh regeneration, the statuses are
+as recorded, and the check catches tampering and status changes."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from friwalk_verify.cli import main
+from friwalk_verify.derivations import registry
+from friwalk_verify.derivations.proofs_io import check_proofs, compare, write_proofs
+from friwalk_verify.outcomes import Status
+
+ROOT = Path(__file__).resolve().parents[1]
+PROOFS = ROOT / "proofs"
+
+#: The status of each obligation, asserted here independently of registry.py.
+OBLIGATION_STATUS = {
+    "a-frenet-model": Status.REFUTED,  # a.4: the paper's omega_tilde line
+    "b-wheels-brakes": Status.REFUTED,  # b.3: "omega = v/R" for either brake
+    "c-manoeuvres": Status.PROVED,
+    "d-boundaries": Status.REFUTED,  # d.5: trajectory E's approach line
+    "e-lyapunov": Status.REFUTED,  # e.4, e.6: the Lyapunov argument as printed
+    "f-feasibility": Status.REFUTED,  # f.3: the condition on a curved path
+    "g-theorem-1": Status.REFUTED,  # g.1, g.2: the printed hypotheses
+}
+
+
+@pytest.fixture(scope="module")
+def obligations():
+    return registry.derive_all()
+
+
+def test_each_obligation_present_with_its_status(obligations) -> None:
+    assert {ob.id: ob.status for ob in obligations} == OBLIGATION_STATUS
+    assert tuple(ob.id for ob in obligations) == tuple(OBLIGATION_STATUS)
+    for ob in obligations:
+        for r in ob.results:
+            if r.status is Status.REFUTED:  # every refutation is a finding about the paper
+                assert r.paper_statement and r.counterexample
+
+
+def test_committed_proofs_pass_check_via_cli(capsys) -> None:
+    assert main(["derive", "--check", "--out", str(PROOFS)]) == 0
+    out = capsys.readouterr().out
+    for oid, status in OBLIGATION_STATUS.items():
+        line = next(x for x in out.splitlines() if x.startswith(oid))
+        assert status.value in line
+    assert "matches a fresh regeneration" in out
+
+
+def test_check_from_project_directory_uses_default_out() -> None:
+    proc = subprocess.run([sys.executable, "-m", "friwalk_verify", "derive", "--check"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_regeneration_is_byte_for_byte_deterministic(tmp_path: Path) -> None:
+    write_proofs(tmp_path / "one")  # two independent derivations
+    write_proofs(tmp_path / "two")
+    names = sorted(p.name for p in (tmp_path / "one").iterdir())
+    assert names == sorted(p.name for p in (tmp_path / "two").iterdir())
+    assert names == sorted([f"{i}.md" for i in OBLIGATION_STATUS] + ["README.md"])
+    for name in names:
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+
+
+def test_check_catches_edits_missing_and_extra_files(tmp_path: Path, obligations) -> None:
+    d = tmp_path / "proofs"
+    shutil.copytree(PROOFS, d)
+    assert compare(d, obligations) == []
+    page = d / "e-lyapunov.md"
+    page.write_text(page.read_text().replace("refuted", "proved", 1))
+    (d / "c-manoeuvres.md").unlink()
+    (d / "stray.md").write_text("hand-written\n")
+    diffs = compare(d, obligations)
+    assert any(x.startswith("e-lyapunov.md: differs") for x in diffs)
+    assert "c-manoeuvres.md: missing" in diffs
+    assert "stray.md: not produced by the derivations" in diffs
+    assert main(["derive", "--check", "--out", str(d)]) == 1
+
+
+def test_check_catches_a_status_change(monkeypatch, obligations) -> None:
+    monkeypatch.setitem(registry.EXPECTED_STATUS, "a-frenet-model/a.4", Status.PROVED)
+    diffs = check_proofs(PROOFS, obligations)
+    assert diffs == ["a-frenet-model/a.4: status refuted, recorded proved"]
+
+
+def test_missing_directory_is_a_difference(tmp_path: Path, obligations) -> None:
+    diffs = compare(tmp_path / "nowhere", obligations)
+    assert len(diffs) == 1 and "no such directory" in diffs[0]
+
+
+def test_write_then_check_round_trip(tmp_path: Path, capsys, obligations) -> None:
+    assert main(["derive", "--out", str(tmp_path / "p")]) == 0
+    assert "wrote 8 files" in capsys.readouterr().out
+    assert check_proofs(tmp_path / "p", obligations) == []

@@ -1,0 +1,68 @@
+"""Every notebook in ``notebooks/`` is executed, so none can rot (issue 6).
+
+The kernel is the interpreter running the tests (``sys.executable``, i.e. the venv's), through
+a kernel spec named ``python3`` written to a temporary ``JUPYTER_PATH``.  A notebook lists the
+modules it needs in ``metadata.friwalk.requires``; if one is not built yet the notebook is
+skipped with the module's name.  Committed notebooks must have no outputs.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+nbformat = pytest.importorskip("nbformat")
+nbclient = pytest.importorskip("nbclient")
+
+NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
+
+
+@pytest.fixture(scope="module")
+def venv_kernel(tmp_path_factory: pytest.TempPathFactory) -> str:
+    root = tmp_path_factory.mktemp("jupyter")
+    spec = root / "kernels" / "python3"
+    spec.mkdir(parents=True)
+    (spec / "kernel.json").write_text(json.dumps({
+        "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+        "display_name": "friwalk-verify venv", "language": "python",
+    }))
+    mp = pytest.MonkeyPatch()
+    mp.setenv("JUPYTER_PATH", str(root))
+    mp.setenv("MPLBACKEND", "Agg")
+    mp.setenv("PYDEVD_DISABLE_FILE_VALIDATION", "1")
+    yield "python3"
+    mp.undo()
+
+
+def test_notebooks_exist_and_are_stripped() -> None:
+    assert len(NOTEBOOKS) >= 4
+    for path in NOTEBOOKS:
+        nb = nbformat.read(path, as_version=4)
+        for cell in nb.cells:
+            if cell.cell_type == "code":
+                assert cell.outputs == [] and cell.execution_count is None, path.name
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
+def test_notebook_executes(path: Path, venv_kernel: str) -> None:
+    nb = nbformat.read(path, as_version=4)
+    for module in nb.metadata.get("friwalk", {}).get("requires", []):
+        try:
+            importlib.import_module(module)
+        except ModuleNotFoundError as exc:
+            pytest.skip(f"{path.name} needs {module}, not built yet ({exc.name} missing)")
+    # the kernel must be this interpreter (the venv), not whatever "python" is on PATH
+    nb.cells.insert(0, nbformat.v4.new_code_cell(
+        f"import sys\nassert sys.executable == {sys.executable!r}, sys.executable"))
+    client = nbclient.NotebookClient(nb, kernel_name=venv_kernel, timeout=60,
+                                     resources={"metadata": {"path": str(path.parent)}})
+    client.execute()
+    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs
+              if o.output_type == "error"]
+    assert not errors

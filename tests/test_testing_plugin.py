@@ -1,0 +1,63 @@
+"""The pytest plugin: fixtures and the friwalk-dev / friwalk-ci Hypothesis profiles."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import settings
+
+from friwalk_verify.testing import pytest_plugin
+
+pytest_plugins = ["pytester"]
+
+USER_TEST = '''
+import math
+import numpy as np
+from hypothesis import given, settings
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.testing.strategies import initial_states
+
+
+def test_fixtures(friwalk_params, friwalk_paper_delta, friwalk_rng):
+    assert friwalk_params == WalkerParameters()
+    assert math.isclose(float(friwalk_paper_delta.value(1.0)), math.pi / 2 * math.tanh(1.0))
+    assert isinstance(friwalk_rng, np.random.Generator)
+    print("DRAW", friwalk_rng.integers(0, 10**9))
+
+
+@given(initial_states())
+def test_profile(state):
+    print("PROFILE", settings.default.max_examples, settings.default.derandomize)
+'''
+
+
+def test_profiles_are_registered_with_their_settings() -> None:
+    dev = settings.get_profile(pytest_plugin.DEV_PROFILE)
+    ci = settings.get_profile(pytest_plugin.CI_PROFILE)
+    assert dev.deadline is None and ci.deadline is None
+    assert ci.derandomize and ci.max_examples > dev.max_examples
+    assert not dev.derandomize  # inherits nothing from the profile loaded at import time
+
+
+@pytest.fixture
+def restore_profile() -> object:
+    """The inner run loads a profile globally; put the outer session's one back."""
+    before = settings.get_current_profile_name()
+    yield
+    settings.load_profile(before)
+
+
+@pytest.mark.usefixtures("restore_profile")
+@pytest.mark.parametrize(("profile", "expected"), [("friwalk-ci", "PROFILE 100 True"),
+                                                   ("friwalk-dev", "PROFILE 20 False")])
+def test_user_suite_gets_fixtures_and_the_chosen_profile(pytester: pytest.Pytester, profile: str,
+                                                         expected: str) -> None:
+    pytester.makepyfile(test_user=USER_TEST)
+    result = pytester.runpytest_inprocess(
+        "-p", "friwalk_verify.testing.pytest_plugin", f"--hypothesis-profile={profile}",
+        "--friwalk-seed=3", "-s", "-q", "-p", "no:cacheprovider",
+        "-W", "ignore::pytest.PytestAssertRewriteWarning")
+    result.assert_outcomes(passed=2)
+    out = result.stdout.str()
+    assert expected in out
+    assert f"DRAW {np.random.default_rng(3).integers(0, 10**9)}" in out
