@@ -2,7 +2,7 @@ r"""Normalised unicycle kinematics in the path frame, and its closed-form manoeu
 
 Conventions (signs, units, layout) are those of :mod:`friwalk_verify.conventions`.  The symbolic
 derivation of these formulas, and their numeric cross-check against the Cartesian unicycle, are
-the obligations ``frenet-model`` and ``manoeuvres`` in :mod:`friwalk_verify.derivations`.
+the obligations ``a-frenet-model`` and ``c-manoeuvres`` in :mod:`friwalk_verify.derivations`.
 """
 
 from __future__ import annotations

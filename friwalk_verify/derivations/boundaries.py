@@ -185,8 +185,8 @@ def derive() -> Obligation:
     d5 = Result(
         id="d.5",
         title="The paper's approach line of trajectory E",
-        statement=r"As printed (Sec. Hybrid Solution): Turn Right `until it is oriented "
-        r"towards the path, with $\tilde\theta = \delta$', then Go Straight, then a final "
+        statement=r"As printed (Sec. Hybrid Solution): Turn Right “until it is oriented "
+        r"towards the path, with $\tilde\theta = \delta$”, then Go Straight, then a final "
         r"Turn Left (Controlled state), for $\delta = \pi/3$.",
         status=Status.PROVED if printed_ok else Status.REFUTED,
         method="l' = sin(theta) on the straight segment; the Turn Left Controlled branch "

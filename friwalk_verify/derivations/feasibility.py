@@ -181,7 +181,7 @@ def derive() -> Any:
         method="sympy: chain rule d delta/dt = delta'(l) (v/R) sin(theta) at theta = -delta",
         steps=(
             rf"$$\tfrac{{R}}{{v}}\dot\delta = {tex(ratio)}$$",
-            r"The paper's gloss `instantaneous curvatures that are less than $R$' should read "
+            r"The paper's gloss “instantaneous curvatures that are less than $R$” should read "
             r"radii of curvature not less than $R$ (curvature at most $1/R$).",
         ),
         why="" if ok_f2 else "simplify did not reach the closed form",

@@ -148,7 +148,7 @@ def derive() -> Obligation:
         title="The change of coordinates is regular off the centres of curvature",
         statement=r"$\det \partial p/\partial(s, l) = 1 - c(s)\,l$: the map "
         r"$(s, l, \tilde\theta) \mapsto (x, y, \theta)$ is a local diffeomorphism iff "
-        r"$c(s)\,l \neq 1$ (the `$\Leftrightarrow$' of `kin`).",
+        r"$c(s)\,l \neq 1$ (the “$\Leftrightarrow$” of `kin`).",
         status=Status.PROVED if ok_det else Status.INCONCLUSIVE,
         method="sympy: Jacobian determinant, simplify",
         steps=("$$" + eq_tex(r"\det\frac{\partial p}{\partial(s,l)}", det) + "$$",),

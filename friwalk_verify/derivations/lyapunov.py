@@ -228,8 +228,8 @@ def derive() -> Any:
         id="e.4",
         title="The paper's Lyapunov argument does not cover the approach (Turning) phase",
         statement=r"As printed (proof of `th:StabProof`): $\dot V$ negative definite in the "
-        r"Controlled state and on the manifold `proves the convergence towards the origin from "
-        r"any initial condition'.",
+        r"Controlled state and on the manifold “proves the convergence towards the origin from "
+        r"any initial condition”.",
         status=Status.REFUTED if increases else Status.INCONCLUSIVE,
         method="exact evaluation of V' along Turn Right at a state of the Turning state",
         steps=(
@@ -275,8 +275,8 @@ def derive() -> Any:
     e6 = Result(
         id="e.6",
         title=r"V on the manifold as printed, $\tilde\theta = +\delta(\tilde l)$",
-        statement=r"As printed: $\dot V$ is negative definite `whenever "
-        r"$\tilde\theta = \delta(\tilde l)$', for the paper's "
+        statement=r"As printed: $\dot V$ is negative definite “whenever "
+        r"$\tilde\theta = \delta(\tilde l)$”, for the paper's "
         r"$\delta = \tfrac{\pi}{2}\tanh\tilde l$.",
         status=Status.PROVED if printed_ok else Status.REFUTED,
         method="e.5 with delta -> -delta, evaluated exactly at l_tilde = 1",

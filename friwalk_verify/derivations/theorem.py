@@ -92,7 +92,7 @@ def derive() -> Obligation:
             r"value theorem gives $\delta(\tilde l) - \delta(\varepsilon) = "
             r"\delta'(\xi)(\tilde l - \varepsilon) \le 0$; letting $\varepsilon \to 0$, "
             r"$\delta(\tilde l) \le \delta(0) = 0$, against P4.",
-            r"So P1-P4 are mutually inconsistent: `$-\operatorname{sign}(\tilde l)$' makes "
+            r"So P1-P4 are mutually inconsistent: “$-\operatorname{sign}(\tilde l)$” makes "
             r"$|\delta|$ non-*increasing* in $|\tilde l|$, which no odd-signed continuous "
             r"$\delta$ can be. The intended clause is $\operatorname{sign}(\tilde l)\,"
             r"\partial\delta/\partial\tilde l \ge 0$ on each side, i.e. H3.",
@@ -109,7 +109,7 @@ def derive() -> Obligation:
         id="g.2",
         title=r"The paper's example satisfies the printed hypotheses",
         statement=r"As printed: $\delta = \tfrac{\pi}{2}\tanh\tilde l$ satisfies P1-P4 (it is "
-        r"the paper's `always feasible' example of the theorem).",
+        r"the paper's “always feasible” example of the theorem).",
         status=Status.REFUTED if bool(p3_at_1 < 0) else Status.PROVED,
         method="sympy: exact evaluation of P3 at l_tilde = 1",
         steps=(rf"$-\operatorname{{sign}}(\tilde l)\,\delta'(\tilde l) = {tex(-slope)}$ for "
@@ -191,7 +191,8 @@ def derive() -> Obligation:
     g6 = Result(
         id="g.6",
         title="On the manifold, H1, H2, H4 already give convergence",
-        statement=r"On $\tilde\theta = -\delta(\tilde l)$: $\tilde l' = -\sin\delta(\tilde l)$ "
+        statement=r"While the walker stays on $\tilde\theta = -\delta(\tilde l)$ (where it "
+        r"is feasible, f): $\tilde l' = -\sin\delta(\tilde l)$ "
         r"and $\tfrac{d}{d\tau}\tfrac{\tilde l^2}{2} = -\tilde l\sin\delta(\tilde l) < 0$ for "
         r"$\tilde l \neq 0$; so $\tilde l \to 0$ and $\tilde\theta = -\delta(\tilde l) \to 0$. "
         r"H3 is needed only for the paper's $V$ to decrease (g.4).",

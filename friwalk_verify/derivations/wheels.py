@@ -132,7 +132,7 @@ def derive() -> Obligation:
     omega_right = float(omega_of["right"].subs({v: p.speed, d: p.axle_length}))
     b3 = Result(
         id="b.3",
-        title=r"The paper's `in all the cases of active braking system, $\omega = v/R$'",
+        title=r"The paper's “in all the cases of active braking system, $\omega = v/R$”",
         statement=r"As printed (Sec. Braking System): with either brake fully active, "
         r"$\omega = v/R$.",
         status=Status.PROVED if printed_holds else Status.REFUTED,
