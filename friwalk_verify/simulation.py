@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -37,7 +37,8 @@ from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.modes import Mode
 from friwalk_verify.outcomes import Status, _plain
 
-__all__ = ["Trajectory", "BatchResult", "simulate", "simulate_batch", "DEFAULT_BALL"]
+__all__ = ["Trajectory", "BatchResult", "simulate", "simulate_batch", "simulate_path",
+           "DEFAULT_BALL"]
 
 #: Radius of the convergence ball ``max(|l|, |theta|) <= ball`` (exact mode).
 DEFAULT_BALL = 1e-3
@@ -114,7 +115,7 @@ class Trajectory:
             "zeno": bool(self.zeno),
             "status": self.status.value,
         }
-        if self.semantics == "sampled":
+        if self.band is not None and self.switch_rate is not None:
             out["band"] = {"l": float(self.band[0]), "theta": float(self.band[1])}
             out["switch_rate"] = float(self.switch_rate)
             out["chattering"] = bool(self.chattering)
@@ -174,7 +175,7 @@ class BatchResult:
         }
         if self.zeno is not None:
             out["zeno"] = int(np.count_nonzero(self.zeno))
-        if self.band is not None:
+        if self.band is not None and self.switch_rate is not None:
             out["band"] = {"l": float(np.max(self.band[:, 0])),
                            "theta": float(np.max(self.band[:, 1]))}
             out["switch_rate"] = {"mean": float(np.mean(self.switch_rate)),
@@ -253,10 +254,10 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
         if d_h is not None:
             from friwalk_verify.hybrid.handover import handover_point
 
-            start, t_h, _ = handover_point(states, angle, d_h)
+            start, t_h, used = handover_point(states, angle, d_h)
             res = exact.following_exact(start, fn, ball=eps, max_time=max_time,
                                         max_events=max_events, record=record)
-            return res, (t_h, start)
+            return res, (t_h, start, used)
         return exact.following_exact(states, fn, ball=eps, max_time=max_time,
                                      max_events=max_events, record=record), None
     if fn is None:
@@ -289,6 +290,34 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
              handover: float | None = None, max_events: int = 64, window: float = 10.0,
              band_limit: float | None = None, points_per_segment: int = 64) -> Trajectory:
     """Simulate one run from ``(l, theta)`` on a straight path (see the module docstring).
+
+    Parameters
+    ----------
+    approach_angle : float, optional
+        Constant approach angle in ``(0, pi)``: the approach automaton.
+    delta : ApproachFunction or str, optional
+        ``delta(l)``: the path-following law (text goes through the allow-list parser).
+    l, theta : float
+        Initial ``l_tilde`` and ``theta_tilde`` (rad).
+    mode : {"exact", "sampled"}
+        Semantics (:mod:`.hybrid.exact`, :mod:`.hybrid.sampled`).
+    params : WalkerParameters, optional
+        ``speed`` and ``turning_radius`` set ``h = |v|/(f R)``; ``speed < 0`` runs backwards.
+    sample_rate : float
+        Controller rate ``f`` in Hz (sampled mode).
+    max_time : float, optional
+        Normalised time limit (default: 200 exact, ``40 + 2|l|`` sampled).
+    ball : float
+        Convergence ball radius (exact mode), default ``1e-3``.
+    handover : float, optional
+        With both controllers: hand over at ``|l| <= handover`` (:mod:`.hybrid.handover`).
+    max_events : int
+        Exact mode: switch budget per run (exceeded = ``zeno``).
+    window, band_limit : float
+        Sampled mode: final window for the band, and the band that counts as converged
+        (default ``8 h``).
+    points_per_segment : int
+        Exact mode: samples of each analytic segment in ``ts``/``ys``.
 
     Examples
     --------
@@ -365,7 +394,7 @@ def simulate_batch(*, approach_angle: float | None = None,
     if initial_states is None:
         from friwalk_verify.hybrid.batch import sample_initial_states
 
-        states = sample_initial_states(sample, seed=seed, domain_l=domain_l,
+        states = sample_initial_states(cast(int, sample), seed=seed, domain_l=domain_l,
                                        domain_theta=domain_theta)
     else:
         states = _check_states(initial_states)
@@ -388,7 +417,42 @@ def simulate_batch(*, approach_angle: float | None = None,
     return BatchResult(
         n=len(states), initial_states=states, converged=conv,
         converged_fraction=float(np.mean(conv)), time=time, length=time.copy(),
-        switches=np.asarray(res.switches), counterexamples=states[~conv], final=final,
+        switches=np.asarray(res.switches) + (hand[2] if hand is not None else 0),
+        counterexamples=states[~conv], final=final,
         semantics=mode, band=getattr(res, "band", None) if mode == "sampled" else None,
         switch_rate=res.switch_rate if mode == "sampled" else None,
         zeno=getattr(res, "zeno", None), options=options)
+
+
+def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
+                  pose: tuple[float, float, float] | None = None,
+                  params: WalkerParameters | None = None, sample_rate: float = 50.0,
+                  max_time: float | None = None, window: float = 5.0,
+                  band_limit: float | None = None) -> Any:
+    """The walker on a curved path (Cartesian unicycle, sampled data; :mod:`.hybrid.curved`).
+
+    Defaults: the canned :func:`~friwalk_verify.paths.generic_path` and the paper's start pose
+    ``(1, 5, 0)``; ``max_time`` (s) long enough to reach the path's end at ``|v|`` plus 20 s.
+    Returns a :class:`~friwalk_verify.hybrid.curved.PathTrajectory`.
+    """
+    from friwalk_verify.hybrid.curved import curved_sampled, summarise
+    from friwalk_verify.models import PAPER_START_POSE
+    from friwalk_verify.paths import Path, generic_path
+
+    fn = as_approach_function(delta)
+    params, _, _ = _options("sampled", params, sample_rate, DEFAULT_BALL)
+    if params.speed <= 0:
+        raise InvalidArgument("params.speed", params.speed, "a forward speed (> 0) on a path")
+    path = generic_path() if path is None else path
+    if not isinstance(path, Path):
+        raise InvalidArgument("path", path, "a friwalk_verify.paths.Path")
+    pose = PAPER_START_POSE if pose is None else pose
+    if len(pose) != 3:
+        raise InvalidArgument("pose", pose, "(x, y, theta)")
+    pose = (_check_real("pose", pose[0]), _check_real("pose", pose[1]),
+            _check_real("pose", pose[2]))
+    tmax = path.length / params.speed + 20.0 if max_time is None else _check_real(
+        "max_time", max_time)
+    run = curved_sampled(path, fn, np.array([pose], dtype=float), params=params,
+                         sample_rate=float(sample_rate), max_time=tmax)
+    return summarise(run, params, window=window, band_limit=band_limit)

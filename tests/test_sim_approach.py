@@ -98,7 +98,7 @@ def test_backward_motion_mirrors_the_regions():
         n = 4000
         dt = (t1 - t0) / n
         for _ in range(n):  # RK4 on the backward model
-            f = lambda z: np.array([-math.sin(z[1]), -u])  # noqa: E731
+            f = lambda z, u=u: np.array([-math.sin(z[1]), -u])  # noqa: E731
             k1 = f(y)
             k2 = f(y + dt / 2 * k1)
             k3 = f(y + dt / 2 * k2)

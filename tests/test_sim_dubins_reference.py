@@ -3,7 +3,9 @@
 The reference is computed here, independently of the library: the six closed-form Dubins words
 (LSL, RSR, LSR, RSL, RLR, LRL; Shkel & Lumelsky 2001) from the pose ``(0, l, theta)`` to the pose
 ``(x_f, 0, 0)`` with unit turning radius, each checked by integrating its three segments, and the
-shortest minimised over the free end point ``x_f`` on the line (dense grid, scalar minimisation on the best brackets).
+shortest minimised over the free end point ``x_f`` on the line (a dense grid, then repeated
+local grids around the best points, down to ~1e-12 in ``x_f``; no smoothness is assumed since
+the length jumps where a word stops existing).
 """
 
 from __future__ import annotations
@@ -113,7 +115,7 @@ def test_reference_words_reach_goal():
 
 @pytest.mark.slow
 def test_delta_half_pi_is_dubins_optimal():
-    states = np.vstack([_sample_states(128, seed=4),
+    states = np.vstack([_sample_states(256, seed=4),
                         [[0.0, 0.0], [5.0, 0.0], [-5.0, math.pi / 2], [0.5, -2.0],
                          [1.0, -math.pi / 2], [-1.0, math.pi / 2], [0.3, math.pi - 1e-3]]])
     lengths = plan_approach(states[:, 0], states[:, 1], math.pi / 2).length

@@ -14,7 +14,6 @@ from friwalk_verify.hybrid.batch import sample_initial_states
 from friwalk_verify.models import paper_delta
 from friwalk_verify.simulation import simulate, simulate_batch
 
-
 RTOL, ATOL = 1e-11, 1e-13
 
 
@@ -75,7 +74,7 @@ def ivp_time(delta, l0, th0, *, ball=1e-3, max_time=200.0):
                 j = int(np.argmax(inside))
                 if j == 0:
                     return float(grid[0])
-                return brentq(lambda s: in_ball(s, sol.sol(s)), grid[j - 1], grid[j],
+                return brentq(lambda s, sol=sol: in_ball(s, sol.sol(s)), grid[j - 1], grid[j],
                               xtol=1e-14)
         t, l = float(sol.t_events[0][0]), float(sol.y_events[0][0][0])
         th = -float(value(l))
@@ -123,3 +122,39 @@ def test_sliding_stretch_lies_on_the_manifold():
     on = tr.ts >= tr.switch_times[0]
     np.testing.assert_allclose(tr.ys[on, 1], -paper_delta().value(tr.ys[on, 0]), atol=1e-12)
     assert tr.converged and max(abs(tr.final[0]), abs(tr.final[1])) <= 1e-3 + 1e-12
+
+
+def test_event_budget_bounds_every_run():
+    # an infeasible delta needs several leave/re-enter events; a budget of 2 stops the run and
+    # reports it as zeno instead of looping
+    delta = "pi/2*tanh(3*l)"
+    b = simulate_batch(delta=delta, sample=32, seed=4, domain_l=(-6, 6), max_events=2)
+    assert np.all(b.switches <= 2)
+    assert np.any(b.zeno) and np.all(~b.converged[b.zeno])
+    assert b.to_dict()["zeno"] == int(np.count_nonzero(b.zeno))
+
+
+def test_backward_law_is_the_mirrored_forward_law():
+    from friwalk_verify.conventions import WalkerParameters
+
+    back = simulate(delta=paper_delta(), l=2.5, theta=-0.7, params=WalkerParameters(speed=-0.5))
+    fwd = simulate(delta=paper_delta(), l=-2.5, theta=-0.7)
+    assert back.converged and back.time == pytest.approx(fwd.time, abs=1e-12)
+    np.testing.assert_allclose(back.ys[:, 0], -fwd.ys[:, 0], atol=1e-12)
+    # backwards the walker is steered to theta = +delta(l): l' = -sin(theta) < 0 for l > 0
+    on = back.ts >= back.switch_times[0]
+    np.testing.assert_allclose(back.ys[on, 1], paper_delta().value(back.ys[on, 0]), atol=1e-12)
+
+
+@pytest.mark.parametrize("text", ["pi/2*tanh(l)", "pi/2*tanh(3*l)"])
+def test_bracketing_grid_misses_no_crossing(monkeypatch, text):
+    # a grid cell could hide a pair of crossings; a 16x finer bracketing grid must not change
+    # a single result
+    import friwalk_verify.hybrid.exact as exact
+
+    s = sample_initial_states(2000, seed=21, domain_l=(-10, 10))
+    coarse = simulate_batch(delta=text, initial_states=s)
+    monkeypatch.setattr(exact, "ARC_GRID", 16 * exact.ARC_GRID)
+    fine = simulate_batch(delta=text, initial_states=s)
+    np.testing.assert_array_equal(coarse.switches, fine.switches)
+    np.testing.assert_allclose(coarse.time, fine.time, rtol=0, atol=1e-9)

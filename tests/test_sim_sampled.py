@@ -70,3 +70,18 @@ def test_approach_automaton_sampled_ends_in_a_band():
                       sample_rate=f)
         h = 0.5 / f / 0.3
         assert tr.converged and tr.band[1] <= 2 * h
+
+
+@pytest.mark.slow
+def test_approach_automaton_band_orders():
+    # sampled approach automaton: the heading band is first order in h and the distance band
+    # second order (an observed order, checked over three rates; not derived)
+    states = sample_initial_states(48, seed=8, domain_l=(-8, 8))
+    bands = []
+    for f in (50.0, 100.0, 200.0):
+        b = simulate_batch(approach_angle=math.pi / 3, initial_states=states, mode="sampled",
+                           sample_rate=f, max_time=40.0)
+        assert b.converged_fraction == 1.0
+        bands.append(b.band.max(axis=0))
+    orders = np.log2(np.array(bands[:-1]) / np.array(bands[1:]))
+    assert np.all(np.abs(orders[:, 1] - 1.0) < 0.2) and np.all(np.abs(orders[:, 0] - 2.0) < 0.3)

@@ -1,4 +1,4 @@
-r"""The approach automaton for a constant approach angle (paper, Sec. "Generalised Hybrid Solution").
+r"""The approach automaton, constant approach angle (paper, Sec. "Generalised Hybrid Solution").
 
 States Turning, Straight and Controlled (:class:`~friwalk_verify.hybrid.modes.Mode`); forward
 motion ``v > 0`` on a straight path, normalised units (:mod:`friwalk_verify.conventions`):
@@ -54,6 +54,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -115,7 +116,8 @@ def _to_go(angle: np.ndarray) -> np.ndarray:
     return np.where(a > _TWO_PI - _ANGLE_TOL, 0.0, a)
 
 
-def _candidates(l: np.ndarray, th: np.ndarray, delta: float, u: int) -> list[tuple[np.ndarray, ...]]:
+def _candidates(l: np.ndarray, th: np.ndarray, delta: float, u: int
+                ) -> list[tuple[np.ndarray, ...]]:
     """Targets along Turn Right (``u = -1``) or Turn Left (``u = +1``), as
     ``(turn angle, straight length, control demand, control angle)``; ``inf`` where invalid."""
     sd = math.sin(delta)
@@ -132,7 +134,8 @@ def _candidates(l: np.ndarray, th: np.ndarray, delta: float, u: int) -> list[tup
                  -ones, np.full(l.shape, delta))
         ok = (c >= -_SIGMA_TOL) & (c <= 4.0 + _SIGMA_TOL)
         star = np.arccos(np.clip(1.0 - c / 2.0, -1.0, 1.0))
-        branch = [(np.where(ok, _to_go(th - t), inf), zeros, ones, _to_go(-t)) for t in (-star, star)]
+        branch = [(np.where(ok, _to_go(th - t), inf), zeros, ones, _to_go(-t))
+                  for t in (-star, star)]
     else:
         c = sigma_left(l, th)
         sn = sigma_negative(l, th, delta)
@@ -142,7 +145,8 @@ def _candidates(l: np.ndarray, th: np.ndarray, delta: float, u: int) -> list[tup
                  -ones, np.full(l.shape, delta))
         ok = (c <= _SIGMA_TOL) & (c >= -4.0 - _SIGMA_TOL)
         star = np.arccos(np.clip(1.0 + c / 2.0, -1.0, 1.0))
-        branch = [(np.where(ok, _to_go(t - th), inf), zeros, -ones, _to_go(t)) for t in (star, -star)]
+        branch = [(np.where(ok, _to_go(t - th), inf), zeros, -ones, _to_go(t))
+                  for t in (star, -star)]
     return [*branch, plus, minus]
 
 
@@ -175,7 +179,7 @@ def plan_approach(l: npt.ArrayLike, theta: npt.ArrayLike, approach_angle: float)
     l = np.asarray(l, dtype=float)
     th = np.mod(np.asarray(theta, dtype=float) + math.pi, _TWO_PI) - math.pi
     l, th = np.broadcast_arrays(l, th)
-    cands = [(-1, *c) for c in _candidates(l, th, delta, -1)]
+    cands: list[tuple[Any, ...]] = [(-1, *c) for c in _candidates(l, th, delta, -1)]
     cands += [(+1, *c) for c in _candidates(l, th, delta, +1)]
     totals = np.stack([a + s + ca for _, a, s, _, ca in cands])
     counts = np.stack([_segment_count(a, s, ca) for _, a, s, _, ca in cands])

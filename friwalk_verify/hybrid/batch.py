@@ -59,5 +59,6 @@ def sample_initial_states(n: int, *, seed: int = 0,
 
         m = int(math.ceil(math.log2(rest)))
         pts = qmc.Sobol(d=2, scramble=True, seed=seed).random_base2(m)[:rest]
-        parts.append(np.column_stack([llo + (lhi - llo) * pts[:, 0], tlo + (thi - tlo) * pts[:, 1]]))
+        parts.append(np.column_stack([llo + (lhi - llo) * pts[:, 0],
+                                      tlo + (thi - tlo) * pts[:, 1]]))
     return np.vstack(parts)

@@ -120,7 +120,7 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
         turning = u != 0
         l = np.where(turning, l - u * (np.cos(th_new) - np.cos(th)), l + h * np.sin(th))
         th = np.mod(th_new + math.pi, _TWO_PI) - math.pi
-        if record:
+        if ys is not None and us is not None:
             ys[:, k + 1, 0], ys[:, k + 1, 1] = l, th
             us[:, k] = u
         if k + 1 >= steps - window_steps:

@@ -7,8 +7,6 @@ the run-length encoded held actions.  Headings in ``ys`` are wrapped to ``[-pi, 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from friwalk_verify.conventions import Action, wrap_angle

@@ -13,7 +13,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["plot_plane", "plot_phase_portrait", "plot_errors", "write_simulation_figures"]
+__all__ = ["plot_plane", "plot_phase_portrait", "plot_errors", "plot_path_trajectory",
+           "write_simulation_figures"]
 
 
 def _axes(ax: Any, size: tuple[float, float] = (6.0, 3.6)) -> Any:
@@ -75,7 +76,7 @@ def plot_phase_portrait(traj: Any, ax: Any = None, *, approach_angle: float | No
     ax.set_ylim(-math.pi, math.pi)
     ax.set_xlabel(r"$\tilde l$")
     ax.set_ylabel(r"$\tilde\theta$ (rad)")
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=7)
     return ax
 
 
@@ -96,6 +97,22 @@ def plot_errors(traj: Any, axes: Any = None) -> Any:
         for t in traj.switch_times[:50]:
             ax.axvline(t, color="0.85", lw=0.6)
     return axes
+
+
+def plot_path_trajectory(run: Any, path: Any, ax: Any = None) -> Any:
+    """A :class:`~friwalk_verify.hybrid.curved.PathTrajectory` on its :class:`Path` (m)."""
+    ax = _axes(ax, (6.0, 4.6))
+    x, y, _ = path.pose(np.linspace(0.0, path.length, 1500))
+    ax.plot(x, y, color="0.3", lw=1.0, label="path")
+    ax.plot(run.poses[:, 0], run.poses[:, 1], color="C0", lw=1.2, label="walker")
+    ax.plot(run.poses[:1, 0], run.poses[:1, 1], "o", color="C0")
+    if run.stopped:
+        ax.plot(run.poses[-1:, 0], run.poses[-1:, 1], "s", color="C3", label="Stop")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="best")
+    return ax
 
 
 def write_simulation_figures(traj: Any, out_dir: str | Path, *, approach_angle: float | None = None,

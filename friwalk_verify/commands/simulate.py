@@ -1,0 +1,108 @@
+"""``friwalk-verify simulate``: one run or a batch of the hybrid controller (straight path).
+
+Single run::
+
+    friwalk-verify simulate (--approach-angle D | --delta EXPR) --l L --theta TH
+                            [--mode exact|sampled] [--json] [--plot DIR]
+
+Batch::
+
+    friwalk-verify simulate (--approach-angle D | --delta EXPR) --sample N [--seed S]
+                            [--domain-l LO HI] [--mode exact|sampled] [--json]
+
+Both controllers at once need ``--handover DIST`` (approach automaton until ``|l| <= DIST``).
+Exit status: 0 if the run (every run of the batch) converged, 1 otherwise, 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+HELP = "simulate the hybrid controller (exact or sampled-data), one run or a batch"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``simulate`` (normalised units: l = l/R, theta in rad, time = v t/R)."""
+    parser.add_argument("--approach-angle", type=float, metavar="D",
+                        help="constant approach angle delta in (0, pi): the approach automaton")
+    parser.add_argument("--delta", metavar="EXPR",
+                        help="approach function delta(l), e.g. 'pi/2*tanh(l)': path following")
+    parser.add_argument("--handover", type=float, metavar="DIST",
+                        help="with both controllers: hand over when |l| <= DIST")
+    parser.add_argument("--l", type=float, help="initial normalised distance l/R")
+    parser.add_argument("--theta", type=float, help="initial heading error (rad)")
+    parser.add_argument("--mode", choices=("exact", "sampled"), default="exact",
+                        help="semantics (default: exact)")
+    parser.add_argument("--rate", type=float, default=50.0, metavar="HZ",
+                        help="sampled mode: controller rate in Hz (default 50)")
+    parser.add_argument("--speed", type=float, default=0.5, metavar="V",
+                        help="walking speed in m/s, negative = backwards (default 0.5)")
+    parser.add_argument("--max-time", type=float, default=None, metavar="T",
+                        help="normalised time limit (default: 200 exact, 40 + 2 max|l| sampled)")
+    parser.add_argument("--sample", type=int, metavar="N", help="batch of N initial states")
+    parser.add_argument("--seed", type=int, default=0, metavar="S",
+                        help="seed of the quasi-random batch states (default 0)")
+    parser.add_argument("--domain-l", type=float, nargs=2, default=(-10.0, 10.0),
+                        metavar=("LO", "HI"), help="batch range of l (default -10 10)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--plot", metavar="DIR", help="single run: write PNG figures to DIR")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Parse, call :func:`simulate` or :func:`simulate_batch`, print the result."""
+    from friwalk_verify.conventions import WalkerParameters
+    from friwalk_verify.errors import InvalidArgument
+    from friwalk_verify.simulation import simulate, simulate_batch
+
+    params = WalkerParameters(speed=args.speed)
+    common = dict(approach_angle=args.approach_angle, delta=args.delta, mode=args.mode,
+                  params=params, sample_rate=args.rate, max_time=args.max_time,
+                  handover=args.handover)
+    if args.sample is not None:
+        if args.l is not None or args.theta is not None:
+            raise InvalidArgument("--sample", args.sample, "either --sample or --l/--theta")
+        if args.plot:
+            raise InvalidArgument("--plot", args.plot, "a single run (no --sample)")
+        batch = simulate_batch(sample=args.sample, seed=args.seed,
+                               domain_l=tuple(args.domain_l), **common)
+        out = batch.to_dict()
+        out["seed"] = args.seed
+        out["domain_l"] = list(args.domain_l)
+        out["counterexample_trajectories"] = [
+            t.to_dict() for t in batch.counterexample_trajectories(limit=3)]
+        if args.json:
+            print(json.dumps(out, sort_keys=True))
+        else:
+            print(f"{out['converged']}/{out['n']} converged ({out['converged_fraction']:.4f}), "
+                  f"mode {out['mode']}; time mean {out['time']['mean']}, "
+                  f"max {out['time']['max']}; counterexamples: {len(out['counterexamples'])}")
+        return 0 if out["converged"] == out["n"] else 1
+    if args.l is None or args.theta is None:
+        raise InvalidArgument("--l/--theta", (args.l, args.theta),
+                              "both --l and --theta (or --sample N)")
+    traj = simulate(l=args.l, theta=args.theta, **common)
+    out = traj.to_dict()
+    if args.plot:
+        from friwalk_verify.approach_function import as_approach_function
+        from friwalk_verify.plotting.simulation import write_simulation_figures
+
+        fn = None if args.delta is None else as_approach_function(args.delta)
+        files = write_simulation_figures(traj, args.plot, approach_angle=args.approach_angle,
+                                         delta=fn)
+        out["plots"] = [str(f) for f in files]
+    if args.json:
+        print(json.dumps(out, sort_keys=True))
+    else:
+        segs = " -> ".join(out["segments"][:12]) + (" ..." if len(out["segments"]) > 12 else "")
+        print(f"converged: {out['converged']}  time = length = {out['time']}  "
+              f"switches: {out['switches']}\nsegments: {segs}\n"
+              f"final: l = {out['final']['l']:.3g}, theta = {out['final']['theta']:.3g}")
+        if "band" in out:
+            print(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}; "
+                  f"switch rate {out['switch_rate']:.3g} per unit time")
+        for f in out.get("plots", []):
+            print(f"wrote {f}")
+    sys.stdout.flush()
+    return 0 if out["converged"] else 1

@@ -1,0 +1,134 @@
+r"""The walker on a curved path: the Cartesian unicycle, with the controller seeing Frenet data.
+
+As on the FriWalk, the plant is the unicycle (paper, eq. ``kin``) in the plane and the
+controller only sees ``Path.project(x, y, theta) = (s, l, theta_tilde, c)`` at each sample
+(sampled data, zero-order hold ``T_s = 1/f``).  The law is the sampled path-following law of
+:mod:`~friwalk_verify.hybrid.sampled` with the path term of the equivalent control
+
+.. math:: u_{eq} = \delta'(\tilde l)\sin\delta(\tilde l)
+          + \frac{\kappa\cos\delta(\tilde l)}{1-\kappa\tilde l},\qquad \kappa = c R,
+
+``u = clip(round(u_eq - e/h), -1, 1)`` and ``omega = u v / R``.  Between samples the unicycle
+moves exactly on an arc or a line.  Within ``stop_margin`` of the path's end the controller
+issues **Stop** (both wheels locked, eq. ``BangBangBrake``) and the walker stays there.
+Forward motion (``v > 0``) only.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.hybrid.path_following import heading_error
+from friwalk_verify.kinematics import turn_demand_on_manifold
+from friwalk_verify.paths.path import Path
+
+__all__ = ["CurvedRun", "PathTrajectory", "curved_sampled", "summarise"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class CurvedRun:
+    """Arrays of a curved-path run: ``t (K+1,)`` s, ``poses (N, K+1, 3)``, ``frenet (N, K+1, 4)``
+    ``(s, l, theta_tilde, c)``, ``us (N, K)`` turn demands (``nan`` = Stop), ``stopped (N,)``."""
+
+    t: np.ndarray
+    poses: np.ndarray = field(repr=False)
+    frenet: np.ndarray = field(repr=False)
+    us: np.ndarray = field(repr=False)
+    stopped: np.ndarray
+    h: float
+
+
+def curved_sampled(path: Path, delta: ApproachFunction, poses: np.ndarray, *,
+                   params: WalkerParameters, sample_rate: float, max_time: float,
+                   stop_margin: float = 0.5) -> CurvedRun:
+    """Simulate ``N`` walkers from ``poses (N, 3)`` for ``max_time`` seconds (vectorised)."""
+    v, r = params.speed, params.turning_radius
+    ts = 1.0 / sample_rate
+    h = abs(v) * ts / r
+    steps = int(math.ceil(max_time / ts))
+    n = len(poses)
+    x, y, th = (poses[:, k].astype(float).copy() for k in range(3))
+    out_p = np.empty((n, steps + 1, 3))
+    out_f = np.empty((n, steps + 1, 4))
+    us = np.empty((n, steps))
+    stopped = np.zeros(n, bool)
+    s = None
+    for k in range(steps + 1):
+        s, l, tt, c = path.project(x, y, th, s_guess=s)
+        out_p[:, k] = np.column_stack([x, y, th])
+        out_f[:, k] = np.column_stack([s, l, tt, c])
+        if k == steps:
+            break
+        stopped |= s >= path.length - stop_margin
+        lt, kappa = l / r, c * r
+        e = heading_error(delta, lt, tt)
+        ueq = turn_demand_on_manifold(delta.value(lt), delta.slope(lt), lt, kappa)
+        u = np.clip(np.rint(ueq - e / h), -1, 1)
+        us[:, k] = np.where(stopped, np.nan, u)
+        omega = u * v / r
+        th1 = th + omega * ts
+        turning = u != 0
+        safe = np.where(turning, omega, 1.0)
+        x1 = np.where(turning, x + v / safe * (np.sin(th1) - np.sin(th)), x + v * ts * np.cos(th))
+        y1 = np.where(turning, y - v / safe * (np.cos(th1) - np.cos(th)), y + v * ts * np.sin(th))
+        x, y = np.where(stopped, x, x1), np.where(stopped, y, y1)
+        th = np.where(stopped, th, th1)
+    return CurvedRun(t=np.arange(steps + 1) * ts, poses=out_p, frenet=out_f, us=us,
+                     stopped=stopped, h=h)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PathTrajectory:
+    """One walker on a curved path (sampled data).  Times in s, poses in m/rad.
+
+    ``band`` is ``(max |l_tilde|, max |theta_tilde|)`` over the final ``window`` seconds before
+    the run ends or the walker stops; ``converged`` means ``max(band) <= band_limit``
+    (``8 h`` by default, as on a straight path).
+    """
+
+    t: np.ndarray = field(repr=False)
+    poses: np.ndarray = field(repr=False)
+    frenet: np.ndarray = field(repr=False)
+    demands: np.ndarray = field(repr=False)
+    converged: bool
+    band: tuple[float, float]
+    switches: int
+    switch_rate: float
+    stopped: bool
+    stop_time: float | None
+    h: float
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready summary."""
+        return {"converged": self.converged, "band": {"l": self.band[0], "theta": self.band[1]},
+                "switches": self.switches, "switch_rate": self.switch_rate,
+                "stopped": self.stopped, "stop_time": self.stop_time,
+                "final_pose": [float(v) for v in self.poses[-1]], "h": self.h}
+
+
+def summarise(run: CurvedRun, params: WalkerParameters, *, window: float,
+              band_limit: float | None) -> PathTrajectory:
+    """Band, switches and Stop of the first walker of a :class:`CurvedRun`."""
+    r = params.turning_radius
+    us = run.us[0]
+    moving = ~np.isnan(us)
+    end = int(np.count_nonzero(moving))  # samples before Stop
+    dt = run.t[1] - run.t[0]
+    w = max(1, min(end, int(round(window / dt))))
+    lt = run.frenet[0, :end + 1, 1] / r
+    tt = run.frenet[0, :end + 1, 2]
+    band = (float(np.max(np.abs(lt[-w:]))), float(np.max(np.abs(tt[-w:]))))
+    u = us[:end]
+    changes = np.diff(u) != 0
+    limit = 8.0 * run.h if band_limit is None else band_limit
+    stopped = bool(run.stopped[0])
+    return PathTrajectory(
+        t=run.t, poses=run.poses[0], frenet=run.frenet[0], demands=us,
+        converged=bool(max(band) <= limit), band=band, switches=int(np.count_nonzero(changes)),
+        switch_rate=float(np.count_nonzero(changes[-w:]) / (w * dt)), stopped=stopped,
+        stop_time=float(run.t[end]) if stopped else None, h=run.h)
