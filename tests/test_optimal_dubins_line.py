@@ -26,25 +26,27 @@ def _mod(a: np.ndarray) -> np.ndarray:
 
 def _pose_after(x, y, th, word, params):
     """Integrate a Cartesian Dubins word exactly (unit radius)."""
-    for letter, t in zip(word, params):
+    for letter, t in zip(word, params, strict=False):
         if letter == "S":
             x, y = x + t * np.cos(th), y + t * np.sin(th)
         else:
             u = 1.0 if letter == "L" else -1.0
-            x, y = x + (np.sin(th + u * t) - np.sin(th)) / u, y - (np.cos(th + u * t) - np.cos(th)) / u
+            x = x + (np.sin(th + u * t) - np.sin(th)) / u
+            y = y - (np.cos(th + u * t) - np.cos(th)) / u
             th = th + u * t
     return x, y, th
 
 
-def dubins_point_lengths(l: float, theta: float, xs: np.ndarray) -> np.ndarray:
-    """Shortest verified Dubins word length from ``(0, l, theta)`` to ``(x, 0, 0)`` for each x."""
-    dx, dy = xs - 0.0, np.zeros_like(xs) - l
+def dubins_pose_lengths(x0, y0, th0, x1, y1, th1) -> np.ndarray:
+    """Shortest verified unit-radius Dubins word length between poses (arrays broadcast)."""
+    x1, y1, th1 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x1, y1, th1)))
+    dx, dy = x1 - x0, y1 - y0
     d = np.hypot(dx, dy)
     phi = np.arctan2(dy, dx)
-    a, b = _mod(theta - phi), _mod(0.0 - phi)
+    a, b = _mod(th0 - phi), _mod(th1 - phi)
     sa, sb, ca, cb = np.sin(a), np.sin(b), np.cos(a), np.cos(b)
     cab = np.cos(a - b)
-    best = np.full(xs.shape, np.inf)
+    best = np.full(x1.shape, np.inf)
     words = {}
     with np.errstate(invalid="ignore"):
         p2 = 2 + d * d - 2 * cab + 2 * d * (sa - sb)
@@ -72,11 +74,17 @@ def dubins_point_lengths(l: float, theta: float, xs: np.ndarray) -> np.ndarray:
         t = _mod(-a - ph + p / 2)
         words["LRL"] = (t, p, _mod(b - a - t + p), np.abs(c) <= 1)
     for word, (t, p, q, ok) in words.items():
-        x1, y1, th1 = _pose_after(np.zeros_like(xs), np.full_like(xs, l), theta, word, (t, p, q))
-        err = np.hypot(x1 - xs, y1) + np.abs(np.angle(np.exp(1j * th1)))
+        xe, ye, the = _pose_after(np.full(x1.shape, float(x0)), np.full(x1.shape, float(y0)),
+                                  float(th0), word, (t, p, q))
+        err = np.hypot(xe - x1, ye - y1) + np.abs(np.angle(np.exp(1j * (the - th1))))
         good = ok & (err < 1e-7)
         best = np.where(good, np.minimum(best, t + p + q), best)
     return best
+
+
+def dubins_point_lengths(l: float, theta: float, xs: np.ndarray) -> np.ndarray:
+    """Shortest verified Dubins word length from ``(0, l, theta)`` to ``(x, 0, 0)`` for each x."""
+    return dubins_pose_lengths(0.0, l, theta, xs, 0.0, 0.0)
 
 
 def brute_force_length(l: float, theta: float) -> float:
@@ -117,7 +125,8 @@ def test_on_the_path_aligned_is_zero_length():
 def test_mirror_symmetry():
     # (l, theta) -> (-l, -theta) swaps left and right turns; lengths are equal.
     for l, th in _states(50, 3):
-        assert dubins_to_line(l, th).length == pytest.approx(dubins_to_line(-l, -th).length, abs=1e-9)
+        mirrored = dubins_to_line(-l, -th).length
+        assert dubins_to_line(l, th).length == pytest.approx(mirrored, abs=1e-9)
 
 
 def test_candidates_end_on_the_path_by_exact_flow():

@@ -22,7 +22,7 @@ def test_ocp_matches_closed_form_on_200_seeded_states():
     check = ocp_cross_check(_states(200, 20261213))
     bad = [
         (tuple(s), st, e)
-        for s, st, e in zip(check.states, check.statuses, check.relative_error)
+        for s, st, e in zip(check.states, check.statuses, check.relative_error, strict=False)
         if st != "optimal" or not e < OCP_TOLERANCE
     ]
     assert not bad, f"OCP failed or disagreed with the closed form on {len(bad)} states: {bad[:5]}"
@@ -102,3 +102,19 @@ def test_bad_settings_and_warm_start_are_input_errors():
         OcpSettings(per_phase=0)
     with pytest.raises(InvalidArgument, match="warm_start"):
         solve_approach_ocp(1.0, 0.0, warm_start="nonsense")
+
+
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("friwalk_verify.simulation") is None,
+    reason="friwalk_verify.simulation (issue #4) is not importable",
+)
+@pytest.mark.parametrize("delta", [math.pi / 2, math.pi / 3])
+def test_warm_start_from_a_simulated_hybrid_trajectory(delta):
+    from friwalk_verify.simulation import simulate
+
+    traj = simulate(approach_angle=delta, l=4.0, theta=0.3)
+    res = solve_approach_ocp(4.0, 0.3, warm_start=traj)
+    assert res.success and res.warm_start == "hybrid"
+    # from the hybrid manoeuvre (longer for delta = pi/3) IPOPT reaches the optimum
+    assert traj.length >= res.length * (1 - 1e-9)
+    assert res.length == pytest.approx(dubins_to_line(4.0, 0.3).length, rel=1e-6)

@@ -1,38 +1,39 @@
-r"""Closed-form length of the approach automaton at a constant approach angle ``delta``.
+r"""Closed-form manoeuvre of the approach automaton at a constant approach angle ``delta``.
 
 A cross-check of the simulator (issue #4) on a straight path, in the normalised units of
-:mod:`friwalk_verify.conventions`.  For ``l_tilde > 0`` the approach line is
-``theta_tilde = -delta`` (:func:`~friwalk_verify.conventions.approach_heading`) and the
-manoeuvre is (paper, Sec. "Hybrid Solution", trajectories E, F and B of
-``fig:PhasePortBicchi``):
+:mod:`friwalk_verify.conventions`, reading the paper's partition by the boundary functions
+(eq. ``Boundary``; Sec. "Generalised Hybrid Solution", trajectories A-F of
+``fig:PhasePortBicchi`` and the regions of ``fig:Boundaries``) literally:
 
-1. **Turning**: turn at the limit towards ``theta_tilde = -delta``, in the direction whose whole
-   manoeuvre is shorter (ties to Turn Right);
-2. **Straight**: go straight along the approach line down to the corner point
-   ``(1 - cos(delta), -delta)``, where the zero set of ``sigma_L`` (eq. ``Boundary``) meets it;
-3. **Controlled**: Turn Left along ``sigma_L = 0`` to the origin (a rotation of ``delta``).
+* **light grey** ``{sigma_R > 0, sigma_P < 0}``: Turn Right until ``sigma_L = 0``, then
+  Controlled (Turn Left) into the origin (trajectory B);
+* **dark grey** ``{sigma_L < 0, sigma_N > 0}``: Turn Left until ``sigma_R = 0``, then Controlled
+  (Turn Right) (trajectory C);
+* **everywhere else** (trajectory E, with F/A/D its degenerate cases): Turning at the limit onto
+  the approach line of the walker's side, ``theta_tilde = -sign(l_tilde) delta``
+  (:func:`~friwalk_verify.conventions.approach_heading`), Straight along it to the corner
+  ``(sign(l)(1 - cos(delta)), -sign(l) delta)``, Controlled by ``delta``.  Of the two turning
+  directions the shorter manoeuvre is taken (ties to Turn Right; the paper names only Turn
+  Right).  For ``l > 0`` turning right:
 
-If a right turn meets ``sigma_L = 0`` (at a heading in ``[-delta, 0]``) before the approach
-heading, the automaton switches straight to Controlled (Turning - Controlled, trajectory B).
-``l_tilde < 0`` is the mirror image ``(l, theta) -> (-l, -theta)``.  The length of a full
-Turning - Straight - Controlled manoeuvre is
+  .. math::
 
-.. math::
+      L = \underbrace{(\tilde\theta + \delta) \bmod 2\pi}_{\text{Turning}}
+        + \underbrace{\sigma_P(\tilde l, \tilde\theta, \delta)/\sin\delta}_{\text{Straight}}
+        + \underbrace{\delta}_{\text{Controlled}}
+        \qquad(\sigma_P \text{ is invariant along Turn Right}).
 
-    L = |e| + \frac{\tilde l_a - (1 - \cos\delta)}{\sin\delta} + \delta,\qquad
-    \tilde l_a = \tilde l - \frac{\cos\delta - \cos\tilde\theta}{u_1},
-
-with ``|e|`` the Turning rotation in direction ``u_1``.  States from which these two
-words do not apply (near the path, where the walker would cross it before its final turn) are
-outside this closed form: :func:`hybrid_approach_path` returns ``None`` there.
+Where neither direction reaches the approach line before its corner (near the path, heading
+away from it) the partition gives no manoeuvre and :func:`hybrid_approach_path` returns ``None``.
 """
 
 from __future__ import annotations
 
 import math
 
-from friwalk_verify.boundaries import sigma_left, sigma_negative
-from friwalk_verify.conventions import approach_heading, wrap_angle
+import numpy as np
+
+from friwalk_verify.boundaries import sigma_left, sigma_negative, sigma_positive, sigma_right
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.optimal.dubins_line import DubinsLinePath, check_state
 
@@ -54,30 +55,25 @@ def _turn_to(u: int, theta: float, target: float) -> float:
     return 0.0 if 2.0 * math.pi - t < 1e-12 else t
 
 
-def _left_side(l: float, theta: float, delta: float) -> DubinsLinePath | None:
-    """The manoeuvre for ``l > 0`` (approach heading ``-delta``, final Turn Left)."""
-    target = float(approach_heading(delta))
-    corner = 1.0 - math.cos(delta)
-    plans = []
-    # Turn Right: C_L = {sigma_L = 0, theta in [-delta, 0]} may be met before the approach line.
-    turn = _turn_to(-1, theta, target)
-    hit = (1.0 + math.cos(theta) - l) / 2.0
-    theta1 = -math.acos(hit) if abs(hit) <= 1.0 else math.nan
-    if target <= theta1 <= 0.0 and _turn_to(-1, theta, theta1) <= turn:
-        plans.append(((-1, 1), (_turn_to(-1, theta, theta1), -theta1)))
-    else:
-        l_a = l + math.cos(target) - math.cos(theta)
-        if l_a >= corner - 1e-12:
-            plans.append(((-1, 0, 1), (turn, max(l_a - corner, 0.0) / math.sin(delta), delta)))
-    # Turn Left: the approach line is the only target if sigma_L >= 0 and sigma_N > 0.
-    if sigma_left(l, theta) >= -1e-12 and sigma_negative(l, theta, delta) > 0.0:
-        l_a = l - math.cos(target) + math.cos(theta)
-        straight = max(l_a - corner, 0.0) / math.sin(delta)
-        plans.append(((1, 0, 1), (_turn_to(1, theta, target), straight, delta)))
-    if not plans:
-        return None
-    controls, durations = min(plans, key=lambda p: (math.fsum(p[1]), -p[0][0]))
-    return DubinsLinePath(l=l, theta=theta, controls=controls, durations=durations)
+def _controlled(u_first: int, l: float, theta: float) -> tuple[tuple[int, ...], tuple[float, ...]]:
+    """Turn with ``u_first`` onto the Controlled arc of the other direction, then follow it."""
+    if u_first == -1:  # sigma_R invariant; C_L at theta = -arccos(1 - sigma_R/2)
+        star = math.acos(float(np.clip(1.0 - sigma_right(l, theta) / 2.0, -1.0, 1.0)))
+        return (-1, 1), (_turn_to(-1, theta, -star), star)
+    star = math.acos(float(np.clip(1.0 + sigma_left(l, theta) / 2.0, -1.0, 1.0)))
+    return (1, -1), (_turn_to(1, theta, star), star)
+
+
+def _full(l: float, theta: float, delta: float, u: int
+          ) -> tuple[tuple[int, ...], tuple[float, ...]] | None:
+    """Turning with ``u`` onto the own side's approach line, Straight, Controlled (region E)."""
+    side = 1.0 if l > 0 else -1.0
+    target = -side * delta
+    l_a = l - (math.cos(target) - math.cos(theta)) / u
+    straight = side * (l_a - side * (1.0 - math.cos(delta))) / math.sin(delta)
+    if straight < -1e-12:
+        return None  # the corner is behind: the walker would cross before its final turn
+    return (u, 0, int(side)), (_turn_to(u, theta, target), max(straight, 0.0), delta)
 
 
 def hybrid_approach_path(l: float, theta: float, delta: float) -> DubinsLinePath | None:
@@ -106,10 +102,16 @@ def hybrid_approach_path(l: float, theta: float, delta: float) -> DubinsLinePath
     delta = check_approach_angle(delta)
     if l == 0.0:
         raise InvalidArgument("l", l, "a non-zero distance (the approach side is sign(l))")
-    if l > 0.0:
-        return _left_side(l, theta, delta)
-    mirror = _left_side(-l, float(wrap_angle(-theta)), delta)
-    if mirror is None:
+    s_r, s_l = sigma_right(l, theta), sigma_left(l, theta)
+    plans = []
+    if s_r > 0.0 and sigma_positive(l, theta, delta) < 0.0 and s_r <= 4.0:
+        plans.append(_controlled(-1, l, theta))  # light grey: Turn Right, Controlled Left
+    if s_l < 0.0 and sigma_negative(l, theta, delta) > 0.0 and s_l >= -4.0:
+        plans.append(_controlled(1, l, theta))  # dark grey: Turn Left, Controlled Right
+    if not plans:
+        plans = [p for p in (_full(l, theta, delta, -1), _full(l, theta, delta, 1)) if p]
+    if not plans:
         return None
-    controls = tuple(-u for u in mirror.controls)
-    return DubinsLinePath(l=l, theta=theta, controls=controls, durations=mirror.durations)
+    # the shorter one; ties (within 1e-9) to Turn Right
+    controls, durations = min(plans, key=lambda p: (round(math.fsum(p[1]), 9), p[0][0]))
+    return DubinsLinePath(l=l, theta=theta, controls=controls, durations=durations)

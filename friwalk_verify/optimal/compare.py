@@ -89,7 +89,7 @@ class DeltaRow:
         return {k: float(v) for k, v in self.__dict__.items()}
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
 class Comparison:
     """Result of :func:`compare_approach`.
 
@@ -161,19 +161,16 @@ class Comparison:
 
 
 def _simulated_lengths(states: np.ndarray, delta: float) -> np.ndarray:
-    from friwalk_verify.simulation import simulate  # issue #4
+    """Hybrid lengths from the simulator (issue #4, exact semantics); NaN if not converged."""
+    from friwalk_verify.simulation import simulate_batch
 
-    out = np.full(states.shape[0], np.nan)
-    for i, (l, th) in enumerate(states):
-        traj = simulate(approach_angle=delta, l=float(l), theta=float(th), mode="exact")
-        if traj.converged:
-            out[i] = float(traj.length)
-    return out
+    batch = simulate_batch(approach_angle=delta, initial_states=states, mode="exact")
+    return np.where(np.asarray(batch.converged, dtype=bool), np.asarray(batch.length), np.nan)
 
 
 def _rows(deltas: np.ndarray, ratio: np.ndarray) -> tuple[DeltaRow, ...]:
     rows = []
-    for d, r in zip(deltas, ratio):
+    for d, r in zip(deltas, ratio, strict=False):
         r = r[np.isfinite(r)]
         if r.size == 0:
             rows.append(DeltaRow(delta=float(d), n=0, mean=math.nan, median=math.nan,
@@ -238,11 +235,10 @@ def _balluchi(states: np.ndarray, deltas: np.ndarray, hybrid: np.ndarray, opt: n
 
 
 def _routes(closed: np.ndarray, simulated: np.ndarray | None, states: np.ndarray,
-            deltas: np.ndarray, tolerance: float) -> Outcome:
+            deltas: np.ndarray, tolerance: float, why: str = "") -> Outcome:
     method = "simulate(mode='exact') vs closed-form Turning-Straight-Controlled length"
     if simulated is None:
-        return Outcome(status=Status.NOT_RUN, method=method,
-                       detail="friwalk_verify.simulation is not available")
+        return Outcome(status=Status.NOT_RUN, method=method, detail=why)
     both = np.isfinite(closed) & np.isfinite(simulated)
     diff = np.where(both, np.abs(closed - simulated), -np.inf)
     k, i = np.unravel_index(int(np.argmax(diff)), diff.shape)
@@ -311,6 +307,8 @@ def compare_approach(
     used = simulated if simulated is not None else closed
     source = "simulate" if simulated is not None else "closed-form"
     ratio = used / opt[None, :]
+    why = ("simulator not requested (hybrid='closed-form')" if hybrid == "closed-form"
+           else "friwalk_verify.simulation is not available")
     return Comparison(
         states=states,
         deltas=deltas_arr,
@@ -321,12 +319,12 @@ def compare_approach(
         hybrid_source=source,
         rows=_rows(deltas_arr, ratio),
         balluchi=_balluchi(states, deltas_arr, used, opt, source),
-        routes=_routes(closed, simulated, states, deltas_arr, route_tolerance),
+        routes=_routes(closed, simulated, states, deltas_arr, route_tolerance, why=why),
         seed=seed,
     )
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
 class OcpCrossCheck:
     """The OCP against the closed form, with multi-start local-optimum detection.
 
@@ -389,7 +387,7 @@ def _starts(l: float, th: float, multistart: bool) -> list[tuple[str, Any]]:
         starts.append(("second-word", others[1]))
     hyb = hybrid_approach_path(l, th, math.pi / 3) if l != 0.0 else None
     if hyb is not None:
-        starts.append(("hybrid-pi/3", list(zip(hyb.controls, hyb.durations))))
+        starts.append(("hybrid-pi/3", list(zip(hyb.controls, hyb.durations, strict=False))))
     starts.append(("cold", "cold"))
     return starts
 

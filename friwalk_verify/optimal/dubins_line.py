@@ -57,7 +57,10 @@ def check_state(l: Any, theta: Any) -> tuple[float, float]:
             raise InvalidArgument(name, value, "a real number")
         if not math.isfinite(float(value)):
             raise InvalidArgument(name, value, "a finite number")
-    return float(l), float(wrap_angle(float(theta)))
+    theta = float(theta)
+    if not -math.pi <= theta < math.pi:
+        theta = float(wrap_angle(theta))
+    return float(l), theta
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -82,7 +85,8 @@ class DubinsLinePath:
     @property
     def word(self) -> str:
         """The Dubins word of the non-empty segments, e.g. ``"RSL"``, ``"LR"``, ``""``."""
-        return "".join(_LETTER[u] for u, t in zip(self.controls, self.durations) if t > 0.0)
+        pairs = zip(self.controls, self.durations, strict=True)
+        return "".join(_LETTER[u] for u, t in pairs if t > 0.0)
 
     @property
     def length(self) -> float:
@@ -97,7 +101,7 @@ class DubinsLinePath:
     def end_state(self) -> tuple[float, float]:
         """``(l, theta)`` at the end by the exact flow; ``theta`` is not wrapped."""
         l, th = self.l, self.theta
-        for u, t in zip(self.controls, self.durations):
+        for u, t in zip(self.controls, self.durations, strict=False):
             l_arr, th_arr = arc_flow(l, th, u, t)
             l, th = float(l_arr), float(th_arr)
         return l, th
@@ -116,7 +120,7 @@ class DubinsLinePath:
         start = 0.0
         l, th = self.l, self.theta
         edges = np.cumsum(self.durations)
-        for k, (u, t) in enumerate(zip(self.controls, self.durations)):
+        for k, (u, t) in enumerate(zip(self.controls, self.durations, strict=False)):
             last = k == len(self.controls) - 1
             mask = (ts >= start) & ((ts < edges[k]) | last)
             li, thi = arc_flow(l, th, u, ts[mask] - start)
@@ -137,7 +141,7 @@ class DubinsLinePath:
         out[:, 1] = ys[:, 0]
         edges = np.concatenate([[0.0], np.cumsum(self.durations)])
         s0, th0 = 0.0, self.theta
-        for k, (u, t) in enumerate(zip(self.controls, self.durations)):
+        for k, (u, t) in enumerate(zip(self.controls, self.durations, strict=False)):
             last = k == len(self.controls) - 1
             mask = (ts >= edges[k]) & ((ts < edges[k + 1]) | last)
             dt = ts[mask] - edges[k]

@@ -85,7 +85,7 @@ class OcpSettings:
                 raise InvalidArgument(name, value, "a positive finite number")
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
 class OptimalApproach:
     """Result of one OCP solve.
 
@@ -167,7 +167,7 @@ def exact_rollout(
     """
     out = np.empty((len(controls) + 1, 2))
     out[0] = l, theta
-    for k, (u, h) in enumerate(zip(controls, durations)):
+    for k, (u, h) in enumerate(zip(controls, durations, strict=False)):
         th1 = theta + u * h
         if abs(u * h) > 1e-9:
             l = l - (math.cos(th1) - math.cos(theta)) / u
@@ -179,7 +179,9 @@ def exact_rollout(
 
 
 @functools.lru_cache(maxsize=8)
-def _solver(phases: int, per_phase: int, substeps: int, max_iter: int, tol: float, warm: bool) -> Any:
+def _solver(
+    phases: int, per_phase: int, substeps: int, max_iter: int, tol: float, warm: bool
+) -> Any:
     import casadi as ca
 
     x = ca.SX.sym("x", 2)
@@ -238,7 +240,7 @@ def warm_start_pieces(source: Any) -> tuple[list[tuple[float, float]], str]:
     ``switch_times``, issue #4), or a sequence of ``(u, duration)`` pieces.
     """
     if isinstance(source, DubinsLinePath):
-        return list(zip(map(float, source.controls), source.durations)), "dubins"
+        return list(zip(map(float, source.controls), source.durations, strict=False)), "dubins"
     if hasattr(source, "segments") and hasattr(source, "switch_times"):
         edges = [0.0, *map(float, source.switch_times), float(source.ts[-1])]
         pieces = [
@@ -332,9 +334,9 @@ def solve_approach_ocp(
         guess = _initial_guess(l, theta, pieces, phases, per_phase)
     result = _solve(l, theta, guess, label, settings)
     if refine and result.success:
-        pieces = _bang_pieces(result.controls, result.durations)
-        if pieces is not None and len(pieces) <= phases:
-            again = _solve(l, theta, _initial_guess(l, theta, pieces, phases, per_phase),
+        bang = _bang_pieces(result.controls, result.durations)
+        if bang is not None and len(bang) <= phases:
+            again = _solve(l, theta, _initial_guess(l, theta, bang, phases, per_phase),
                            label, settings)
             if again.success and again.length is not None and result.length is not None \
                     and again.length < result.length:
@@ -353,7 +355,7 @@ def _bang_pieces(controls: np.ndarray, durations: np.ndarray) -> list[tuple[floa
     rounded = np.rint(np.clip(controls, -1.0, 1.0))
     if np.max(np.abs(controls - rounded) * (durations > 1e-9)) < 1e-3:
         return None
-    return _merge(list(zip(rounded.tolist(), durations.tolist())))
+    return _merge(list(zip(rounded.tolist(), durations.tolist(), strict=False)))
 
 
 def _solve(
@@ -385,6 +387,7 @@ def _solve(
     ys = w[: 2 * (n + 1)].reshape(n + 1, 2)
     controls = w[2 * (n + 1) : 2 * (n + 1) + n]
     phase_t = w[2 * (n + 1) + n :]
+    phase_t = np.maximum(phase_t, 0.0)  # IPOPT relaxes the bound h >= 0 by ~1e-8
     durations = np.repeat(phase_t / per_phase, per_phase)
     rollout = exact_rollout(l, theta, controls, durations)
     if np.all(np.isfinite(rollout)):

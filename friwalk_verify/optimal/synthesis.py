@@ -70,11 +70,16 @@ class SynthesisSettings:
     delta_max : float
         Upper bound on ``delta`` (rad), in ``(0, pi/2]``: ``pi/2`` (perpendicular) is the
         fastest approach rate ``|l'| = sin(delta)``.
+    tail_gap : float
+        Where the LP saturates at ``delta_max``, the export rises linearly from
+        ``delta_max - tail_gap`` to ``delta_max`` over ``[0, L]`` instead (rad), so that
+        ``delta' > 0`` strictly.
     solver : str
         cvxpy solver name; the default HiGHS (simplex) returns a vertex, so few slope changes.
     """
 
-    knots: int = 41
+    knots: int = 31
+    tail_gap: float = 0.02
     delta_max: float = math.pi / 2
     solver: str = "HIGHS"
 
@@ -85,7 +90,7 @@ class SynthesisSettings:
             raise InvalidArgument("delta_max", self.delta_max, "an angle in (0, pi/2] rad")
 
 
-@dataclass(frozen=True, kw_only=True)
+@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
 class SynthesisResult:
     """Result of :func:`synthesize_delta`.
 
@@ -157,9 +162,20 @@ def _num(x: float) -> str:
 
 
 def _slopes(knots: np.ndarray, t_values: np.ndarray) -> list[Decimal]:
-    """Piece slopes of ``T`` rounded to 15 digits as exact decimals, ``>= 0``, then ``0``."""
+    """Piece slopes of ``T`` rounded to 15 digits as exact decimals, ``>= 0``, then ``0``.
+
+    Consecutive slopes within ``1e-9`` relative are made equal (the feasibility slack
+    ``SLACK`` absorbs the change; the exported function is what gets verified).
+    """
     raw = np.diff(t_values) / np.diff(knots)
-    return [Decimal(f"{max(float(v), 0.0):.15g}") for v in raw] + [Decimal(0)]
+    out: list[Decimal] = []
+    for v in raw:
+        v = max(float(v), 0.0)
+        if out and abs(v - float(out[-1])) <= 1e-9 * max(v, 1e-3):
+            out.append(out[-1])  # collinear pieces (e.g. the linear tail): one ramp, not many
+        else:
+            out.append(Decimal(f"{v:.15g}"))
+    return out + [Decimal(0)]
 
 
 def delta_text(knots: np.ndarray, t_values: np.ndarray) -> str:
@@ -177,7 +193,7 @@ def delta_text(knots: np.ndarray, t_values: np.ndarray) -> str:
         if change != 0:
             x = _num(knots[j])
             coef = f"({change})" if change < 0 else f"{change}"
-            terms.append(f"{coef}*(Max(0, l - {x}) - Max(0, -l - {x}))")
+            terms.append(f"{coef}*(Max(0,l-{x})-Max(0,-l-{x}))")
     return "2*atan(" + " + ".join(terms) + ")"
 
 
@@ -351,9 +367,25 @@ def synthesize_delta(
             margin=float(margin), kappa_max=kappa, domain=(lo, hi), objective=None,
             exported_objective=None, max_sampled_turn_demand=None, verification=not_run,
         )
-    t_values = _repair_t(knots, values, limit, kappa, math.tan(settings.delta_max / 2.0))
+    # a slowly rising tail instead of a flat one: delta' > 0 strictly, so that monotonicity
+    # (th:StabProof) is certifiable by intervals (a derivative that is exactly 0 is not)
+    t_hi = math.tan(settings.delta_max / 2.0)
+    t_lo = math.tan((settings.delta_max - settings.tail_gap) / 2.0)
+    tail = t_lo + (t_hi - t_lo) * knots / big
+    lp_t = np.tan(np.arccos(np.clip(values, -1.0, 1.0)) / 2.0)
+    target = np.cos(2.0 * np.arctan(np.minimum(lp_t, tail)))
+    t_values = _repair_t(knots, target, limit, kappa, t_hi)
     text = delta_text(knots, t_values)
     t_values = exported_tan_half(knots, t_values)
+    from friwalk_verify.expression import MAX_LENGTH
+
+    if len(text) > MAX_LENGTH:
+        return SynthesisResult(
+            status="expression_too_long", text=None, knots=knots, cos_delta=values,
+            tan_half=t_values, margin=float(margin), kappa_max=kappa, domain=(lo, hi),
+            objective=objective, exported_objective=None, max_sampled_turn_demand=None,
+            verification=not_run,
+        )
     exported_c = (1.0 - t_values**2) / (1.0 + t_values**2)
     dx = np.diff(knots)
     weights = np.concatenate([dx / 2, [0.0]]) + np.concatenate([[0.0], dx / 2])

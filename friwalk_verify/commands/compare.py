@@ -1,0 +1,93 @@
+"""``friwalk-verify compare``: hybrid approach length / optimal length vs the approach angle."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+HELP = "hybrid approach length vs the optimum over seeded states, for a set of approach angles"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of the comparison."""
+    parser.add_argument("--sample", type=int, default=200, metavar="N",
+                        help="number of seeded states (default 200)")
+    parser.add_argument("--seed", type=int, default=0, help="seed (default 0)")
+    parser.add_argument("--delta-values", nargs="+", metavar="DELTA",
+                        default=["pi/6", "pi/4", "pi/3", "5*pi/12", "pi/2", "7*pi/12", "2*pi/3"],
+                        help="constant approach angles in rad, numbers or expressions such as "
+                        "pi/3 (default pi/6 ... 2*pi/3)")
+    parser.add_argument("--l-range", type=float, nargs=2, default=(2.0, 6.0), metavar=("LO", "HI"),
+                        help="|l~| range of the states (default 2 6; random side)")
+    parser.add_argument("--hybrid", choices=("auto", "simulate", "closed-form"), default="auto",
+                        help="source of the hybrid length (default: simulator if available)")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+    parser.add_argument("--plot", metavar="DIR",
+                        help="write optimal-ratio.png and optimal-paths.png into DIR")
+    parser.add_argument("--example", type=float, nargs=2, default=(3.0, 0.8),
+                        metavar=("L", "THETA"),
+                        help="state of optimal-paths.png (default 3 0.8)")
+
+
+def _angle(text: str) -> float:
+    from friwalk_verify.errors import InvalidArgument
+    from friwalk_verify.expression import parse_expression
+
+    expr = parse_expression(text)
+    if expr.free_symbols:
+        raise InvalidArgument("--delta-values", text, "a constant angle in rad, e.g. pi/3")
+    return float(expr)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compare, print the table (or JSON), optionally plot; exit 1 if a check is refuted."""
+    from pathlib import Path
+
+    from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.optimal.compare import compare_approach, sample_states
+
+    deltas = [_angle(t) for t in args.delta_values]
+    states = sample_states(args.sample, seed=args.seed, l_range=tuple(args.l_range))
+    result = compare_approach(states, deltas, hybrid=args.hybrid, seed=args.seed)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=2, sort_keys=True))
+    else:
+        print(result.table())
+        print()
+        for name in ("balluchi", "routes"):
+            o = getattr(result, name)
+            print(f"{name}: {o.status.value}: {o.detail}")
+            if o.counterexample:
+                print(f"  counterexample: {dict(o.counterexample)}")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from friwalk_verify.optimal.approach_length import hybrid_approach_path
+        from friwalk_verify.optimal.dubins_line import dubins_to_line
+        from friwalk_verify.plotting.optimal import plot_approach_paths, plot_ratio_vs_delta
+
+        out = Path(args.plot)
+        out.mkdir(parents=True, exist_ok=True)
+        handles = plot_ratio_vs_delta(result)
+        fig = handles["ax"].figure
+        fig.tight_layout()
+        fig.savefig(out / "optimal-ratio.png", dpi=120, metadata={"Software": None})
+        plt.close(fig)
+        l0, th0 = args.example
+        paths = {"optimal": dubins_to_line(l0, th0)}
+        for d in deltas:
+            hyb = hybrid_approach_path(l0, th0, d)
+            if hyb is not None:
+                paths[f"hybrid {math.degrees(d):.0f} deg"] = hyb
+        handles = plot_approach_paths(paths)
+        handles["ax"].set_title(f"from (l~, theta~) = ({l0:g}, {th0:g}); lengths in legend")
+        fig = handles["ax"].figure
+        fig.tight_layout()
+        fig.savefig(out / "optimal-paths.png", dpi=120, metadata={"Software": None})
+        plt.close(fig)
+    refuted = any(getattr(result, n).status.value == "refuted" for n in ("balluchi", "routes"))
+    return EXIT_REFUTED if refuted else EXIT_OK

@@ -1,0 +1,137 @@
+"""Hybrid approach length vs the optimum: the paper's delta = pi/2 claim and the pi/3 cost."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.optimal.approach_length import hybrid_approach_path
+from friwalk_verify.optimal.compare import compare_approach, sample_states, simulation_available
+from friwalk_verify.optimal.dubins_line import dubins_to_line
+
+STATES = sample_states(200, seed=5)
+needs_simulator = pytest.mark.skipif(
+    not simulation_available(), reason="friwalk_verify.simulation (issue #4) is not importable"
+)
+
+
+def _mean_ratio_by_hand(states: np.ndarray, delta: float) -> float:
+    """Closed-form prediction, written out for l > 0 after the mirror (l, theta) -> (-l, -theta).
+
+    Far from the path (|l| >= 2) the manoeuvre is always Turning - Straight - Controlled:
+    turn to -delta (the shorter whole manoeuvre of the two directions), go straight down to
+    the corner l = 1 - cos(delta), turn left by delta.
+    """
+    ratios = []
+    for l, th in states:
+        if l < 0:
+            l, th = -l, -th
+        best = math.inf
+        for u in (-1, 1):
+            turn = (u * (-delta - th)) % (2 * math.pi)
+            l_a = l - (math.cos(delta) - math.cos(th)) / u
+            best = min(best, turn + (l_a - 1 + math.cos(delta)) / math.sin(delta) + delta)
+        ratios.append(best / dubins_to_line(l, th).length)
+    return float(np.mean(ratios))
+
+
+def test_closed_form_manoeuvres_end_at_the_origin():
+    for delta in (math.pi / 6, math.pi / 3, math.pi / 2, 2.0):
+        for l, th in STATES[:50]:
+            path = hybrid_approach_path(l, th, delta)
+            assert path is not None  # |l| >= 2: the full manoeuvre always applies
+            l_end, th_end = path.end_state()
+            assert abs(l_end) < 1e-9 and abs(math.remainder(th_end, 2 * math.pi)) < 1e-9
+
+
+def test_hybrid_at_pi_2_equals_the_optimum_closed_form():
+    result = compare_approach(STATES, [math.pi / 2, math.pi / 3], hybrid="closed-form")
+    assert result.balluchi.status.value == "sampled evidence"
+    np.testing.assert_allclose(result.ratio[0], 1.0, rtol=0, atol=1e-9)
+
+
+def test_pi_3_costs_length_and_matches_the_hand_prediction():
+    result = compare_approach(STATES, [math.pi / 3], hybrid="closed-form")
+    row = result.rows[0]
+    assert row.n == STATES.shape[0]
+    assert row.mean > 1.0 and row.minimum > 1.0
+    assert row.mean == pytest.approx(_mean_ratio_by_hand(STATES, math.pi / 3), rel=1e-12)
+
+
+def test_hybrid_is_never_shorter_than_the_optimum():
+    # near the path too (where the closed form may not apply): never below L*
+    states = sample_states(300, seed=9, l_range=(0.05, 3.0))
+    result = compare_approach(states, [0.4, math.pi / 3, math.pi / 2, 2.5], hybrid="closed-form")
+    ratio = result.ratio[np.isfinite(result.ratio)]
+    assert ratio.size > 0.8 * result.ratio.size
+    assert np.all(ratio >= 1.0 - 1e-12)
+
+
+@needs_simulator
+def test_simulated_hybrid_at_pi_2_equals_the_optimum():
+    result = compare_approach(STATES, [math.pi / 2], hybrid="simulate")
+    assert result.hybrid_source == "simulate"
+    assert result.balluchi.status.value == "sampled evidence", result.balluchi
+    np.testing.assert_allclose(result.ratio[0], 1.0, rtol=0, atol=1e-7)
+
+
+@needs_simulator
+@pytest.mark.xfail(
+    strict=True,
+    reason="FINDING (issue #4): plan_approach takes the shortest plan over all targets of a "
+    "turn, so for delta < pi/2 the simulated walker can turn past the approach heading onto a "
+    "Controlled arc and skip the Straight state, outside the paper's light/dark-grey regions "
+    "(e.g. l=2.58, theta=-0.918, delta=pi/3, where sigma_R > 0 and sigma_P > 0: simulated "
+    "3.2415 vs Turning-Straight-Controlled 3.4564)",
+)
+def test_simulated_hybrid_at_pi_3_matches_the_closed_form():
+    result = compare_approach(STATES, [math.pi / 3], hybrid="simulate")
+    assert result.routes.status.value == "sampled evidence", result.routes
+    assert result.rows[0].mean > 1.0
+
+
+def test_the_disagreeing_state_is_a_full_manoeuvre_in_the_paper_partition():
+    # the counterexample of the xfail above, checked without the simulator: the state is in
+    # region E, so the paper's manoeuvre is Turning - Straight - Controlled even though turning
+    # right past -delta onto C_L (sigma_L = 0) and then left would be shorter
+    l, th, d = 2.581894152746127, -0.9176279462588175, math.pi / 3
+    sigma_r, sigma_p = l + 1 - math.cos(th), l - 1 + 2 * math.cos(d) - math.cos(th)
+    assert sigma_r > 0 and sigma_p > 0  # not the light-grey (Turning - Controlled) band
+    ours = hybrid_approach_path(l, th, d)
+    assert ours.word == "RSL"
+    star = math.acos(1 - sigma_r / 2)  # C_L heading reached by turning right
+    shortcut = (th + star) + star
+    assert shortcut == pytest.approx(3.241483739926182, rel=1e-12)  # the simulator's length
+    assert ours.length == pytest.approx(3.456363671214644, rel=1e-12)
+    assert shortcut < ours.length
+
+
+def test_bad_input():
+    with pytest.raises(InvalidArgument, match="delta"):
+        compare_approach(STATES, [0.0])
+    with pytest.raises(InvalidArgument, match="states"):
+        compare_approach(np.zeros((3, 3)), [1.0])
+    with pytest.raises(InvalidArgument, match="n="):
+        sample_states(0, seed=1)
+
+
+def test_paper_partition_at_pi_2_is_not_minimum_length_near_the_path():
+    # FINDING: read literally, the paper's partition at delta = pi/2 is the optimum far from the
+    # path but not near it, heading away: at (0.865, 2.19) it turns left into the dark-grey
+    # manoeuvre (5.840) while the optimum turns right briefly and then left by 4.49 rad > pi
+    # along sigma_L = 0 (4.882), a final arc outside the Controlled branch theta in (-pi, 0).
+    from friwalk_verify.optimal.ocp import solve_approach_ocp
+
+    near = sample_states(300, seed=3, l_range=(0.01, 2.0))
+    result = compare_approach(near, [math.pi / 2], hybrid="closed-form")
+    assert result.balluchi.status.value == "refuted"
+    assert result.balluchi.counterexample is not None
+    l, th = 0.865, 2.19
+    paper = hybrid_approach_path(l, th, math.pi / 2)
+    ocp = solve_approach_ocp(l, th)  # second route for the optimum
+    assert ocp.success
+    assert paper.length > 1.19 * ocp.length
+    assert ocp.length == pytest.approx(dubins_to_line(l, th).length, rel=1e-6)
