@@ -61,7 +61,10 @@ class ApproachFunction:
             raise InvalidArgument("delta", str(expr), f"an expression in l only (found {names})")
         # lambdify compiles a *trusted sympy tree* (never user text) to numpy code.
         value = sympy.lambdify(l, expr, modules="numpy")
-        slope = sympy.lambdify(l, sympy.diff(expr, l), modules="numpy")
+        # The derivative of sign/Heaviside pieces holds DiracDelta terms, which numpy cannot
+        # print; numerically the slope is the almost-everywhere derivative, where they vanish.
+        derivative = sympy.diff(expr, l).replace(sympy.DiracDelta, lambda *args: sympy.S.Zero)
+        slope = sympy.lambdify(l, derivative, modules="numpy")
         return cls(expr=expr, text=sympy.sstr(expr), _value=value, _slope=slope)
 
     @classmethod

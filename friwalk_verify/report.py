@@ -227,11 +227,13 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
         f"{_fmt(data['turn_demand_argmax'])}",
     ]
     if data["infeasible_intervals"]:
+        n = len(data["infeasible_intervals"])
         out.append(
             "* infeasible (|u_eq| > 1) on l̃ ∈ "
-            + ", ".join(f"[{a:.7f}, {b:.7f}]" for a, b in data["infeasible_intervals"])
+            + ", ".join(f"[{a:.7f}, {b:.7f}]" for a, b in data["infeasible_intervals"][:20])
+            + (f" and {n - 20} more" if n > 20 else "")
             + f" (endpoints ± {data['endpoint_tolerance']:.1e}); in metres: "
-            + ", ".join(f"[{a:.6f}, {b:.6f}] m" for a, b in data["infeasible_intervals_m"])
+            + ", ".join(f"[{a:.6f}, {b:.6f}] m" for a, b in data["infeasible_intervals_m"][:20])
         )
     else:
         out.append("* no infeasible interval")

@@ -116,6 +116,48 @@ def _simulation_evidence(
     }
 
 
+def _sampled_turn_demand(
+    delta: ApproachFunction, domain: tuple[float, float], kappa: float, n: int = 100_001
+) -> tuple[float, float]:
+    """``max |u_eq|`` and its argmax on ``n`` points (a second route, never a certificate)."""
+    from friwalk_verify.kinematics import turn_demand_on_manifold
+
+    l = np.linspace(domain[0], domain[1], n)
+    with np.errstate(all="ignore"):
+        d, s = delta.value(l), delta.slope(l)
+        worst = np.abs(turn_demand_on_manifold(d, s, l, kappa))
+        if kappa:
+            worst = np.fmax(worst, np.abs(turn_demand_on_manifold(d, s, l, -kappa)))
+    if not np.any(np.isfinite(worst)):
+        return math.nan, math.nan
+    i = int(np.nanargmax(np.where(np.isfinite(worst), worst, np.nan)))
+    return float(worst[i]), float(l[i])
+
+
+def _cross_checked(
+    cert: Any, delta: ApproachFunction, domain: tuple[float, float], kappa: float
+) -> Any:
+    """Attach the sampled maximum to the feasibility outcome; a sample above the certified
+    bound is a bug, reported as an inconclusive outcome rather than hidden."""
+    from dataclasses import replace
+
+    sampled, where = _sampled_turn_demand(delta, domain, kappa)
+    outcome = cert.outcome
+    extra = {**outcome.extra, "sampled_max": sampled, "sampled_argmax": where, "samples": 100_001}
+    if math.isfinite(sampled) and sampled > cert.bound * (1 + 1e-12) + 1e-12:
+        outcome = Outcome(
+            status=Status.INCONCLUSIVE,
+            method=outcome.method,
+            margin=outcome.margin,
+            detail=f"internal disagreement: sampled |u_eq| = {sampled:.12g} at l = {where:.9g} "
+            f"exceeds the certified bound {cert.bound:.12g}; please report this",
+            extra=extra,
+        )
+    else:
+        outcome = replace(outcome, extra=extra)
+    return replace(cert, outcome=outcome)
+
+
 def _gain_dict(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> dict[str, Any]:
     from friwalk_verify.certify.feasibility import largest_feasible_gain as certify_gain
 
@@ -198,7 +240,7 @@ def verify(
     elapsed: dict[str, float] = {}
 
     t0 = time.perf_counter()
-    feas = certify_feasibility(af.expr, domain, kappa_max=kappa)
+    feas = _cross_checked(certify_feasibility(af.expr, domain, kappa_max=kappa), af, domain, kappa)
     elapsed["feasibility"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -208,7 +250,7 @@ def verify(
     printed = {name: found[name] for name in PRINTED_HYPOTHESES}
 
     t0 = time.perf_counter()
-    lyapunov = lyapunov_outcomes(af.expr, domain)
+    lyapunov = lyapunov_outcomes(af.expr, domain, hypotheses)
     elapsed["lyapunov"] = time.perf_counter() - t0
 
     gain_cert = None
@@ -263,11 +305,12 @@ def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.n
     af = as_approach_function(report.expression)
     lo, hi = report.domain
     l = np.linspace(lo, hi, n)
-    delta = af.value(l)
-    slope = af.slope(l)
     kappa = (report.curvature or 0.0) * float(report.parameters["turning_radius"])
-    u = turn_demand_on_manifold(delta, slope, l, kappa)
-    if kappa:
-        u_other = turn_demand_on_manifold(delta, slope, l, -kappa)
-        u = np.where(np.abs(u_other) > np.abs(u), u_other, u)
+    with np.errstate(all="ignore"):  # an unbounded slope at a point shows as a gap in the plot
+        delta = af.value(l)
+        slope = af.slope(l)
+        u = turn_demand_on_manifold(delta, slope, l, kappa)
+        if kappa:
+            u_other = turn_demand_on_manifold(delta, slope, l, -kappa)
+            u = np.where(np.abs(u_other) > np.abs(u), u_other, u)
     return {"l": l, "delta": delta, "u_eq": u}

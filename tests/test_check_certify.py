@@ -147,6 +147,9 @@ def test_negated_paper_delta_is_refuted_with_true_counterexamples() -> None:
         ("Max(Min(2*l, 1.5), -1.5)", "monotone", Status.PROVED),
         ("Max(Min(2*l, 1.5), -1.5)", "sign", Status.PROVED),
         ("-atan(l)", "monotone", Status.REFUTED),
+        ("pi*l/10", "bounded", Status.REFUTED),  # |delta(10)| = pi exactly: decided by sympy
+        ("sign(l)*acos(Max(1 - 0.9*Abs(l), 0.2))", "continuous", Status.PROVED),
+        ("sign(l)*acos(Max(1 - 0.9*Abs(l), 0.2))", "sign", Status.PROVED),
     ],
 )
 def test_hypotheses_on_other_functions(text: str, name: str, status: Status) -> None:

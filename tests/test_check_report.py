@@ -66,6 +66,18 @@ def test_negation_refuted_and_gain_125_verified_but_infeasible() -> None:
     assert metres[1][0] == pytest.approx(ivs[1][0] * 0.3)
 
 
+def test_synthesised_piecewise_delta_is_verified_and_feasible() -> None:
+    # delta = sign(l) acos(max(1 - 0.9|l|, 0.2)): cos(delta) = 1 - 0.9|l| for |l| < 8/9, so by
+    # the closed form u_eq = -d cos(delta)/dl = 0.9 sign(l) there and 0 beyond.
+    report = verify("sign(l)*acos(Max(1 - 0.9*Abs(l), 0.2))", simulation=False)
+    assert report.verdict == "verified" and report.feasible
+    assert 0.9 <= report.turn_demand_bound < 0.9 + 1e-9
+    assert report.largest_feasible_gain["k_feasible"] == pytest.approx(1 / 0.9, rel=1e-6)
+    wider = verify("sign(l)*acos(Max(1 - 1.2*Abs(l), 0.2))", simulation=False, gain=False)
+    ((a, b),) = wider.infeasible_intervals  # |u_eq| = 1.2 on |l| < 2/3, one interval through 0
+    assert a == pytest.approx(-2 / 3, abs=1e-6) and b == pytest.approx(2 / 3, abs=1e-6)
+
+
 def test_input_errors_name_the_argument() -> None:
     with pytest.raises(InvalidArgument, match="domain"):
         verify("l", domain=(1.0, -1.0))
@@ -107,7 +119,7 @@ def test_simulation_not_run_without_simulator_and_wired_when_present(monkeypatch
         (["--", "-pi/2*tanh(l)"], 1),
         (["pi/2*tanh(1.25*l)"], 0),
         (["pi/2*tanh(1.25*l)", "--require-feasible"], 1),
-        (["sign(l)*acos(Max(1 - 0.9*Abs(l), 0.2))"], 3),
+        (["pi*tanh(l)", "--domain", "-400", "400"], 3),  # 1 - tanh(l) needs > 424 bits
         (["l.real"], 2),
         (["l", "--domain", "1", "-1"], 2),
     ],
@@ -147,3 +159,31 @@ def test_package_import_stays_light() -> None:
     )
     out = subprocess.run([PY, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["False", "True"]
+
+
+def test_a_certified_bound_below_the_samples_is_reported_as_a_disagreement(monkeypatch) -> None:
+    from dataclasses import replace
+
+    import friwalk_verify.certify.feasibility as feasibility
+
+    real = feasibility.certify_feasibility
+
+    def too_low(*args, **kwargs):
+        return replace(real(*args, **kwargs), bound=0.5)  # a broken certificate
+
+    monkeypatch.setattr(feasibility, "certify_feasibility", too_low)
+    report = verify("pi/2*tanh(l)", simulation=False, gain=False)
+    assert report.feasibility.status.value == "inconclusive"
+    assert "disagreement" in report.feasibility.detail and report.feasible is False
+    assert report.feasibility.extra["sampled_max"] == pytest.approx(0.8355, abs=1e-4)
+
+
+def test_generic_report_renders_from_its_dict() -> None:
+    from friwalk_verify.outcomes import Outcome, Status
+    from friwalk_verify.report import Report
+
+    outcome = Outcome(status=Status.PROVED, method="m", margin=float("inf"))
+    report = Report(title="T", data={"b": outcome.to_dict(), "a": np.float64(1.5)})
+    assert json.loads(report.to_json()) == {"a": 1.5, "b": {**outcome.to_dict(), "margin": "inf"}}
+    assert report.to_json() == Report(title="T", data=dict(report.data)).to_json()
+    assert report.to_markdown().startswith("# T\n") and "## a" in report.to_markdown()

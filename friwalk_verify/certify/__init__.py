@@ -1,9 +1,12 @@
-"""Interval certificates with python-flint ``arb`` balls.
+"""Interval certificates with python-flint ``arb``.
 
+* :mod:`.interval_arithmetic`: intervals with exact arb endpoints and their operations;
 * :mod:`.interval`: enclosures of sympy trees (natural extension ∩ mean-value form), including
   ``Abs``, ``sign``, ``Min``, ``Max`` and their piecewise derivatives;
 * :mod:`.branch_and_bound`: certified maxima, sign certificates, level sets;
+* :mod:`.sides`: the two sides of the origin, l = ±t with t > 0;
 * :mod:`.origin`: the sign next to the origin from the leading Taylor term;
+* :mod:`.claims`: sign claims side by side, as outcomes;
 * :mod:`.hypotheses`: the hypotheses of ``th:StabProof`` (corrected and printed readings);
 * :mod:`.feasibility`: the turn demand against the turning limit, the largest feasible gain;
 * :mod:`.lyapunov`: ``dV/dtau < 0`` on the manifold and the Controlled branches.

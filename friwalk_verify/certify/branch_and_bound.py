@@ -41,6 +41,7 @@ __all__ = [
 ]
 
 MAX_PRECISION = 424
+MAX_UNDECIDED = 10
 _INF = math.inf
 
 #: ``objective(lo, hi, prec) -> (lower, upper)`` of the function's range on ``[lo, hi]``.
@@ -52,6 +53,9 @@ def _outward(end: arb, direction: float) -> float:
     value = float(end)
     if not end.is_finite():
         return value
+    if value == 0.0 and not end.is_zero():  # underflow: 0 bounds it on one side, 1 ulp the other
+        toward = (end > 0) == (direction > 0)
+        return math.nextafter(0.0, direction) if toward else 0.0
     if arb(value) == end:  # exactly representable: no rounding happened
         return value
     return math.nextafter(value, direction)
@@ -140,7 +144,7 @@ def maximise(
     hi: float,
     *,
     tol: float = 1e-9,
-    max_boxes: int = 200_000,
+    max_boxes: int = 20_000,
     initial: int = 64,
 ) -> Maximum:
     """Certified maximum of ``g`` on ``[lo, hi]`` by best-first branch and bound.
@@ -152,10 +156,14 @@ def maximise(
     heap: list[tuple[float, float, float, int]] = []
     boxes = 0
 
+    undefined_at: list[float] = []
+
     def visit_point(x: float, prec: int) -> None:
         nonlocal best_lower, best_x, boxes
         boxes += 1
-        a, _ = objective(x, x, prec)
+        a, b = objective(x, x, prec)
+        if b == _INF:  # g is undefined (or unrepresentable) at a point: no finite bound exists
+            undefined_at.append(x)
         if a > best_lower:
             best_lower, best_x = a, x
 
@@ -173,7 +181,7 @@ def maximise(
         if a < b:
             push(a, b, 53)
     converged = False
-    while heap and boxes < max_boxes:
+    while heap and boxes < max_boxes and not undefined_at:
         neg_upper, a, b, prec = heap[0]
         if -neg_upper - best_lower <= tol:
             converged = True
@@ -194,6 +202,9 @@ def maximise(
         push(mid, b, prec)
     if not heap:
         converged = True
+    if undefined_at:
+        converged = False
+        heap.append((-_INF, undefined_at[0], undefined_at[0], 53))
     upper = max([-h[0] for h in heap], default=best_lower)
     upper = max(upper, best_lower)
     return Maximum(upper=upper, lower=best_lower, argmax=best_x, converged=converged, boxes=boxes)
@@ -234,7 +245,7 @@ def certify_sign(
     *,
     strict: bool = True,
     min_width: float = 1e-9,
-    max_boxes: int = 100_000,
+    max_boxes: int = 10_000,
 ) -> SignCertificate:
     """Prove ``g < 0`` (``strict``) or ``g <= 0`` on ``[lo, hi]``, or refute it at a point."""
     stack: list[tuple[float, float, int]] = [(lo, hi, 53)]
@@ -266,14 +277,26 @@ def certify_sign(
             return SignCertificate(
                 status="refuted", bound=bound, counterexample=x, value=(p_low, p_up), boxes=boxes
             )
-        if not holds(p_up) and prec < MAX_PRECISION and math.isfinite(p_low):
-            stack.append((a, b, 2 * prec))  # the point value itself is undecided: more bits
-            continue
-        if mid is None or b - a <= min_width:
+        if not holds(p_up) and math.isfinite(p_low):
+            if prec < MAX_PRECISION:
+                stack.append((a, b, 2 * prec))  # the point value itself is undecided: more bits
+                continue
+            if mid is not None and b - a > 1e-3 * (hi - lo):  # localise it a little
+                stack.append((mid, b, prec))
+                stack.append((a, mid, prec))
+                continue
+            undecided.append((a, b))  # undecided even at a point at full precision
+        elif mid is None or b - a <= min_width:
             undecided.append((a, b))
+        elif not math.isfinite(p_low) and b - a <= 1e-3 * (hi - lo):
+            undecided.append((a, b))  # g undefined at a point: localised enough, give up here
+        else:
+            stack.append((mid, b, prec))
+            stack.append((a, mid, prec))
             continue
-        stack.append((mid, b, prec))
-        stack.append((a, mid, prec))
+        if len(undecided) >= MAX_UNDECIDED:  # the claim is inconclusive already: stop early
+            break
+        continue
     if undecided:
         return SignCertificate(
             status="inconclusive", bound=bound, undecided=tuple(undecided[:10]), boxes=boxes
@@ -312,7 +335,7 @@ def level_set(
     *,
     level: float = 1.0,
     resolution: float = 1e-7,
-    max_boxes: int = 200_000,
+    max_boxes: int = 20_000,
 ) -> LevelSet:
     """Cover ``[lo, hi]`` by boxes certified ``g <= level`` (F), ``g > level`` (I) or undecided (U).
 
@@ -336,7 +359,7 @@ def level_set(
         if mid is None or b - a <= resolution or boxes >= max_boxes:
             if prec < MAX_PRECISION and boxes < max_boxes and mid is not None:
                 p_low, p_up = objective(mid, mid, prec)
-                if p_low <= level < p_up:  # the point value is undecided too: more bits
+                if p_low <= level < p_up < _INF:  # the point is undecided too: more bits
                     stack.append((a, b, 2 * prec))
                     continue
             labelled.append((a, b, "U"))

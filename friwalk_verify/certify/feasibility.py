@@ -24,8 +24,9 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.branch_and_bound import abs_max, level_set, maximise
+from friwalk_verify.certify.branch_and_bound import LevelSet, Maximum, abs_max, level_set, maximise
 from friwalk_verify.certify.interval import RealFunction, Unsupported
+from friwalk_verify.certify.sides import Side, sides_of
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Outcome, Status
 
@@ -91,6 +92,78 @@ class FeasibilityCertificate:
     kappa_max: float
 
 
+class TurnDemand:
+    """The worst turn demand ``max_i |u_i|`` compiled side by side (:mod:`.sides`).
+
+    ``l = 0`` itself is evaluated on the original expression; where it is undefined there (an
+    unbounded slope, e.g. ``acos(1 - |l|)``), the bound covers ``l != 0`` and the one-sided
+    limits.
+    """
+
+    def __init__(self, exprs: list[Any]) -> None:
+        from friwalk_verify.approach_function import l_symbol
+
+        l = l_symbol()
+        self.exprs = exprs
+        self.origin = abs_max([RealFunction.build(u, l, mean_value=False) for u in exprs])
+        self.side_objectives: dict[int, Any] = {}
+        self._l = l
+
+    def objective(self, side: Side) -> Any:
+        if side.sign not in self.side_objectives:
+            fns = [RealFunction.build(side.expression(u, self._l), side.t) for u in self.exprs]
+            self.side_objectives[side.sign] = abs_max(fns)
+        return self.side_objectives[side.sign]
+
+    def maximum(self, lo: float, hi: float, *, scale: float = 1.0, tol: float = 1e-9) -> Maximum:
+        """Certified ``max |u|`` over ``[scale*lo, scale*hi]``, reported for ``l`` in ``[lo, hi]``
+        (``scale`` is the gain ``k`` of the family ``delta(k l)``, whose demand is ``k u(k l)``).
+        """
+        parts: list[tuple[Maximum, Side | None]] = []
+        for side in sides_of(lo, hi):
+            best = maximise(
+                self.objective(side), scale * side.t_lo, scale * side.t_hi, tol=tol / scale
+            )
+            parts.append((best, side))
+        if lo <= 0.0 <= hi:
+            low, up = self.origin(0.0, 0.0, 53)
+            if math.isfinite(up):
+                parts.append(
+                    (Maximum(upper=up, lower=low, argmax=0.0, converged=True, boxes=1), None)
+                )
+        upper = max(p.upper for p, _ in parts)
+        best, where = max(parts, key=lambda item: item[0].lower)
+        arg = (best.argmax if where is None else where.to_l(best.argmax) / scale) + 0.0  # no -0
+        return Maximum(
+            upper=math.nextafter(upper * scale, math.inf) if scale != 1.0 else upper,
+            lower=math.nextafter(best.lower * scale, -math.inf) if scale != 1.0 else best.lower,
+            argmax=arg,
+            converged=all(p.converged for p, _ in parts),
+            boxes=sum(p.boxes for p, _ in parts),
+        )
+
+    def infeasible(self, lo: float, hi: float) -> LevelSet:
+        """Maximal sub-intervals of ``[lo, hi]`` where ``|u| > 1``."""
+        pieces: list[tuple[float, float]] = []
+        tolerance, decided, boxes = 0.0, True, 0
+        for side in sides_of(lo, hi):
+            levels = level_set(
+                self.objective(side), side.t_lo, side.t_hi, level=1.0, resolution=RESOLUTION
+            )
+            pieces += [side.l_interval(a, b) for a, b in levels.intervals]
+            tolerance = max(tolerance, levels.tolerance)
+            decided = decided and levels.decided
+            boxes += levels.boxes
+        pieces.sort()
+        merged: list[tuple[float, float]] = []
+        for a, b in pieces:
+            if merged and a <= merged[-1][1]:
+                merged[-1] = (merged[-1][0], max(b, merged[-1][1]))
+            else:
+                merged.append((a, b))
+        return LevelSet(intervals=tuple(merged), tolerance=tolerance, decided=decided, boxes=boxes)
+
+
 def certify_feasibility(
     delta_expr: Any, domain: tuple[float, float], *, kappa_max: float = 0.0
 ) -> FeasibilityCertificate:
@@ -101,8 +174,6 @@ def certify_feasibility(
     InvalidArgument
         If ``kappa_max * max|l| >= 1`` on the domain (the path frame is singular there).
     """
-    from friwalk_verify.approach_function import l_symbol
-
     lo, hi = domain
     if kappa_max < 0 or not math.isfinite(kappa_max):
         raise InvalidArgument("curvature", kappa_max, "a finite non-negative curvature bound")
@@ -112,9 +183,10 @@ def certify_feasibility(
             kappa_max,
             f"a normalised curvature with kappa*max|l| < 1 on the domain [{lo:g}, {hi:g}]",
         )
-    l = l_symbol()
     try:
-        fns = [RealFunction.build(u, l) for u in turn_demand_functions(delta_expr, kappa_max)]
+        demand = TurnDemand(turn_demand_functions(delta_expr, kappa_max))
+        best = demand.maximum(lo, hi)
+        levels = demand.infeasible(lo, hi)
     except Unsupported as exc:
         none = Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=str(exc))
         return FeasibilityCertificate(
@@ -127,9 +199,6 @@ def certify_feasibility(
             intervals_decided=False,
             kappa_max=kappa_max,
         )
-    objective = abs_max(fns)
-    best = maximise(objective, lo, hi, tol=1e-9)
-    levels = level_set(objective, lo, hi, level=1.0, resolution=RESOLUTION)
     if best.upper <= 1.0:
         status, counter = Status.PROVED, None
         detail = f"max |u_eq| <= {best.upper:.9g} <= 1 on the whole domain"
@@ -139,9 +208,15 @@ def certify_feasibility(
         detail = f"|u_eq| = {best.lower:.9g} > 1 at l = {best.argmax:.9g}"
     else:
         status, counter = Status.INCONCLUSIVE, None
-        detail = "the maximum is within the certification tolerance of 1"
+        detail = (
+            "the maximum is within the certification tolerance of 1"
+            if math.isfinite(best.upper)
+            else "no finite enclosure of u_eq somewhere on the domain"
+        )
     if not best.converged:
         detail += f"; branch and bound stopped after {best.boxes} boxes (bound not tight)"
+    if not levels.decided:
+        detail += "; some crossings of |u_eq| = 1 were not resolved"
     outcome = Outcome(
         status=status,
         method=METHOD,
@@ -181,19 +256,37 @@ class GainCertificate:
     k_infeasible: float
 
 
-def _classify(delta_expr: Any, k: float, domain: tuple[float, float], kappa_max: float) -> int:
-    """``+1`` certified feasible at gain ``k``, ``-1`` certified infeasible, ``0`` undecided."""
+def _worst_demand(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> Any:
+    """``k -> Maximum`` of the worst turn demand of ``delta(k l)`` on the domain.
+
+    On a straight path the demand of ``delta(k l)`` is ``k u(k l)``: one compiled ``u`` serves
+    every ``k``.  With a curvature term the scaled expression is rebuilt for each ``k``.
+    """
     from friwalk_verify.approach_function import l_symbol
 
+    lo, hi = domain
+    if kappa_max == 0.0:
+        demand = TurnDemand(turn_demand_functions(delta_expr))
+        return lambda k: demand.maximum(lo, hi, scale=k, tol=1e-10)
     l = l_symbol()
-    scaled = delta_expr.subs(l, _exact(k) * l)
-    fns = [RealFunction.build(u, l) for u in turn_demand_functions(scaled, kappa_max)]
-    best = maximise(abs_max(fns), domain[0], domain[1], tol=1e-10)
-    if best.upper <= 1.0:
-        return 1
-    if best.lower > 1.0:
-        return -1
-    return 0
+    gain = sympy.Symbol("k", positive=True)
+    family = turn_demand_functions(delta_expr.subs(l, gain * l), kappa_max)  # derived once
+
+    def worst_curved(k: float) -> Maximum:
+        exprs = [u.subs(gain, _exact(k)) for u in family]
+        return TurnDemand(exprs).maximum(lo, hi, tol=1e-10)
+
+    return worst_curved
+
+
+def _inconclusive_gain(
+    detail: str, low: float = math.nan, high: float = math.nan
+) -> GainCertificate:
+    return GainCertificate(
+        outcome=Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=detail),
+        k_feasible=low,
+        k_infeasible=high,
+    )
 
 
 def largest_feasible_gain(
@@ -204,76 +297,60 @@ def largest_feasible_gain(
     rtol: float = 1e-7,
     k_max: float = 1e6,
 ) -> GainCertificate:
-    """Bisect on ``k > 0`` for the largest gain with :math:`\\max|u_{eq}| \\le 1` for δ(k l̃).
+    """Bracket the largest gain with :math:`\\max|u_{eq}| \\le 1` for the family δ(k l̃).
 
     On a straight path :math:`u_{eq}^{(k)}(\\tilde l) = k\\,u_{eq}^{(1)}(k\\tilde l)`, so for a
-    domain containing 0 the worst turn demand :math:`k\\max_{kD}|u^{(1)}_{eq}|` is
-    non-decreasing in ``k`` and the feasible gains form an interval ``(0, k*]``: bisection
-    brackets ``k*`` between a certified feasible and a certified infeasible gain.
+    domain containing 0 the worst demand :math:`g(k) = k\\max_{kD}|u^{(1)}_{eq}|` is
+    non-decreasing in ``k`` and the feasible gains form an interval ``(0, k*]``.  The fixed
+    point :math:`k = 1/\\max_{kD}|u^{(1)}_{eq}|` gives an estimate; certified evaluations on
+    either side of it, then bisection, bracket ``k*`` between a certified feasible and a
+    certified infeasible gain.
     """
     try:
-        first = _classify(delta_expr, 1.0, domain, kappa_max)
+        worst = _worst_demand(delta_expr, domain, kappa_max)
+
+        def classify(k: float) -> int:
+            best = worst(k)
+            return 1 if best.upper <= 1.0 else (-1 if best.lower > 1.0 else 0)
+
+        k, g = 1.0, worst(1.0).lower
+        previous: tuple[float, float] | None = None
+        for _ in range(10):  # secant on g(k) = 1, started by the fixed point k / g(k)
+            if not (math.isfinite(g) and g > 0):
+                return _inconclusive_gain(f"no finite positive turn demand at k = {k:g}")
+            if abs(g - 1.0) <= 1e-9:
+                break
+            k_next = k / g
+            if previous is not None and previous[1] != g:
+                k_prev, g_prev = previous
+                secant = k - (g - 1.0) * (k - k_prev) / (g - g_prev)
+                k_next = secant if secant > 0 else k_next
+            k_next = min(max(k_next, 1.0 / k_max), k_max)
+            previous, k = (k, g), k_next
+            g = worst(k).lower
+        low, high = math.nan, math.nan
+        step = 1e-7
+        while math.isnan(low) or math.isnan(high):
+            if step > 1.0:
+                return _inconclusive_gain("could not bracket the largest feasible gain", low, high)
+            below, above = k * (1 - step), k * (1 + step)
+            if math.isnan(low) and classify(below) == 1:
+                low = below
+            if math.isnan(high) and classify(above) == -1:
+                high = above
+            step *= 8
     except Unsupported as exc:
-        return GainCertificate(
-            outcome=Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=str(exc)),
-            k_feasible=math.nan,
-            k_infeasible=math.nan,
-        )
-    low, high = (1.0, math.nan) if first == 1 else (math.nan, 1.0)
-    if first == 0:
-        return GainCertificate(
-            outcome=Outcome(
-                status=Status.INCONCLUSIVE,
-                method=METHOD,
-                detail="max |u_eq| at k = 1 is within the certification tolerance of 1",
-            ),
-            k_feasible=math.nan,
-            k_infeasible=math.nan,
-        )
-    k = 1.0
-    while math.isnan(high) and k < k_max:  # grow until infeasible
-        k *= 2.0
-        c = _classify(delta_expr, k, domain, kappa_max)
-        if c == 1:
-            low = k
-        elif c == -1:
-            high = k
-        else:
-            high = k
-            break
-    while math.isnan(low) and k > 1.0 / k_max:  # shrink until feasible
-        k /= 2.0
-        c = _classify(delta_expr, k, domain, kappa_max)
-        if c == 1:
-            low = k
-        else:
-            high = k
-    if math.isnan(low) or math.isnan(high):
-        return GainCertificate(
-            outcome=Outcome(
-                status=Status.INCONCLUSIVE,
-                method=METHOD,
-                detail=f"no {'infeasible' if math.isnan(high) else 'feasible'} gain found in "
-                f"[{1 / k_max:g}, {k_max:g}]",
-            ),
-            k_feasible=low,
-            k_infeasible=high,
-        )
-    undecided = 0
+        return _inconclusive_gain(str(exc))
     while high - low > rtol * low:
         mid = 0.5 * (low + high)
-        c = _classify(delta_expr, mid, domain, kappa_max)
-        if c == 1:
-            low = mid
-        elif c == -1:
-            high = mid
-        else:  # within tolerance of 1: stop, the bracket is as good as the certificates
-            undecided += 1
+        c = classify(mid)
+        if c == 0:  # within tolerance of 1: the bracket is as good as the certificates
             break
+        low, high = (mid, high) if c == 1 else (low, mid)
     return GainCertificate(
         outcome=Outcome(
             status=Status.PROVED,
-            method=METHOD + ", bisection on k",
+            method=METHOD + ", fixed-point estimate and bisection on k",
             margin=high - low,
             detail=f"k = {low:.9g} is certified feasible and k = {high:.9g} infeasible on "
             f"[{domain[0]:g}, {domain[1]:g}]; feasible gains form an interval when the domain "

@@ -21,6 +21,7 @@ proves that ``delta`` is non-decreasing.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import sympy
@@ -28,10 +29,9 @@ from flint import arb
 
 from friwalk_verify.certify.branch_and_bound import (
     abs_max,
-    certify_sign,
     maximise,
-    signed,
 )
+from friwalk_verify.certify.claims import strict_sign_claim, weak_sign_claim
 from friwalk_verify.certify.interval import (
     Interval,
     RealFunction,
@@ -39,7 +39,7 @@ from friwalk_verify.certify.interval import (
     box,
     compile_enclosure,
 )
-from friwalk_verify.certify.origin import sign_near_origin
+from friwalk_verify.certify.sides import Side, sides_of
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["HYPOTHESES", "PRINTED_HYPOTHESES", "check_hypotheses"]
@@ -97,10 +97,19 @@ def _jump_refutation(expr: Any, l: Any, node: Any, a: float, b: float) -> dict |
     }
 
 
-def check_continuous(
-    expr: Any, l: Any, lo: float, hi: float, *, max_boxes: int = 20_000
+def _continuous_on(
+    expr: Any,
+    l: Any,
+    lo: float,
+    hi: float,
+    *,
+    to_l: Callable[[float], float] = float,
+    max_boxes: int = 20_000,
 ) -> Outcome:
-    """Continuity on ``[lo, hi]``: every subexpression defined, every jump node switched off."""
+    """Continuity on ``[lo, hi]``: every subexpression defined, every jump node switched off.
+
+    ``to_l`` maps the variable of ``expr`` to ``l`` in the reported counterexamples.
+    """
     try:
         whole = compile_enclosure(expr, l)
         jumps = [n for n in sympy.preorder_traversal(expr) if isinstance(n, _JUMPS)]
@@ -133,11 +142,22 @@ def check_continuous(
                 expr, l, node, a - w, b + w
             )
             if jump is not None:
+                jump = {
+                    **jump,
+                    "l": to_l(jump["l"]),
+                    "jump_within": sorted(to_l(v) for v in jump["jump_within"]),
+                }
+                if to_l(1.0) < 0:  # on the side l < 0 the limits swap
+                    jump["left_limit"], jump["right_limit"] = (
+                        jump["right_limit"],
+                        jump["left_limit"],
+                    )
                 return Outcome(
                     status=Status.REFUTED,
                     method=METHOD + " (disjoint one-sided branches)",
                     counterexample=jump,
-                    detail=f"delta jumps where {sympy.sstr(node)} switches, near l = {mid:.9g}",
+                    detail=f"delta jumps where {sympy.sstr(node)} switches, near l = "
+                    f"{to_l(mid):.9g}",
                 )
         exact = sympy.Rational(*mid.as_integer_ratio())
         at = expr.subs(l, exact)
@@ -145,13 +165,13 @@ def check_continuous(
             return Outcome(
                 status=Status.REFUTED,
                 method="symbolic (sympy) evaluation",
-                counterexample={"l": mid, "value": sympy.sstr(at)},
-                detail=f"delta is not defined (as a real number) at l = {mid:.17g}",
+                counterexample={"l": to_l(mid), "value": sympy.sstr(at)},
+                detail=f"delta is not defined (as a real number) at l = {to_l(mid):.17g}",
             )
         what = (
             f"{sympy.sstr(switching[0])} switches" if switching else "the enclosure is not finite"
         )
-        return _inconclusive(f"near l = {mid:.9g} {what}; continuity there is not decided")
+        return _inconclusive(f"near l = {to_l(mid):.9g} {what}; continuity there is not decided")
     return Outcome(
         status=Status.PROVED,
         method=METHOD,
@@ -161,130 +181,128 @@ def check_continuous(
     )
 
 
-def check_bounded(fn: RealFunction, lo: float, hi: float) -> Outcome:
-    """``|delta| < pi`` on ``[lo, hi]``."""
-    best = maximise(abs_max([fn]), lo, hi, tol=1e-9)
-    if best.upper < math.pi:  # math.pi < pi, so this is a strict certificate
-        return Outcome(
-            status=Status.PROVED,
-            method=METHOD,
-            margin=math.pi - best.upper,
-            detail=f"max |delta| <= {best.upper:.9g} < pi",
-        )
-    if best.lower >= math.nextafter(math.pi, math.inf):
+def _origin_junction(expr: Any, l: Any, sides: list[Side]) -> Outcome | None:
+    """``delta(0)`` equals both one-sided limits (``None``), or a refutation / why not."""
+    at_zero = expr.subs(l, 0)
+    if at_zero.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo) or at_zero.is_real is False:
         return Outcome(
             status=Status.REFUTED,
-            method=METHOD,
-            margin=math.pi - best.lower,
-            counterexample={"l": best.argmax, "abs_delta": best.lower},
-            detail=f"|delta({best.argmax:.9g})| >= {best.lower:.9g} >= pi",
+            method="symbolic (sympy) evaluation",
+            counterexample={"l": 0.0, "value": sympy.sstr(at_zero)},
+            detail="delta is not defined (as a real number) at l = 0",
         )
-    return _inconclusive(f"max |delta| is within the tolerance of pi ({best.upper:.12g})")
+    value = compile_enclosure(expr, l)(0.0)
+    limits = {
+        side.sign: compile_enclosure(side.expression(expr, l), side.t)(0.0)
+        for side in sides
+        if side.touches_origin
+    }
+    for limit in limits.values():
+        if value.is_finite() and limit.is_finite() and not value.overlaps(limit):
+            left, right = limits.get(-1, value), limits.get(1, value)
+            return Outcome(
+                status=Status.REFUTED,
+                method=METHOD + " (one-sided limits at the origin)",
+                counterexample={
+                    "l": 0.0,
+                    "left_limit": float(left.mid()),
+                    "right_limit": float(right.mid()),
+                    "value": float(value.mid()),
+                },
+                detail="delta jumps at l = 0: a one-sided limit differs from delta(0)",
+            )
+    for sign, limit in limits.items():
+        exact = value.is_finite() and value.lo == value.hi
+        same = exact and limit.is_finite() and limit.lo == limit.hi and limit.lo == value.lo
+        if not same:
+            side = next(s for s in sides if s.sign == sign)
+            gap = sympy.simplify(at_zero - side.expression(expr, l).subs(side.t, 0))
+            if gap != 0:
+                return _inconclusive(
+                    "could not show that delta(0) equals its one-sided limit "
+                    f"({'right' if sign > 0 else 'left'})"
+                )
+    return None
 
 
-def _sign_claim(
-    fn: RealFunction, lo: float, hi: float, scale: int, strict: bool, name: str, label: str
-) -> Outcome:
-    """Prove ``scale * f <= 0`` (or ``< 0``) on ``[lo, hi]``."""
-    cert = certify_sign(signed(fn, scale), lo, hi, strict=strict)
-    if cert.status == "proved":
-        return Outcome(
-            status=Status.PROVED,
-            method=METHOD,
-            margin=-cert.bound,
-            detail=f"{label} certified on [{lo:g}, {hi:g}] with {cert.boxes} boxes",
-        )
-    if cert.status == "refuted":
-        x = cert.counterexample
-        value = fn.point(x)  # type: ignore[arg-type]
-        return Outcome(
-            status=Status.REFUTED,
-            method=METHOD,
-            counterexample={"l": x, name: float(value.mid())},
-            detail=f"{label} fails at l = {x:.9g} ({name} = {float(value.mid()):.9g})",
-        )
-    where = ", ".join(f"[{a:.6g}, {b:.6g}]" for a, b in cert.undecided[:3])
-    return _inconclusive(f"{label}: undecided near {where}")
+def check_continuous(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
+    """Continuity on ``[lo, hi]``: each side of the origin, and the junction at ``l = 0``.
 
-
-def check_monotone(slope: RealFunction | None, lo: float, hi: float, printed: bool) -> Outcome:
-    """``delta' >= 0`` (corrected) or ``-sign(l) delta' >= 0`` (printed), on ``[lo, hi]``."""
-    if slope is None:
-        return _inconclusive("the derivative of delta could not be enclosed")
-    if not printed:
-        return _sign_claim(slope, lo, hi, -1, False, "slope", "delta' >= 0")
-    parts = []
-    if hi > 0:
-        parts.append(
-            _sign_claim(slope, max(lo, 0.0), hi, +1, False, "slope", "delta' <= 0 (l > 0)")
-        )
-    if lo < 0:
-        parts.append(
-            _sign_claim(slope, lo, min(hi, 0.0), -1, False, "slope", "delta' >= 0 (l < 0)")
-        )
-    for outcome in parts:
-        if outcome.status is Status.REFUTED:
-            assert outcome.counterexample is not None
-            if outcome.counterexample["l"] == 0.0:  # the claim says nothing at l = 0
-                return _inconclusive("the only violation found is at l = 0")
-            return outcome
-    for outcome in parts:
-        if outcome.status is not Status.PROVED:
-            return outcome
+    On each side the side expression (:mod:`.sides`) has a finite enclosure on a cover and no
+    jump node switches; at the origin ``delta(0)`` equals both one-sided limits.
+    """
+    sides = sides_of(lo, hi)
+    boxes = []
+    for side in sides:
+        g = side.expression(expr, l)
+        part = _continuous_on(g, side.t, side.t_lo, side.t_hi, to_l=side.to_l)
+        if part.status is not Status.PROVED:
+            return part
+        boxes.append(part.detail.split(" by ")[1].split(" boxes")[0])
+    if lo <= 0.0 <= hi:
+        junction = _origin_junction(expr, l, sides)
+        if junction is not None:
+            return junction
     return Outcome(
         status=Status.PROVED,
         method=METHOD,
-        detail="; ".join(p.detail for p in parts),
-        margin=min((p.margin for p in parts if p.margin is not None), default=None),
+        detail=f"on each side of the origin every subexpression has a finite enclosure on a "
+        f"cover of the side ({' + '.join(boxes)} boxes) with no sign/Heaviside switch, every "
+        "admitted function is continuous on its domain"
+        + (", and delta(0) equals both one-sided limits" if lo <= 0.0 <= hi else ""),
     )
 
 
-def check_sign(expr: Any, fn: RealFunction, l: Any, lo: float, hi: float) -> Outcome:
-    """``l delta(l) > 0`` for ``l != 0`` in ``[lo, hi]``; at the origin by Taylor's theorem."""
-    parts: list[Outcome] = []
-    for side in (-1, 1):
-        a, b = (lo, min(hi, 0.0)) if side < 0 else (max(lo, 0.0), hi)
-        if a >= b:
-            continue
-        touches_origin = (side < 0 and b == 0.0) or (side > 0 and a == 0.0)
-        if touches_origin:
-            near = sign_near_origin(expr, l, side=side, r_max=min(0.5, b - a))
-            if near.decided and near.sign != side:
-                x = side * near.radius
-                return Outcome(
-                    status=Status.REFUTED,
-                    method=METHOD + "; Taylor expansion at the origin",
-                    counterexample={"l": x, "delta": float(fn.point(x).mid())},
-                    detail=f"l*delta(l) <= 0 next to the origin ({near.detail})",
-                )
-            if not near.decided:
-                for eps in (1e-3, 1e-6, 1e-9):  # look for a plain counterexample first
-                    value = fn.point(side * eps)
-                    if value.is_finite() and (value * side <= 0):
-                        return Outcome(
-                            status=Status.REFUTED,
-                            method=METHOD,
-                            counterexample={"l": side * eps, "delta": float(value.mid())},
-                            detail=f"l*delta(l) <= 0 at l = {side * eps:g}",
-                        )
-                return _inconclusive(f"near the origin: {near.detail}")
-            a, b = (a, -near.radius) if side < 0 else (near.radius, b)
-            if a >= b:
-                parts.append(Outcome(status=Status.PROVED, method=METHOD, detail=near.detail))
-                continue
-        label = "delta < 0 (l < 0)" if side < 0 else "delta > 0 (l > 0)"
-        part = _sign_claim(fn, a, b, -side, True, "delta", label)
-        if part.status is Status.REFUTED:
-            return part
-        parts.append(part)
+def check_bounded(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
+    """``|delta| < pi`` on ``[lo, hi]`` (side by side, and at ``l = 0``)."""
+    upper, lower, arg = -math.inf, -math.inf, 0.0
+    for side in sides_of(lo, hi):
+        fn = RealFunction.build(side.expression(expr, l), side.t)
+        best = maximise(abs_max([fn]), side.t_lo, side.t_hi, tol=1e-9)
+        upper = max(upper, best.upper)
+        if best.lower > lower:
+            lower, arg = best.lower, side.to_l(best.argmax)
+    if lo <= 0.0 <= hi:
+        at_zero = abs_max([RealFunction.build(expr, l, mean_value=False)])(0.0, 0.0, 53)
+        upper = max(upper, at_zero[1])
+    if upper < math.pi:  # math.pi < pi, so this is a strict certificate
+        return Outcome(
+            status=Status.PROVED,
+            method=METHOD,
+            margin=math.pi - upper,
+            detail=f"max |delta| <= {upper:.9g} < pi",
+        )
+    if lower >= math.nextafter(math.pi, math.inf):
+        return Outcome(
+            status=Status.REFUTED,
+            method=METHOD,
+            margin=math.pi - lower,
+            counterexample={"l": arg, "abs_delta": lower},
+            detail=f"|delta({arg:.9g})| >= {lower:.9g} >= pi",
+        )
+    # The maximum is within the tolerance of pi: prove delta - pi < 0 and -delta - pi < 0
+    # directly, where sign certificates raise the precision as needed.
+    parts = [
+        strict_sign_claim(sgn * expr - sympy.pi, l, lo, hi, target=lambda s: -1, what=what)
+        for sgn, what in ((1, "delta < pi"), (-1, "delta > -pi"))
+    ]
     for part in parts:
-        if part.status is not Status.PROVED:
-            return part
-    return Outcome(
-        status=Status.PROVED,
-        method=METHOD + "; Taylor expansion at the origin",
-        detail="; ".join(p.detail for p in parts),
-    )
+        if part.status is Status.REFUTED:
+            assert part.counterexample is not None
+            return Outcome(
+                status=Status.REFUTED,
+                method=part.method,
+                counterexample=part.counterexample,
+                detail=f"|delta| >= pi: {part.detail}",
+            )
+    if all(p.status is Status.PROVED for p in parts):
+        return Outcome(
+            status=Status.PROVED,
+            method=parts[0].method,
+            detail=f"max |delta| is within 1e-9 of pi (bound {upper:.12g}); "
+            + "; ".join(p.detail for p in parts),
+        )
+    return _inconclusive(f"max |delta| is within the tolerance of pi (bound {upper:.12g})")
 
 
 def check_hypotheses(expr: Any, domain: tuple[float, float]) -> dict[str, Outcome]:
@@ -296,16 +314,17 @@ def check_hypotheses(expr: Any, domain: tuple[float, float]) -> dict[str, Outcom
     lo, hi = domain
     out: dict[str, Outcome] = {"continuous": check_continuous(expr, l, lo, hi)}
     try:
-        fn = RealFunction.build(expr, l)
+        out["bounded"] = check_bounded(expr, l, lo, hi)
     except Unsupported as exc:
-        none = _inconclusive(str(exc))
-        return {name: out.get(name, none) for name in HYPOTHESES + ("printed_monotone",)}
-    try:
-        slope: RealFunction | None = RealFunction.build(sympy.diff(expr, l), l)
-    except Unsupported:
-        slope = None
-    out["bounded"] = check_bounded(fn, lo, hi)
-    out["monotone"] = check_monotone(slope, lo, hi, printed=False)
-    out["printed_monotone"] = check_monotone(slope, lo, hi, printed=True)
-    out["sign"] = check_sign(expr, fn, l, lo, hi)
+        out["bounded"] = _inconclusive(str(exc))
+    slope = sympy.diff(expr, l)
+    out["monotone"] = weak_sign_claim(
+        slope, l, lo, hi, target=lambda s: 1, what="delta' >= 0", value_name="slope"
+    )
+    out["printed_monotone"] = weak_sign_claim(
+        slope, l, lo, hi, target=lambda s: -s, what="-sign(l) delta' >= 0", value_name="slope"
+    )
+    out["sign"] = strict_sign_claim(
+        expr, l, lo, hi, target=lambda s: s, what="l delta(l) > 0", value_name="delta"
+    )
     return out

@@ -18,14 +18,13 @@ branch and bound on interval enclosures (:mod:`.branch_and_bound`).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
-from friwalk_verify.certify.branch_and_bound import certify_sign, signed
-from friwalk_verify.certify.interval import RealFunction, Unsupported
-from friwalk_verify.certify.origin import sign_near_origin
+from friwalk_verify.certify.claims import strict_sign_claim
 from friwalk_verify.outcomes import Outcome, Status
 
-__all__ = ["certify_negative", "lyapunov_outcomes"]
+__all__ = ["certify_negative", "implied_by_hypotheses", "lyapunov_outcomes"]
 
 METHOD = (
     "interval arithmetic (python-flint arb), branch and bound; Taylor expansion with "
@@ -35,76 +34,49 @@ METHOD = (
 
 def certify_negative(expr: Any, var: Any, lo: float, hi: float, *, what: str) -> Outcome:
     """Prove ``expr < 0`` for every ``var`` in ``[lo, hi]`` other than 0, or refute it."""
-    try:
-        fn = RealFunction.build(expr, var)
-    except Unsupported as exc:
-        return Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=f"{what}: {exc}")
-    pieces: list[tuple[float, float]] = []
-    notes: list[str] = []
-    if lo < 0.0 < hi or lo == 0.0 or hi == 0.0:
-        for side in (-1, 1):
-            if (side < 0 and lo >= 0.0) or (side > 0 and hi <= 0.0):
-                continue
-            extent = -lo if side < 0 else hi
-            near = sign_near_origin(expr, var, side=side, r_max=min(0.5, extent))
-            if not near.decided:
-                return Outcome(
-                    status=Status.INCONCLUSIVE,
-                    method=METHOD,
-                    detail=f"{what}: near the origin ({'-' if side < 0 else '+'} side) "
-                    f"{near.detail}",
-                )
-            if near.sign > 0:
-                x = near.radius * side
-                value = fn.point(x)
-                return Outcome(
-                    status=Status.REFUTED,
-                    method=METHOD,
-                    counterexample={"point": x, "value": float(value.mid())},
-                    detail=f"{what}: positive next to the origin ({near.detail})",
-                )
-            notes.append(
-                f"{'-' if side < 0 else '+'} side: radius {near.radius:g}, order {near.order}"
-            )
-            r = near.radius
-            if side < 0 and lo < -r:
-                pieces.append((lo, -r))
-            if side > 0 and hi > r:
-                pieces.append((r, hi))
-    else:
-        pieces.append((lo, hi))
-    bound = -math.inf
-    boxes = 0
-    for a, b in pieces:
-        cert = certify_sign(signed(fn), a, b, strict=True)
-        boxes += cert.boxes
-        if cert.status == "refuted":
-            return Outcome(
-                status=Status.REFUTED,
-                method=METHOD,
-                counterexample={"point": cert.counterexample, "value": cert.value[0]},  # type: ignore[index]
-                detail=f"{what}: not negative at the counterexample",
-            )
-        if cert.status == "inconclusive":
-            where = ", ".join(f"[{u:.6g}, {v:.6g}]" for u, v in cert.undecided[:3])
-            return Outcome(
-                status=Status.INCONCLUSIVE,
-                method=METHOD,
-                detail=f"{what}: undecided boxes {where}",
-            )
-        bound = max(bound, cert.bound)
-    origin = ("; origin ball: " + "; ".join(notes)) if notes else ""
+    out = strict_sign_claim(expr, var, lo, hi, target=lambda s: -1, what=what, value_name="value")
+    if out.counterexample is not None:  # report the variable's own name
+        cx = dict(out.counterexample)
+        cx["point"] = cx.pop("l")
+        return Outcome(
+            status=out.status,
+            method=out.method,
+            margin=out.margin,
+            counterexample=cx,
+            detail=out.detail,
+        )
+    return out
+
+
+def implied_by_hypotheses(hypotheses: Mapping[str, Outcome]) -> Outcome | None:
+    """``dV/dtau < 0`` on the manifold from the proved hypotheses, or ``None``.
+
+    For ``l > 0``: ``sign`` and ``bounded`` give ``0 < delta < pi``, so ``sin(delta) > 0``;
+    ``monotone`` gives ``delta delta' >= 0``, so ``l + delta delta' > 0``; hence
+    ``-sin(delta)(l + delta delta') < 0``.  For ``l < 0`` every sign flips.  (Where ``delta'``
+    is one-sided, the argument holds for each one-sided value.)
+    """
+    needed = ("sign", "bounded", "monotone")
+    if not all(hypotheses[name].status is Status.PROVED for name in needed):
+        return None
     return Outcome(
         status=Status.PROVED,
-        method=METHOD,
-        margin=-bound if math.isfinite(bound) else None,
-        detail=f"{what}: certified on [{lo:g}, {hi:g}] minus the origin with {boxes} boxes"
-        f"{origin}; margin is -(largest certified upper bound outside the origin ball)",
+        method="implied by the proved hypotheses sign + bounded + monotone",
+        detail="for l > 0: 0 < delta < pi gives sin(delta) > 0 and delta' >= 0 gives "
+        "l + delta delta' > 0, so -sin(delta)(l + delta delta') < 0; for l < 0 all signs flip",
     )
 
 
-def lyapunov_outcomes(delta_expr: Any, domain: tuple[float, float]) -> dict[str, Outcome]:
-    """The three Lyapunov obligations: ``manifold``, ``sigma_R`` and ``sigma_L``."""
+def lyapunov_outcomes(
+    delta_expr: Any,
+    domain: tuple[float, float],
+    hypotheses: Mapping[str, Outcome] | None = None,
+) -> dict[str, Outcome]:
+    """The three Lyapunov obligations: ``manifold``, ``sigma_R`` and ``sigma_L``.
+
+    When the direct certificate on the manifold is inconclusive (an unbounded ``delta'`` at
+    the origin, say) and ``hypotheses`` are given, :func:`implied_by_hypotheses` is tried.
+    """
     from friwalk_verify.approach_function import l_symbol
     from friwalk_verify.derivations.lyapunov import (
         CONTROLLED_BRANCHES,
@@ -115,15 +87,32 @@ def lyapunov_outcomes(delta_expr: Any, domain: tuple[float, float]) -> dict[str,
     from friwalk_verify.expression import parse_expression
 
     l = l_symbol()
-    out = {
-        "manifold": certify_negative(
-            manifold_lyapunov_derivative(delta_expr),
-            l,
-            domain[0],
-            domain[1],
-            what="dV/dtau = -sin(delta)(l + delta delta') on theta = -delta(l)",
-        )
-    }
+    direct = certify_negative(
+        manifold_lyapunov_derivative(delta_expr),
+        l,
+        domain[0],
+        domain[1],
+        what="dV/dtau = -sin(delta)(l + delta delta') on theta = -delta(l)",
+    )
+    if direct.status is Status.INCONCLUSIVE and hypotheses is not None:
+        implied = implied_by_hypotheses(hypotheses)
+        if implied is not None:
+            direct = Outcome(
+                status=implied.status,
+                method=implied.method,
+                detail=f"{implied.detail} (the direct interval certificate was inconclusive: "
+                f"{direct.detail})",
+            )
+    if direct.status is Status.REFUTED and hypotheses is not None:
+        if implied_by_hypotheses(hypotheses) is not None:  # two routes disagree: a bug somewhere
+            direct = Outcome(
+                status=Status.INCONCLUSIVE,
+                method=direct.method,
+                detail="internal disagreement: the hypotheses sign, bounded and monotone are "
+                f"proved, which implies dV/dtau < 0, yet the interval route refutes it "
+                f"({direct.detail}); please report this",
+            )
+    out = {"manifold": direct}
     theta = theta_symbol()
     branches = controlled_branch_lyapunov_derivatives()
     for name, (_, _, (a_text, b_text)) in CONTROLLED_BRANCHES.items():

@@ -121,21 +121,21 @@ def sign_near_origin(
                 detail=f"{sympy.sstr(node)} switches at the origin, so Taylor's theorem "
                 "does not apply there",
             )
-    derivative = expr
+    derivative, previous = expr, None
     for order in range(MAX_ORDER + 1):
         zero = _is_exact_zero(derivative, var)
-        if zero is None:
+        if zero is None and order == 0:
             return OriginSign(
                 decided=False,
                 radius=0.0,
-                order=order,
+                order=0,
                 leading=0.0,
                 sign=0,
-                detail=f"could not decide whether the derivative of order {order} vanishes at 0",
+                detail="could not decide whether the function vanishes at 0",
             )
-        if not zero:
+        if not zero:  # non-zero, or not defined at 0 itself (an unbounded derivative)
             break
-        derivative = sympy.diff(derivative, var)
+        derivative, previous = sympy.diff(derivative, var), derivative
     else:
         return OriginSign(
             decided=False,
@@ -147,11 +147,12 @@ def sign_near_origin(
         )
     try:
         fn = compile_enclosure(derivative, var)
+        before = compile_enclosure(previous, var) if previous is not None else None
     except Unsupported as exc:
         return OriginSign(
             decided=False, radius=0.0, order=order, leading=0.0, sign=0, detail=str(exc)
         )
-    leading = float(fn(arb(0)).mid())
+    leading = float(fn(arb(0)).mid())  # NaN where g^(n) is unbounded at 0
     parity = 1 if side > 0 or order % 2 == 0 else -1
     r = r_max
     while r >= r_min:
@@ -159,10 +160,12 @@ def sign_near_origin(
         X = box(lo, hi)
         with working_precision(53):
             ball = fn(X)
+            previous_finite = before is None or before(X).is_finite()
         switching = expr.has(*PIECEWISE) and _switching(expr, var, X) is not None
-        # Order 1 is the mean-value theorem: g' may be unbounded at the origin itself, so a
-        # half-infinite enclosure [c, +inf] still fixes the sign; higher orders need finite ones.
-        usable = ball.defined if order == 1 else ball.is_finite()
+        # Taylor's theorem needs g^(n-1) continuous on the closed box (a finite enclosure) and
+        # g^(n) only inside it: a half-infinite enclosure [c, +inf] of g^(n), unbounded at the
+        # origin itself (sqrt-like growth), still fixes the sign.
+        usable = ball.defined and previous_finite
         if usable and not switching and (ball > 0 or ball < 0):
             sign = (1 if ball > 0 else -1) * parity
             how = (

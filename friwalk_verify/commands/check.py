@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+SHOWN = 6  # infeasible intervals printed in the table (all of them are in --json)
+
 HELP = "verify an approach function delta(l): theorem hypotheses, feasibility, Lyapunov"
 
 
@@ -82,9 +84,11 @@ def _human(data: dict) -> str:
         f"{_num(data['turn_demand_argmax'], '.6g')}"
     )
     if data["infeasible_intervals"]:
-        ivs = ", ".join(f"[{a:.6f}, {b:.6f}]" for a, b in data["infeasible_intervals"])
-        ivm = ", ".join(f"[{a:.4f}, {b:.4f}]" for a, b in data["infeasible_intervals_m"])
-        out.append(f"infeasible (|u_eq| > 1) on l in {ivs}  (= {ivm} m)")
+        shown, n = data["infeasible_intervals"][:SHOWN], len(data["infeasible_intervals"])
+        ivs = ", ".join(f"[{a:.6f}, {b:.6f}]" for a, b in shown)
+        ivm = ", ".join(f"[{a:.4f}, {b:.4f}]" for a, b in data["infeasible_intervals_m"][:SHOWN])
+        more = f" and {n - SHOWN} more (see --json)" if n > SHOWN else ""
+        out.append(f"infeasible (|u_eq| > 1) on l in {ivs}  (= {ivm} m){more}")
     gain = data.get("largest_feasible_gain")
     if gain and gain.get("status") == "proved":
         out.append(

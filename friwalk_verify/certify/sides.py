@@ -1,0 +1,68 @@
+r"""The two sides of the origin, handled separately.
+
+Approach functions are often piecewise at the origin (``sign(l)``, ``Abs(l)``), and the paper's
+obligations are about :math:`\tilde l \ne 0`.  On each side we substitute
+:math:`\tilde l = s\,t` with :math:`s = \pm 1` and a *positive* symbol :math:`t`: sympy then
+resolves ``sign(l)``, ``Abs(l)``, ``DiracDelta(l)`` and the like, and simplifies
+``sin(acos(x))`` against the ``1/sqrt(1 - x**2)`` of a derivative, so quantities such as
+:math:`u_{eq} = \delta'\sin\delta` that are :math:`0\cdot\infty` forms at the origin become
+finite expressions.  The side expression equals the original on :math:`t > 0`; at :math:`t = 0`
+it is the one-sided limit, so the point :math:`\tilde l = 0` itself is treated apart.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import sympy
+
+__all__ = ["Side", "sides_of"]
+
+
+@dataclass(frozen=True)
+class Side:
+    """One side of the origin within a domain.
+
+    Attributes
+    ----------
+    sign : int
+        ``+1`` for ``l >= 0``, ``-1`` for ``l <= 0``.
+    t_lo, t_hi : float
+        The side is ``l = sign * t`` for ``t`` in ``[t_lo, t_hi]`` (``t_lo >= 0``).
+    t : sympy.Symbol
+        The positive symbol substituted for ``sign * l``.
+    """
+
+    sign: int
+    t_lo: float
+    t_hi: float
+    t: Any
+
+    def expression(self, expr: Any, var: Any) -> Any:
+        """``expr`` with ``var = sign * t`` (differentiate in ``var`` *before* calling this)."""
+        return expr.subs(var, self.sign * self.t)
+
+    def to_l(self, t: float) -> float:
+        """The ``l`` of a ``t`` on this side."""
+        return self.sign * t
+
+    def l_interval(self, a: float, b: float) -> tuple[float, float]:
+        """The ``l`` interval of ``t`` in ``[a, b]``."""
+        return (a, b) if self.sign > 0 else (-b, -a)
+
+    @property
+    def touches_origin(self) -> bool:
+        """The side starts at ``l = 0``."""
+        return self.t_lo == 0.0
+
+
+def sides_of(lo: float, hi: float) -> list[Side]:
+    """The sides of the origin that meet ``[lo, hi]`` (``l <= 0`` first)."""
+    t = sympy.Symbol("t", positive=True)
+    out = []
+    if lo < 0.0:
+        out.append(Side(sign=-1, t_lo=max(-hi, 0.0), t_hi=-lo, t=t))
+    if hi > 0.0:
+        out.append(Side(sign=+1, t_lo=max(lo, 0.0), t_hi=hi, t=t))
+    return out
