@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-fast proofs proofs-check bench figures lint clean
+.PHONY: demo test test-fast proofs proofs-check bench figures ci-example lint clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -37,6 +37,10 @@ proofs-check: $(STAMP)
 ## bench: run the benchmarks (ratios against baselines measured in the same run)
 bench: $(STAMP)
 	$(PY) -m benchmarks
+
+## ci-example: the property checks of examples/friwalk.toml (also run by make test)
+ci-example: $(STAMP)
+	$(VENV)/bin/friwalk-verify ci --config examples/friwalk.toml
 
 figures: $(STAMP)
 	$(VENV)/bin/friwalk-verify figures --out figures

@@ -39,7 +39,7 @@ COMMANDS: dict[str, str] = {
 
 
 def _available() -> dict[str, object]:
-    modules = {}
+    modules: dict[str, object] = {}
     for name, module in COMMANDS.items():
         try:
             modules[name] = importlib.import_module(f"friwalk_verify.commands.{module}")

@@ -31,9 +31,11 @@ def _counts(props: tuple[PropertyResult, ...]) -> dict[str, str]:
             "skipped": str(skipped)}
 
 
-def _case(suite: ET.Element, p: PropertyResult) -> None:
-    case = ET.SubElement(suite, "testcase", {"classname": f"friwalk.{p.candidate}",
-                                             "name": p.name})
+def _case(suite: ET.Element, p: PropertyResult, source: str) -> None:
+    attrs = {"classname": f"friwalk.{p.candidate}", "name": p.name, "file": source}
+    if p.line is not None:
+        attrs["line"] = str(p.line)  # where the requirement is written in the project file
+    case = ET.SubElement(suite, "testcase", attrs)
     summary = f"measured {p.measured_text}, required {p.bound} ({p.status.value})"
     body = f"{summary}\nmethod: {p.method}\n{p.detail}".rstrip()
     if p.outcome == "failed":
@@ -66,7 +68,7 @@ def to_junit_xml(result: ProjectResult, *, suite_name: str = "friwalk-verify ci"
     ET.SubElement(ET.SubElement(suite, "properties"), "property",
                   {"name": "config", "value": result.source})
     for p in props:
-        _case(suite, p)
+        _case(suite, p, result.source)
     ET.indent(root)
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
 

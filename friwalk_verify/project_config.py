@@ -69,6 +69,7 @@ _LOWER: Final = ("turn_demand_margin", "converged_fraction")  # bound is a minim
 _SAMPLED: Final = ("converged_fraction", "switching_rate", "length_ratio")
 _PYPROJECT_TABLE: Final = ("tool", "friwalk-verify")
 _DEFAULT_SAMPLES: Final = 64
+_MAX_SAMPLES: Final = 100_000
 
 
 class ConfigError(InvalidArgument):
@@ -400,9 +401,11 @@ class _Checker:
             raise self.fail(path, value, f"a number <= {high:g}")
         return float(value)
 
-    def integer(self, path: tuple[Any, ...], value: Any, *, low: int) -> int:
-        if isinstance(value, bool) or not isinstance(value, int) or value < low:
-            raise self.fail(path, value, f"an integer >= {low}")
+    def integer(self, path: tuple[Any, ...], value: Any, *, low: int,
+                high: int = 2**63 - 1) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            raise self.fail(path, value, f"an integer in [{low}, {high}]" if high < 2**63 - 1
+                            else f"an integer >= {low}")
         return int(value)
 
     def interval(self, path: tuple[Any, ...], value: Any) -> tuple[float, float]:
@@ -442,15 +445,14 @@ class _Checker:
             if word not in value:
                 raise self.fail(path, dict(value), f"a table with the bound '{word}'")
         at = path + (word,) if isinstance(value, Mapping) else path
-        if name == "turn_demand_margin":
-            bound = self.number(at, spec[word], low=0.0, high=1.0)
-        elif name == "converged_fraction":
+        if name in _LOWER:  # a margin or a fraction, both in [0, 1]
             bound = self.number(at, spec[word], low=0.0, high=1.0)
         else:
             bound = self.number(at, spec[word], low=0.0, strict_low=True)
         if name not in _SAMPLED:
             return Requirement(name=name, bound=bound, line=line)
-        n = self.integer(path + ("samples",), spec.get("samples", samples), low=1)
+        n = self.integer(path + ("samples",), spec.get("samples", samples), low=1,
+                         high=_MAX_SAMPLES)
         s = self.integer(path + ("seed",), spec.get("seed", seed), low=0)
         rate = None
         if name == "switching_rate":
@@ -469,7 +471,8 @@ class _Checker:
                                          "require"))
         for key in ("name", "delta", "require"):
             if key not in table:
-                raise self.fail(path, f"<candidate {index + 1}>", f"a candidate with '{key}'")
+                raise self.fail(path, table.get("name", f"<candidate {index}>"),
+                                f"a [[candidate]] table with '{key}'")
         name = table["name"]
         if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9_.+-]+", name):
             raise self.fail(path + ("name",), name, "a name of letters, digits and _ . + -")
@@ -505,7 +508,8 @@ class _Checker:
     def project(self, data: Any) -> ProjectConfig:
         table = self.table((), data, ("seed", "samples", "walker", "candidate"))
         seed = self.integer(("seed",), table.get("seed", 0), low=0)
-        samples = self.integer(("samples",), table.get("samples", _DEFAULT_SAMPLES), low=1)
+        samples = self.integer(("samples",), table.get("samples", _DEFAULT_SAMPLES), low=1,
+                               high=_MAX_SAMPLES)
         params = self.walker(table.get("walker", {}))
         raw = table.get("candidate")
         if not isinstance(raw, list) or not raw:

@@ -207,19 +207,27 @@ class _Context:
     params: WalkerParameters
     seed: int
     _report: Any = field(default=None)
+    _failure: BaseException | None = field(default=None)
 
     def report(self) -> Any:
+        """The candidate's ``VerificationReport`` (a failure is cached and raised again)."""
+        if self._failure is not None:
+            raise self._failure
         if self._report is None:
-            verification = _module("friwalk_verify.verification")
-            self._report = verification.verify(
-                self.candidate.delta,
-                domain=self.candidate.domain,
-                curvature=self.candidate.curvature,
-                params=self.params,
-                simulation=False,
-                seed=self.seed,
-                gain=False,
-            )
+            try:
+                verification = _module("friwalk_verify.verification")
+                self._report = verification.verify(
+                    self.candidate.delta,
+                    domain=self.candidate.domain,
+                    curvature=self.candidate.curvature,
+                    params=self.params,
+                    simulation=False,
+                    seed=self.seed,
+                    gain=False,
+                )
+            except Exception as exc:
+                self._failure = exc
+                raise
         return self._report
 
 

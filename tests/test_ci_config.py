@@ -105,6 +105,8 @@ def test_requirement_lines_point_at_their_keys() -> None:
         ("samples = 10", "samples = 0", "samples = 0",
          "candidate[0].require.converged_fraction.samples"),
         ("seed = 3", "seed = -3", "seed = -3", "candidate[0].require.converged_fraction.seed"),
+        ("samples = 10", "samples = 1_000_000", "samples = 1_000_000",
+         "candidate[0].require.converged_fraction.samples"),
         ("l_range = [1, 2]", "l_range = [2, 1]", "l_range = [2, 1]",
          "candidate[0].require.converged_fraction.l_range"),
         ("min = 0.9", "min = 1.5", "min = 1.5", "candidate[0].require.converged_fraction.min"),

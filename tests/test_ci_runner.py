@@ -180,6 +180,13 @@ def test_junit_has_one_case_per_property_right_counts_and_is_deterministic(fakes
         ("friwalk.paper", "turn_demand_margin"), ("friwalk.paper", "converged_fraction"),
         ("friwalk.paper", "switching_rate"), ("friwalk.steep", "verified"),
         ("friwalk.steep", "feasible")]
+    config = loads_project(text, source="friwalk.toml")
+    lines = [str(r.line) for c in config.candidates for r in c.requirements]
+    assert [c.get("line") for c in cases] == lines and {c.get("file") for c in cases} == {
+        "friwalk.toml"}
+    fraction_line = [i + 1 for i, row in enumerate(text.splitlines())
+                     if row.startswith("require.converged_fraction")]
+    assert lines[3] == str(fraction_line[0])
     kinds = [[child.tag for child in c] for c in cases]
     assert kinds[3] == ["failure"] and kinds[5] == kinds[6] == ["skipped"]
     assert kinds[0] == ["system-out"]
@@ -266,9 +273,21 @@ def test_progress_bar_only_on_a_terminal_outside_ci(
         monkeypatch.setenv("CI", ci_env)
     tty = Tty()
     monkeypatch.setattr(sys, "stderr", tty)
+    monkeypatch.setattr(ci_command, "PROGRESS_DELAY", 0.0)  # the fakes make the run short
     assert cli.main(["ci", "--config", str(write(tmp_path, PROJECT))]) == 0
     assert ("7/7" in tty.text) is shown
     assert ("[" in tty.text) is shown
+
+
+def test_short_runs_show_no_progress_bar_even_on_a_terminal(
+    fakes: None, tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.delenv("CI", raising=False)
+    tty = Tty()
+    monkeypatch.setattr(sys, "stderr", tty)
+    monkeypatch.setattr(ci_command, "PROGRESS_DELAY", 3600.0)
+    assert cli.main(["ci", "--config", str(write(tmp_path, PROJECT))]) == 0
+    assert tty.text == ""
 
 
 def test_table_lists_every_property_with_measured_value_and_bound(fakes: None) -> None:
@@ -292,3 +311,49 @@ def test_length_ratio_is_the_worst_ratio_to_the_closed_form_optimum(fakes: None)
     assert p.measured == max(ratios) and p.status is Status.SAMPLED
     assert p.passed is (max(ratios) <= 100)
     assert any(math.isinf(r) for r in ratios) and p.outcome == "failed"
+
+
+def test_json_output_is_strict_json_with_infinite_ratios_as_text(
+    fakes: None, tmp_path: Path, capsys: pytest.CaptureFixture[str],
+) -> None:
+    import json
+
+    text = ('[[candidate]]\nname = "x"\ndelta = "pi/2*tanh(l)"\n'
+            "require.length_ratio = { max = 100, samples = 6, seed = 9, l_range = [1, 6] }\n")
+    out = tmp_path / "r.json"
+    assert cli.main(["ci", "--config", str(write(tmp_path, text)), "--json", str(out)]) == 1
+    capsys.readouterr()
+    data = json.loads(out.read_text(), parse_constant=lambda c: pytest.fail(f"non-JSON {c}"))
+    (prop,) = data["candidates"][0]["properties"]
+    assert data["ok"] is False and prop["measured"] == "inf" and prop["outcome"] == "failed"
+
+
+def test_a_verifier_failure_is_an_error_of_each_verify_property_and_verify_runs_once(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    calls = []
+
+    def broken(delta: Any, **kw: Any) -> Any:
+        calls.append(delta.text)
+        raise FloatingPointError("enclosure diverged")
+
+    monkeypatch.setitem(sys.modules, "friwalk_verify.verification",
+                        types.SimpleNamespace(verify=broken))
+    result = run_text(PROJECT.replace('expect = "fail"\n', ""))
+    verify_props = [p for p in result.properties if p.name in ("verified", "feasible",
+                                                                 "turn_demand_margin")]
+    assert {p.outcome for p in verify_props} == {"error"}
+    assert all(p.detail == "evaluation failed: FloatingPointError: enclosure diverged"
+               for p in verify_props)
+    assert calls == ["pi*tanh(l)/2", "pi*tanh(2*l)/2"]
+
+
+def test_output_files_in_missing_directories_are_input_errors_before_the_run(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str],
+) -> None:
+    config = write(tmp_path, PROJECT)
+    for flag in ("--junit", "--json"):
+        target = str(tmp_path / "missing" / "out")
+        assert cli.main(["ci", "--config", str(config), flag, target]) == cli.EXIT_INPUT_ERROR
+        out = capsys.readouterr()
+        assert out.out == "" and f"{flag}=" in out.err

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from importlib.metadata import entry_points
+
 import numpy as np
 import pytest
 from hypothesis import settings
@@ -9,6 +11,12 @@ from hypothesis import settings
 from friwalk_verify.testing import pytest_plugin
 
 pytest_plugins = ["pytester"]
+
+#: With a ``pytest11`` entry point installed the plugin loads itself; ``-p`` would register it
+#: twice.
+PLUGIN = "friwalk_verify.testing.pytest_plugin"
+AUTOLOADED = any(ep.value == PLUGIN for ep in entry_points(group="pytest11"))
+LOAD = () if AUTOLOADED else ("-p", PLUGIN)
 
 USER_TEST = '''
 import math
@@ -54,7 +62,7 @@ def test_user_suite_gets_fixtures_and_the_chosen_profile(pytester: pytest.Pytest
                                                          expected: str) -> None:
     pytester.makepyfile(test_user=USER_TEST)
     result = pytester.runpytest_inprocess(
-        "-p", "friwalk_verify.testing.pytest_plugin", f"--hypothesis-profile={profile}",
+        *LOAD, f"--hypothesis-profile={profile}",
         "--friwalk-seed=3", "-s", "-q", "-p", "no:cacheprovider",
         "-W", "ignore::pytest.PytestAssertRewriteWarning")
     result.assert_outcomes(passed=2)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 from typing import IO, Any
 
 HELP = "check the delta candidates of a project file (friwalk.toml / pyproject.toml) for CI"
@@ -33,16 +34,22 @@ def _in_ci() -> bool:
     return os.environ.get("CI", "").strip().lower() not in ("", "0", "false", "no")
 
 
+#: Seconds a run must have lasted before the progress bar appears (short runs stay quiet).
+PROGRESS_DELAY = 0.5
+
+
 class _Progress:
-    """A one-line progress bar on a terminal; silent elsewhere."""
+    """A one-line progress bar on a terminal for runs longer than :data:`PROGRESS_DELAY`."""
 
     def __init__(self, total: int, stream: IO[str], enabled: bool) -> None:
         self.total, self.done, self.stream, self.enabled = total, 0, stream, enabled
+        self.start, self.drawn = time.monotonic(), False
 
     def __call__(self, label: str) -> None:
         self.done += 1
-        if not self.enabled:
+        if not self.enabled or time.monotonic() - self.start < PROGRESS_DELAY:
             return
+        self.drawn = True
         width = 24
         filled = round(width * self.done / max(self.total, 1))
         bar = "#" * filled + "." * (width - filled)
@@ -50,7 +57,7 @@ class _Progress:
         self.stream.flush()
 
     def close(self) -> None:
-        if self.enabled:
+        if self.drawn:
             self.stream.write("\r" + " " * 80 + "\r")
             self.stream.flush()
 
@@ -89,10 +96,14 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.junit import write_junit
     from friwalk_verify.project_config import find_project_file, load_project
     from friwalk_verify.properties import evaluate_project
 
+    for flag, target in (("--junit", args.junit), ("--json", args.json)):
+        if target is not None and not Path(target).parent.is_dir():
+            raise InvalidArgument(flag, target, "a file in an existing directory")
     path = Path(args.config) if args.config else find_project_file(Path("."))
     config = load_project(path)
     total = sum(len(c.requirements) for c in config.candidates)

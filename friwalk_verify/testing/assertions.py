@@ -41,7 +41,8 @@ def assert_delta_verified(delta: Any, *, domain: tuple[float, float] = (-10.0, 1
 
     Examples
     --------
-    >>> assert_delta_verified("pi/2*tanh(l)")  # doctest: +SKIP
+    >>> assert_delta_verified("pi/2*tanh(l)").verdict
+    'verified'
     """
     report = _verify(delta, domain, curvature, params, seed)
     if report.verdict != "verified":

@@ -1,7 +1,8 @@
 r"""Hypothesis strategies for users' property tests of their controllers and δ designs.
 
 All values are in the normalised units of :mod:`friwalk_verify.conventions`
-(``l_tilde = l/R``, ``theta_tilde`` in rad, ``kappa = c R``), except :func:`poses` (metres).
+(``l_tilde = l/R``, ``theta_tilde`` in rad, ``kappa = c R``), except :func:`poses` and
+:func:`paths` (metres, curvature in 1/m).
 
 * :func:`initial_states` -- ``(l_tilde, theta_tilde)`` pairs; :func:`initial_state_arrays` --
   ``(N, 2)`` arrays for ``simulate_batch``;
@@ -10,7 +11,7 @@ All values are in the normalised units of :mod:`friwalk_verify.conventions`
 * :func:`approach_functions` -- state-dependent ``delta(l_tilde)`` from smooth odd families that
   satisfy the hypotheses of ``th:StabProof`` (continuous, ``|delta| < pi``, ``l delta(l) > 0``);
   ``feasible=True`` restricts to members that are feasible by a sufficient condition;
-* :func:`paths` -- reference paths of lines, arcs and clothoids (needs ``friwalk_verify.paths``).
+* :func:`paths` -- reference paths of lines, arcs and clothoids (``friwalk_verify.paths``).
 
 Feasibility by a sufficient condition: on a straight path the turn demand on the manifold is
 ``u_eq = delta' sin(delta)`` (``turn_demand_on_manifold``), so ``|u_eq| <= max |delta'|``; every
@@ -28,6 +29,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from friwalk_verify.approach_function import ApproachFunction, l_symbol
+from friwalk_verify.errors import InvalidArgument
 
 __all__ = [
     "FAMILIES",
@@ -51,8 +53,6 @@ _K_MAX_STEPS = 64  # k <= 4
 
 
 def _check_range(name: str, value: Any) -> tuple[float, float]:
-    from friwalk_verify.errors import InvalidArgument
-
     try:
         low, high = (float(v) for v in value)
     except (TypeError, ValueError):
@@ -108,8 +108,6 @@ def approach_angles(*, low: float = 0.05, high: float = math.pi - 0.05) -> st.Se
     """Constant approach angles ``delta`` in ``[low, high]``, inside ``(0, pi)`` (``Boundary``)."""
     lo, hi = _check_range("(low, high)", (low, high))
     if lo <= 0.0 or hi >= math.pi:
-        from friwalk_verify.errors import InvalidArgument
-
         raise InvalidArgument("(low, high)", (low, high), "a range inside (0, pi)")
     return st.floats(lo, hi)
 
@@ -141,8 +139,6 @@ def approach_functions(
     feasible : bool
         Only members with ``max |delta'| <= 1``, hence ``max |u_eq| <= 1`` on a straight path.
     """
-    from friwalk_verify.errors import InvalidArgument
-
     if not families or any(f not in FAMILIES for f in families):
         raise InvalidArgument("families", families, f"a non-empty tuple of {sorted(FAMILIES)}")
 
@@ -159,14 +155,49 @@ def approach_functions(
             lambda n: gains(family, n).map(lambda m: _member(family, n, m))))
 
 
-def paths(*, max_segments: int = 4, max_curvature: float = 0.5) -> st.SearchStrategy[Any]:
-    """Reference paths: a chain of lines, arcs and clothoids (``friwalk_verify.paths``).
+def paths(
+    *, max_pieces: int = 4, max_curvature: float = 1.0, continuous: bool = True
+) -> st.SearchStrategy[Any]:
+    """Reference paths (``friwalk_verify.paths.Path``) of lines, arcs and clothoids, in metres.
 
-    Curvatures are normalised (``kappa = c R``) with ``|kappa| <= max_curvature``; segment
-    lengths in units of ``R``.  See :func:`_path_strategy`.
+    The paper's planned paths (Sec. "Problem Formulation") are straight segments and circular
+    arcs connected by clothoids: with ``continuous=True`` a clothoid is inserted wherever the
+    curvature would jump, so the curvature is continuous; tangents are continuous always.
+    Curvatures satisfy ``|c| <= max_curvature`` (1/m); lines and clothoids are 0.5-5 m long,
+    arcs turn by 0.1-pi/2 rad.  The path starts at the origin heading along ``X_w``.
+
+    Parameters
+    ----------
+    max_pieces : int
+        Number of lines and arcs, at least 1 (clothoids come on top).
+    max_curvature : float
+        Largest ``|c|`` in 1/m (``kappa = c R``; ``R = 0.3 m`` by default).
+    continuous : bool
+        Insert clothoids between pieces of different curvature.
     """
-    return _path_strategy(max_segments=max_segments, max_curvature=max_curvature)
+    if isinstance(max_pieces, bool) or not isinstance(max_pieces, int) or max_pieces < 1:
+        raise InvalidArgument("max_pieces", max_pieces, "an integer >= 1")
+    if not (isinstance(max_curvature, int | float) and 0.0 < max_curvature < math.inf):
+        raise InvalidArgument("max_curvature", max_curvature, "a positive number (1/m)")
+    from friwalk_verify.paths import Arc, Clothoid, Line, Path
 
+    lengths = st.floats(0.5, 5.0)
+    line = lengths.map(lambda length: ("line", length, 0.0))
+    arc = st.tuples(st.floats(1.0 / max_curvature, 10.0 / max_curvature),
+                    st.floats(0.1, math.pi / 2), st.booleans()).map(
+        lambda t: ("arc", t[0], t[1] if t[2] else -t[1]))
 
-def _path_strategy(*, max_segments: int, max_curvature: float) -> st.SearchStrategy[Any]:
-    raise NotImplementedError("friwalk_verify.paths is not available yet")
+    @st.composite
+    def build(draw: Any) -> Any:
+        pieces = draw(st.lists(st.one_of(line, arc), min_size=1, max_size=max_pieces))
+        segments = []
+        c = 0.0
+        for kind, a, b in pieces:
+            target = 0.0 if kind == "line" else math.copysign(1.0 / a, b)
+            if continuous and target != c:
+                segments.append(Clothoid(draw(lengths), c, target))
+            segments.append(Line(a) if kind == "line" else Arc(a, b))
+            c = target
+        return Path(tuple(segments))
+
+    return build()
