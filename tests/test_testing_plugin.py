@@ -61,7 +61,7 @@ def restore_profile() -> object:
 def test_user_suite_gets_fixtures_and_the_chosen_profile(pytester: pytest.Pytester, profile: str,
                                                          expected: str) -> None:
     pytester.makepyfile(test_user=USER_TEST)
-    result = pytester.runpytest_inprocess(
+    result = pytester.runpytest_subprocess(
         *LOAD, f"--hypothesis-profile={profile}",
         "--friwalk-seed=3", "-s", "-q", "-p", "no:cacheprovider",
         "-W", "ignore::pytest.PytestAssertRewriteWarning")
