@@ -9,7 +9,9 @@ by construction (both are reported because scripts rely on both keys).
 Controllers (give exactly one of ``approach_angle`` and ``delta``, or both with ``handover``):
 
 * ``approach_angle=delta0`` in ``(0, pi)``: the approach automaton
-  (:mod:`friwalk_verify.hybrid.approach_automaton`), ends exactly at the origin;
+  (:mod:`friwalk_verify.hybrid.approach_automaton`), ends exactly at the origin; its guard
+  rule ``approach_rule`` is ``"paper"`` (default: the paper's partition read literally) or
+  ``"shortest"`` (the minimum-length extension over whole Controlled circles);
 * ``delta=`` an :class:`~friwalk_verify.approach_function.ApproachFunction` or its text: the
   path-following law (:mod:`friwalk_verify.hybrid.path_following`);
 * both, with ``handover=d_h``: the approach automaton until ``|l| <= d_h``, then the law
@@ -69,6 +71,9 @@ class Trajectory:
     band, switch_rate : sampled mode only (``None`` in exact mode).
     semantics : str
         ``"exact"`` or ``"sampled"``.
+    approach_rule : str or None
+        The approach automaton's guard rule (``"paper"`` or ``"shortest"``), ``None`` for the
+        path-following law alone.
     status : Status
         Always :attr:`Status.SAMPLED`: a simulation is evidence, not proof.
     """
@@ -89,6 +94,7 @@ class Trajectory:
     chattering: bool = False
     zeno: bool = False
     initial: tuple[float, float] = (0.0, 0.0)
+    approach_rule: str | None = None
     status: Status = Status.SAMPLED
 
     def positions(self) -> np.ndarray:
@@ -114,6 +120,7 @@ class Trajectory:
             "mode": self.semantics,
             "zeno": bool(self.zeno),
             "status": self.status.value,
+            "approach_rule": self.approach_rule,
         }
         if self.band is not None and self.switch_rate is not None:
             out["band"] = {"l": float(self.band[0]), "theta": float(self.band[1])}
@@ -140,6 +147,7 @@ class BatchResult:
     switch_rate: np.ndarray | None = field(default=None, repr=False)
     zeno: np.ndarray | None = field(default=None, repr=False)
     options: dict[str, Any] = field(default_factory=dict, repr=False)
+    approach_rule: str | None = None
     status: Status = Status.SAMPLED
 
     def trajectory(self, index: int) -> Trajectory:
@@ -172,6 +180,7 @@ class BatchResult:
             "counterexamples": [[float(a), float(b)] for a, b in self.counterexamples],
             "mode": self.semantics,
             "status": self.status.value,
+            "approach_rule": self.approach_rule,
         }
         if self.zeno is not None:
             out["zeno"] = int(np.count_nonzero(self.zeno))
@@ -214,6 +223,15 @@ def _controller(approach_angle: Any, delta: Any, handover: Any
     return angle, fn, d_h
 
 
+def _rule(approach_rule: Any, angle: float | None) -> str | None:
+    """The validated approach rule, or ``None`` when no approach automaton runs."""
+    from friwalk_verify.hybrid.approach_automaton import RULES
+
+    if not isinstance(approach_rule, str) or approach_rule not in RULES:
+        raise InvalidArgument("approach_rule", approach_rule, "'paper' or 'shortest'")
+    return approach_rule if angle is not None else None
+
+
 def _options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball: Any
              ) -> tuple[WalkerParameters, float, float]:
     if mode not in _MODES:
@@ -244,28 +262,28 @@ def _check_states(initial_states: Any) -> np.ndarray:
 # ----------------------------------------------------------------------------- engines
 
 def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events, window,
-         band_limit, record):
+         band_limit, record, rule="paper"):
     """Forward-motion batch run; returns (engine result, hand-over time offset or None)."""
     from friwalk_verify.hybrid import exact, sampled
 
     if mode == "exact":
         if fn is None:
-            return exact.approach_exact(states, angle, record=record), None
+            return exact.approach_exact(states, angle, record=record, rule=rule), None
         if d_h is not None:
             from friwalk_verify.hybrid.handover import handover_point
 
-            start, t_h, used = handover_point(states, angle, d_h)
+            start, t_h, used = handover_point(states, angle, d_h, rule)
             res = exact.following_exact(start, fn, ball=eps, max_time=max_time,
                                         max_events=max_events, record=record)
             return res, (t_h, start, used)
         return exact.following_exact(states, fn, ball=eps, max_time=max_time,
                                      max_events=max_events, record=record), None
     if fn is None:
-        policy = sampled.approach_policy(angle, h)
+        policy = sampled.approach_policy(angle, h, rule)
     elif d_h is None:
         policy = sampled.following_policy(fn, h)
     else:
-        appr = sampled.approach_policy(angle, h)
+        appr = sampled.approach_policy(angle, h, rule)
         follow = sampled.following_policy(fn, h)
         state = {"handed": np.abs(states[:, 0]) <= d_h}
 
@@ -288,7 +306,8 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
              l: float, theta: float, mode: str = "exact", params: WalkerParameters | None = None,
              sample_rate: float = 50.0, max_time: float | None = None, ball: float = DEFAULT_BALL,
              handover: float | None = None, max_events: int = 64, window: float = 10.0,
-             band_limit: float | None = None, points_per_segment: int = 64) -> Trajectory:
+             band_limit: float | None = None, points_per_segment: int = 64,
+             approach_rule: str = "paper") -> Trajectory:
     """Simulate one run from ``(l, theta)`` on a straight path (see the module docstring).
 
     Parameters
@@ -318,6 +337,10 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
         (default ``8 h``).
     points_per_segment : int
         Exact mode: samples of each analytic segment in ``ts``/``ys``.
+    approach_rule : {"paper", "shortest"}
+        Guard rule of the approach automaton (:mod:`.hybrid.approach_automaton`): the paper's
+        partition read literally (default) or the shortest Turning - Straight - Controlled plan
+        over whole circles (the minimum-length extension).  Ignored without ``approach_angle``.
 
     Examples
     --------
@@ -326,6 +349,7 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     (['TURN_RIGHT', 'GO_STRAIGHT', 'TURN_LEFT'], 6.141592654)
     """
     angle, fn, d_h = _controller(approach_angle, delta, handover)
+    rule = _rule(approach_rule, angle)
     params, h, eps = _options(mode, params, sample_rate, ball)
     l0, th0 = _check_real("l", l), _check_real("theta", theta)
     backward = params.speed < 0
@@ -333,11 +357,11 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     tmax = _default_max_time(mode, state) if max_time is None else _check_real("max_time",
                                                                               max_time)
     res, hand = _run(state, angle, fn, d_h, mode, h, eps, tmax, max_events, window, band_limit,
-                     True)
+                     True, rule or "paper")
     from friwalk_verify.hybrid.trace import trace_exact, trace_sampled
 
     if mode == "exact":
-        tr = trace_exact(res, state[0], angle, fn, d_h, hand, eps, points_per_segment)
+        tr = trace_exact(res, state[0], angle, fn, d_h, hand, eps, points_per_segment, rule)
     else:
         tr = trace_sampled(res)
     ts, ys, segments, modes, starts = tr
@@ -363,7 +387,8 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
                       switches=max(len(segments) - 1, 0) if mode == "exact"
                       else int(res.switches[0]),
                       final=final, semantics=mode, band=band, switch_rate=rate,
-                      chattering=chattering, zeno=zeno, initial=(l0, th0))
+                      chattering=chattering, zeno=zeno, initial=(l0, th0),
+                      approach_rule=rule)
 
 
 def simulate_batch(*, approach_angle: float | None = None,
@@ -374,11 +399,13 @@ def simulate_batch(*, approach_angle: float | None = None,
                    params: WalkerParameters | None = None, sample_rate: float = 50.0,
                    max_time: float | None = None, ball: float = DEFAULT_BALL,
                    handover: float | None = None, max_events: int = 64, window: float = 10.0,
-                   band_limit: float | None = None) -> BatchResult:
+                   band_limit: float | None = None,
+                   approach_rule: str = "paper") -> BatchResult:
     """Simulate ``N`` runs at once (vectorised; no Python loop per trajectory).
 
     Give ``initial_states`` ``(N, 2)``, or ``sample=N`` for deterministic states from
     :func:`~friwalk_verify.hybrid.batch.sample_initial_states` (grid + Sobol' with ``seed``).
+    ``approach_rule`` is the approach automaton's guard rule, as in :func:`simulate`.
 
     Examples
     --------
@@ -387,6 +414,7 @@ def simulate_batch(*, approach_angle: float | None = None,
     (64, 1.0)
     """
     angle, fn, d_h = _controller(approach_angle, delta, handover)
+    rule = _rule(approach_rule, angle)
     params, h, eps = _options(mode, params, sample_rate, ball)
     if (initial_states is None) == (sample is None):
         raise InvalidArgument("initial_states/sample", (initial_states, sample),
@@ -405,14 +433,15 @@ def simulate_batch(*, approach_angle: float | None = None,
     tmax = _default_max_time(mode, run_states) if max_time is None else _check_real(
         "max_time", max_time)
     res, hand = _run(run_states, angle, fn, d_h, mode, h, eps, tmax, max_events, window,
-                     band_limit, False)
+                     band_limit, False, rule or "paper")
     time = res.time + (hand[0] if hand is not None and mode == "exact" else 0.0)
     final = res.final.copy()
     if backward:
         final[:, 0] = -final[:, 0]
     options = dict(approach_angle=approach_angle, delta=fn, mode=mode, params=params,
                    sample_rate=sample_rate, max_time=tmax, ball=eps, handover=handover,
-                   max_events=max_events, window=window, band_limit=band_limit)
+                   max_events=max_events, window=window, band_limit=band_limit,
+                   approach_rule=approach_rule)
     conv = np.asarray(res.converged, dtype=bool)
     return BatchResult(
         n=len(states), initial_states=states, converged=conv,
@@ -421,7 +450,7 @@ def simulate_batch(*, approach_angle: float | None = None,
         counterexamples=states[~conv], final=final,
         semantics=mode, band=getattr(res, "band", None) if mode == "sampled" else None,
         switch_rate=res.switch_rate if mode == "sampled" else None,
-        zeno=getattr(res, "zeno", None), options=options)
+        zeno=getattr(res, "zeno", None), options=options, approach_rule=rule)
 
 
 def simulate_path(*, delta: ApproachFunction | str, path: Any = None,

@@ -79,18 +79,30 @@ def test_simulated_hybrid_at_pi_2_equals_the_optimum():
 
 
 @needs_simulator
-@pytest.mark.xfail(
-    strict=True,
-    reason="FINDING (issue #4): plan_approach takes the shortest plan over all targets of a "
-    "turn, so for delta < pi/2 the simulated walker can turn past the approach heading onto a "
-    "Controlled arc and skip the Straight state, outside the paper's light/dark-grey regions "
-    "(e.g. l=2.58, theta=-0.918, delta=pi/3, where sigma_R > 0 and sigma_P > 0: simulated "
-    "3.2415 vs Turning-Straight-Controlled 3.4564)",
-)
 def test_simulated_hybrid_at_pi_3_matches_the_closed_form():
     result = compare_approach(STATES, [math.pi / 3], hybrid="simulate")
     assert result.routes.status.value == "sampled evidence", result.routes
     assert result.rows[0].mean > 1.0
+    # the default rule of the simulator is the paper's partition, so the two routes agree
+    np.testing.assert_allclose(result.simulated_length, result.closed_form_length, rtol=0,
+                               atol=1e-9)
+
+
+@needs_simulator
+@pytest.mark.parametrize("delta", [0.4, math.pi / 3, math.pi / 2, 2.5])
+def test_shortest_rule_is_never_longer_than_the_paper_rule(delta):
+    from friwalk_verify.simulation import simulate_batch
+
+    states = np.vstack([STATES, sample_states(300, seed=9, l_range=(0.05, 3.0))])
+    paper = simulate_batch(approach_angle=delta, initial_states=states)
+    short = simulate_batch(approach_angle=delta, initial_states=states,
+                           approach_rule="shortest")
+    assert paper.approach_rule == "paper" and short.approach_rule == "shortest"
+    assert paper.converged.all() and short.converged.all()
+    assert np.all(short.length <= paper.length + 1e-9)
+    # and neither is below the Dubins-to-line optimum (the lower bound of every manoeuvre)
+    opt = np.array([dubins_to_line(float(l), float(th)).length for l, th in states])
+    assert np.all(short.length >= opt - 1e-9)
 
 
 def test_the_disagreeing_state_is_a_full_manoeuvre_in_the_paper_partition():

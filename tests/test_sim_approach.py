@@ -65,10 +65,14 @@ def test_generic_manoeuvre_length_closed_form(delta):
 
 def test_smaller_angle_is_longer_than_half_pi():
     s = sample_initial_states(512, seed=3, domain_l=(-8, 8))
-    ref = plan_approach(s[:, 0], s[:, 1], math.pi / 2).length
+    # the reference is the minimum-length rule at pi/2 (the Dubins-to-line optimum, see
+    # test_sim_dubins_reference): the paper rule at pi/2 is not minimum near the path
+    ref = plan_approach(s[:, 0], s[:, 1], math.pi / 2, rule="shortest").length
     for delta in (math.pi / 6, math.pi / 3, 1.4):
         other = plan_approach(s[:, 0], s[:, 1], delta).length
         assert np.all(other >= ref - 1e-9)
+        assert np.all(plan_approach(s[:, 0], s[:, 1], delta, rule="shortest").length
+                      >= ref - 1e-9)
         far = np.abs(s[:, 0]) > 3
         assert np.all(other[far] > ref[far] + 1e-6)  # strictly longer away from the path
 

@@ -3,7 +3,8 @@
 Single run::
 
     friwalk-verify simulate (--approach-angle D | --delta EXPR) --l L --theta TH
-                            [--mode exact|sampled] [--json] [--plot DIR]
+                            [--approach-rule paper|shortest] [--mode exact|sampled] [--json]
+                            [--plot DIR]
 
 Batch::
 
@@ -29,6 +30,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="constant approach angle delta in (0, pi): the approach automaton")
     parser.add_argument("--delta", metavar="EXPR",
                         help="approach function delta(l), e.g. 'pi/2*tanh(l)': path following")
+    parser.add_argument("--approach-rule", choices=("paper", "shortest"), default="paper",
+                        help="guard rule of the approach automaton: the paper's partition read "
+                        "literally (default) or the shortest Turning-Straight-Controlled plan")
     parser.add_argument("--handover", type=float, metavar="DIST",
                         help="with both controllers: hand over when |l| <= DIST")
     parser.add_argument("--l", type=float, help="initial normalised distance l/R")
@@ -59,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     params = WalkerParameters(speed=args.speed)
     common = dict(approach_angle=args.approach_angle, delta=args.delta, mode=args.mode,
                   params=params, sample_rate=args.rate, max_time=args.max_time,
-                  handover=args.handover)
+                  handover=args.handover, approach_rule=args.approach_rule)
     if args.sample is not None:
         if args.l is not None or args.theta is not None:
             raise InvalidArgument("--sample", args.sample, "either --sample or --l/--theta")

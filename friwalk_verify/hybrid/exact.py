@@ -4,7 +4,8 @@ On a straight path every manoeuvre is an arc of radius ``R`` or a line (``kinema
 so between switches the trajectory is analytic:
 
 * the **approach automaton** (constant ``delta``) is solved in closed form
-  (:func:`~friwalk_verify.hybrid.approach_automaton.plan_approach`): it reaches the origin exactly;
+  (:func:`~friwalk_verify.hybrid.approach_automaton.plan_approach`, guard rule ``"paper"`` or
+  ``"shortest"``): it reaches the origin exactly;
 * the **path-following law** (``delta(l)``) alternates arcs and sliding stretches.  On an arc the
   manifold crossing is the first root of ``g(tau) = u e(tau)`` going from negative to
   non-negative, bracketed on a grid of ``ARC_GRID`` points over one revolution (``e`` changes by
@@ -77,10 +78,13 @@ class ExactBatch:
     segments: list[list[Segment]] | None = field(default=None, repr=False)
 
 
-def approach_exact(states: np.ndarray, approach_angle: float, *, record: bool = False
-                   ) -> ExactBatch:
-    """The approach automaton from each state ``(N, 2)``: closed form, ends at the origin."""
-    plan = plan_approach(states[:, 0], states[:, 1], approach_angle)
+def approach_exact(states: np.ndarray, approach_angle: float, *, record: bool = False,
+                   rule: str = "paper") -> ExactBatch:
+    """The approach automaton from each state ``(N, 2)``: closed form, ends at the origin.
+
+    ``rule`` is the guard rule of :func:`~.approach_automaton.plan_approach`.
+    """
+    plan = plan_approach(states[:, 0], states[:, 1], approach_angle, rule=rule)
     n = len(states)
     count = ((plan.turn_angle > 0).astype(int) + (plan.straight_length > 0)
              + (plan.control_angle > 0))

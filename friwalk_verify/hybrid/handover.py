@@ -22,8 +22,8 @@ from friwalk_verify.hybrid.approach_automaton import plan_approach
 __all__ = ["handover_point"]
 
 
-def handover_point(states: np.ndarray, approach_angle: float, distance: float
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def handover_point(states: np.ndarray, approach_angle: float, distance: float,
+                   rule: str = "paper") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Where and when each approach manoeuvre first reaches ``|l| <= distance``.
 
     Returns
@@ -31,7 +31,7 @@ def handover_point(states: np.ndarray, approach_angle: float, distance: float
     (states_h, tau_h, segments_used) : (N, 2), (N,), (N,)
         The hand-over states, times, and how many plan segments were (partly) flown (0-3).
     """
-    plan = plan_approach(states[:, 0], states[:, 1], approach_angle)
+    plan = plan_approach(states[:, 0], states[:, 1], approach_angle, rule=rule)
     l = states[:, 0].astype(float).copy()
     th = np.mod(states[:, 1] + math.pi, 2 * math.pi) - math.pi
     t = np.zeros(len(l))

@@ -11,9 +11,9 @@ Controllers
   ``e + (u - u_eq) h``, is smallest, i.e. ``u = clip(round(u_eq - e/h), -1, 1)`` (``e``, ``u_eq``
   from :mod:`~friwalk_verify.hybrid.path_following`).  This is the paper's "switching
   continuously between the Turning State and the Go Straight".
-* approach automaton: the first action of the exact plan from the sampled state
-  (:func:`~friwalk_verify.hybrid.approach_automaton.plan_approach`), skipping a segment shorter
-  than ``h/2`` (the nearest achievable heading).
+* approach automaton: the first action of the exact plan (of the chosen guard rule) from the
+  sampled state (:func:`~friwalk_verify.hybrid.approach_automaton.plan_approach`), skipping a
+  segment shorter than ``h/2`` (the nearest achievable heading).
 
 Because the heading moves in steps of ``h`` the loop cannot reach the origin; it ends in a band.
 
@@ -76,11 +76,14 @@ def following_policy(delta: ApproachFunction, h: float) -> Policy:
     return policy
 
 
-def approach_policy(approach_angle: float, h: float) -> Policy:
-    """The sampled approach automaton: the first segment of the exact plan longer than ``h/2``."""
+def approach_policy(approach_angle: float, h: float, rule: str = "paper") -> Policy:
+    """The sampled approach automaton: the first segment of the exact plan longer than ``h/2``.
+
+    ``rule`` is the guard rule of :func:`~.approach_automaton.plan_approach`.
+    """
 
     def policy(l: np.ndarray, th: np.ndarray) -> np.ndarray:
-        p = plan_approach(l, th, approach_angle)
+        p = plan_approach(l, th, approach_angle, rule=rule)
         return np.where(p.turn_angle >= h / 2, p.turn_demand,
                         np.where(p.straight_length > 0, 0,
                                  np.where(p.control_angle >= h / 2, p.control_demand, 0)))

@@ -20,9 +20,9 @@ __all__ = ["trace_exact", "trace_sampled"]
 _ACTION = {-1: Action.TURN_RIGHT, 0: Action.GO_STRAIGHT, 1: Action.TURN_LEFT}
 
 
-def _approach_prefix(state, angle, t_h) -> list[Segment]:
+def _approach_prefix(state, angle, t_h, rule="paper") -> list[Segment]:
     """The approach automaton's segments from ``state``, cut at time ``t_h``."""
-    plan = plan_approach(state[0], state[1], angle)
+    plan = plan_approach(state[0], state[1], angle, rule=rule)
     out, t, (l, th) = [], 0.0, (float(state[0]), float(state[1]))
     for mode, action, dur, u in plan_segments(plan, 0):
         if t >= t_h:
@@ -36,12 +36,12 @@ def _approach_prefix(state, angle, t_h) -> list[Segment]:
     return out
 
 
-def trace_exact(res, state, angle, fn, d_h, hand, eps, pps):
+def trace_exact(res, state, angle, fn, d_h, hand, eps, pps, rule="paper"):
     """``(ts, ys, actions, modes, starts)`` of one exact run (batch of one)."""
     segs: list[Segment] = list(res.segments[0])
     if hand is not None:
         t_h = float(hand[0][0])
-        prefix = _approach_prefix(state, angle, t_h)
+        prefix = _approach_prefix(state, angle, t_h, rule)
         segs = prefix + [Segment(mode=s.mode, action=s.action, t0=s.t0 + t_h,
                                  duration=s.duration, l0=s.l0, theta0=s.theta0, demand=s.demand)
                          for s in segs]

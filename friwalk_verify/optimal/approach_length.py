@@ -23,8 +23,12 @@ A cross-check of the simulator (issue #4) on a straight path, in the normalised 
         + \underbrace{\delta}_{\text{Controlled}}
         \qquad(\sigma_P \text{ is invariant along Turn Right}).
 
-Where neither direction reaches the approach line before its corner (near the path, heading
-away from it) the partition gives no manoeuvre and :func:`hybrid_approach_path` returns ``None``.
+Where neither direction reaches the approach line before its corner the partition would give no
+manoeuvre and :func:`hybrid_approach_path` returns ``None``; off the path (``l != 0``) this never
+happens (for ``l > 0``, ``sigma_P < 0`` implies the light grey band since ``sigma_R > 0``; ``l < 0``
+mirrors it; see :mod:`friwalk_verify.hybrid.approach_automaton`).  This scalar function is the
+independent cross-check of the simulator's vectorised default rule
+(``plan_approach(..., rule="paper")``); the two agree on every tested state.
 """
 
 from __future__ import annotations

@@ -161,10 +161,15 @@ class Comparison:
 
 
 def _simulated_lengths(states: np.ndarray, delta: float) -> np.ndarray:
-    """Hybrid lengths from the simulator (issue #4, exact semantics); NaN if not converged."""
+    """Hybrid lengths from the simulator (issue #4, exact semantics); NaN if not converged.
+
+    The simulator's ``approach_rule="paper"`` is the paper's partition, the rule the closed form
+    :func:`~friwalk_verify.optimal.approach_length.hybrid_approach_path` reads.
+    """
     from friwalk_verify.simulation import simulate_batch
 
-    batch = simulate_batch(approach_angle=delta, initial_states=states, mode="exact")
+    batch = simulate_batch(approach_angle=delta, initial_states=states, mode="exact",
+                           approach_rule="paper")
     return np.where(np.asarray(batch.converged, dtype=bool), np.asarray(batch.length), np.nan)
 
 
