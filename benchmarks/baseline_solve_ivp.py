@@ -3,6 +3,8 @@
 Exact semantics: integrate the arc ``l' = sin theta, theta' = u`` with a terminal event on the
 manifold ``sin((theta + delta(l))/2) = 0`` and on the ball, then the sliding motion
 ``l' = -sin delta(l)`` with a terminal event on the ball (``rtol=1e-10``, ``atol=1e-12``).
+The exact-mode tests use the same function, tighter and with a dense scan for the ball, as
+their reference independent of :mod:`friwalk_verify`.
 Sampled-data semantics: one ``solve_ivp`` per hold interval (zero-order hold).
 """
 
@@ -12,6 +14,7 @@ import math
 
 import numpy as np
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 __all__ = ["exact_time", "sampled_run"]
 
@@ -19,8 +22,15 @@ RTOL, ATOL = 1e-10, 1e-12
 
 
 def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: float = 200.0,
-               max_events: int = 64) -> float:
-    """Time to enter ``max(|l|, |theta|) <= ball`` under the path-following law (inf if not)."""
+               max_events: int = 64, rtol: float = RTOL, atol: float = ATOL,
+               scan_ball: bool = False) -> float:
+    """Time to enter ``max(|l|, |theta|) <= ball`` under the path-following law (inf if not).
+
+    On an arc the ball is found by a terminal ``solve_ivp`` event (the default), or, with
+    ``scan_ball=True``, by scanning the dense output every ``ball / 8`` and root-finding the
+    entry with ``brentq`` (slower, but it cannot step over a ball crossed inside one step; the
+    independent reference of ``tests/test_sim_following.py``).
+    """
     value, slope = delta.value, delta.slope
     t, l, th = 0.0, float(l0), float(th0)
     sb = math.sin(ball / 2)
@@ -36,9 +46,6 @@ def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: fl
         e = math.remainder(th + float(value(l)), 2 * math.pi)
         ueq = float(slope(l)) * math.sin(float(value(l)))
         if abs(e) < 1e-9 and abs(ueq) < 1:
-            def slide(_t, y):
-                return [-math.sin(float(value(y[0])))]
-
             def edge(_t, y):
                 return max(abs(y[0]), abs(float(value(y[0])))) - ball
 
@@ -49,7 +56,7 @@ def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: fl
 
             leave.terminal = True
             sol = solve_ivp(lambda _t, y: [-math.sin(float(value(y[0])))], (t, max_time), [l],
-                            events=[edge, leave], rtol=RTOL, atol=ATOL)
+                            events=[edge, leave], rtol=rtol, atol=atol)
             if sol.t_events[0].size:
                 return float(sol.t_events[0][0])
             if not sol.t_events[1].size:
@@ -72,11 +79,27 @@ def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: fl
         # sin(E/2) has slope sign (-1)^k there
         k = round((th + float(value(l))) / (2 * math.pi))
         hit.direction = u * (-1.0) ** k
-        sol = solve_ivp(arc, (t, t + 2 * math.pi + 0.2), [l, th], events=[hit, in_ball],
-                        rtol=RTOL, atol=ATOL, max_step=0.05)
-        if sol.t_events[1].size and (not sol.t_events[0].size
-                                     or sol.t_events[1][0] <= sol.t_events[0][0]):
-            return float(sol.t_events[1][0])
+        span = (t, t + 2 * math.pi + 0.2)
+        if scan_ball:
+            sol = solve_ivp(arc, span, [l, th], events=[hit], rtol=rtol, atol=atol,
+                            max_step=0.05, dense_output=True)
+            # the ball can be crossed inside one step: scan the dense output finely
+            grid = np.arange(t, float(sol.t[-1]), ball / 8)
+            if grid.size:
+                y = sol.sol(grid)
+                inside = np.maximum(np.abs(y[0]), np.abs(np.sin(y[1] / 2)) - sb + ball) <= ball
+                if inside.any():
+                    j = int(np.argmax(inside))
+                    if j == 0:
+                        return float(grid[0])
+                    return brentq(lambda s, sol=sol: in_ball(s, sol.sol(s)), grid[j - 1],
+                                  grid[j], xtol=1e-14)
+        else:
+            sol = solve_ivp(arc, span, [l, th], events=[hit, in_ball], rtol=rtol, atol=atol,
+                            max_step=0.05)
+            if sol.t_events[1].size and (not sol.t_events[0].size
+                                         or sol.t_events[1][0] <= sol.t_events[0][0]):
+                return float(sol.t_events[1][0])
         if not sol.t_events[0].size:
             return math.inf
         t = float(sol.t_events[0][0])

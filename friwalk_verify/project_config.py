@@ -26,7 +26,8 @@ A project keeps its configuration either in ``friwalk.toml`` (top level) or in t
 The file is read with :mod:`tomllib`; every unknown key and every bad value raises a
 :class:`ConfigError` (an :class:`~friwalk_verify.errors.InvalidArgument`) whose message names
 the file, the line, the key and the value.  :mod:`tomllib` gives no line numbers, so
-:class:`KeyLines` scans the text once more and maps every key path to its line.
+:class:`~friwalk_verify.toml_lines.KeyLines` scans the text once more and maps every key
+path to its line.
 """
 
 from __future__ import annotations
@@ -42,10 +43,10 @@ from typing import Any, Final
 from friwalk_verify.approach_function import ApproachFunction
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.toml_lines import KeyLines, dotted_key
 
 __all__ = [
     "ConfigError",
-    "KeyLines",
     "Requirement",
     "Candidate",
     "ProjectConfig",
@@ -89,184 +90,6 @@ class ConfigError(InvalidArgument):
         self.line = line
         where = f"{file}:{line}" if line is not None else f"{file}"
         self.args = (f"{where}: {self.args[0]}",)
-
-
-# --------------------------------------------------------------------------------------------
-# Key -> line, by a second scan of the (already valid) TOML text
-# --------------------------------------------------------------------------------------------
-
-_BARE = re.compile(r"[A-Za-z0-9_-]+")
-
-
-class KeyLines:
-    """Line numbers (1-based) of every key, array element and table header of a TOML text.
-
-    Paths are tuples of keys and array indices, as in the parsed document: the second
-    ``[[candidate]]`` is ``("candidate", 1)``, its ``require.feasible`` is
-    ``("candidate", 1, "require", "feasible")``.  The text must already be valid TOML.
-
-    Examples
-    --------
-    >>> lines = KeyLines('a = 1\\n[[c]]\\nx = 1\\n[[c]]\\nx.y = [\\n  1,\\n  2]\\n')
-    >>> lines.line(("c", 1, "x", "y", 1)), lines.line(("c", 0, "x")), lines.line(("zz",))
-    (7, 3, None)
-    """
-
-    def __init__(self, text: str) -> None:
-        self._s = text
-        self._i = 0
-        self._line = 1
-        self._lines: dict[tuple[Any, ...], int] = {}
-        try:
-            self._document()
-        except (IndexError, ValueError):  # pragma: no cover - tomllib accepted the text
-            pass
-
-    def line(self, path: tuple[Any, ...]) -> int | None:
-        """The line of ``path``, else of its nearest recorded ancestor, else ``None``."""
-        for n in range(len(path), 0, -1):
-            if path[:n] in self._lines:
-                return self._lines[path[:n]]
-        return None
-
-    # -- scanning --------------------------------------------------------------------------
-    def _peek(self, k: int = 0) -> str:
-        j = self._i + k
-        return self._s[j] if j < len(self._s) else ""
-
-    def _advance(self, n: int = 1) -> None:
-        self._line += self._s.count("\n", self._i, self._i + n)
-        self._i += n
-
-    def _record(self, path: tuple[Any, ...]) -> None:
-        self._lines.setdefault(path, self._line)
-
-    def _skip(self, newlines: bool) -> None:
-        while self._i < len(self._s):
-            c = self._peek()
-            if c in " \t\r" or (newlines and c == "\n"):
-                self._advance()
-            elif c == "#":
-                end = self._s.find("\n", self._i)
-                self._advance((len(self._s) if end < 0 else end) - self._i)
-            else:
-                return
-
-    def _key(self) -> list[str]:
-        parts = []
-        while True:
-            self._skip(newlines=False)
-            c = self._peek()
-            if c in "\"'":
-                parts.append(self._string())
-            else:
-                m = _BARE.match(self._s, self._i)
-                if m is None:
-                    raise ValueError("bad key")
-                parts.append(m.group())
-                self._advance(m.end() - self._i)
-            self._skip(newlines=False)
-            if self._peek() != ".":
-                return parts
-            self._advance()
-
-    def _string(self) -> str:
-        q = self._peek()
-        if self._s.startswith(q * 3, self._i):
-            end = self._s.find(q * 3, self._i + 3)
-            while q == '"' and end > 0 and _escaped(self._s, end):
-                end = self._s.find(q * 3, end + 1)
-            while self._peek(end - self._i + 3) == q:  # up to two quotes end the content
-                end += 1
-            value = self._s[self._i + 3 : end]
-            self._advance(end + 3 - self._i)
-            return value
-        end = self._s.find(q, self._i + 1)
-        while q == '"' and _escaped(self._s, end):
-            end = self._s.find(q, end + 1)
-        value = self._s[self._i + 1 : end]
-        self._advance(end + 1 - self._i)
-        return value
-
-    def _value(self, path: tuple[Any, ...]) -> None:
-        c = self._peek()
-        if c in "\"'":
-            self._string()
-        elif c == "[":
-            self._advance()
-            index = 0
-            while True:
-                self._skip(newlines=True)
-                if self._peek() == "]":
-                    self._advance()
-                    return
-                self._record(path + (index,))
-                self._value(path + (index,))
-                self._skip(newlines=True)
-                if self._peek() == ",":
-                    self._advance()
-                index += 1
-        elif c == "{":
-            self._advance()
-            while True:
-                self._skip(newlines=False)
-                if self._peek() == "}":
-                    self._advance()
-                    return
-                self._assignment(path)
-                self._skip(newlines=False)
-                if self._peek() == ",":
-                    self._advance()
-        else:
-            m = re.compile(r"[^,\]}#\n]*").match(self._s, self._i)
-            assert m is not None
-            self._advance(m.end() - self._i)
-
-    def _assignment(self, table: tuple[Any, ...]) -> None:
-        parts = self._key()
-        for n in range(1, len(parts) + 1):
-            self._record(table + tuple(parts[:n]))
-        self._skip(newlines=False)
-        if self._peek() != "=":
-            raise ValueError("expected =")
-        self._advance()
-        self._skip(newlines=False)
-        self._value(table + tuple(parts))
-
-    def _document(self) -> None:
-        table: tuple[Any, ...] = ()
-        arrays: dict[tuple[Any, ...], int] = {}  # resolved array-of-tables path -> count
-        while True:
-            self._skip(newlines=True)
-            if self._i >= len(self._s):
-                return
-            if self._peek() != "[":
-                self._assignment(table)
-                continue
-            double = self._s.startswith("[[", self._i)
-            self._advance(2 if double else 1)
-            parts = self._key()
-            self._advance(2 if double else 1)
-            resolved: list[Any] = []
-            for n, part in enumerate(parts):
-                resolved.append(part)
-                key = tuple(resolved)
-                if double and n == len(parts) - 1:
-                    arrays[key] = arrays.get(key, 0) + 1
-                    self._record(key)
-                    resolved.append(arrays[key] - 1)
-                elif key in arrays:
-                    resolved.append(arrays[key] - 1)
-                self._record(tuple(resolved))
-            table = tuple(resolved)
-
-
-def _escaped(s: str, j: int) -> bool:
-    """Whether the character at ``j`` is preceded by an odd number of backslashes."""
-    n = 0
-    while j - 1 - n >= 0 and s[j - 1 - n] == "\\":
-        n += 1
-    return n % 2 == 1
 
 
 # --------------------------------------------------------------------------------------------
@@ -377,7 +200,7 @@ class _Checker:
 
     def fail(self, path: tuple[Any, ...], value: Any, expected: str) -> ConfigError:
         return ConfigError(
-            _dotted(self.root + path), value, expected, file=self.source,
+            dotted_key(self.root + path), value, expected, file=self.source,
             line=self.lines.line(self.root + path),
         )
 
@@ -524,17 +347,6 @@ class _Checker:
             seen[c.name] = i
         return ProjectConfig(source=self.source, params=params, seed=seed, samples=samples,
                              candidates=candidates)
-
-
-def _dotted(path: tuple[Any, ...]) -> str:
-    out = ""
-    for part in path:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            part = part if _BARE.fullmatch(part) else f'"{part}"'
-            out += f".{part}" if out else part
-    return out or "<top level>"
 
 
 def loads_project(text: str, *, source: str = "<string>", pyproject: bool = False) -> ProjectConfig:

@@ -2,83 +2,23 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
+from benchmarks.baseline_solve_ivp import exact_time
 from friwalk_verify.approach_function import ApproachFunction, l_symbol
 from friwalk_verify.hybrid.batch import sample_initial_states
 from friwalk_verify.models import paper_delta
 from friwalk_verify.simulation import simulate, simulate_batch
 
-RTOL, ATOL = 1e-11, 1e-13
 
+def ivp_time(delta, l0, th0):
+    """Independent hybrid integration: arcs with terminal events, then the sliding ODE.
 
-def ivp_time(delta, l0, th0, *, ball=1e-3, max_time=200.0):
-    """Independent hybrid integration: arcs with terminal events, then the sliding ODE."""
-    value, slope = delta.value, delta.slope
-    t, l, th = 0.0, float(l0), float(th0)
-    sb = math.sin(ball / 2)
-
-    def in_ball(_t, y):
-        return max(abs(y[0]) - ball, abs(math.sin(y[1] / 2)) - sb)
-
-    in_ball.terminal, in_ball.direction = True, -1
-    for _ in range(64):
-        if max(abs(l), abs(math.remainder(th, 2 * math.pi))) <= ball:
-            return t
-        e = math.remainder(th + float(value(l)), 2 * math.pi)
-        ueq = float(slope(l)) * math.sin(float(value(l)))
-        if abs(e) < 1e-9 and abs(ueq) < 1:
-            def edge(_t, y):
-                return max(abs(y[0]), abs(float(value(y[0])))) - ball
-
-            edge.terminal = True
-
-            def leave(_t, y):  # the manifold stops being feasible: |u_eq| = 1
-                return abs(float(slope(y[0])) * math.sin(float(value(y[0])))) - 1.0
-
-            leave.terminal = True
-            sol = solve_ivp(lambda _t, y: [-math.sin(float(value(y[0])))], (t, max_time), [l],
-                            events=[edge, leave], rtol=RTOL, atol=ATOL)
-            if sol.t_events[0].size:
-                return float(sol.t_events[0][0])
-            if not sol.t_events[1].size:
-                return math.inf
-            t, l = float(sol.t_events[1][0]), float(sol.y_events[1][0][0])
-            th = -float(value(l))
-            e, ueq = 0.0, float(slope(l)) * math.sin(float(value(l)))
-        u = (1.0 if ueq > 0 else -1.0) if abs(e) < 1e-9 else (-1.0 if e > 0 else 1.0)
-
-        def hit(_t, y):
-            return math.sin((y[1] + float(value(y[0]))) / 2)
-
-        hit.terminal = True
-        # e crosses its branch 2 pi k upwards when turning left, downwards when turning right;
-        # sin(E/2) has slope sign (-1)^k there
-        k = round((th + float(value(l))) / (2 * math.pi))
-        hit.direction = u * (-1.0) ** k
-        sol = solve_ivp(lambda _t, y, u=u: [math.sin(y[1]), u], (t, t + 2 * math.pi + 0.2),
-                        [l, th], events=[hit], rtol=RTOL, atol=ATOL, max_step=0.05,
-                        dense_output=True)
-        # the ball (radius 1e-3) can be crossed inside one step: scan the dense output finely
-        end = float(sol.t[-1])
-        grid = np.arange(t, end, ball / 8)
-        if grid.size:
-            y = sol.sol(grid)
-            inside = np.maximum(np.abs(y[0]), np.abs(np.sin(y[1] / 2)) - sb + ball) <= ball
-            if inside.any():
-                j = int(np.argmax(inside))
-                if j == 0:
-                    return float(grid[0])
-                return brentq(lambda s, sol=sol: in_ball(s, sol.sol(s)), grid[j - 1], grid[j],
-                              xtol=1e-14)
-        t, l = float(sol.t_events[0][0]), float(sol.y_events[0][0][0])
-        th = -float(value(l))
-    return math.inf
+    The benchmark's ``solve_ivp`` baseline, tightened (``rtol=1e-11``, ``atol=1e-13``) and with
+    the ball found on the dense output, so that a crossing inside one step is not missed.
+    """
+    return exact_time(delta, l0, th0, rtol=1e-11, atol=1e-13, scan_ball=True)
 
 
 def test_paper_delta_converges_from_ten_thousand_states():

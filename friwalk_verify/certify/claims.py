@@ -38,6 +38,23 @@ def _value(fn: RealFunction, t: float) -> float:
     return float(fn.point(t).mid())
 
 
+def _refuted_at(fn: RealFunction, side: Side, t: float, value_name: str, detail: str) -> Outcome:
+    """The claim refuted by interval arithmetic at ``l = side * t`` (a float counterexample)."""
+    return Outcome(
+        status=Status.REFUTED,
+        method=METHOD,
+        counterexample={"l": side.to_l(t), value_name: _value(fn, t)},
+        detail=detail,
+    )
+
+
+def _undecided_boxes(side: Side, boxes: tuple[tuple[float, float], ...]) -> str:
+    """The first three boxes branch and bound left undecided, as intervals in ``l``."""
+    return ", ".join(
+        "[{:.6g}, {:.6g}]".format(*sorted(side.l_interval(u, v))) for u, v in boxes[:3]
+    )
+
+
 def _exact_refutation(
     g: Any, side: Side, boxes: tuple[tuple[float, float], ...], want: int
 ) -> tuple[float, str] | None:
@@ -93,11 +110,12 @@ def strict_sign_claim(
             if not near.decided:
                 for eps in (1e-3, 1e-6, 1e-9):  # a plain counterexample, if there is one
                     if eps <= b and fn.point(eps) * want <= 0:
-                        return Outcome(
-                            status=Status.REFUTED,
-                            method=METHOD,
-                            counterexample={"l": side.to_l(eps), value_name: _value(fn, eps)},
-                            detail=f"{what}: wrong sign at l = {side.to_l(eps):g}",
+                        return _refuted_at(
+                            fn,
+                            side,
+                            eps,
+                            value_name,
+                            f"{what}: wrong sign at l = {side.to_l(eps):g}",
                         )
                 return Outcome(
                     status=Status.INCONCLUSIVE,
@@ -114,11 +132,8 @@ def strict_sign_claim(
         if cert.status == "refuted":
             t = cert.counterexample
             assert t is not None
-            return Outcome(
-                status=Status.REFUTED,
-                method=METHOD,
-                counterexample={"l": side.to_l(t), value_name: _value(fn, t)},
-                detail=f"{what}: wrong sign at l = {side.to_l(t):.9g}",
+            return _refuted_at(
+                fn, side, t, value_name, f"{what}: wrong sign at l = {side.to_l(t):.9g}"
             )
         if cert.status == "inconclusive":
             exact = _exact_refutation(g, side, cert.undecided, want)
@@ -130,14 +145,10 @@ def strict_sign_claim(
                     counterexample={"l": side.to_l(t), value_name: value},
                     detail=f"{what}: fails at l = {side.to_l(t):.17g} (exact value {value})",
                 )
-            where = ", ".join(
-                "[{:.6g}, {:.6g}]".format(*sorted(side.l_interval(u, v)))
-                for u, v in cert.undecided[:3]
-            )
             return Outcome(
                 status=Status.INCONCLUSIVE,
                 method=METHOD,
-                detail=f"{what}: undecided boxes {where}",
+                detail=f"{what}: undecided boxes {_undecided_boxes(side, cert.undecided)}",
             )
         margin = min(margin, -cert.bound)
         notes.append(f"{_side_name(side)}: {cert.boxes} boxes")
@@ -181,17 +192,9 @@ def weak_sign_claim(
                     method=METHOD,
                     detail=f"{what}: the only violation found is the limit at l = 0",
                 )
-            return Outcome(
-                status=Status.REFUTED,
-                method=METHOD,
-                counterexample={"l": side.to_l(t), value_name: _value(fn, t)},
-                detail=f"{what}: fails at l = {side.to_l(t):.9g}",
-            )
+            return _refuted_at(fn, side, t, value_name, f"{what}: fails at l = {side.to_l(t):.9g}")
         if cert.status == "inconclusive":
-            where = ", ".join(
-                "[{:.6g}, {:.6g}]".format(*sorted(side.l_interval(u, v)))
-                for u, v in cert.undecided[:3]
-            )
+            where = _undecided_boxes(side, cert.undecided)
             return Outcome(
                 status=Status.INCONCLUSIVE, method=METHOD, detail=f"{what}: undecided near {where}"
             )

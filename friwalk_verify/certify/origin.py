@@ -105,6 +105,13 @@ def _switching(expr: Any, var: Any, X: Interval) -> Any:
     return None
 
 
+def _undecided(detail: str, *, order: int = 0, leading: float = 0.0) -> OriginSign:
+    """No certified sign next to the origin (``radius = 0``, ``sign = 0``), and why."""
+    return OriginSign(
+        decided=False, radius=0.0, order=order, leading=leading, sign=0, detail=detail
+    )
+
+
 def sign_near_origin(
     expr: Any, var: Any, *, side: int, r_max: float = 0.5, r_min: float = 1e-6
 ) -> OriginSign:
@@ -112,46 +119,25 @@ def sign_near_origin(
     if expr.has(*PIECEWISE):
         node = _switching(expr, var, box(-r_min, r_min))
         if node is not None:
-            return OriginSign(
-                decided=False,
-                radius=0.0,
-                order=0,
-                leading=0.0,
-                sign=0,
-                detail=f"{sympy.sstr(node)} switches at the origin, so Taylor's theorem "
-                "does not apply there",
+            return _undecided(
+                f"{sympy.sstr(node)} switches at the origin, so Taylor's theorem "
+                "does not apply there"
             )
     derivative, previous = expr, None
     for order in range(MAX_ORDER + 1):
         zero = _is_exact_zero(derivative, var)
         if zero is None and order == 0:
-            return OriginSign(
-                decided=False,
-                radius=0.0,
-                order=0,
-                leading=0.0,
-                sign=0,
-                detail="could not decide whether the function vanishes at 0",
-            )
+            return _undecided("could not decide whether the function vanishes at 0")
         if not zero:  # non-zero, or not defined at 0 itself (an unbounded derivative)
             break
         derivative, previous = sympy.diff(derivative, var), derivative
     else:
-        return OriginSign(
-            decided=False,
-            radius=0.0,
-            order=MAX_ORDER,
-            leading=0.0,
-            sign=0,
-            detail=f"the first {MAX_ORDER + 1} derivatives vanish at 0",
-        )
+        return _undecided(f"the first {MAX_ORDER + 1} derivatives vanish at 0", order=MAX_ORDER)
     try:
         fn = compile_enclosure(derivative, var)
         before = compile_enclosure(previous, var) if previous is not None else None
     except Unsupported as exc:
-        return OriginSign(
-            decided=False, radius=0.0, order=order, leading=0.0, sign=0, detail=str(exc)
-        )
+        return _undecided(str(exc), order=order)
     leading = float(fn(arb(0)).mid())  # NaN where g^(n) is unbounded at 0
     parity = 1 if side > 0 or order % 2 == 0 else -1
     r = r_max
@@ -178,12 +164,9 @@ def sign_near_origin(
                 decided=True, radius=r, order=order, leading=leading, sign=sign, detail=how
             )
         r /= 2
-    return OriginSign(
-        decided=False,
-        radius=0.0,
+    return _undecided(
+        f"the derivative of order {order} has no certified sign on any box down to "
+        f"radius {r_min:g}",
         order=order,
         leading=leading,
-        sign=0,
-        detail=f"the derivative of order {order} has no certified sign on any box down to "
-        f"radius {r_min:g}",
     )

@@ -90,7 +90,7 @@ import numpy as np
 import numpy.typing as npt
 
 from friwalk_verify.boundaries import sigma_left, sigma_negative, sigma_positive, sigma_right
-from friwalk_verify.conventions import Action
+from friwalk_verify.conventions import Action, wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.modes import Mode
 
@@ -292,7 +292,7 @@ def plan_approach(l: npt.ArrayLike, theta: npt.ArrayLike, approach_angle: float,
     delta = check_approach_angle(approach_angle)
     rule = check_rule(rule)
     l = np.asarray(l, dtype=float)
-    th = np.mod(np.asarray(theta, dtype=float) + math.pi, _TWO_PI) - math.pi
+    th = wrap_angle(theta)
     l, th = np.broadcast_arrays(l, th)
     if rule == "paper":
         picked = tuple(np.array(x) for x in _pick(_paper_candidates(l, th, delta), l.shape,

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from friwalk_verify.approach_function import ApproachFunction
-from friwalk_verify.conventions import Action
+from friwalk_verify.conventions import Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
 from friwalk_verify.hybrid.modes import Mode
 from friwalk_verify.hybrid.path_following import (
@@ -195,7 +195,7 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
     """The path-following law from each state ``(N, 2)``, exactly (see the module docstring)."""
     n = len(states)
     l = states[:, 0].astype(float).copy()
-    th = np.mod(states[:, 1].astype(float) + math.pi, _TWO_PI) - math.pi
+    th = wrap_angle(states[:, 1])
     if table is None:
         extent = float(np.max(np.abs(l), initial=0.0)) + 4.0
         table = ManifoldTable.build(delta, ball=ball, extent=extent)
@@ -235,7 +235,7 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
         if sl.size:
             _step_slide(delta, table, sl, l, th, t, u, e0, sliding, done, converged, max_time,
                         segs)
-    final = np.column_stack([l, np.mod(th + math.pi, _TWO_PI) - math.pi])
+    final = np.column_stack([l, wrap_angle(th)])
     time = np.where(converged, t, np.inf)
     return ExactBatch(converged=converged, time=time, switches=np.maximum(switches, 0),
                       final=final, zeno=zeno, segments=segs)
@@ -261,7 +261,7 @@ def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, max_t
     _log(segs, idx, Mode.TURNING, u[idx], t[idx], tau, l0, th0)
     th1 = th0 + uu * tau
     l1 = l0 - uu * (np.cos(th1) - np.cos(th0))
-    th1 = np.mod(th1 + math.pi, _TWO_PI) - math.pi
+    th1 = wrap_angle(th1)
     l[idx], th[idx], t[idx] = l1, th1, t[idx] + tau
     hit_ball = (tau_b <= tau_m) & (tau_b <= tau_t)
     timeout = (tau_t < np.minimum(tau_m, tau_b)) | ~np.isfinite(tau)

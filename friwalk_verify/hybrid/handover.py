@@ -13,10 +13,9 @@ is found on each analytic segment of the closed-form plan (grid bracket, then bi
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach
 
 __all__ = ["handover_point"]
@@ -33,7 +32,7 @@ def handover_point(states: np.ndarray, approach_angle: float, distance: float,
     """
     plan = plan_approach(states[:, 0], states[:, 1], approach_angle, rule=rule)
     l = states[:, 0].astype(float).copy()
-    th = np.mod(states[:, 1] + math.pi, 2 * math.pi) - math.pi
+    th = wrap_angle(states[:, 1])
     t = np.zeros(len(l))
     found = np.abs(l) <= distance
     used = np.zeros(len(l), int)
@@ -66,4 +65,4 @@ def handover_point(states: np.ndarray, approach_angle: float, distance: float,
         l, th = np.where(found, l, l1), np.where(found, th, th1)
         t = t + np.where(found, 0.0, tau)
         found |= hit
-    return np.column_stack([l, np.mod(th + math.pi, 2 * math.pi) - math.pi]), t, used
+    return np.column_stack([l, wrap_angle(th)]), t, used

@@ -33,6 +33,7 @@ import numpy as np
 import numpy.typing as npt
 
 from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.kinematics import turn_demand_on_manifold
 
 __all__ = ["heading_error", "equivalent_control", "switching_demand", "ManifoldTable"]
@@ -46,7 +47,7 @@ _GL_W = 0.5 * _GL_W
 def heading_error(delta: ApproachFunction, l: npt.ArrayLike, theta: npt.ArrayLike) -> np.ndarray:
     """``e = wrap(theta + delta(l))``: positive where the walker heads left of the manifold."""
     l = np.asarray(l, dtype=float)
-    return np.mod(np.asarray(theta, dtype=float) + delta.value(l) + math.pi, 2 * math.pi) - math.pi
+    return wrap_angle(np.asarray(theta, dtype=float) + delta.value(l))
 
 
 def equivalent_control(delta: ApproachFunction, l: npt.ArrayLike) -> np.ndarray:

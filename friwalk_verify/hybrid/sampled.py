@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach
 from friwalk_verify.hybrid.path_following import equivalent_control, heading_error
 
@@ -44,7 +45,6 @@ __all__ = ["SampledBatch", "following_policy", "approach_policy", "sampled_run",
 
 #: ``band_limit = BAND_LIMIT_FACTOR * h`` unless given.
 BAND_LIMIT_FACTOR = 8.0
-_TWO_PI = 2.0 * math.pi
 
 Policy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -100,7 +100,7 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
     limit = BAND_LIMIT_FACTOR * h if band_limit is None else float(band_limit)
     n = len(states)
     l = states[:, 0].astype(float).copy()
-    th = np.mod(states[:, 1].astype(float) + math.pi, _TWO_PI) - math.pi
+    th = wrap_angle(states[:, 1])
     prev = np.full(n, np.nan)
     switches = np.zeros(n, int)
     late_switches = np.zeros(n, int)
@@ -122,7 +122,7 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
         th_new = th + u * h
         turning = u != 0
         l = np.where(turning, l - u * (np.cos(th_new) - np.cos(th)), l + h * np.sin(th))
-        th = np.mod(th_new + math.pi, _TWO_PI) - math.pi
+        th = wrap_angle(th_new)
         if ys is not None and us is not None:
             ys[:, k + 1, 0], ys[:, k + 1, 1] = l, th
             us[:, k] = u

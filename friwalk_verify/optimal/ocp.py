@@ -24,7 +24,7 @@ from __future__ import annotations
 import functools
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -178,6 +178,78 @@ def exact_rollout(
     return out
 
 
+def _rk4_flow(rhs: Callable[[Any], Any], x: Any, u: Any, h: Any, substeps: int) -> Any:
+    """``flow(x, u, h)``: ``substeps`` classical RK4 steps of ``x' = rhs(x)`` over ``h``.
+
+    ``u`` is held constant (a CasADi symbol inside ``rhs``); shared by the straight-path and
+    the curved-path OCP (:mod:`~friwalk_verify.optimal.ocp_curved`).
+    """
+    import casadi as ca
+
+    step = h / substeps
+    xk = x
+    for _ in range(substeps):
+        k1 = rhs(xk)
+        k2 = rhs(xk + step / 2 * k1)
+        k3 = rhs(xk + step / 2 * k2)
+        k4 = rhs(xk + step * k3)
+        xk = xk + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return ca.Function("flow", [x, u, h], [xk])
+
+
+def _shooting_defects(flow: Any, X: Any, U: Any, P: Any, per_phase: int) -> Any:
+    """Multiple-shooting continuity, ``flow`` over each interval minus the next node (a column).
+
+    ``X`` holds the ``n + 1`` nodes as columns, ``U`` the ``n`` controls and ``P`` the phase
+    durations, each split uniformly into ``per_phase`` intervals.
+    """
+    import casadi as ca
+
+    dim, n = X.size1(), X.size2() - 1
+    H = ca.repmat((P / per_phase).T, per_phase, 1)  # (per_phase, phases), column = phase
+    H = ca.reshape(H, 1, n)
+    ends = flow.map(n)(X[:, :n], U.T, H)
+    return ca.reshape(ends - X[:, 1:], dim * n, 1)
+
+
+def _ipopt_options(max_iter: int, tol: float, *, warm: bool) -> dict[str, Any]:
+    """Quiet IPOPT; a failure is returned (``error_on_fail`` off) and read from ``stats()``."""
+    opts: dict[str, Any] = {
+        "ipopt.print_level": 0,
+        "print_time": False,
+        "ipopt.sb": "yes",
+        "ipopt.max_iter": max_iter,
+        "ipopt.tol": tol,
+        "error_on_fail": False,
+    }
+    if warm:  # a small initial barrier keeps IPOPT near a good primal guess
+        opts["ipopt.mu_init"] = 1e-3
+    return opts
+
+
+def _variable_bounds(
+    dim: int, used: np.ndarray, phase_t0: np.ndarray, settings: OcpSettings
+) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of ``w = (X, U, P)``: nodes free, ``|u| <= 1`` and ``0 <= P <= t_max`` on the
+    used phases, ``u = P = 0`` on the unused ones."""
+    phases, per_phase = settings.phases, settings.per_phase
+    n = phases * per_phase
+    t_max = max(settings.max_length, 2.0 * float(phase_t0.sum()))
+    u_bound = np.repeat(np.where(used, 1.0, 0.0), per_phase)
+    lbw = np.concatenate([np.full(dim * (n + 1), -np.inf), -u_bound, np.zeros(phases)])
+    ubw = np.concatenate([np.full(dim * (n + 1), np.inf), u_bound, np.where(used, t_max, 0.0)])
+    return lbw, ubw
+
+
+def _unpack(w: Any, dim: int, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nodes ``(n + 1, dim)``, controls ``(n,)`` and phase durations of a solution ``w``."""
+    w = np.asarray(w).ravel()
+    ys = w[: dim * (n + 1)].reshape(n + 1, dim)
+    controls = w[dim * (n + 1) : dim * (n + 1) + n]
+    phase_t = np.maximum(w[dim * (n + 1) + n :], 0.0)  # IPOPT relaxes the bound h >= 0 by ~1e-8
+    return ys, controls, phase_t
+
+
 @functools.lru_cache(maxsize=8)
 def _solver(
     phases: int, per_phase: int, substeps: int, max_iter: int, tol: float, warm: bool
@@ -191,43 +263,21 @@ def _solver(
     def rhs(state: Any) -> Any:
         return ca.vertcat(ca.sin(state[1]), u)
 
-    step = h / substeps
-    xk = x
-    for _ in range(substeps):
-        k1 = rhs(xk)
-        k2 = rhs(xk + step / 2 * k1)
-        k3 = rhs(xk + step / 2 * k2)
-        k4 = rhs(xk + step * k3)
-        xk = xk + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    flow = ca.Function("flow", [x, u, h], [xk])
-
+    flow = _rk4_flow(rhs, x, u, h, substeps)
     n = phases * per_phase
     X = ca.SX.sym("X", 2, n + 1)
     U = ca.SX.sym("U", n)
     P = ca.SX.sym("P", phases)  # phase durations
     p = ca.SX.sym("p", 2)  # initial state
-    H = ca.repmat((P / per_phase).T, per_phase, 1)  # (per_phase, phases), column = phase
-    H = ca.reshape(H, 1, n)
-    ends = flow.map(n)(X[:, :n], U.T, H)
     g = ca.vertcat(
         X[:, 0] - p,
-        ca.reshape(ends - X[:, 1:], 2 * n, 1),
+        _shooting_defects(flow, X, U, P, per_phase),
         X[0, n],
         ca.sin(X[1, n] / 2),
     )
     w = ca.vertcat(ca.reshape(X, 2 * (n + 1), 1), U, P)
     nlp = {"x": w, "f": ca.sum1(P), "g": g, "p": p}
-    opts: dict[str, Any] = {
-        "ipopt.print_level": 0,
-        "print_time": False,
-        "ipopt.sb": "yes",
-        "ipopt.max_iter": max_iter,
-        "ipopt.tol": tol,
-        "error_on_fail": False,
-    }
-    if warm:  # a small initial barrier keeps IPOPT near a good primal guess
-        opts["ipopt.mu_init"] = 1e-3
-    return ca.nlpsol("approach_ocp", "ipopt", nlp, opts)
+    return ca.nlpsol("approach_ocp", "ipopt", nlp, _ipopt_options(max_iter, tol, warm=warm))
 
 
 Pieces = Sequence[tuple[float, float]]
@@ -368,14 +418,10 @@ def _solve(
     phases, per_phase = settings.phases, settings.per_phase
     n = phases * per_phase
     controls0, phase_t0, ys0, used = guess
-    t_max = max(settings.max_length, 2.0 * float(phase_t0.sum()))
     warm = label != "cold"
     solver = _solver(phases, per_phase, settings.substeps, settings.max_iter, settings.tol, warm)
     w0 = np.concatenate([ys0.reshape(-1), controls0, phase_t0])
-    inf = np.inf
-    u_bound = np.repeat(np.where(used, 1.0, 0.0), per_phase)
-    lbw = np.concatenate([np.full(2 * (n + 1), -inf), -u_bound, np.zeros(phases)])
-    ubw = np.concatenate([np.full(2 * (n + 1), inf), u_bound, np.where(used, t_max, 0.0)])
+    lbw, ubw = _variable_bounds(2, used, phase_t0, settings)
     started = time.perf_counter()
     sol = solver(x0=w0, p=[l, theta], lbx=lbw, ubx=ubw, lbg=0.0, ubg=0.0)
     seconds = time.perf_counter() - started
@@ -383,11 +429,7 @@ def _solve(
     return_status = str(stats.get("return_status", "unknown"))
     iterations = int(stats.get("iter_count", -1))
 
-    w = np.asarray(sol["x"]).ravel()
-    ys = w[: 2 * (n + 1)].reshape(n + 1, 2)
-    controls = w[2 * (n + 1) : 2 * (n + 1) + n]
-    phase_t = w[2 * (n + 1) + n :]
-    phase_t = np.maximum(phase_t, 0.0)  # IPOPT relaxes the bound h >= 0 by ~1e-8
+    ys, controls, phase_t = _unpack(sol["x"], 2, n)
     durations = np.repeat(phase_t / per_phase, per_phase)
     rollout = exact_rollout(l, theta, controls, durations)
     if np.all(np.isfinite(rollout)):

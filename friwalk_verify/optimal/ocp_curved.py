@@ -32,7 +32,14 @@ import numpy as np
 from friwalk_verify.conventions import WalkerParameters, wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.optimal.dubins_line import dubins_to_line
-from friwalk_verify.optimal.ocp import OcpSettings
+from friwalk_verify.optimal.ocp import (
+    OcpSettings,
+    _ipopt_options,
+    _rk4_flow,
+    _shooting_defects,
+    _unpack,
+    _variable_bounds,
+)
 
 __all__ = ["CurvedOptimalApproach", "solve_curved_approach_ocp"]
 
@@ -119,14 +126,7 @@ def _build(path: Any, radius: float, settings: OcpSettings, tube_margin: float) 
         ds = ca.cos(z[2]) / (1 - kap * z[1])
         return ca.vertcat(ds, ca.sin(z[2]), u - kap * ds)
 
-    z, step = x, h / m
-    for _ in range(m):
-        k1 = rhs(z)
-        k2 = rhs(z + step / 2 * k1)
-        k3 = rhs(z + step / 2 * k2)
-        k4 = rhs(z + step * k3)
-        z = z + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    flow = ca.Function("flow", [x, u, h], [z])
+    flow = _rk4_flow(rhs, x, u, h, m)
     tube = ca.Function("tube", [x], [1 - _kappa_expr(x[0], path, radius) * x[1]])
 
     n = phases * per_phase
@@ -134,15 +134,11 @@ def _build(path: Any, radius: float, settings: OcpSettings, tube_margin: float) 
     U = ca.SX.sym("U", n)
     P = ca.SX.sym("P", phases)
     p = ca.SX.sym("p", 3)
-    H = ca.reshape(ca.repmat((P / per_phase).T, per_phase, 1), 1, n)
-    ends = flow.map(n)(X[:, :n], U.T, H)
     tubes = tube.map(n + 1)(X)
-    g = ca.vertcat(X[:, 0] - p, ca.reshape(ends - X[:, 1:], 3 * n, 1), X[1, n],
+    g = ca.vertcat(X[:, 0] - p, _shooting_defects(flow, X, U, P, per_phase), X[1, n],
                    ca.sin(X[2, n] / 2), tubes.T)
     w = ca.vertcat(ca.reshape(X, 3 * (n + 1), 1), U, P)
-    opts: dict[str, Any] = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-            "ipopt.max_iter": settings.max_iter, "ipopt.tol": settings.tol,
-            "ipopt.mu_init": 1e-3, "error_on_fail": False}
+    opts = _ipopt_options(settings.max_iter, settings.tol, warm=True)
     solver = ca.nlpsol("curved_ocp", "ipopt", {"x": w, "f": ca.sum1(P), "g": g, "p": p}, opts)
     n_eq = 3 + 3 * n + 2
     lbg = np.concatenate([np.zeros(n_eq), np.full(n + 1, tube_margin)])
@@ -210,12 +206,9 @@ def solve_curved_approach_ocp(
     start = (s_m / radius, l_m / radius, float(th_t))
     solver, lbg, ubg = _build(path, radius, settings, tube_margin)
     controls0, phase_t0, ys0, used = _guess(path, radius, start, settings)
-    phases, per_phase = settings.phases, settings.per_phase
-    n = phases * per_phase
-    t_max = max(settings.max_length, 2.0 * float(phase_t0.sum()))
-    u_bound = np.repeat(np.where(used, 1.0, 0.0), per_phase)
-    lbw = np.concatenate([np.full(3 * (n + 1), -np.inf), -u_bound, np.zeros(phases)])
-    ubw = np.concatenate([np.full(3 * (n + 1), np.inf), u_bound, np.where(used, t_max, 0.0)])
+    per_phase = settings.per_phase
+    n = settings.phases * per_phase
+    lbw, ubw = _variable_bounds(3, used, phase_t0, settings)
     lbw[3 * n], ubw[3 * n] = 0.0, path.length / radius  # final s on the path
     w0 = np.concatenate([ys0.reshape(-1), controls0, phase_t0])
     t0 = time.perf_counter()
@@ -223,11 +216,7 @@ def solve_curved_approach_ocp(
     seconds = time.perf_counter() - t0
     stats = solver.stats()
     return_status = str(stats.get("return_status", "unknown"))
-    w = np.asarray(sol["x"]).ravel()
-    ys = w[: 3 * (n + 1)].reshape(n + 1, 3)
-    controls = w[3 * (n + 1): 3 * (n + 1) + n]
-    phase_t = w[3 * (n + 1) + n:]
-    phase_t = np.maximum(phase_t, 0.0)  # IPOPT relaxes the bound h >= 0 by ~1e-8
+    ys, controls, phase_t = _unpack(sol["x"], 3, n)
     g = np.asarray(sol["g"]).ravel()
     min_tube = float(np.min(g[-(n + 1):]))
     solved = return_status == "Solve_Succeeded"

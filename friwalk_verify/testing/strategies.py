@@ -30,6 +30,7 @@ from hypothesis import strategies as st
 
 from friwalk_verify.approach_function import ApproachFunction, l_symbol
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.hybrid.batch import check_domain
 
 __all__ = [
     "FAMILIES",
@@ -52,16 +53,6 @@ _K_STEPS = 16
 _K_MAX_STEPS = 64  # k <= 4
 
 
-def _check_range(name: str, value: Any) -> tuple[float, float]:
-    try:
-        low, high = (float(v) for v in value)
-    except (TypeError, ValueError):
-        raise InvalidArgument(name, value, "a pair (low, high) of numbers") from None
-    if not (math.isfinite(low) and math.isfinite(high) and low < high):
-        raise InvalidArgument(name, value, "finite numbers with low < high")
-    return low, high
-
-
 def initial_states(
     *, l_range: tuple[float, float] = (-5.0, 5.0),
     theta_range: tuple[float, float] = (-math.pi, math.pi),
@@ -76,8 +67,8 @@ def initial_states(
     ...     assert 0.5 <= state[0] <= 2.0 and -math.pi <= state[1] < math.pi
     >>> test()
     """
-    l_lo, l_hi = _check_range("l_range", l_range)
-    t_lo, t_hi = _check_range("theta_range", theta_range)
+    l_lo, l_hi = check_domain("l_range", l_range)
+    t_lo, t_hi = check_domain("theta_range", theta_range)
     return st.tuples(
         st.floats(l_lo, l_hi, allow_nan=False),
         st.floats(t_lo, t_hi, allow_nan=False, exclude_max=True),
@@ -98,15 +89,15 @@ def poses(
     *, x_range: tuple[float, float] = (-10.0, 10.0), y_range: tuple[float, float] = (-10.0, 10.0)
 ) -> st.SearchStrategy[tuple[float, float, float]]:
     """Cartesian poses ``(x, y, theta)``: metres, and rad in ``[-pi, pi)``."""
-    x_lo, x_hi = _check_range("x_range", x_range)
-    y_lo, y_hi = _check_range("y_range", y_range)
+    x_lo, x_hi = check_domain("x_range", x_range)
+    y_lo, y_hi = check_domain("y_range", y_range)
     return st.tuples(st.floats(x_lo, x_hi), st.floats(y_lo, y_hi),
                      st.floats(-math.pi, math.pi, exclude_max=True))
 
 
 def approach_angles(*, low: float = 0.05, high: float = math.pi - 0.05) -> st.SearchStrategy[float]:
     """Constant approach angles ``delta`` in ``[low, high]``, inside ``(0, pi)`` (``Boundary``)."""
-    lo, hi = _check_range("(low, high)", (low, high))
+    lo, hi = check_domain("(low, high)", (low, high))
     if lo <= 0.0 or hi >= math.pi:
         raise InvalidArgument("(low, high)", (low, high), "a range inside (0, pi)")
     return st.floats(lo, hi)
