@@ -56,3 +56,13 @@ def test_kinematic_reference_is_the_public_sampled_simulation(runs) -> None:
 def test_walking_user_keeps_moving(runs) -> None:
     for r in runs.values():
         assert 0.05 < r.mean_speed <= P.speed + 1e-9
+
+
+def test_adapting_the_hold_to_the_measured_speed_tightens_the_band() -> None:
+    p = dataclasses.replace(P, max_brake_friction=30.0)
+    kw = dict(start=(1.0, 0.0), length=5.0, window=1.5)
+    nominal = closed_loop_comparison(BrakeModel(params=p), WalkingPush.for_walker(p), **kw)
+    adapted = closed_loop_comparison(BrakeModel(params=p), WalkingPush.for_walker(p),
+                                     adapt_hold=True, **kw)
+    assert adapted.final_band_dynamic < nominal.final_band_dynamic
+    assert adapted.mean_speed < nominal.mean_speed  # finer holds brake more often

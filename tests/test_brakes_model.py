@@ -7,6 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from friwalk_verify.brakes import (
@@ -224,3 +226,56 @@ def test_rolling_agrees_with_the_symbolic_derivation() -> None:
     f, n = body_wrench(tau, P)
     assert float(sympy.N(f_expr.subs(subs_t))) == pytest.approx(f)
     assert float(sympy.N(n_expr.subs(subs_t))) == pytest.approx(n)
+
+
+def test_walking_user_pushes_harder_when_slowed_and_saturates() -> None:
+    from friwalk_verify.brakes.push import WalkingPush
+
+    user = WalkingPush.for_walker(P, gain=20.0, max_force=5.0)
+    assert user.wrench_at(0.0, P.speed) == (pytest.approx(walking_force(P)), 0.0)
+    assert user.wrench_at(0.0, 0.3)[0] == pytest.approx(walking_force(P) + 20.0 * 0.2)
+    assert user.wrench_at(0.0, 0.0)[0] == 5.0  # saturated
+    assert user.wrench_at(0.0, 2.0)[0] == 0.0  # never pulls back
+    noisy = WalkingPush.for_walker(P, noise=NoisyPush(force=0.0, force_std=0.3, seed=2))
+    f = [noisy.wrench_at(t, P.speed)[0] for t in (0.5, 1.0, 1.5)]
+    assert f == [noisy.wrench_at(t, P.speed)[0] for t in (0.5, 1.0, 1.5)]
+    assert len(set(f)) == 3
+
+
+@given(st.floats(-8.0, 8.0), st.floats(-8.0, 8.0), st.sampled_from(list(Action)))
+def test_without_a_push_the_brakes_only_dissipate(zr: float, zl: float, action: Action) -> None:
+    # kinetic energy 1/2 z^T M z never grows when tau^h = 0 (rolling friction and brakes only)
+    s0 = DynamicState(t=0.0, x=0.0, y=0.0, theta=0.0, wheel_speeds=(zr, zl))
+    _, rec = advance(BrakeModel(params=P), s0, 0.2, brake_command(action, P), np.zeros(2))
+    m = mass_matrix(P)
+    energy = 0.5 * np.einsum("ti,ij,tj->t", rec.wheel_speeds, m, rec.wheel_speeds)
+    assert np.all(np.diff(energy) <= 1e-12 * (1.0 + energy[:-1]))
+
+
+def test_turn_left_mirrors_turn_right() -> None:
+    model = BrakeModel(params=P)
+    tau_h = hub_torques(1.0, 0.0, P)
+    s0 = DynamicState(t=0.0, x=0.0, y=0.0, theta=0.0, wheel_speeds=(5.0, 5.0))
+    right, rr = advance(model, s0, 1.0, brake_command(Action.TURN_RIGHT, P), tau_h)
+    left, rl = advance(model, s0, 1.0, brake_command(Action.TURN_LEFT, P), tau_h)
+    np.testing.assert_allclose(rl.poses[:, 0], rr.poses[:, 0], atol=1e-12)
+    np.testing.assert_allclose(rl.poses[:, 1:], -rr.poses[:, 1:], atol=1e-12)
+    np.testing.assert_allclose(rl.wheel_speeds, rr.wheel_speeds[:, ::-1], atol=1e-12)
+
+
+def test_turning_radius_from_the_trajectory_geometry() -> None:
+    # second route for rho = |v/omega|: the circumradius of three late positions
+    model = BrakeModel(params=P)
+    tau_h = hub_torques(1.0, 0.0, P)
+    s0 = DynamicState(t=0.0, x=0.0, y=0.0, theta=0.0, wheel_speeds=(5.0, 5.0))
+    cmd = brake_command(Action.TURN_RIGHT, P)
+    s1, _ = advance(model, s0, 30.0, cmd, tau_h)  # settle the slow mode
+    _, rec = advance(model, s1, 1.0, cmd, tau_h)
+    a, b, c = (rec.poses[k, :2] for k in (0, len(rec.ts) // 2, -1))
+    la, lb, lc = np.linalg.norm(b - c), np.linalg.norm(a - c), np.linalg.norm(a - b)
+    area = 0.5 * abs((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
+    circumradius = la * lb * lc / (4.0 * area)
+    v, w = rec.velocity(P)
+    assert circumradius == pytest.approx(abs(v[-1] / w[-1]), rel=1e-6)
+    assert circumradius / P.turning_radius == pytest.approx(
+        steady_radius_ratio(P, force=1.0), rel=1e-5)

@@ -25,7 +25,8 @@ P = WalkerParameters()
 
 @pytest.fixture(scope="module")
 def study():
-    return abstraction_study(brake_frictions=(1.0, 10.0), bisection_steps=5)
+    return abstraction_study(brake_frictions=(1.0, 10.0), bisection_steps=5, tracking_length=8.0,
+                             tracking_start=(1.5, 0.0))
 
 
 def test_study_rows_and_closed_form(study) -> None:
@@ -75,10 +76,23 @@ def test_lock_time_shrinks_like_one_over_b() -> None:
 
 
 def test_brakes_command_json(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["brakes", "--json", "--b-max", "10", "--bisection-steps", "3"]) == 0
+    assert main(["brakes", "--json", "--b-max", "10", "--bisection-steps", "2",
+                 "--no-closed-loop"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["status"] == "sampled evidence"
     assert d["rows"][0]["brake_friction"] == 10.0
+    assert d["tracking"] == [] and d["required_brake_friction"]["closed_loop_tracking_grid"] is None
+
+
+def test_closed_loop_requirement_is_the_smallest_good_grid_value(study) -> None:
+    errors = {t.brake_friction: [] for t in study.tracking}
+    for t in study.tracking:
+        errors[t.brake_friction].append(t.max_l_error)
+    assert set(errors) == {1.0, 10.0} and all(len(v) == 3 for v in errors.values())
+    ok = {b: max(v) <= study.tracking_tolerance for b, v in errors.items()}
+    expected = 1.0 if ok[1.0] and ok[10.0] else (10.0 if ok[10.0] else None)
+    assert study.required_tracking == expected
+    assert max(errors[10.0]) < max(errors[1.0])
 
 
 def test_brakes_command_rejects_bad_tolerance(capsys: pytest.CaptureFixture[str]) -> None:

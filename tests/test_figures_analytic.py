@@ -95,3 +95,12 @@ def test_light_region_turn_right_meets_sigma_l_within_the_approach_angle(c: floa
     hit = hit[th[hit] <= 1e-9]
     assert hit.size, "Turn Right from the light region must reach sigma_L = 0"
     assert -d - 1e-6 <= th[hit[0]] <= 1e-6
+
+
+def test_rf_projection_agrees_with_the_path_package() -> None:
+    # second route: the toolkit's Path.project on the same left arc
+    paths = pytest.importorskip("friwalk_verify.paths")
+    f = frames_figure()
+    s, l, tt, c = paths.Path((paths.Arc(f.radius, 1.15),)).project(*f.pose)
+    assert (float(s), float(l), float(tt)) == pytest.approx((f.s, f.l, f.theta_tilde), abs=1e-9)
+    assert float(c) == pytest.approx(1.0 / f.radius)

@@ -8,7 +8,7 @@ import pytest
 
 from friwalk_verify.cli import main
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.figures import FIGURES, make_figures, pending_figures
+from friwalk_verify.figures import EXTRA_FIGURES, FIGURES, make_figures, pending_figures
 
 PAPER_FIGURES = ["rf", "PhasePortBicchi", "PhasePortTurning", "Boundaries", "VarDelta",
                  "ExampleStab", "PathVehicle", "Errors"]
@@ -16,6 +16,7 @@ PAPER_FIGURES = ["rf", "PhasePortBicchi", "PhasePortTurning", "Boundaries", "Var
 
 def test_every_paper_figure_is_registered() -> None:
     assert list(FIGURES) == PAPER_FIGURES
+    assert list(EXTRA_FIGURES) == ["BrakeAuthority"]
 
 
 @pytest.mark.slow
@@ -27,7 +28,7 @@ def test_figures_command_is_byte_identical_twice(tmp_path: Path,
     assert main(["figures", "--out", str(second)]) == status
     assert status == (1 if pending else 0)
     out = capsys.readouterr()
-    for name in PAPER_FIGURES:
+    for name in [*PAPER_FIGURES, *EXTRA_FIGURES]:
         if name in pending:
             assert f"{name}: pending (needs {pending[name]})" in out.err
             continue
@@ -60,3 +61,16 @@ def test_plot_functions_accept_an_axes() -> None:
     fig, ax = plt.subplots()
     assert plot_boundary_partition(boundary_partition(grid=41), ax=ax) is ax
     plt.close(fig)
+
+
+def test_pending_figures_are_reported_not_faked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                capsys: pytest.CaptureFixture[str]) -> None:
+    import friwalk_verify.figures as figures
+
+    monkeypatch.setattr(figures, "pending_figures", lambda: {"rf": "friwalk_verify.missing"})
+    with pytest.raises(RuntimeError, match="rf"):
+        make_figures(tmp_path, ["rf"])
+    assert make_figures(tmp_path, ["rf"], skip_pending=True) == {}
+    assert main(["figures", "--out", str(tmp_path), "rf"]) == 1
+    assert "rf: pending (needs friwalk_verify.missing)" in capsys.readouterr().err
+    assert not (tmp_path / "rf.png").exists()

@@ -116,3 +116,16 @@ def test_example_stab_leaves_the_manifold_where_it_is_infeasible_and_still_conve
     # Cartesian: y = R l and the end is on the path
     np.testing.assert_allclose(ex.cartesian[:, 1], l * ex.radius)
     assert abs(ex.cartesian[-1, 1]) < 1e-3 * ex.radius + 1e-12
+
+
+def test_from_the_dashed_approach_line_the_manoeuvre_is_straight_then_controlled() -> None:
+    # paper (Fig. Boundaries): "From the dashed line ... Straight state - Controlled state"
+    from friwalk_verify.simulation import simulate
+
+    d = math.pi / 3
+    for l0 in (0.6, 1.0, 2.0, 3.0, 6.0):
+        for sign in (1.0, -1.0):
+            tr = simulate(approach_angle=d, l=sign * l0, theta=-sign * d)
+            expected = ("GO_STRAIGHT", "TURN_LEFT" if sign > 0 else "TURN_RIGHT")
+            assert tuple(a.value for a in tr.segments) == expected, (sign * l0, tr.segments)
+            np.testing.assert_allclose(tr.final, (0.0, 0.0), atol=1e-9)

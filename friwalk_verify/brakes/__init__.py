@@ -1,7 +1,8 @@
 r"""The brake dynamics behind the kinematic model, and when the abstraction holds (issue 6).
 
 * :mod:`.rolling` -- pure rolling: wheel speeds <-> ``(v, omega)``, eq. ``f2t``, the inertia;
-* :mod:`.push` -- the user's push (constant, seeded noisy);
+* :mod:`.push` -- the user's push (constant, seeded noisy, a walking user who pushes harder
+  when slowed);
 * :mod:`.dynamics` -- the dynamic model with rolling/held wheels (eqs. ``WheelDynFinal3``,
   ``Brakes``, ``Brakes2``) integrated exactly between events;
 * :mod:`.manoeuvre` -- one Turn Right versus the ideal circle, with its closed-form steady state;
@@ -11,6 +12,7 @@ r"""The brake dynamics behind the kinematic model, and when the abstraction hold
 
 from __future__ import annotations
 
+from friwalk_verify.brakes.closed_loop import TrackingComparison, closed_loop_comparison
 from friwalk_verify.brakes.dynamics import BrakeModel, DynamicRecord, DynamicState, advance
 from friwalk_verify.brakes.manoeuvre import (
     TurnResponse,
@@ -18,7 +20,7 @@ from friwalk_verify.brakes.manoeuvre import (
     steady_radius_ratio,
     turn_response,
 )
-from friwalk_verify.brakes.push import ConstantPush, NoisyPush, walking_force
+from friwalk_verify.brakes.push import ConstantPush, NoisyPush, WalkingPush, walking_force
 from friwalk_verify.brakes.study import AbstractionStudy, abstraction_study, default_pushes
 
 __all__ = [
@@ -32,7 +34,10 @@ __all__ = [
     "required_friction_closed_form",
     "ConstantPush",
     "NoisyPush",
+    "WalkingPush",
     "walking_force",
+    "TrackingComparison",
+    "closed_loop_comparison",
     "AbstractionStudy",
     "abstraction_study",
     "default_pushes",

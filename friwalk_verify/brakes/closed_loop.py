@@ -102,6 +102,7 @@ def closed_loop_comparison(
     sample_rate: float = 50.0,
     length: float = 25.0,
     window: float = 5.0,
+    adapt_hold: bool = False,
 ) -> TrackingComparison:
     """Run the sampled law on the dynamic and the kinematic model from ``start`` (module docs).
 
@@ -120,6 +121,10 @@ def closed_loop_comparison(
         Normalised distance to travel.
     window : float
         Final stretch (normalised distance) over which the band is measured.
+    adapt_hold : bool
+        If true the law uses the hold of the *measured* speed, ``h = |v| T_s / R`` at each
+        sample (the FriWalk's encoders give ``v``), instead of the nominal one; this separates
+        the brake's lag from the speed mismatch.
     """
     from friwalk_verify.hybrid.sampled import following_policy, sampled_run
     from friwalk_verify.models import paper_delta
@@ -150,8 +155,10 @@ def closed_loop_comparison(
     for _ in range(max_steps):
         if travelled >= length:
             break
-        u = int(policy(np.array([state.y / big_r]), np.array([wrap_angle(state.theta)]))[0])
         v_now, _ = body_velocity(np.array(state.wheel_speeds), p)
+        law = (following_policy(fn, max(abs(float(v_now)), 1e-3 * p.speed) * period / big_r)
+               if adapt_hold else policy)
+        u = int(law(np.array([state.y / big_r]), np.array([wrap_angle(state.theta)]))[0])
         f, torque = push.wrench_at(state.t, float(v_now))
         state, _ = advance(model, state, period, brake_command(_ACTION[u], p),
                            hub_torques(f, torque, p))

@@ -37,7 +37,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from friwalk_verify.brakes.rolling import body_velocity, mass_matrix
 from friwalk_verify.conventions import BrakeCommand, WalkerParameters
@@ -288,6 +287,8 @@ def advance(
     (DynamicState, DynamicRecord)
         The state at the end and the samples of the interval (both ends included).
     """
+    from scipy.optimize import brentq
+
     p = model.params
     m = mass_matrix(p)
     tau_h = np.asarray(hub_torque, dtype=float)
@@ -320,7 +321,9 @@ def advance(
             if held[i]:
                 margin = caps[i] - np.abs(flow.holding_torque(grid, i))
                 bad = np.nonzero(margin < 0.0)[0]
-                if bad.size:
+                if bad.size and bad[0] == 0:  # cannot be balanced now: slips at once
+                    event_t, event = 0.0, ("slip", i)
+                elif bad.size:
                     k = int(bad[0])
                     te = brentq(lambda t, i=i, fl=flow: caps[i] - abs(float(fl.holding_torque(
                         np.array(t), i))), grid[k - 1], grid[k], xtol=1e-14)

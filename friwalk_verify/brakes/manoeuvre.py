@@ -149,7 +149,7 @@ def turn_response(
     push: ConstantPush | NoisyPush | WalkingPush,
     *,
     duration: float = 2.0,
-    step: float = 0.01,
+    step: float = 0.02,
     tolerance: float = 0.01,
     settle_time: float = 0.5,
 ) -> TurnResponse:

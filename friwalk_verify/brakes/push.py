@@ -21,6 +21,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -47,8 +48,8 @@ def walking_force(params: WalkerParameters) -> float:
 
     Examples
     --------
-    >>> walking_force(WalkerParameters())   # 2 * 0.01 * 0.5 / 0.1**2
-    1.0...
+    >>> round(walking_force(WalkerParameters()), 12)   # 2 * 0.01 * 0.5 / 0.1**2 N
+    1.0
     """
     if params.rolling_friction <= 0.0:
         raise InvalidArgument(
@@ -189,6 +190,9 @@ class WalkingPush:
         Saturation, N.
     torque : float
         Constant yaw torque, N·m.
+    noise : NoisyPush or None
+        Added to the push (use ``force=0, torque=0`` for pure noise): a walking user whose
+        force and steering fluctuate.
     """
 
     speed: float
@@ -196,6 +200,7 @@ class WalkingPush:
     gain: float = 20.0
     max_force: float = 40.0
     torque: float = 0.0
+    noise: NoisyPush | None = None
 
     def __post_init__(self) -> None:
         for name in ("speed", "max_force"):
@@ -205,9 +210,11 @@ class WalkingPush:
             if _finite(name, getattr(self, name)) < 0.0:
                 raise InvalidArgument(name, getattr(self, name), "a non-negative number")
         _finite("torque", self.torque)
+        if self.noise is not None and not isinstance(self.noise, NoisyPush):
+            raise InvalidArgument("noise", self.noise, "a NoisyPush or None")
 
     @classmethod
-    def for_walker(cls, params: WalkerParameters, **kw: float) -> WalkingPush:
+    def for_walker(cls, params: WalkerParameters, **kw: Any) -> WalkingPush:
         """The user walking at ``params.speed`` (``base_force`` from :func:`walking_force`)."""
         return cls(speed=params.speed, base_force=walking_force(params), **kw)
 
@@ -219,12 +226,20 @@ class WalkingPush:
     def wrench_at(self, t: float, v: float) -> tuple[float, float]:
         """``(F^h, N^h)`` when the walker moves at ``v`` (m/s)."""
         force = self.base_force + self.gain * (self.speed - float(v))
-        return float(min(max(force, 0.0), self.max_force)), float(self.torque)
+        torque = float(self.torque)
+        if self.noise is not None:
+            df, dn = self.noise.wrench(np.array(float(t)))
+            force, torque = force + float(df), torque + float(dn)
+        return float(min(max(force, 0.0), self.max_force)), torque
 
     def describe(self) -> str:
         """One line for reports."""
-        return (f"walking user v={self.speed:.3g} m/s, F={self.base_force:.3g} N + "
+        text = (f"walking user v={self.speed:.3g} m/s, F={self.base_force:.3g} N + "
                 f"{self.gain:.3g}·(v deficit), ≤{self.max_force:.3g} N, N={self.torque:.3g} N·m")
+        if self.noise is not None:
+            text += (f", noise ±{self.noise.force_std:.3g} N ±{self.noise.torque_std:.3g} N·m "
+                     f"(seed {self.noise.seed})")
+        return text
 
 
 Push = ConstantPush | NoisyPush | WalkingPush

@@ -212,7 +212,7 @@ def abstraction_study(
     tolerance: float = 0.01,
     max_lock_time: float = 0.2,
     duration: float = 2.0,
-    step: float = 0.01,
+    step: float = 0.02,
     search_range: tuple[float, float] = (0.1, 1000.0),
     bisection_steps: int = 12,
     holding_capacity: float | None = None,
@@ -241,8 +241,9 @@ def abstraction_study(
     bisection_steps : int
         Halvings of the bracket in ``log b_max``.
     closed_loop : bool
-        Also run the closed-loop comparison at each ``b_max`` (walking user, straight and
-        steering against with ``N = F_0 d / 8``).
+        Also run the closed-loop comparison at each ``b_max`` (walking user: straight,
+        steering against with ``N = F_0 d / 8``, and with OU noise ``0.5 F_0``,
+        ``F_0 d / 20``).
     tracking_tolerance : float
         Accepted ``max |l_dyn - l_kin|`` (normalised).
     tracking_start, tracking_length : (float, float), float
@@ -294,8 +295,14 @@ def abstraction_study(
     tracking: list[TrackingComparison] = []
     if closed_loop:
         f0 = walking_force(params)
-        users = (WalkingPush.for_walker(params),
-                 WalkingPush.for_walker(params, torque=f0 * params.axle_length / 8.0))
+        d = params.axle_length
+        users = (
+            WalkingPush.for_walker(params),
+            WalkingPush.for_walker(params, torque=f0 * d / 8.0),
+            WalkingPush.for_walker(params, noise=NoisyPush(
+                force=0.0, force_std=0.5 * f0, torque_std=f0 * d / 20.0, seed=seed,
+                horizon=600.0)),
+        )
         for b in brake_frictions:
             for user in users:
                 tracking.append(closed_loop_comparison(

@@ -18,6 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--b-max", type=float, nargs="+", default=[0.3, 1.0, 3.0, 10.0, 30.0],
                         metavar="B", help="grid of b_max values, N·m·s/rad")
     parser.add_argument("--seed", type=int, default=0, help="seed of the noisy push")
+    parser.add_argument("--no-closed-loop", action="store_true",
+                        help="skip the closed-loop tracking comparison (faster)")
     parser.add_argument("--bisection-steps", type=int, default=12, metavar="K",
                         help="halvings of the b_max bracket in the simulated search (default 12)")
 
@@ -32,6 +34,7 @@ def run(args: argparse.Namespace) -> int:
         max_lock_time=args.max_lock_time,
         seed=args.seed,
         bisection_steps=args.bisection_steps,
+        closed_loop=not args.no_closed_loop,
     )
     if args.json:
         print(json.dumps(study.to_dict(), indent=2, sort_keys=True))

@@ -16,6 +16,9 @@ name                 data                                        module
 ``PathVehicle``      generic path from ``(1, 5, 0)``             :mod:`.path_run`
 ``Errors``           ``l(t)``, ``theta_tilde(t)`` of that run    :mod:`.path_run`
 ===================  ==========================================  ===========================
+
+Not in the paper: ``BrakeAuthority`` (:mod:`.brake_authority`), the turning radius and time
+to lock against ``b_max`` on the dynamic model (:mod:`friwalk_verify.brakes`).
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["FIGURES", "FigureSpec", "pending_figures", "make_figures"]
+__all__ = ["FIGURES", "EXTRA_FIGURES", "FigureSpec", "pending_figures", "make_figures"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -47,6 +50,7 @@ class FigureSpec:
 
 
 _SIM = ("friwalk_verify.simulation",)
+_CURVED = _SIM + ("friwalk_verify.paths", "friwalk_verify.hybrid.curved")
 
 #: Every figure of the paper, in the paper's order.
 FIGURES: dict[str, FigureSpec] = {
@@ -64,17 +68,28 @@ FIGURES: dict[str, FigureSpec] = {
         FigureSpec(name="ExampleStab", module="following", compute="example_stab",
                    plot="plot_example_stab", requires=_SIM),
         FigureSpec(name="PathVehicle", module="path_run", compute="path_run",
-                   plot="plot_path_vehicle", requires=_SIM + ("friwalk_verify.paths",)),
+                   plot="plot_path_vehicle", requires=_CURVED),
         FigureSpec(name="Errors", module="path_run", compute="path_run", plot="plot_errors",
-                   requires=_SIM + ("friwalk_verify.paths",)),
+                   requires=_CURVED),
     )
 }
+
+
+#: Figures that are not in the paper but belong with it (drawn by default too).
+EXTRA_FIGURES: dict[str, FigureSpec] = {
+    "BrakeAuthority": FigureSpec(name="BrakeAuthority", module="brake_authority",
+                                 compute="brake_authority", plot="plot_brake_authority"),
+}
+
+
+def _specs() -> dict[str, FigureSpec]:
+    return {**FIGURES, **EXTRA_FIGURES}
 
 
 def pending_figures() -> dict[str, str]:
     """Figures that cannot be drawn yet: name -> the missing module."""
     out = {}
-    for spec in FIGURES.values():
+    for spec in _specs().values():
         for module in spec.requires + (f"friwalk_verify.figures.{spec.module}",):
             try:
                 importlib.import_module(module)
@@ -106,10 +121,11 @@ def make_figures(
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.figures._output import save
 
-    wanted = list(FIGURES) if names is None else list(names)
+    specs = _specs()
+    wanted = list(specs) if names is None else list(names)
     for name in wanted:
-        if name not in FIGURES:
-            raise InvalidArgument("figure", name, "one of " + ", ".join(FIGURES))
+        if name not in specs:
+            raise InvalidArgument("figure", name, "one of " + ", ".join(specs))
     pending = pending_figures()
     blocked = [n for n in wanted if n in pending]
     if blocked and not skip_pending:
@@ -122,7 +138,7 @@ def make_figures(
     for name in wanted:
         if name in pending:
             continue
-        spec = FIGURES[name]
+        spec = specs[name]
         compute, plot = spec.functions()
         key = (spec.module, spec.compute)
         if key not in cache:

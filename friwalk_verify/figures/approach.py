@@ -11,11 +11,9 @@ closed-form arcs) from a start chosen by the boundary functions (eq. ``Boundary`
 * **E** a generic start: Turning (right) - Straight - Controlled (left);
 * **F** on the dashed approach line ``theta = -delta``: Straight - Controlled (left).
 
-E and F start at ``l = 4.5``, beyond ``sigma_R = 4`` where the circle ``sigma_L = 0`` cannot be
-reached by one turn: the toolkit's automaton picks the *shortest* manoeuvre among its targets
-(:mod:`friwalk_verify.hybrid.approach_automaton`), which near the path can be Turn Right - Turn
-Left even from the approach line (e.g. from ``(3, -pi/3)``), whereas the paper describes
-Straight - Controlled from every point of the dashed line.
+E and F start at ``l = 4.5``, beyond ``sigma_R = 4``, where the circle ``sigma_L = 0`` cannot be
+reached by one turn: there the manoeuvre is the paper's under any rule the automaton may use
+to choose among its targets (:mod:`friwalk_verify.hybrid.approach_automaton`).
 """
 
 from __future__ import annotations

@@ -70,7 +70,7 @@ class FramesFigure:
 
 
 def frames_figure(
-    *, radius: float = 6.0, pose: tuple[float, float, float] = (3.2, 2.3, 0.15)
+    *, radius: float = 6.0, pose: tuple[float, float, float] = (2.9, 2.8, 0.15)
 ) -> FramesFigure:
     """Compute Fig. ``rf``: project ``pose`` on the circle path of ``radius`` (m)."""
     s, l, theta_d, theta_tilde = project_on_circle(*pose, radius)
@@ -109,7 +109,7 @@ def plot_frames(result: FramesFigure, ax: Any = None) -> Any:
     _arrow(ax, (fx, fy), (0.7 * n_vec[0], 0.7 * n_vec[1]), "$Y$", "tab:blue")
     x, y, th = result.pose
     ax.plot([fx, x], [fy, y], ":", color="tab:red")
-    ax.text((fx + x) / 2 + 0.12, (fy + y) / 2, "$l$", color="tab:red")
+    ax.text(fx + 0.6 * (x - fx) + 0.15, fy + 0.6 * (y - fy) + 0.05, "$l$", color="tab:red")
     # the walker: a rectangle behind the handles, rear axle through (x, y)
     c, s_ = math.cos(th), math.sin(th)
     body = [(x + c * a - s_ * b, y + s_ * a + c * b) for a, b in
