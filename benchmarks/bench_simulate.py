@@ -53,7 +53,11 @@ def main(argv: list[str] | None = None) -> dict:
     rate_exact = args.n / dt
     # the two implementations agree on the subset (same states, same definition of converged)
     idx = np.linspace(0, args.n - 1, args.baseline_exact).astype(int)
-    agree = float(np.max(np.abs(batch.time[idx] - ref)))
+    finite = np.isfinite(batch.time[idx]), np.isfinite(ref)
+    # a run converged by one implementation only is a disagreement, not a NaN difference
+    converged_mismatch = int(np.count_nonzero(finite[0] != finite[1]))
+    both = finite[0] & finite[1]
+    agree = float(np.max(np.abs(batch.time[idx][both] - ref[both]), initial=0.0))
 
     h, tmax = 0.5 / 50 / 0.3, 60.0
     steps = int(np.ceil(tmax / h))
@@ -71,7 +75,8 @@ def main(argv: list[str] | None = None) -> dict:
                   "ratio": rate_exact / base_exact, "seconds": dt,
                   "peak_memory_mib": peak_exact / 2**20,
                   "converged_fraction": batch.converged_fraction,
-                  "max_abs_time_difference_vs_baseline": agree},
+                  "max_abs_time_difference_vs_baseline": agree,
+                  "converged_mismatch_vs_baseline": converged_mismatch},
         "sampled": {"baseline_traj_per_s": base_sampled, "batch_traj_per_s": rate_sampled,
                     "ratio": rate_sampled / base_sampled, "seconds": dts,
                     "peak_memory_mib": peak_sampled / 2**20,
@@ -85,7 +90,8 @@ def main(argv: list[str] | None = None) -> dict:
         print(f"{mode:8} {r['baseline_traj_per_s']:12.2f} {r['batch_traj_per_s']:12.0f} "
               f"{r['ratio']:9.0f} {r['peak_memory_mib']:9.1f}")
     print(f"exact: N = {args.n}, converged {batch.converged_fraction:.6f}, "
-          f"max |time - baseline| on {len(sub)} states = {agree:.2e}; "
+          f"max |time - baseline| on {len(sub)} states = {agree:.2e} "
+          f"({converged_mismatch} converged by one only); "
           f"process peak RSS {result['max_rss_mib']:.0f} MiB")
     return result
 

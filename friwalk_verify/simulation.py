@@ -268,13 +268,29 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
 
     if mode == "exact":
         if fn is None:
-            return exact.approach_exact(states, angle, record=record, rule=rule), None
+            return exact.approach_exact(states, angle, record=record, rule=rule,
+                                        max_time=max_time), None
         if d_h is not None:
+            from dataclasses import replace
+
             from friwalk_verify.hybrid.handover import handover_point
 
             start, t_h, used = handover_point(states, angle, d_h, rule)
-            res = exact.following_exact(start, fn, ball=eps, max_time=max_time,
+            # one time limit for the whole run: the law gets what the approach left of it
+            res = exact.following_exact(start, fn, ball=eps, max_time=max_time - t_h,
                                         max_events=max_events, record=record)
+            late = t_h > max_time  # the limit falls inside the approach manoeuvre
+            if late.any():
+                cut = exact.approach_exact(states[late], angle, rule=rule, max_time=max_time)
+                final = res.final.copy()
+                final[late] = cut.final
+                conv = res.converged & ~late
+                segs = res.segments
+                if segs is not None:  # the trace is the approach prefix up to max_time
+                    segs = [[] if late[i] else s for i, s in enumerate(segs)]
+                res = replace(res, converged=conv, time=np.where(conv, res.time, np.inf),
+                              final=final, segments=segs)
+                t_h = np.minimum(t_h, max_time)
             return res, (t_h, start, used)
         return exact.following_exact(states, fn, ball=eps, max_time=max_time,
                                      max_events=max_events, record=record), None
@@ -297,9 +313,19 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
                                band_limit=band_limit, record=record), None
 
 
-def _default_max_time(mode: str, states: np.ndarray) -> float:
-    """Exact: 200; sampled: ``40 + 2 max |l0|`` (enough for the transient plus the window)."""
-    return 200.0 if mode == "exact" else 40.0 + 2.0 * float(np.max(np.abs(states[:, 0])))
+def _default_max_time(mode: str, states: np.ndarray, angle: float | None = None) -> float:
+    """Exact: 200; sampled: ``40 + 2 max |l0|`` (enough for the transient plus the window).
+
+    With the approach automaton in exact mode the limit is 200 plus the automaton's length
+    bound ``4 pi + (max |l0| + 4)/sin(delta)`` (turn <= 2 pi, straight to the corner, final turn
+    <= 2 pi), so that the default never cuts a manoeuvre and leaves a hand-over 200.
+    """
+    if mode != "exact":
+        return 40.0 + 2.0 * float(np.max(np.abs(states[:, 0])))
+    if angle is None:
+        return 200.0
+    reach = float(np.max(np.abs(states[:, 0])))
+    return 200.0 + 4.0 * math.pi + (reach + 4.0) / math.sin(angle)
 
 
 def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | str | None = None,
@@ -325,7 +351,9 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     sample_rate : float
         Controller rate ``f`` in Hz (sampled mode).
     max_time : float, optional
-        Normalised time limit (default: 200 exact, ``40 + 2|l|`` sampled).
+        Normalised time limit of the whole run; a run not converged by then is reported
+        not converged (default: 200 exact, plus the approach automaton's length bound when
+        ``approach_angle`` is given; ``40 + 2|l|`` sampled).
     ball : float
         Convergence ball radius (exact mode), default ``1e-3``.
     handover : float, optional
@@ -354,7 +382,7 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     l0, th0 = _check_real("l", l), _check_real("theta", theta)
     backward = params.speed < 0
     state = np.array([[-l0 if backward else l0, th0]])
-    tmax = _default_max_time(mode, state) if max_time is None else _check_real("max_time",
+    tmax = _default_max_time(mode, state, angle) if max_time is None else _check_real("max_time",
                                                                               max_time)
     res, hand = _run(state, angle, fn, d_h, mode, h, eps, tmax, max_events, window, band_limit,
                      True, rule or "paper")
@@ -430,7 +458,7 @@ def simulate_batch(*, approach_angle: float | None = None,
     run_states = states.copy()
     if backward:
         run_states[:, 0] = -run_states[:, 0]
-    tmax = _default_max_time(mode, run_states) if max_time is None else _check_real(
+    tmax = _default_max_time(mode, run_states, angle) if max_time is None else _check_real(
         "max_time", max_time)
     res, hand = _run(run_states, angle, fn, d_h, mode, h, eps, tmax, max_events, window,
                      band_limit, False, rule or "paper")

@@ -56,6 +56,10 @@ def test_notebook_executes(path: Path, venv_kernel: str) -> None:
         try:
             importlib.import_module(module)
         except ModuleNotFoundError as exc:
+            # skip only for the listed module itself (or its package) being absent; a missing
+            # import *inside* a built module is a failure, not a reason to skip
+            if exc.name is None or not (module == exc.name or module.startswith(exc.name + ".")):
+                raise
             pytest.skip(f"{path.name} needs {module}, not built yet ({exc.name} missing)")
     # the kernel must be this interpreter (the venv), not whatever "python" is on PATH
     nb.cells.insert(0, nbformat.v4.new_code_cell(

@@ -73,3 +73,14 @@ def test_synthesize_writes_the_delta(tmp_path, capsys):
     from friwalk_verify.approach_function import ApproachFunction
 
     ApproachFunction.parse(text)  # accepted by the check command's parser
+
+
+def test_synthesize_failure_leaves_no_stale_delta(tmp_path, capsys):
+    (tmp_path / "delta.txt").write_text("l\n")  # from an earlier run
+    # kappa = K R = 0.9 >= 1 - margin: infeasible on the path itself
+    code = main(["synthesize", "--domain", "-1", "1", "--margin", "0.1", "--curvature", "3",
+                 "--no-verify", "--out", str(tmp_path)])
+    assert code == 1
+    assert not (tmp_path / "delta.txt").exists()
+    summary = json.loads((tmp_path / "synthesis.json").read_text())
+    assert summary["status"] == "infeasible_at_origin" and summary["delta"] is None

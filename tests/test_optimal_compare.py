@@ -106,18 +106,28 @@ def test_shortest_rule_is_never_longer_than_the_paper_rule(delta):
 
 
 def test_the_disagreeing_state_is_a_full_manoeuvre_in_the_paper_partition():
-    # the counterexample of the xfail above, checked without the simulator: the state is in
-    # region E, so the paper's manoeuvre is Turning - Straight - Controlled even though turning
-    # right past -delta onto C_L (sigma_L = 0) and then left would be shorter
+    # the counterexample (see test_sim_approach_rules), checked without the simulator:
+    # the state is in region E, so the paper's manoeuvre is Turning - Straight - Controlled even
+    # though turning right past -delta onto C_L (sigma_L = 0) and then left would be shorter
+    from friwalk_verify.hybrid.approach_automaton import plan_approach
+
     l, th, d = 2.581894152746127, -0.9176279462588175, math.pi / 3
     sigma_r, sigma_p = l + 1 - math.cos(th), l - 1 + 2 * math.cos(d) - math.cos(th)
     assert sigma_r > 0 and sigma_p > 0  # not the light-grey (Turning - Controlled) band
     ours = hybrid_approach_path(l, th, d)
     assert ours.word == "RSL"
+    # by hand: Turn Right th -> -d (sigma_R invariant), straight to the corner, Turn Left by d
+    l_a = l + math.cos(d) - math.cos(th)
+    assert ours.length == pytest.approx((th + d) + (l_a - 1 + math.cos(d)) / math.sin(d) + d,
+                                        rel=1e-12)
     star = math.acos(1 - sigma_r / 2)  # C_L heading reached by turning right
     shortcut = (th + star) + star
-    assert shortcut == pytest.approx(3.241483739926182, rel=1e-12)  # the simulator's length
-    assert ours.length == pytest.approx(3.456363671214644, rel=1e-12)
+    # the shortcut is a manoeuvre: Turn Right to -star, then Turn Left by star ends at l = 0
+    l_1 = l + math.cos(star) - math.cos(th)
+    assert l_1 - 1 + math.cos(star) == pytest.approx(0.0, abs=1e-12)
+    # second route for its length: the automaton's minimum-length rule
+    short = plan_approach(l, th, d, rule="shortest")
+    assert float(short.length) == pytest.approx(shortcut, rel=1e-12)
     assert shortcut < ours.length
 
 
@@ -147,3 +157,29 @@ def test_paper_partition_at_pi_2_is_not_minimum_length_near_the_path():
     assert ocp.success
     assert paper.length > 1.19 * ocp.length
     assert ocp.length == pytest.approx(dubins_to_line(l, th).length, rel=1e-6)
+
+
+def test_a_length_by_one_route_only_is_a_disagreement(monkeypatch):
+    # a simulator run that does not converge (NaN) where the closed form has a manoeuvre must
+    # refute the route check, not be left out of it
+    import friwalk_verify.optimal.compare as compare
+
+    states = STATES[:6]
+
+    def lose_one(s, delta):
+        out = np.array([hybrid_approach_path(float(l), float(th), delta).length for l, th in s])
+        out[2] = np.nan
+        return out
+
+    monkeypatch.setattr(compare, "simulation_available", lambda: True)
+    monkeypatch.setattr(compare, "_simulated_lengths", lose_one)
+    result = compare_approach(states, [math.pi / 3], hybrid="simulate")
+    assert result.routes.status.value == "refuted"
+    assert result.routes.counterexample["l"] == pytest.approx(float(states[2, 0]))
+    assert result.routes.to_dict()["counterexample"]["simulated"] is None
+    # and with every length present the same check passes
+    monkeypatch.setattr(compare, "_simulated_lengths",
+                        lambda s, d: np.array([hybrid_approach_path(float(l), float(th), d).length
+                                               for l, th in s]))
+    ok = compare_approach(states, [math.pi / 3], hybrid="simulate")
+    assert ok.routes.status.value == "sampled evidence"

@@ -123,3 +123,21 @@ def test_synthesised_delta_passes_check_with_bound_at_most_0_9():
     assert d["feasible"] is True
     assert d["turn_demand_bound"] <= 0.9
     assert res.verification.status.value == "proved", res.verification
+
+
+def test_a_piece_the_repair_cannot_fix_is_a_failure(monkeypatch):
+    # kappa / (1 - kappa x) > limit on [0, 1] even for a flat piece (delta = 0, cos = 1): the
+    # sweep must report the piece, and synthesize_delta must not export a delta
+    from friwalk_verify.optimal import synthesis
+
+    knots = np.array([0.0, 0.5, 1.0])
+    kappa, limit = 0.45, 0.6
+    # by hand, the flat demand kappa / (1 - kappa x1): 0.581 < 0.6 on piece 0, 0.818 on piece 1
+    assert kappa / (1 - kappa * 0.5) < limit < kappa / (1 - kappa * 1.0)
+    _, bad = synthesis._repair_t(knots, np.array([1.0, 0.9, 0.8]), limit, kappa, 1.0)
+    assert bad == [1]
+    _, ok = synthesis._repair_t(knots, np.array([1.0, 0.9, 0.8]), 0.9, 0.1, 1.0)
+    assert ok == []
+    monkeypatch.setattr(synthesis, "_repair_t", lambda *a: (np.zeros(a[0].size), [3]))
+    res = synthesize_delta(domain=(-5.0, 5.0), margin=0.1, verify=False)
+    assert res.status == "infeasible_after_repair" and res.text is None and not res.success

@@ -34,6 +34,10 @@ def test_trajectory_contract():
     for key in ("converged", "time", "length", "switches", "segments", "final"):
         assert key in d
     assert set(d["final"]) == {"l", "theta"} and d["time"] == d["length"]
+    # the length itself by a second route: the scalar closed form of the paper's partition
+    from friwalk_verify.optimal.approach_length import hybrid_approach_path
+
+    assert d["length"] == pytest.approx(hybrid_approach_path(3.0, 0.2, 1.0).length, abs=1e-12)
     s = simulate(delta="pi/2*tanh(l)", l=3.0, theta=0.2, mode="sampled").to_dict()
     assert set(s["band"]) == {"l", "theta"} and isinstance(s["switch_rate"], float)
 
@@ -119,3 +123,35 @@ def test_cli_plot_is_deterministic(tmp_path, capsys):
     capsys.readouterr()
     for name in ("simulate-plane.png", "simulate-phase.png", "simulate-errors.png"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+
+
+def test_max_time_cuts_the_approach_automaton_and_the_handover():
+    # exact approach from (100, 0) at pi/3: Turn Right pi/3 to l = 99.5, then straight along
+    # theta = -pi/3.  With max_time = 10 it is cut on the straight (by hand, not converged).
+    d = math.pi / 3
+    cut = simulate(approach_angle=d, l=100.0, theta=0.0, max_time=10.0)
+    assert not cut.converged and cut.time == math.inf
+    l_hand = 100.0 + math.cos(d) - 1.0 - (10.0 - d) * math.sin(d)
+    assert cut.final == pytest.approx((l_hand, -d), abs=1e-9)
+    assert cut.ts[-1] == pytest.approx(10.0, abs=1e-9)
+    full = simulate(approach_angle=d, l=100.0, theta=0.0)
+    assert full.converged and full.time > 10.0
+    # the default limit never cuts a manoeuvre, even a long shallow one (length > 200)
+    from friwalk_verify.optimal.approach_length import hybrid_approach_path
+
+    shallow = simulate(approach_angle=0.05, l=10.0, theta=0.0)
+    assert shallow.converged and shallow.time > 200.0
+    assert shallow.length == pytest.approx(hybrid_approach_path(10.0, 0.0, 0.05).length,
+                                           abs=1e-9)
+    # the limit is one budget for the whole run: a handover run converges iff its total time
+    # (approach + law, from the unlimited run) fits
+    kw = dict(approach_angle=d, delta="pi/2*tanh(l)", handover=2.0, l=100.0, theta=0.0)
+    total = simulate(**kw).time
+    assert simulate(**kw, max_time=total + 1e-6).converged
+    assert not simulate(**kw, max_time=total - 0.5).converged
+    late = simulate(**kw, max_time=10.0)
+    assert not late.converged and late.final == pytest.approx((l_hand, -d), abs=1e-9)
+    b = simulate_batch(approach_angle=d, initial_states=np.array([[100.0, 0.0], [3.0, 0.2]]),
+                       max_time=10.0)
+    np.testing.assert_array_equal(b.converged, [False, True])
+    np.testing.assert_allclose(b.counterexamples, [[100.0, 0.0]])

@@ -43,6 +43,9 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     summary = result.to_dict()
     (out / "synthesis.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
+    # a file of an earlier run must not outlive a failure (no stale delta mistaken for this one)
+    for name in ("delta.txt", "verification.json", "verification.md"):
+        (out / name).unlink(missing_ok=True)
     if result.text is not None:
         (out / "delta.txt").write_text(result.text + "\n")
     if result.report is not None:

@@ -79,29 +79,47 @@ class ExactBatch:
 
 
 def approach_exact(states: np.ndarray, approach_angle: float, *, record: bool = False,
-                   rule: str = "paper") -> ExactBatch:
+                   rule: str = "paper", max_time: float = math.inf) -> ExactBatch:
     """The approach automaton from each state ``(N, 2)``: closed form, ends at the origin.
 
-    ``rule`` is the guard rule of :func:`~.approach_automaton.plan_approach`.
+    ``rule`` is the guard rule of :func:`~.approach_automaton.plan_approach`.  A manoeuvre
+    longer than ``max_time`` is cut there: not converged, ``time = inf``, ``final`` the state
+    reached at ``max_time`` (the same time limit as :func:`following_exact`).
     """
     plan = plan_approach(states[:, 0], states[:, 1], approach_angle, rule=rule)
     n = len(states)
-    count = ((plan.turn_angle > 0).astype(int) + (plan.straight_length > 0)
-             + (plan.control_angle > 0))
+    length = np.broadcast_to(np.asarray(plan.length, dtype=float), (n,))
+    converged = length <= max_time
+    # the state at min(length, max_time): fly the three segments, each clipped to the budget
+    l = states[:, 0].astype(float).copy()
+    th = states[:, 1].astype(float).copy()
+    left = np.full(n, float(max_time))
+    flown = np.zeros(n, int)
+    for u, dur in ((plan.turn_demand, plan.turn_angle),
+                   (np.zeros_like(plan.turn_demand), plan.straight_length),
+                   (plan.control_demand, plan.control_angle)):
+        d = np.clip(np.broadcast_to(dur, (n,)), 0.0, np.maximum(left, 0.0))
+        l, th = arc_flow(l, th, np.broadcast_to(u, (n,)), d)
+        left = left - d
+        flown += d > 0
+    final = np.where(converged[:, None], 0.0, np.column_stack([l, wrap_angle(th)]))
     segs = None
     if record:
         segs = []
         for i in range(n):
-            l, th, t = float(states[i, 0]), float(states[i, 1]), 0.0
+            l0, th0, t = float(states[i, 0]), float(states[i, 1]), 0.0
             out = []
             for mode, action, dur, u in plan_segments(plan, i):
-                out.append(Segment(mode=mode, action=action, t0=t, duration=dur, l0=l,
-                                   theta0=th, demand=u))
-                l, th = (float(x) for x in arc_flow(l, th, u, dur))
-                t += dur
+                d = min(dur, max_time - t)
+                if d <= 0:
+                    break
+                out.append(Segment(mode=mode, action=action, t0=t, duration=d, l0=l0,
+                                   theta0=th0, demand=u))
+                l0, th0 = (float(x) for x in arc_flow(l0, th0, u, d))
+                t += d
             segs.append(out)
-    return ExactBatch(converged=np.ones(n, bool), time=plan.length,
-                      switches=np.maximum(count - 1, 0), final=np.zeros((n, 2)),
+    return ExactBatch(converged=converged.copy(), time=np.where(converged, length, np.inf),
+                      switches=np.maximum(flown - 1, 0), final=final,
                       zeno=np.zeros(n, bool), segments=segs)
 
 
@@ -190,10 +208,14 @@ def _manifold_crossing(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray,
 
 
 def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float = 1e-3,
-                    max_time: float = 200.0, max_events: int = 64, record: bool = False,
-                    table: ManifoldTable | None = None) -> ExactBatch:
-    """The path-following law from each state ``(N, 2)``, exactly (see the module docstring)."""
+                    max_time: float | np.ndarray = 200.0, max_events: int = 64,
+                    record: bool = False, table: ManifoldTable | None = None) -> ExactBatch:
+    """The path-following law from each state ``(N, 2)``, exactly (see the module docstring).
+
+    ``max_time`` is one time limit for all runs or one per run (shape ``(N,)``, clipped at 0).
+    """
     n = len(states)
+    budget = np.maximum(np.broadcast_to(np.asarray(max_time, dtype=float), (n,)), 0.0)
     l = states[:, 0].astype(float).copy()
     th = wrap_angle(states[:, 1])
     if table is None:
@@ -230,10 +252,10 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
         arc = active[~sliding[active]]
         sl = active[sliding[active]]
         if arc.size:
-            _step_arc(delta, arc, l, th, t, u, e0, sliding, done, converged, ball, max_time,
+            _step_arc(delta, arc, l, th, t, u, e0, sliding, done, converged, ball, budget,
                       segs)
         if sl.size:
-            _step_slide(delta, table, sl, l, th, t, u, e0, sliding, done, converged, max_time,
+            _step_slide(delta, table, sl, l, th, t, u, e0, sliding, done, converged, budget,
                         segs)
     final = np.column_stack([l, wrap_angle(th)])
     time = np.where(converged, t, np.inf)
@@ -252,11 +274,11 @@ def _log(segs, idx, mode, demand, t0, dur, l0, th0) -> None:
                                     theta0=float(th0[j]), demand=d))
 
 
-def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, max_time, segs):
+def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, budget, segs):
     l0, th0, uu = l[idx], th[idx], u[idx].astype(float)
     tau_m = _manifold_crossing(delta, l0, th0, uu, e0[idx])
     tau_b = _ball_entry(l0, th0, uu, ball)
-    tau_t = max_time - t[idx]
+    tau_t = budget[idx] - t[idx]
     tau = np.minimum(np.minimum(tau_m, tau_b), tau_t)
     _log(segs, idx, Mode.TURNING, u[idx], t[idx], tau, l0, th0)
     th1 = th0 + uu * tau
@@ -280,10 +302,10 @@ def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, max_t
         e0[cross] = 0.0
 
 
-def _step_slide(delta, table, idx, l, th, t, u, e0, sliding, done, converged, max_time, segs):
+def _step_slide(delta, table, idx, l, th, t, u, e0, sliding, done, converged, budget, segs):
     l0 = l[idx]
     l_end, dur, reason = table.slide(l0)
-    tau_t = max_time - t[idx]
+    tau_t = budget[idx] - t[idx]
     timeout = dur > tau_t
     _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0, -delta.value(l0))
     # on a timeout, find the point on M reached at max_time (bisection on the sliding time)

@@ -244,6 +244,19 @@ def _routes(closed: np.ndarray, simulated: np.ndarray | None, states: np.ndarray
     method = "simulate(mode='exact') vs closed-form Turning-Straight-Controlled length"
     if simulated is None:
         return Outcome(status=Status.NOT_RUN, method=method, detail=why)
+    # one route gives a length where the other gives none (simulator not converged, or no
+    # closed form): a disagreement, never skipped
+    lonely = np.argwhere(np.isfinite(closed) != np.isfinite(simulated))
+    if lonely.size:
+        k, i = lonely[0]
+        return Outcome(
+            status=Status.REFUTED,
+            method=method,
+            counterexample={"l": float(states[i, 0]), "theta": float(states[i, 1]),
+                            "delta": float(deltas[k]), "closed_form": float(closed[k, i]),
+                            "simulated": float(simulated[k, i])},
+            detail=f"{len(lonely)} (state, delta) pairs have a length by one route only",
+        )
     both = np.isfinite(closed) & np.isfinite(simulated)
     diff = np.where(both, np.abs(closed - simulated), -np.inf)
     k, i = np.unravel_index(int(np.argmax(diff)), diff.shape)

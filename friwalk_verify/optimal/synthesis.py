@@ -97,7 +97,9 @@ class SynthesisResult:
     Attributes
     ----------
     status : str
-        ``"optimal"`` or the cvxpy problem status (a failure; then ``text`` is ``None``).
+        ``"optimal"``, or a failure (then ``text`` is ``None``): the cvxpy problem status,
+        ``"infeasible_at_origin"``, ``"infeasible_after_repair"`` (a piece of the exported
+        function cannot meet the bound) or ``"expression_too_long"``.
     text : str or None
         The synthesised ``delta`` as an expression accepted by ``friwalk-verify check``.
     knots, cos_delta : ndarray
@@ -217,12 +219,17 @@ def _piece_demand(t0: float, t1: float, dx: float, kappa: float, x1: float) -> f
 
 
 def _repair_t(knots: np.ndarray, cos_values: np.ndarray, limit: float, kappa: float,
-              t_max: float) -> np.ndarray:
-    """Knot values of ``T = tan(delta/2)``: the LP's, lowered where a piece would be infeasible."""
+              t_max: float) -> tuple[np.ndarray, list[int]]:
+    """Knot values of ``T = tan(delta/2)``: the LP's, lowered where a piece would be infeasible.
+
+    Also returns the pieces ``j`` where not even a flat piece meets ``limit`` (the curvature
+    term alone exceeds it): there the exported function would violate the bound.
+    """
     from scipy.optimize import brentq
 
     target = np.tan(np.arccos(np.clip(cos_values, -1.0, 1.0)) / 2.0)
     out = np.zeros(knots.size)
+    bad: list[int] = []
     for j in range(knots.size - 1):
         dx, x1, t0 = knots[j + 1] - knots[j], knots[j + 1], out[j]
         want = min(max(float(target[j + 1]), t0), t_max)
@@ -232,12 +239,13 @@ def _repair_t(knots: np.ndarray, cos_values: np.ndarray, limit: float, kappa: fl
         g = lambda t: _piece_demand(t0, t, dx, kappa, x1) - limit  # noqa: E731, B023
         if g(t0) > 0.0:  # not even a flat piece fits (curvature term alone too large)
             out[j + 1] = t0
+            bad.append(j)
             continue
         t = brentq(g, t0, want, xtol=1e-15)
         while g(t) > 0.0:
             t = math.nextafter(t, t0)
         out[j + 1] = t
-    return out
+    return out, bad
 
 
 def _solve_lp(
@@ -374,7 +382,14 @@ def synthesize_delta(
     tail = t_lo + (t_hi - t_lo) * knots / big
     lp_t = np.tan(np.arccos(np.clip(values, -1.0, 1.0)) / 2.0)
     target = np.cos(2.0 * np.arctan(np.minimum(lp_t, tail)))
-    t_values = _repair_t(knots, target, limit, kappa, t_hi)
+    t_values, bad = _repair_t(knots, target, limit, kappa, t_hi)
+    if bad:  # a failure, never an answer: some piece cannot meet the bound
+        return SynthesisResult(
+            status="infeasible_after_repair", text=None, knots=knots, cos_delta=values,
+            tan_half=t_values, margin=float(margin), kappa_max=kappa, domain=(lo, hi),
+            objective=objective, exported_objective=None, max_sampled_turn_demand=None,
+            verification=not_run,
+        )
     text = delta_text(knots, t_values)
     t_values = exported_tan_half(knots, t_values)
     from friwalk_verify.expression import MAX_LENGTH
