@@ -286,6 +286,8 @@ def _turn_demand_margin(ctx: _Context, req: Requirement) -> PropertyResult:
     attained = float(report.turn_demand_max)
     method = "friwalk_verify.verification.verify (interval bound); cross-checked on a grid"
     grid_max, grid_at = _grid_turn_demand(ctx)
+    if "internal disagreement" in report.feasibility.detail:  # verify's own cross-check failed
+        raise RuntimeError(f"cross-check failed: {report.feasibility.detail}")
     if not math.isfinite(bound) or max(grid_max, attained) > bound * (1.0 + 1e-9) + 1e-12:
         raise RuntimeError(
             f"cross-check failed: |u_eq| = {max(grid_max, attained):.12g} attained (grid at "

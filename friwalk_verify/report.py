@@ -238,7 +238,12 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
     else:
         out.append("* no infeasible interval")
     gain = data.get("largest_feasible_gain")
-    if gain:
+    if gain and gain.get("status") != "proved":  # no bracket is certified: say so, and why
+        out.append(
+            f"* largest feasible gain k of δ(k·l̃): not certified ({gain.get('status')}: "
+            f"{gain.get('detail', '')})"
+        )
+    elif gain:
         out.append(
             f"* largest feasible gain k of δ(k·l̃): {_fmt(gain.get('k_feasible'))} "
             f"(certified feasible; {_fmt(gain.get('k_infeasible'))} certified infeasible)"

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.optimize import minimize_scalar
 
 from friwalk_verify.cli import main
 from friwalk_verify.errors import InvalidArgument
@@ -32,6 +33,17 @@ KEYS = {
 }
 
 
+def paper_maximum_by_scipy() -> tuple[float, float]:
+    """Second route: max of the closed form u_eq = pi/2 (1 - t^2) sin(pi/2 t), t = tanh(l)."""
+    def u(x: float) -> float:
+        t = np.tanh(x)
+        return float(np.pi / 2 * (1 - t**2) * np.sin(np.pi / 2 * t))
+
+    res = minimize_scalar(lambda x: -u(x), bounds=(0.0, 3.0), method="bounded",
+                          options={"xatol": 1e-12})
+    return float(-res.fun), float(res.x)
+
+
 @pytest.fixture(scope="module")
 def paper_report():
     return verify("pi/2*tanh(l)", simulation=False)
@@ -49,9 +61,27 @@ def test_paper_delta_verified_and_feasible(paper_report) -> None:
     assert data["printed_theorem"]["printed_monotone"]["status"] == "refuted"
     assert {row["status"] for row in data["lyapunov"].values()} == {"proved"}
     assert data["largest_feasible_gain"]["k_feasible"] == pytest.approx(1.1968, abs=1e-4)
+    # the figures above (docs/architecture.md) against an independent scipy route
+    true_max, argmax = paper_maximum_by_scipy()
+    assert data["turn_demand_bound"] >= true_max > data["turn_demand_bound"] - 1e-6
+    assert abs(abs(data["turn_demand_argmax"]) - argmax) < 1e-3
+    gain = data["largest_feasible_gain"]
+    assert gain["k_feasible"] <= 1 / true_max <= gain["k_infeasible"]  # u_k(l) = k u_1(k l)
     json.loads(paper_report.to_json())  # serialisable
     md = paper_report.to_markdown()
     assert "verified" in md and "printed_monotone" in md
+    assert "(certified feasible; " in md
+
+
+def test_an_uncertified_gain_is_not_rendered_as_certified(paper_report) -> None:
+    from friwalk_verify.report import render_markdown
+
+    data = paper_report.to_dict()
+    data["largest_feasible_gain"] = {"status": "inconclusive", "detail": "could not bracket",
+                                     "k_feasible": float("nan"), "k_infeasible": float("nan")}
+    md = render_markdown(data)
+    assert "not certified (inconclusive: could not bracket)" in md
+    assert "certified feasible" not in md
 
 
 def test_negation_refuted_and_gain_125_verified_but_infeasible() -> None:
@@ -176,6 +206,7 @@ def test_a_certified_bound_below_the_samples_is_reported_as_a_disagreement(monke
     assert report.feasibility.status.value == "inconclusive"
     assert "disagreement" in report.feasibility.detail and report.feasible is False
     assert report.feasibility.extra["sampled_max"] == pytest.approx(0.8355, abs=1e-4)
+    assert 0.0 <= paper_maximum_by_scipy()[0] - report.feasibility.extra["sampled_max"] < 1e-6
 
 
 def test_generic_report_renders_from_its_dict() -> None:

@@ -157,6 +157,20 @@ def test_a_certified_bound_below_the_sampled_turn_demand_is_reported_as_an_error
     assert p.outcome == "error" and "cross-check failed" in p.detail
 
 
+def test_a_feasibility_cross_check_failure_in_verify_is_an_error_not_a_proved_margin(
+    fakes: None, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    broken = fake_report("pi*tanh(l)/2")
+    broken.feasibility = Outcome(status=Status.INCONCLUSIVE, method="fake",
+                                 detail="internal disagreement: sampled |u_eq| exceeds the bound")
+    monkeypatch.setitem(sys.modules, "friwalk_verify.verification",
+                        types.SimpleNamespace(verify=lambda delta, **kw: broken))
+    result = run_text('[[candidate]]\nname = "x"\ndelta = "pi/2*tanh(l)"\n'
+                      "require.turn_demand_margin = 0.1\n")
+    (p,) = result.properties
+    assert p.outcome == "error" and "internal disagreement" in p.detail and not result.ok
+
+
 def test_sampled_states_are_deterministic_for_a_seed_and_inside_the_box() -> None:
     req = loads_project(PROJECT).candidates[0].requirements[3]
     a, b = sample_initial_states(req), sample_initial_states(req)

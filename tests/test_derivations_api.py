@@ -87,7 +87,7 @@ def test_derived_control_keeps_walker_on_manifold_and_vdot_matches(l0: float, ka
     assert np.max(np.abs(vdot_fd[2:-2] - vdot[2:-2])) < 1e-4
 
 
-@given(st.floats(-4.0, 4.0))
+@given(st.floats(-3.9, 3.9))  # the Frenet frame is singular at 1 - kappa l = 0 (l = 4 below)
 def test_turn_demand_agrees_with_kinematics_helper(l0: float) -> None:
     """The derived expression and the numeric helper of kinematics.py (typed independently)."""
     for kappa in (0.0, 0.25):

@@ -83,3 +83,12 @@ def test_obligation_statuses() -> None:
     ob = feasibility.derive()
     assert [r.status for r in ob.results] == [Status.PROVED, Status.PROVED, Status.REFUTED,
                                               Status.PROVED, Status.SAMPLED]
+
+
+def test_f3_without_a_counterexample_at_the_witness_is_inconclusive_not_proved(
+    monkeypatch,
+) -> None:
+    """One state that is not a counterexample proves nothing about sufficiency."""
+    monkeypatch.setitem(feasibility.CURVED_COUNTEREXAMPLE, "kappa", sympy.Integer(0))
+    f3 = feasibility.derive().result("f.3")
+    assert f3.status is Status.INCONCLUSIVE and f3.why and not f3.counterexample

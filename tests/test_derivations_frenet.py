@@ -196,3 +196,13 @@ def test_jacobian_determinant_by_finite_differences(s: float, l: float) -> None:
     dl = (p(s, l + h) - p(s, l - h)) / (2 * h)
     det = ds[0] * dl[1] - ds[1] * dl[0]
     assert math.isclose(det, 1 - path.c(s) * l, abs_tol=1e-6)
+
+
+def test_a4_refutation_rests_on_the_witness_not_on_a_failed_simplify(monkeypatch) -> None:
+    """With simplify deciding nothing, a.4 is refuted only where the witness separates the
+    printed and derived lines (c' != 0), and left undecided where it does not (c' = 0)."""
+    monkeypatch.setattr(frenet, "is_identity", lambda *a, **k: False)
+    assert frenet.derive().result("a.4").status is Status.REFUTED
+    monkeypatch.setitem(frenet.OMEGA_COUNTEREXAMPLE, "c_prime", 0.0)
+    a4 = frenet.derive().result("a.4")
+    assert a4.status is Status.INCONCLUSIVE and a4.why and not a4.counterexample

@@ -78,3 +78,13 @@ def test_obligation_statuses() -> None:
     assert [r.status for r in ob.results] == [Status.PROVED, Status.PROVED, Status.REFUTED,
                                               Status.PROVED]
     assert dict(ob.result("b.3").counterexample)["derived omega (rad/s)"].startswith("-")
+
+
+def test_b3_refutation_rests_on_the_default_walker_not_on_a_failed_simplify(
+    monkeypatch,
+) -> None:
+    """With simplify deciding nothing, b.3 is still refuted by the numbers of the default
+    walker (omega = -v/R for the right brake, not +v/R)."""
+    monkeypatch.setattr(wheels, "is_identity", lambda *a, **k: False)
+    b3 = wheels.derive().result("b.3")
+    assert b3.status is Status.REFUTED and b3.counterexample

@@ -188,7 +188,8 @@ def derive() -> Obligation:
         statement=r"As printed (Sec. Hybrid Solution): Turn Right “until it is oriented "
         r"towards the path, with $\tilde\theta = \delta$”, then Go Straight, then a final "
         r"Turn Left (Controlled state), for $\delta = \pi/3$.",
-        status=Status.PROVED if printed_ok else Status.REFUTED,
+        # two necessary conditions: failing one refutes, passing both proves nothing
+        status=Status.INCONCLUSIVE if printed_ok else Status.REFUTED,
         method="l' = sin(theta) on the straight segment; the Turn Left Controlled branch "
         "(sigma_L = 0) has theta in (-pi, 0)",
         steps=(
@@ -211,6 +212,8 @@ def derive() -> Obligation:
             ("state on the straight segment", f"l_tilde = {num(l_e)}, theta_tilde = pi/3"),
             ("d l_tilde / d tau", f"sin(pi/3) = {num(rate)} > 0 (moving away)"),
         ),
+        why="both necessary conditions hold; they do not prove the printed sequence"
+        if printed_ok else "",
         paper_statement=True,
     )
     return Obligation(

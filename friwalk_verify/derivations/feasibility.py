@@ -200,7 +200,8 @@ def derive() -> Any:
         r"vehicle remains on the manifold; on a path of curvature $c(s)$ (the paper's "
         r"problem includes arcs and clothoids) the condition is "
         r"$\bigl|\delta'\sin\delta + \kappa\cos\delta/(1 - \kappa\tilde l)\bigr| \le 1$.",
-        status=Status.PROVED if sufficient else Status.REFUTED,
+        # no counterexample at one state proves nothing: then the claim stays undecided
+        status=Status.INCONCLUSIVE if sufficient else Status.REFUTED,
         method="f.1 evaluated exactly for the paper's delta on a path with |kappa| < 1",
         steps=(
             r"$\omega = \dot{\tilde\theta} + c\gamma$, so $|\omega| \le v/R$ is "
@@ -214,6 +215,8 @@ def derive() -> Any:
             ("|R delta_dot / v| = |delta' sin delta|", num(abs(straight_part))),
             ("u_eq (curved)", num(u_curved)),
         ),
+        why="the witness state is not a counterexample; one state cannot prove "
+        "sufficiency" if sufficient else "",
         paper_statement=True,
     )
     # f.4: the paper's example is feasible on a straight path (symbolic bound)

@@ -186,12 +186,16 @@ def derive() -> Obligation:
     derived_val = float(derived.subs(subs))
     paper_val = float(paper.subs(subs))
     same = is_identity(paper, derived)
+    # a failed simplify is not a refutation: the witness state must separate the lines
+    separated = abs(derived_val - paper_val) > 1e-9
+    status_a4 = (Status.PROVED if same
+                 else Status.REFUTED if separated else Status.INCONCLUSIVE)
     r4 = Result(
         id="a.4",
         title=r"The paper's $\dot{\tilde\omega}$ line of `kin`",
         statement=r"As printed: $\dot{\tilde\omega} = \dfrac{N}{J} - c(s)\,\ddot s "
         r"- c'(s)\,\gamma$.",
-        status=Status.PROVED if same else Status.REFUTED,
+        status=status_a4,
         method="sympy: difference with the derived line (a.3), evaluated at a clothoid state",
         steps=(
             "$$"
@@ -201,13 +205,15 @@ def derive() -> Obligation:
             r"$c'\gamma$ has units $\mathrm{m^{-1}s^{-1}}$, not $\mathrm{s^{-2}}$.",
         ),
         counterexample=()
-        if same
+        if status_a4 is not Status.REFUTED
         else (
             ("state (SI)", ", ".join(f"{k} = {num(v_)}" for k, v_ in sorted(point.items()))),
             ("gamma", num(gamma_val)),
             ("derived omega_tilde_dot", num(derived_val)),
             ("printed omega_tilde_dot", num(paper_val)),
         ),
+        why="" if status_a4 is not Status.INCONCLUSIVE
+        else "simplify did not decide, and the witness state does not separate the lines",
         paper_statement=True,
     )
     # normalised model

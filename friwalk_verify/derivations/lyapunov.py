@@ -278,7 +278,8 @@ def derive() -> Any:
         statement=r"As printed: $\dot V$ is negative definite “whenever "
         r"$\tilde\theta = \delta(\tilde l)$”, for the paper's "
         r"$\delta = \tfrac{\pi}{2}\tanh\tilde l$.",
-        status=Status.PROVED if printed_ok else Status.REFUTED,
+        # V' < 0 at one point cannot prove negative definiteness: then it stays undecided
+        status=Status.INCONCLUSIVE if printed_ok else Status.REFUTED,
         method="e.5 with delta -> -delta, evaluated exactly at l_tilde = 1",
         steps=(
             r"On $\tilde\theta = +\delta$: $\dot V = \sin\delta\,(\tilde l + \delta\delta')$;",
@@ -292,6 +293,8 @@ def derive() -> Any:
             ("state", "l_tilde = 1, theta_tilde = +pi/2 tanh(1)"),
             ("V_dot", num(v_at)),
         ),
+        why="the witness l_tilde = 1 has V' < 0; one point cannot prove negative "
+        "definiteness" if printed_ok else "",
         paper_statement=True,
     )
     return Obligation(

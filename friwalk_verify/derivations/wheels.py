@@ -130,12 +130,16 @@ def derive() -> Obligation:
     printed = v / (d / 2)
     printed_holds = all(is_identity(w, printed) for w in omega_of.values())
     omega_right = float(omega_of["right"].subs({v: p.speed, d: p.axle_length}))
+    # a failed simplify is not a refutation: the default walker must separate the values
+    separated = abs(omega_right - p.speed / p.turning_radius) > 1e-9
+    status_b3 = (Status.PROVED if printed_holds
+                 else Status.REFUTED if separated else Status.INCONCLUSIVE)
     b3 = Result(
         id="b.3",
         title=r"The paper's “in all the cases of active braking system, $\omega = v/R$”",
         statement=r"As printed (Sec. Braking System): with either brake fully active, "
         r"$\omega = v/R$.",
-        status=Status.PROVED if printed_holds else Status.REFUTED,
+        status=status_b3,
         method="b.2 compared with the printed sentence, evaluated at the default parameters",
         steps=(
             r"By b.2 the sign of $\omega$ depends on the braked wheel: $\omega = \mp v/R$, "
@@ -144,13 +148,15 @@ def derive() -> Obligation:
             "printed sentence.",
         ),
         counterexample=()
-        if printed_holds
+        if status_b3 is not Status.REFUTED
         else (
             ("brake", "right wheel locked (Turn Right)"),
             ("v (m/s), R (m)", f"{num(p.speed)}, {num(p.turning_radius)}"),
             ("derived omega (rad/s)", num(omega_right)),
             ("printed v/R (rad/s)", num(p.speed / p.turning_radius)),
         ),
+        why="" if status_b3 is not Status.INCONCLUSIVE
+        else "simplify did not decide, and the default walker does not separate the values",
         paper_statement=True,
     )
     force, moment = wheel_torques_to_body()
