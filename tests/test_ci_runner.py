@@ -127,8 +127,7 @@ def test_failures_and_strict_xpass(fakes: None) -> None:
     assert result.ok  # 0.5 of states with |l| < 4 in [-8, 8]: fraction ~ 0.5
     frac = [p for p in result.properties if p.name == "converged_fraction"][0]
     assert frac.detail.count("did not") == 1 and frac.passed is (frac.measured >= 0.5)
-    strict = run_text(PROJECT.replace("min = 1.0", "min = 1.0").replace(
-        "l_range = [-3, 3]", "l_range = [-8, 8]"))
+    strict = run_text(PROJECT.replace("l_range = [-3, 3]", "l_range = [-8, 8]"))
     assert outcomes(strict)["paper.converged_fraction"] == "failed" and not strict.ok
     xpass = run_text(PROJECT.replace('delta = "pi/2*tanh(2*l)"', 'delta = "pi/2*tanh(l)"'))
     assert {v for k, v in outcomes(xpass).items() if k.startswith("steep")} == {"xpassed"}

@@ -83,20 +83,14 @@ def plot_phase_portrait(
 
 
 def _trajectories(report: Any) -> list[np.ndarray]:
-    try:
-        from friwalk_verify.simulation import simulate
-    except ImportError:
-        return []
+    # A simulator failure here is a bug to see, not a start to skip: no try/except.
+    from friwalk_verify.simulation import simulate
+
     lo, hi = report.domain
     out = []
     for l0 in np.linspace(max(lo, -4.0), min(hi, 4.0), 5):
         for th0 in (-2.5, 0.0, 2.5):
-            try:
-                traj = simulate(
-                    delta=report.expression, l=float(l0), theta=float(th0), max_time=40.0
-                )
-            except Exception:  # noqa: BLE001 - a figure never hides the report; skip the start
-                continue
+            traj = simulate(delta=report.expression, l=float(l0), theta=float(th0), max_time=40.0)
             out.append(np.asarray(traj.ys))
     return out
 
