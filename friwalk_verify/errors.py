@@ -8,9 +8,10 @@ did not converge) are *data*, never this exception.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
-__all__ = ["InvalidArgument"]
+__all__ = ["InvalidArgument", "check_finite"]
 
 
 def _short(value: Any, limit: int = 80) -> str:
@@ -41,3 +42,28 @@ class InvalidArgument(ValueError):
         self.value = value
         self.expected = expected
         super().__init__(f"{name}={_short(value)}: expected {expected}")
+
+
+def check_finite(name: str, value: Any) -> float:
+    """Return ``value`` as a float if it is a finite real number, else raise.
+
+    Accepts Python ints and floats and numpy real scalars; rejects ``bool``, strings, complex
+    numbers, NaN and infinities with an :class:`InvalidArgument` naming ``name``.
+
+    Examples
+    --------
+    >>> check_finite("l", 2)
+    2.0
+    >>> check_finite("l", float("nan"))
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: l=nan: expected a finite number
+    """
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InvalidArgument(name, value, "a real number")
+    as_float = float(value)
+    if not math.isfinite(as_float):
+        raise InvalidArgument(name, value, "a finite number")
+    return as_float

@@ -35,7 +35,7 @@ import numpy as np
 
 from friwalk_verify.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import Action, WalkerParameters
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.modes import Mode
 from friwalk_verify.outcomes import Status, _plain
 
@@ -194,12 +194,6 @@ class BatchResult:
 
 # ----------------------------------------------------------------------------- validation
 
-def _check_real(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise InvalidArgument(name, value, "a real number")
-    if not math.isfinite(float(value)):
-        raise InvalidArgument(name, value, "a finite number")
-    return float(value)
 
 
 def _controller(approach_angle: Any, delta: Any, handover: Any
@@ -210,7 +204,7 @@ def _controller(approach_angle: Any, delta: Any, handover: Any
         if approach_angle is None or delta is None:
             raise InvalidArgument("handover", handover,
                                   "to be used with both approach_angle and delta")
-        d_h = _check_real("handover", handover)
+        d_h = check_finite("handover", handover)
         if d_h <= 0:
             raise InvalidArgument("handover", handover, "a positive distance (normalised)")
     elif (approach_angle is None) == (delta is None):
@@ -239,10 +233,10 @@ def _options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball:
     params = WalkerParameters() if params is None else params
     if not isinstance(params, WalkerParameters):
         raise InvalidArgument("params", params, "a WalkerParameters")
-    rate = _check_real("sample_rate", sample_rate)
+    rate = check_finite("sample_rate", sample_rate)
     if rate <= 0:
         raise InvalidArgument("sample_rate", sample_rate, "a positive rate in Hz")
-    eps = _check_real("ball", ball)
+    eps = check_finite("ball", ball)
     if not 0 < eps < 1:
         raise InvalidArgument("ball", ball, "a radius in (0, 1)")
     h = abs(params.speed) / (rate * params.turning_radius)
@@ -379,10 +373,10 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     angle, fn, d_h = _controller(approach_angle, delta, handover)
     rule = _rule(approach_rule, angle)
     params, h, eps = _options(mode, params, sample_rate, ball)
-    l0, th0 = _check_real("l", l), _check_real("theta", theta)
+    l0, th0 = check_finite("l", l), check_finite("theta", theta)
     backward = params.speed < 0
     state = np.array([[-l0 if backward else l0, th0]])
-    tmax = _default_max_time(mode, state, angle) if max_time is None else _check_real("max_time",
+    tmax = _default_max_time(mode, state, angle) if max_time is None else check_finite("max_time",
                                                                               max_time)
     res, hand = _run(state, angle, fn, d_h, mode, h, eps, tmax, max_events, window, band_limit,
                      True, rule or "paper")
@@ -458,7 +452,7 @@ def simulate_batch(*, approach_angle: float | None = None,
     run_states = states.copy()
     if backward:
         run_states[:, 0] = -run_states[:, 0]
-    tmax = _default_max_time(mode, run_states, angle) if max_time is None else _check_real(
+    tmax = _default_max_time(mode, run_states, angle) if max_time is None else check_finite(
         "max_time", max_time)
     res, hand = _run(run_states, angle, fn, d_h, mode, h, eps, tmax, max_events, window,
                      band_limit, False, rule or "paper")
@@ -506,9 +500,9 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
     pose = PAPER_START_POSE if pose is None else pose
     if len(pose) != 3:
         raise InvalidArgument("pose", pose, "(x, y, theta)")
-    pose = (_check_real("pose", pose[0]), _check_real("pose", pose[1]),
-            _check_real("pose", pose[2]))
-    tmax = path.length / params.speed + 20.0 if max_time is None else _check_real(
+    pose = (check_finite("pose", pose[0]), check_finite("pose", pose[1]),
+            check_finite("pose", pose[2]))
+    tmax = path.length / params.speed + 20.0 if max_time is None else check_finite(
         "max_time", max_time)
     run = curved_sampled(path, fn, np.array([pose], dtype=float), params=params,
                          sample_rate=float(sample_rate), max_time=tmax)

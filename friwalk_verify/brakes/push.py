@@ -27,15 +27,9 @@ import numpy as np
 import numpy.typing as npt
 
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_finite
 
 __all__ = ["ConstantPush", "NoisyPush", "WalkingPush", "Push", "walking_force"]
-
-
-def _finite(name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise InvalidArgument(name, value, "a finite real number")
-    return float(value)
 
 
 def walking_force(params: WalkerParameters) -> float:
@@ -77,8 +71,8 @@ class ConstantPush:
     torque: float = 0.0
 
     def __post_init__(self) -> None:
-        _finite("force", self.force)
-        _finite("torque", self.torque)
+        check_finite("force", self.force)
+        check_finite("torque", self.torque)
 
     def wrench(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         """``(F^h(t), N^h(t))`` in N and N·m, broadcast to the shape of ``t`` (s)."""
@@ -129,12 +123,12 @@ class NoisyPush:
 
     def __post_init__(self) -> None:
         for name in ("force", "torque"):
-            _finite(name, getattr(self, name))
+            check_finite(name, getattr(self, name))
         for name in ("force_std", "torque_std"):
-            if _finite(name, getattr(self, name)) < 0.0:
+            if check_finite(name, getattr(self, name)) < 0.0:
                 raise InvalidArgument(name, getattr(self, name), "a non-negative deviation")
         for name in ("correlation_time", "step", "horizon"):
-            if _finite(name, getattr(self, name)) <= 0.0:
+            if check_finite(name, getattr(self, name)) <= 0.0:
                 raise InvalidArgument(name, getattr(self, name), "a positive time in s")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise InvalidArgument("seed", self.seed, "a non-negative integer")
@@ -204,12 +198,12 @@ class WalkingPush:
 
     def __post_init__(self) -> None:
         for name in ("speed", "max_force"):
-            if _finite(name, getattr(self, name)) <= 0.0:
+            if check_finite(name, getattr(self, name)) <= 0.0:
                 raise InvalidArgument(name, getattr(self, name), "a positive number")
         for name in ("base_force", "gain"):
-            if _finite(name, getattr(self, name)) < 0.0:
+            if check_finite(name, getattr(self, name)) < 0.0:
                 raise InvalidArgument(name, getattr(self, name), "a non-negative number")
-        _finite("torque", self.torque)
+        check_finite("torque", self.torque)
         if self.noise is not None and not isinstance(self.noise, NoisyPush):
             raise InvalidArgument("noise", self.noise, "a NoisyPush or None")
 

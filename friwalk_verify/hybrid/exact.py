@@ -109,14 +109,14 @@ def approach_exact(states: np.ndarray, approach_angle: float, *, record: bool = 
         for i in range(n):
             l0, th0, t = float(states[i, 0]), float(states[i, 1]), 0.0
             out = []
-            for mode, action, dur, u in plan_segments(plan, i):
-                d = min(dur, max_time - t)
-                if d <= 0:
+            for mode, action, seg_duration, demand in plan_segments(plan, i):
+                span = min(float(seg_duration), max_time - t)
+                if span <= 0:
                     break
-                out.append(Segment(mode=mode, action=action, t0=t, duration=d, l0=l0,
-                                   theta0=th0, demand=u))
-                l0, th0 = (float(x) for x in arc_flow(l0, th0, u, d))
-                t += d
+                out.append(Segment(mode=mode, action=action, t0=t, duration=span, l0=l0,
+                                   theta0=th0, demand=demand))
+                l0, th0 = (float(x) for x in arc_flow(l0, th0, demand, span))
+                t += span
             segs.append(out)
     return ExactBatch(converged=converged.copy(), time=np.where(converged, length, np.inf),
                       switches=np.maximum(flown - 1, 0), final=final,

@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import wrap_angle
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import check_finite
 from friwalk_verify.kinematics import arc_flow
 
 __all__ = ["DubinsLinePath", "dubins_to_line", "candidate_paths", "check_state"]
@@ -52,12 +52,7 @@ _LETTER = {1: "L", -1: "R", 0: "S"}
 
 def check_state(l: Any, theta: Any) -> tuple[float, float]:
     """Validate a path-frame state; return ``(l, wrap_angle(theta))`` as floats."""
-    for name, value in (("l", l), ("theta", theta)):
-        if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
-            raise InvalidArgument(name, value, "a real number")
-        if not math.isfinite(float(value)):
-            raise InvalidArgument(name, value, "a finite number")
-    theta = float(theta)
+    l, theta = check_finite("l", l), check_finite("theta", theta)
     if not -math.pi <= theta < math.pi:
         theta = float(wrap_angle(theta))
     return float(l), theta

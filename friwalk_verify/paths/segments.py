@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_finite
 
 __all__ = ["Segment", "Line", "Arc", "Clothoid"]
 
@@ -35,10 +35,6 @@ def _positive(name: str, value: float) -> float:
     return float(value)
 
 
-def _finite(name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise InvalidArgument(name, value, "a finite number")
-    return float(value)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,7 +87,7 @@ def Line(length: float) -> Segment:  # noqa: N802 - a constructor named for the 
 def Arc(radius: float, angle: float) -> Segment:  # noqa: N802
     """A circular arc of ``radius`` m turning by ``angle`` rad (``> 0`` left, ``< 0`` right)."""
     r = _positive("radius", radius)
-    a = _finite("angle", angle)
+    a = check_finite("angle", angle)
     if a == 0:
         raise InvalidArgument("angle", angle, "a non-zero turning angle (rad)")
     c = math.copysign(1.0 / r, a)
@@ -100,5 +96,5 @@ def Arc(radius: float, angle: float) -> Segment:  # noqa: N802
 
 def Clothoid(length: float, c0: float, c1: float) -> Segment:  # noqa: N802
     """A clothoid of ``length`` m with curvature going linearly from ``c0`` to ``c1`` (1/m)."""
-    return Segment(length=_positive("length", length), c0=_finite("c0", c0),
-                   c1=_finite("c1", c1))
+    return Segment(length=_positive("length", length), c0=check_finite("c0", c0),
+                   c1=check_finite("c1", c1))
