@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.kinematics import turn_demand_on_manifold
 from friwalk_verify.outcomes import Status
 from friwalk_verify.project_config import Candidate, ProjectConfig, Requirement
@@ -268,7 +268,7 @@ def _grid_turn_demand(ctx: _Context) -> tuple[float, float]:
     l = np.linspace(low, high, _CROSS_CHECK_POINTS)
     delta, slope = ctx.candidate.delta.value(l), ctx.candidate.delta.slope(l)
     worst = np.abs(turn_demand_on_manifold(delta, slope))
-    kappa = (ctx.candidate.curvature or 0.0) * ctx.params.turning_radius  # kappa = c R
+    kappa = float(normalise_curvature(ctx.candidate.curvature or 0.0, ctx.params))
     if kappa > 0.0:
         ok = 1.0 - kappa * np.abs(l) > 0.0  # outside this the Frenet frame is singular
         for k in (kappa, -kappa):

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.approach_function import ApproachFunction, as_approach_function
-from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Outcome, Status
 from friwalk_verify.report import VerificationReport
@@ -184,7 +184,7 @@ def largest_feasible_gain(
     af = as_approach_function(delta)
     domain = check_domain(domain)
     params = params or WalkerParameters()
-    kappa = (_check_curvature(curvature) or 0.0) * params.turning_radius
+    kappa = float(normalise_curvature(_check_curvature(curvature) or 0.0, params))
     return _gain_dict(af.expr, domain, kappa)
 
 
@@ -236,7 +236,7 @@ def verify(
         raise InvalidArgument("params", params, "a WalkerParameters")
     if isinstance(sample, bool) or not isinstance(sample, int) or not 1 <= sample <= 100_000:
         raise InvalidArgument("sample", sample, "an integer in [1, 100000]")
-    kappa = (curvature or 0.0) * params.turning_radius
+    kappa = float(normalise_curvature(curvature or 0.0, params))
     elapsed: dict[str, float] = {}
 
     t0 = time.perf_counter()

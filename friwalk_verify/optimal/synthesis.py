@@ -48,6 +48,7 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Outcome, Status
 
@@ -338,7 +339,6 @@ def synthesize_delta(
     params : WalkerParameters, optional
         For ``R`` (default: the documented rollator).
     """
-    from friwalk_verify.conventions import WalkerParameters
 
     settings = settings or SynthesisSettings()
     params = params or WalkerParameters()
@@ -352,7 +352,7 @@ def synthesize_delta(
         raise InvalidArgument("margin", margin, "a number in [0, 1)")
     if not isinstance(curvature, int | float) or not math.isfinite(curvature) or curvature < 0:
         raise InvalidArgument("curvature", curvature, "a finite curvature bound >= 0 (1/m)")
-    kappa = float(curvature) * params.turning_radius
+    kappa = float(normalise_curvature(curvature, params))
     big = max(abs(lo), abs(hi))
     if kappa * big >= 1.0:
         raise InvalidArgument("curvature", curvature, f"K R max|l| < 1 on {domain}")
