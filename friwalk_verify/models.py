@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 from friwalk_verify.approach_function import ApproachFunction
-from friwalk_verify.conventions import WalkerParameters
 
-__all__ = ["PAPER_DELTA_TEXT", "paper_delta", "default_parameters", "PAPER_START_POSE"]
+__all__ = ["PAPER_DELTA_TEXT", "paper_delta", "PAPER_START_POSE"]
 
 #: The paper's feasible example approach function (Sec. "Following the Path").
 PAPER_DELTA_TEXT = "pi/2*tanh(l)"
@@ -21,8 +20,3 @@ def paper_delta() -> ApproachFunction:
     from friwalk_verify.approach_function import l_symbol
 
     return ApproachFunction.from_sympy(sympy.pi / 2 * sympy.tanh(l_symbol()))
-
-
-def default_parameters() -> WalkerParameters:
-    """The documented default (assumed) rollator parameters."""
-    return WalkerParameters()

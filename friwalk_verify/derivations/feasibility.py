@@ -28,6 +28,7 @@ from friwalk_verify.derivations.symbols import (
     normalised_rhs,
     theta_symbol,
 )
+from friwalk_verify.models import paper_delta
 
 __all__ = ["turn_demand_expression", "generic_turn_demand"]
 
@@ -116,7 +117,7 @@ def paper_maximum() -> dict[str, float]:
 
     l = l_symbol()
     t = sympy.Symbol("t", real=True)
-    u = turn_demand_expression(sympy.pi / 2 * sympy.tanh(l))
+    u = turn_demand_expression(paper_delta().expr)
     u_t = u.subs(sympy.tanh(l), t)
     t_star = sympy.nsolve(sympy.diff(u_t, t), t, 0.5, prec=30)
     l_star = sympy.atanh(t_star)
@@ -188,7 +189,7 @@ def derive() -> Any:
     )
     del t_
     # f.3: curvature: the paper's condition is not sufficient
-    paper = sympy.pi / 2 * sympy.tanh(l)
+    paper = paper_delta().expr
     pt = CURVED_COUNTEREXAMPLE
     straight_part = (sympy.diff(paper, l) * sympy.sin(paper)).subs(l, pt["l"])
     u_curved = turn_demand_expression(paper, pt["kappa"]).subs(l, pt["l"])

@@ -27,6 +27,7 @@ from friwalk_verify.derivations.symbols import (
     normalised_rhs,
     theta_symbol,
 )
+from friwalk_verify.models import paper_delta
 
 __all__ = [
     "lyapunov_function",
@@ -268,7 +269,7 @@ def derive() -> Any:
     )
     # e.6: as printed, theta = +delta(l): V' for the paper's example
     l1 = sympy.Integer(1)
-    paper = sympy.pi / 2 * sympy.tanh(l)
+    paper = paper_delta().expr
     vplus = manifold_lyapunov_derivative(-dgen).subs(dgen, paper).doit()
     v_at = vplus.subs(l, l1)
     printed_ok = bool(v_at < 0)

@@ -22,6 +22,7 @@ import numpy as np
 
 from friwalk_verify.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import approach_heading
+from friwalk_verify.models import PAPER_DELTA_TEXT
 
 __all__ = [
     "PhasePortrait",
@@ -59,7 +60,7 @@ def _manifold(fn: ApproachFunction, l_max: float) -> tuple[np.ndarray, np.ndarra
 
 
 def var_delta_portrait(
-    *, delta: ApproachFunction | str = "pi/2*tanh(l)",
+    *, delta: ApproachFunction | str = PAPER_DELTA_TEXT,
     starts: tuple[tuple[float, float], ...] = VAR_DELTA_STARTS,
 ) -> PhasePortrait:
     """Simulate the law from each start (exact semantics)."""
