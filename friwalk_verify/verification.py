@@ -314,3 +314,21 @@ def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.n
             u_other = turn_demand_on_manifold(delta, slope, l, -kappa)
             u = np.where(np.abs(u_other) > np.abs(u), u_other, u)
     return {"l": l, "delta": delta, "u_eq": u}
+
+
+def check_phase_trajectories(report: VerificationReport) -> list[np.ndarray]:
+    """Closed-loop trajectories ``ys (T, 2)`` for the phase portrait of ``check --report``.
+
+    Fifteen exact-mode runs (display only, not evidence) from a 5 x 3 grid of starts in
+    ``l in domain clipped to [-4, 4]``, ``theta in {-2.5, 0, 2.5}``. A simulator failure is raised,
+    never skipped.
+    """
+    from friwalk_verify.simulation import simulate
+
+    lo, hi = report.domain
+    out = []
+    for l0 in np.linspace(max(lo, -4.0), min(hi, 4.0), 5):
+        for th0 in (-2.5, 0.0, 2.5):
+            traj = simulate(delta=report.expression, l=float(l0), theta=float(th0), max_time=40.0)
+            out.append(np.asarray(traj.ys))
+    return out

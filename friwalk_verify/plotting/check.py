@@ -82,34 +82,22 @@ def plot_phase_portrait(
     return ax
 
 
-def _trajectories(report: Any) -> list[np.ndarray]:
-    # A simulator failure here is a bug to see, not a start to skip: no try/except.
-    from friwalk_verify.simulation import simulate
-
-    lo, hi = report.domain
-    out = []
-    for l0 in np.linspace(max(lo, -4.0), min(hi, 4.0), 5):
-        for th0 in (-2.5, 0.0, 2.5):
-            traj = simulate(delta=report.expression, l=float(l0), theta=float(th0), max_time=40.0)
-            out.append(np.asarray(traj.ys))
-    return out
-
-
 def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
     """Write ``check.md``, ``check.json`` and three PNG figures into ``out_dir``."""
     from matplotlib.figure import Figure
 
-    from friwalk_verify.verification import check_curves
+    from friwalk_verify.verification import check_curves, check_phase_trajectories
 
     out_dir.mkdir(parents=True, exist_ok=True)
     curves = check_curves(report)
+    trajectories = check_phase_trajectories(report)
     figures: dict[str, Path] = {}
     for name, draw in (
         ("delta", lambda ax: plot_delta(report, curves, ax)),
         ("turn_demand", lambda ax: plot_turn_demand(report, curves, ax)),
         (
             "phase_portrait",
-            lambda ax: plot_phase_portrait(report, curves, _trajectories(report), ax),
+            lambda ax: plot_phase_portrait(report, curves, trajectories, ax),
         ),
     ):
         fig = Figure(figsize=(6.0, 3.8))
