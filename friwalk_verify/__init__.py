@@ -1,15 +1,21 @@
-"""friwalk-verify: machine-checked analysis of the FriWalk bang-bang path follower."""
+"""friwalk-verify: machine-checked analysis of the FriWalk bang-bang path follower.
+
+The public verbs are :func:`verify` (``check`` wing), :func:`simulate` and :func:`simulate_batch`
+(``hybrid`` wing); they import on first use so that ``import friwalk_verify`` stays fast.
+The layout of the package is described in ``docs/architecture.md``.
+"""
+
+from __future__ import annotations
+
+from friwalk_verify._lazy import lazy_exports
+
 __version__ = "0.1.0"
 
+_EXPORTS = {
+    "verify": ".check.verify",
+    "simulate": ".hybrid.simulation",
+    "simulate_batch": ".hybrid.simulation",
+}
 
-def __getattr__(name: str) -> object:
-    """Lazy public API: ``verify``, ``simulate`` and ``simulate_batch`` import on first use."""
-    if name == "verify":
-        from friwalk_verify.verification import verify
-
-        return verify
-    if name in ("simulate", "simulate_batch"):
-        from friwalk_verify import simulation
-
-        return getattr(simulation, name)
-    raise AttributeError(f"module 'friwalk_verify' has no attribute {name!r}")
+__all__ = ["verify", "simulate", "simulate_batch"]
+__getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -44,7 +44,7 @@ def test_both_loops_start_together_and_end_near_the_path(runs) -> None:
 
 def test_kinematic_reference_is_the_public_sampled_simulation(runs) -> None:
     # second route: simulate(mode="sampled") with the same rate
-    from friwalk_verify.simulation import simulate
+    from friwalk_verify.hybrid.simulation import simulate
 
     r = runs[3.0]
     tr = simulate(delta="pi/2*tanh(l)", l=1.5, theta=0.0, mode="sampled", sample_rate=50.0,

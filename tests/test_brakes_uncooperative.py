@@ -1,4 +1,4 @@
-"""The uncooperative user (``friwalk_verify.uncooperative``), on the sampled semantics."""
+"""The uncooperative user (``friwalk_verify.hybrid.uncooperative``), on the sampled semantics."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ pytest.importorskip("friwalk_verify.hybrid.sampled", reason="needs friwalk_verif
 
 from friwalk_verify.conventions import WalkerParameters  # noqa: E402
 from friwalk_verify.errors import InvalidArgument  # noqa: E402
-from friwalk_verify.uncooperative import uncooperative_policy, uncooperative_study  # noqa: E402
+from friwalk_verify.hybrid.uncooperative import uncooperative_policy, uncooperative_study  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +20,7 @@ def study():
 def test_a_cooperative_user_reproduces_simulate_batch(study) -> None:
     # second route: the public simulate_batch on the same starts
     from friwalk_verify.hybrid.batch import sample_initial_states
-    from friwalk_verify.simulation import simulate_batch
+    from friwalk_verify.hybrid.simulation import simulate_batch
 
     states = sample_initial_states(32, seed=0, domain_l=(-5.0, 5.0))
     ref = simulate_batch(delta="pi/2*tanh(l)", initial_states=states, mode="sampled",

@@ -12,7 +12,7 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from friwalk_verify.approach_function import l_symbol
+from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.certify.interval import Interval, RealFunction, box, compile_enclosure
 
 L = l_symbol()

@@ -14,7 +14,7 @@ from scipy.optimize import minimize_scalar
 
 from friwalk_verify.cli import main
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.verification import verify
+from friwalk_verify.check.verify import verify
 
 PY = sys.executable
 KEYS = {
@@ -74,7 +74,7 @@ def test_paper_delta_verified_and_feasible(paper_report) -> None:
 
 
 def test_an_uncertified_gain_is_not_rendered_as_certified(paper_report) -> None:
-    from friwalk_verify.report import render_markdown
+    from friwalk_verify.check.report import render_markdown
 
     data = paper_report.to_dict()
     data["largest_feasible_gain"] = {"status": "inconclusive", "detail": "could not bracket",
@@ -130,14 +130,14 @@ def test_simulation_not_run_without_simulator_and_wired_when_present(monkeypatch
         calls["delta"] = delta.text
         return Batch(len(initial_states))
 
-    fake = types.ModuleType("friwalk_verify.simulation")
+    fake = types.ModuleType("friwalk_verify.hybrid.simulation")
     fake.simulate_batch = simulate_batch
-    monkeypatch.setitem(sys.modules, "friwalk_verify.simulation", fake)
+    monkeypatch.setitem(sys.modules, "friwalk_verify.hybrid.simulation", fake)
     report = verify("pi/2*tanh(l)", gain=False, sample=50, seed=3)
     assert calls == {"shape": (50, 2), "mode": "exact", "delta": "pi*tanh(l)/2"}
     assert report.simulation["status"] == "sampled evidence"
     assert report.simulation["converged_fraction"] == 1.0
-    monkeypatch.setitem(sys.modules, "friwalk_verify.simulation", None)  # import fails
+    monkeypatch.setitem(sys.modules, "friwalk_verify.hybrid.simulation", None)  # import fails
     missing = verify("pi/2*tanh(l)", gain=False)
     assert missing.simulation["status"] == "not run"
 
@@ -169,7 +169,7 @@ def test_json_output_is_one_object(capsys) -> None:
 
 
 def test_report_dir_is_deterministic(tmp_path: Path, paper_report) -> None:
-    from friwalk_verify.plotting.check import write_report
+    from friwalk_verify.check.plot import write_report
 
     a = write_report(paper_report, tmp_path / "a")
     b = write_report(paper_report, tmp_path / "b")
@@ -211,7 +211,7 @@ def test_a_certified_bound_below_the_samples_is_reported_as_a_disagreement(monke
 
 def test_generic_report_renders_from_its_dict() -> None:
     from friwalk_verify.outcomes import Outcome, Status
-    from friwalk_verify.report import Report
+    from friwalk_verify.check.report import Report
 
     outcome = Outcome(status=Status.PROVED, method="m", margin=float("inf"))
     report = Report(title="T", data={"b": outcome.to_dict(), "a": np.float64(1.5)})

@@ -10,7 +10,7 @@ import pytest
 
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.project_config import (
+from friwalk_verify.ci.config import (
     ConfigError,
     find_project_file,
     load_project,

@@ -19,10 +19,10 @@ import numpy as np
 import pytest
 
 from friwalk_verify import cli
-from friwalk_verify.project_config import load_project
+from friwalk_verify.ci.config import load_project
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "friwalk.toml"
-NEEDED = ("friwalk_verify.verification", "friwalk_verify.simulation")
+NEEDED = ("friwalk_verify.check.verify", "friwalk_verify.hybrid.simulation")
 MISSING = [m for m in NEEDED if importlib.util.find_spec(m) is None]
 needs_modules = pytest.mark.skipif(bool(MISSING),
                                    reason=f"not available: {', '.join(MISSING)} missing")

@@ -19,10 +19,10 @@ import pytest
 
 from friwalk_verify import cli
 from friwalk_verify.commands import ci as ci_command
-from friwalk_verify.junit import to_junit_xml
+from friwalk_verify.ci.junit import to_junit_xml
 from friwalk_verify.outcomes import Outcome, Status
-from friwalk_verify.project_config import loads_project
-from friwalk_verify.properties import evaluate_project, sample_initial_states
+from friwalk_verify.ci.config import loads_project
+from friwalk_verify.ci.properties import evaluate_project, sample_initial_states
 
 # Certified-looking bounds the fake verifier reports, per delta text.  For pi/2 tanh(k l) the
 # true max |u_eq| is k * 0.83548... (substitute x = k l); 0.8356 and 1.672 are upper bounds.
@@ -66,9 +66,9 @@ def fake_simulate_batch(*, delta: Any, initial_states: np.ndarray, mode: str, pa
 
 @pytest.fixture
 def fakes(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setitem(sys.modules, "friwalk_verify.verification",
+    monkeypatch.setitem(sys.modules, "friwalk_verify.check.verify",
                         types.SimpleNamespace(verify=fake_verify))
-    monkeypatch.setitem(sys.modules, "friwalk_verify.simulation",
+    monkeypatch.setitem(sys.modules, "friwalk_verify.hybrid.simulation",
                         types.SimpleNamespace(simulate_batch=fake_simulate_batch))
 
 
@@ -137,14 +137,14 @@ def test_failures_and_strict_xpass(fakes: None) -> None:
 def test_a_missing_module_is_an_error_never_a_pass_nor_an_expected_failure(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setitem(sys.modules, "friwalk_verify.verification", None)  # import fails
-    monkeypatch.setitem(sys.modules, "friwalk_verify.simulation", None)
+    monkeypatch.setitem(sys.modules, "friwalk_verify.check.verify", None)  # import fails
+    monkeypatch.setitem(sys.modules, "friwalk_verify.hybrid.simulation", None)
     result = run_text(PROJECT)
     assert set(outcomes(result).values()) == {"error"}
     assert not result.ok and not result.candidates[1].ok  # the xfail candidate too
     details = {p.detail for p in result.properties}
-    assert details == {"not available: friwalk_verify.verification missing",
-                       "not available: friwalk_verify.simulation missing"}
+    assert details == {"not available: friwalk_verify.check.verify missing",
+                       "not available: friwalk_verify.hybrid.simulation missing"}
 
 
 def test_a_certified_bound_below_the_sampled_turn_demand_is_reported_as_an_error(
@@ -162,7 +162,7 @@ def test_a_feasibility_cross_check_failure_in_verify_is_an_error_not_a_proved_ma
     broken = fake_report("pi*tanh(l)/2")
     broken.feasibility = Outcome(status=Status.INCONCLUSIVE, method="fake",
                                  detail="internal disagreement: sampled |u_eq| exceeds the bound")
-    monkeypatch.setitem(sys.modules, "friwalk_verify.verification",
+    monkeypatch.setitem(sys.modules, "friwalk_verify.check.verify",
                         types.SimpleNamespace(verify=lambda delta, **kw: broken))
     result = run_text('[[candidate]]\nname = "x"\ndelta = "pi/2*tanh(l)"\n'
                       "require.turn_demand_margin = 0.1\n")
@@ -350,7 +350,7 @@ def test_a_verifier_failure_is_an_error_of_each_verify_property_and_verify_runs_
         calls.append(delta.text)
         raise FloatingPointError("enclosure diverged")
 
-    monkeypatch.setitem(sys.modules, "friwalk_verify.verification",
+    monkeypatch.setitem(sys.modules, "friwalk_verify.check.verify",
                         types.SimpleNamespace(verify=broken))
     result = run_text(PROJECT.replace('expect = "fail"\n', ""))
     verify_props = [p for p in result.properties if p.name in ("verified", "feasible",

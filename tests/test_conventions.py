@@ -18,7 +18,7 @@ from friwalk_verify.conventions import (
     wrap_angle,
 )
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.kinematics import arc_flow, frenet_rhs
+from friwalk_verify.model.kinematics import arc_flow, frenet_rhs
 
 
 @given(st.floats(-1e4, 1e4))

@@ -15,7 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from friwalk_verify.approach_function import l_symbol
+from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.derivations.feasibility import turn_demand_expression
 from friwalk_verify.derivations.lyapunov import (
     controlled_branch_lyapunov_derivatives,
@@ -23,8 +23,8 @@ from friwalk_verify.derivations.lyapunov import (
 )
 from friwalk_verify.derivations.symbols import delta_function, theta_symbol
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.kinematics import frenet_rhs, turn_demand_on_manifold
-from friwalk_verify.models import paper_delta
+from friwalk_verify.model.kinematics import frenet_rhs, turn_demand_on_manifold
+from friwalk_verify.model.canned import paper_delta
 
 L = l_symbol()
 TH = theta_symbol()
@@ -110,7 +110,7 @@ def test_controlled_branches_closed_form_and_sign() -> None:
 @given(st.floats(0.05, math.pi - 0.05), st.sampled_from(["sigma_R", "sigma_L"]))
 def test_controlled_branch_vdot_matches_integrated_arc(theta0: float, branch: str) -> None:
     """Second route: ride the branch with the closed-form arc and differentiate V numerically."""
-    from friwalk_verify.kinematics import arc_flow
+    from friwalk_verify.model.kinematics import arc_flow
 
     u, th0 = (-1, theta0) if branch == "sigma_R" else (+1, -theta0)
     l0 = math.cos(th0) - 1 if branch == "sigma_R" else 1 - math.cos(th0)

@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 
 from friwalk_verify.derivations import frenet
 from friwalk_verify.derivations.symbols import normalised_rhs
-from friwalk_verify.kinematics import frenet_rhs
+from friwalk_verify.model.kinematics import frenet_rhs
 from friwalk_verify.outcomes import Status
 
 V = 0.5  # m/s

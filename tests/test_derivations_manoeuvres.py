@@ -12,11 +12,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from friwalk_verify import boundaries as numeric
+from friwalk_verify.model import boundary_functions as numeric
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations import boundaries, manoeuvres
 from friwalk_verify.derivations.symbols import l_symbol, theta_symbol
-from friwalk_verify.kinematics import arc_flow
+from friwalk_verify.model.kinematics import arc_flow
 from friwalk_verify.outcomes import Status
 
 L, TH, D = l_symbol(), theta_symbol(), boundaries.delta_symbol()

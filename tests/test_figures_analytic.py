@@ -9,11 +9,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from friwalk_verify.boundaries import sigma_left, sigma_negative, sigma_positive, sigma_right
+from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
 from friwalk_verify.figures.partition import boundary_partition, dark_region, light_region
 from friwalk_verify.figures.rf import frames_figure, project_on_circle
 from friwalk_verify.figures.turning import turning_portrait
-from friwalk_verify.kinematics import arc_flow
+from friwalk_verify.model.kinematics import arc_flow
 
 
 def test_rf_frenet_coordinates_reconstruct_the_pose() -> None:
@@ -99,7 +99,7 @@ def test_light_region_turn_right_meets_sigma_l_within_the_approach_angle(c: floa
 
 def test_rf_projection_agrees_with_the_path_package() -> None:
     # second route: the toolkit's Path.project on the same left arc
-    paths = pytest.importorskip("friwalk_verify.paths")
+    paths = pytest.importorskip("friwalk_verify.model.paths")
     f = frames_figure()
     s, l, tt, c = paths.Path((paths.Arc(f.radius, 1.15),)).project(*f.pose)
     assert (float(s), float(l), float(tt)) == pytest.approx((f.s, f.l, f.theta_tilde), abs=1e-9)

@@ -9,7 +9,7 @@ pytest.importorskip("friwalk_verify.hybrid.curved", reason="needs friwalk_verify
 
 from friwalk_verify.conventions import WalkerParameters  # noqa: E402
 from friwalk_verify.figures.path_run import path_run  # noqa: E402
-from friwalk_verify.paths import generic_path  # noqa: E402
+from friwalk_verify.model.paths import generic_path  # noqa: E402
 
 
 @pytest.fixture(scope="module")

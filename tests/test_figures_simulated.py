@@ -7,14 +7,14 @@ import math
 import numpy as np
 import pytest
 
-pytest.importorskip("friwalk_verify.simulation", reason="needs friwalk_verify.simulation")
+pytest.importorskip("friwalk_verify.hybrid.simulation", reason="needs friwalk_verify.hybrid.simulation")
 
-from friwalk_verify.approach_function import ApproachFunction  # noqa: E402
-from friwalk_verify.boundaries import sigma_left, sigma_negative, sigma_positive, sigma_right  # noqa: E402
+from friwalk_verify.model.approach_function import ApproachFunction  # noqa: E402
+from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right  # noqa: E402
 from friwalk_verify.figures.approach import EXPECTED_SEGMENTS, approach_portrait  # noqa: E402
 from friwalk_verify.figures.following import example_stab, var_delta_portrait  # noqa: E402
 from friwalk_verify.figures.partition import dark_region, light_region  # noqa: E402
-from friwalk_verify.kinematics import turn_demand_on_manifold  # noqa: E402
+from friwalk_verify.model.kinematics import turn_demand_on_manifold  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -120,7 +120,7 @@ def test_example_stab_leaves_the_manifold_where_it_is_infeasible_and_still_conve
 
 def test_from_the_dashed_approach_line_the_manoeuvre_is_straight_then_controlled() -> None:
     # paper (Fig. Boundaries): "From the dashed line ... Straight state - Controlled state"
-    from friwalk_verify.simulation import simulate
+    from friwalk_verify.hybrid.simulation import simulate
 
     d = math.pi / 3
     for l0 in (0.6, 1.0, 2.0, 3.0, 6.0):

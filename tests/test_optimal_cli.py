@@ -70,7 +70,7 @@ def test_synthesize_writes_the_delta(tmp_path, capsys):
     summary = json.loads((tmp_path / "synthesis.json").read_text())
     assert summary["delta"] == text and summary["status"] == "optimal"
     assert summary["verification"]["status"] == "not run"
-    from friwalk_verify.approach_function import ApproachFunction
+    from friwalk_verify.model.approach_function import ApproachFunction
 
     ApproachFunction.parse(text)  # accepted by the check command's parser
 

@@ -14,7 +14,7 @@ from friwalk_verify.optimal.dubins_line import dubins_to_line
 
 STATES = sample_states(200, seed=5)
 needs_simulator = pytest.mark.skipif(
-    not simulation_available(), reason="friwalk_verify.simulation (issue #4) is not importable"
+    not simulation_available(), reason="friwalk_verify.hybrid.simulation (issue #4) is not importable"
 )
 
 
@@ -91,7 +91,7 @@ def test_simulated_hybrid_at_pi_3_matches_the_closed_form():
 @needs_simulator
 @pytest.mark.parametrize("delta", [0.4, math.pi / 3, math.pi / 2, 2.5])
 def test_shortest_rule_is_never_longer_than_the_paper_rule(delta):
-    from friwalk_verify.simulation import simulate_batch
+    from friwalk_verify.hybrid.simulation import simulate_batch
 
     states = np.vstack([STATES, sample_states(300, seed=9, l_range=(0.05, 3.0))])
     paper = simulate_batch(approach_angle=delta, initial_states=states)

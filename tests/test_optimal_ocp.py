@@ -105,12 +105,12 @@ def test_bad_settings_and_warm_start_are_input_errors():
 
 
 @pytest.mark.skipif(
-    __import__("importlib").util.find_spec("friwalk_verify.simulation") is None,
-    reason="friwalk_verify.simulation (issue #4) is not importable",
+    __import__("importlib").util.find_spec("friwalk_verify.hybrid.simulation") is None,
+    reason="friwalk_verify.hybrid.simulation (issue #4) is not importable",
 )
 @pytest.mark.parametrize("delta", [math.pi / 2, math.pi / 3])
 def test_warm_start_from_a_simulated_hybrid_trajectory(delta):
-    from friwalk_verify.simulation import simulate
+    from friwalk_verify.hybrid.simulation import simulate
 
     traj = simulate(approach_angle=delta, l=4.0, theta=0.3)
     res = solve_approach_ocp(4.0, 0.3, warm_start=traj)

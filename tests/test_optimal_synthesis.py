@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.kinematics import turn_demand_on_manifold
+from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.optimal.synthesis import SLACK, SynthesisSettings, _solve_lp, synthesize_delta
 
 R = 0.3  # turning radius of the default WalkerParameters (m)
@@ -113,8 +113,8 @@ def test_bad_input():
 
 @pytest.mark.slow
 @pytest.mark.skipif(
-    importlib.util.find_spec("friwalk_verify.verification") is None,
-    reason="friwalk_verify.verification (issue #3, the check engineer's verify) is not importable",
+    importlib.util.find_spec("friwalk_verify.check.verify") is None,
+    reason="friwalk_verify.check.verify (issue #3, the check engineer's verify) is not importable",
 )
 def test_synthesised_delta_passes_check_with_bound_at_most_0_9():
     res = synthesize_delta(domain=(-5.0, 5.0), margin=0.1, verify=True)

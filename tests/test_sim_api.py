@@ -14,7 +14,7 @@ import friwalk_verify
 import friwalk_verify.conventions
 from friwalk_verify.cli import main
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.simulation import BatchResult, Trajectory, simulate, simulate_batch
+from friwalk_verify.hybrid.simulation import BatchResult, Trajectory, simulate, simulate_batch
 
 
 def test_lazy_exports():

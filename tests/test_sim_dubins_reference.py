@@ -22,7 +22,7 @@ import pytest
 from scipy.stats import qmc
 
 from friwalk_verify.hybrid.approach_automaton import plan_approach
-from friwalk_verify.simulation import simulate, simulate_batch
+from friwalk_verify.hybrid.simulation import simulate, simulate_batch
 
 TWO_PI = 2.0 * math.pi
 

@@ -44,7 +44,7 @@ def fake_verify(monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]:
     def verify(delta: Any, **kw: Any) -> Any:
         return reports[delta.text]
 
-    monkeypatch.setitem(sys.modules, "friwalk_verify.verification",
+    monkeypatch.setitem(sys.modules, "friwalk_verify.check.verify",
                         types.SimpleNamespace(verify=verify))
     return reports
 
@@ -84,8 +84,8 @@ def test_trajectory_and_batch_assertions() -> None:
         assert_batch_converges(batch, min_fraction=0.75)
 
 
-@pytest.mark.skipif(importlib.util.find_spec("friwalk_verify.verification") is None,
-                    reason="not available: friwalk_verify.verification missing")
+@pytest.mark.skipif(importlib.util.find_spec("friwalk_verify.check.verify") is None,
+                    reason="not available: friwalk_verify.check.verify missing")
 def test_real_verifier_verifies_the_paper_delta_and_not_its_negation() -> None:
     report = assert_delta_verified("pi/2*tanh(l)")
     assert report.feasible is True
@@ -95,10 +95,10 @@ def test_real_verifier_verifies_the_paper_delta_and_not_its_negation() -> None:
         assert_feasible("pi/2*tanh(2*l)")
 
 
-@pytest.mark.skipif(importlib.util.find_spec("friwalk_verify.simulation") is None,
-                    reason="not available: friwalk_verify.simulation missing")
+@pytest.mark.skipif(importlib.util.find_spec("friwalk_verify.hybrid.simulation") is None,
+                    reason="not available: friwalk_verify.hybrid.simulation missing")
 def test_real_simulation_of_the_paper_delta_converges() -> None:
-    from friwalk_verify.simulation import simulate, simulate_batch
+    from friwalk_verify.hybrid.simulation import simulate, simulate_batch
 
     assert_trajectory_converges(simulate(delta="pi/2*tanh(l)", l=2.0, theta=0.0))
     states = np.array([[1.0, 0.0], [-2.0, 1.0], [3.0, -2.0]])

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.paths import Path
+from friwalk_verify.model.paths import Path
 from friwalk_verify.testing import strategies as fst
 
 

@@ -10,9 +10,9 @@ import pytest
 from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.kinematics import turn_demand_on_manifold
+from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.testing import strategies as fst
 
 GRID = np.linspace(-20.0, 20.0, 8001)
@@ -104,8 +104,8 @@ def test_family_parameters_are_exact_and_reparse(data: st.DataObject) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(importlib.util.find_spec("friwalk_verify.verification") is None,
-                    reason="not available: friwalk_verify.verification missing")
+@pytest.mark.skipif(importlib.util.find_spec("friwalk_verify.check.verify") is None,
+                    reason="not available: friwalk_verify.check.verify missing")
 @settings(max_examples=5)
 @given(fst.approach_functions(feasible=True))
 def test_feasible_family_members_are_verified_and_feasible_by_the_certifier(

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.brakes.dynamics import BrakeModel, DynamicState, advance
 from friwalk_verify.brakes.push import ConstantPush, NoisyPush, WalkingPush
 from friwalk_verify.brakes.rolling import body_velocity, hub_torques
@@ -127,7 +127,7 @@ def closed_loop_comparison(
         the brake's lag from the speed mismatch.
     """
     from friwalk_verify.hybrid.sampled import following_policy, sampled_run
-    from friwalk_verify.models import paper_delta
+    from friwalk_verify.model.canned import paper_delta
 
     p = model.params
     fn = paper_delta() if delta is None else as_approach_function(delta)

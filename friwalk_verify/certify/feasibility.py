@@ -101,7 +101,7 @@ class TurnDemand:
     """
 
     def __init__(self, exprs: list[Any]) -> None:
-        from friwalk_verify.approach_function import l_symbol
+        from friwalk_verify.model.approach_function import l_symbol
 
         l = l_symbol()
         self.exprs = exprs
@@ -262,7 +262,7 @@ def _worst_demand(delta_expr: Any, domain: tuple[float, float], kappa_max: float
     On a straight path the demand of ``delta(k l)`` is ``k u(k l)``: one compiled ``u`` serves
     every ``k``.  With a curvature term the scaled expression is rebuilt for each ``k``.
     """
-    from friwalk_verify.approach_function import l_symbol
+    from friwalk_verify.model.approach_function import l_symbol
 
     lo, hi = domain
     if kappa_max == 0.0:

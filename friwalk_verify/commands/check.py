@@ -66,7 +66,7 @@ def _human(data: dict) -> str:
         + (f"   curvature |c| <= {data['curvature']:g} 1/m" if data["curvature"] else ""),
         "",
     ]
-    from friwalk_verify.report import summary_rows
+    from friwalk_verify.check.report import summary_rows
 
     out.append(_table(summary_rows(data)))
     notes = [
@@ -109,7 +109,7 @@ def _human(data: dict) -> str:
 def run(args: argparse.Namespace) -> int:
     """Run ``check``; returns the exit status."""
     from friwalk_verify.cli import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
-    from friwalk_verify.verification import verify
+    from friwalk_verify.check.verify import verify
 
     report = verify(
         args.expression,
@@ -123,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
     if args.report:
         from pathlib import Path
 
-        from friwalk_verify.plotting.check import write_report
+        from friwalk_verify.check.plot import write_report
 
         write_report(report, Path(args.report))
     if args.json:

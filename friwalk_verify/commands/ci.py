@@ -63,7 +63,7 @@ class _Progress:
 
 
 def format_table(result: Any) -> str:
-    """The candidate × property table of a :class:`~friwalk_verify.properties.ProjectResult`."""
+    """The candidate × property table of a :class:`~friwalk_verify.ci.properties.ProjectResult`."""
     header = ("candidate", "property", "measured", "required", "obtained", "result")
     rows = [header]
     for c in result.candidates:
@@ -97,9 +97,9 @@ def run(args: argparse.Namespace) -> int:
 
     from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
     from friwalk_verify.errors import InvalidArgument
-    from friwalk_verify.junit import write_junit
-    from friwalk_verify.project_config import find_project_file, load_project
-    from friwalk_verify.properties import evaluate_project
+    from friwalk_verify.ci.junit import write_junit
+    from friwalk_verify.ci.config import find_project_file, load_project
+    from friwalk_verify.ci.properties import evaluate_project
 
     for flag, target in (("--junit", args.junit), ("--json", args.json)):
         if target is not None and not Path(target).parent.is_dir():

@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _angle(text: str) -> float:
     from friwalk_verify.errors import InvalidArgument
-    from friwalk_verify.expression import parse_expression
+    from friwalk_verify.model.expression import parse_expression
 
     expr = parse_expression(text)
     if expr.free_symbols:
@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
 
         from friwalk_verify.optimal.approach_length import hybrid_approach_path
         from friwalk_verify.optimal.dubins_line import dubins_to_line
-        from friwalk_verify.plotting.optimal import plot_approach_paths, plot_ratio_vs_delta
+        from friwalk_verify.optimal.plot import plot_approach_paths, plot_ratio_vs_delta
 
         out = Path(args.plot)
         out.mkdir(parents=True, exist_ok=True)

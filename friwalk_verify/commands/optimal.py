@@ -23,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="single state: start from a straight-line guess, not the closed form")
     parser.add_argument("--pose", type=float, nargs=3, metavar=("X", "Y", "THETA"),
                         help="curved path instead: start pose (m, m, rad) to the canned "
-                        "generic path of the paper's example (friwalk_verify.paths)")
+                        "generic path of the paper's example (friwalk_verify.model.paths)")
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -34,7 +34,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.pose is not None:
         from friwalk_verify.optimal.ocp_curved import solve_curved_approach_ocp
-        from friwalk_verify.paths import generic_path
+        from friwalk_verify.model.paths import generic_path
 
         curved = solve_curved_approach_ocp(generic_path(), tuple(args.pose))
         out = curved.to_dict()

@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     """Parse, call :func:`simulate` or :func:`simulate_batch`, print the result."""
     from friwalk_verify.conventions import WalkerParameters
     from friwalk_verify.errors import InvalidArgument
-    from friwalk_verify.simulation import simulate, simulate_batch
+    from friwalk_verify.hybrid.simulation import simulate, simulate_batch
 
     params = WalkerParameters(speed=args.speed)
     common = dict(approach_angle=args.approach_angle, delta=args.delta, mode=args.mode,
@@ -89,8 +89,8 @@ def run(args: argparse.Namespace) -> int:
     traj = simulate(l=args.l, theta=args.theta, **common)
     out = traj.to_dict()
     if args.plot:
-        from friwalk_verify.approach_function import as_approach_function
-        from friwalk_verify.plotting.simulation import write_simulation_figures
+        from friwalk_verify.model.approach_function import as_approach_function
+        from friwalk_verify.hybrid.plot import write_simulation_figures
 
         fn = None if args.delta is None else as_approach_function(args.delta)
         files = write_simulation_figures(traj, args.plot, approach_angle=args.approach_angle,

@@ -7,7 +7,7 @@ shifted so that its zero set passes through a chosen point: :math:`\sigma_R` (Tu
 :math:`\sigma_R = 0` and :math:`\sigma_L = 0`.  The approach line for a constant approach angle
 :math:`\delta \in (0, \pi)` is :math:`\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta`
 (:func:`friwalk_verify.conventions.approach_heading`).  The numeric functions of
-:mod:`friwalk_verify.boundaries` are compared with the derived ones.
+:mod:`friwalk_verify.model.boundary_functions` are compared with the derived ones.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import math
 import numpy as np
 import sympy
 
-from friwalk_verify import boundaries as numeric
+from friwalk_verify.model import boundary_functions as numeric
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations.manoeuvres import first_integral, lie_derivative
 from friwalk_verify.derivations.obligation import Obligation, Result
@@ -165,7 +165,7 @@ def derive() -> Obligation:
             worst = max(worst, abs(float(_NUMERIC[k](lv, tv, dv)) - f(lv, tv, dv)))
     d4 = Result(
         id="d.4",
-        title="`friwalk_verify.boundaries` implements the derived functions",
+        title="`friwalk_verify.model.boundary_functions` implements the derived functions",
         statement=r"The numeric $\sigma_R, \sigma_L, \sigma_N, \sigma_P$ agree with d.1.",
         status=Status.SAMPLED if worst < 1e-12 else Status.REFUTED,
         method="evaluation on a 7 x 9 x 4 grid of (l, theta, delta)",

@@ -28,7 +28,7 @@ from friwalk_verify.derivations.symbols import (
     normalised_rhs,
     theta_symbol,
 )
-from friwalk_verify.models import paper_delta
+from friwalk_verify.model.canned import paper_delta
 
 __all__ = ["turn_demand_expression", "generic_turn_demand"]
 
@@ -67,7 +67,7 @@ def turn_demand_expression(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
     Parameters
     ----------
     delta_expr : sympy.Expr
-        :math:`\delta` as an expression in :func:`~friwalk_verify.approach_function.l_symbol`.
+        :math:`\delta` as an expression in :func:`~friwalk_verify.model.approach_function.l_symbol`.
     kappa : number or sympy.Expr
         Normalised path curvature :math:`\kappa = c R` (``0``: straight path).
 
@@ -85,7 +85,7 @@ def turn_demand_expression(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
     Examples
     --------
     >>> import sympy
-    >>> from friwalk_verify.approach_function import l_symbol
+    >>> from friwalk_verify.model.approach_function import l_symbol
     >>> l = l_symbol()
     >>> turn_demand_expression(sympy.pi / 2 * sympy.tanh(l))
     pi*(1 - tanh(l)**2)*sin(pi*tanh(l)/2)/2

@@ -27,7 +27,7 @@ from friwalk_verify.derivations.symbols import (
     normalised_rhs,
     theta_symbol,
 )
-from friwalk_verify.models import paper_delta
+from friwalk_verify.model.canned import paper_delta
 
 __all__ = [
     "lyapunov_function",
@@ -91,7 +91,7 @@ def manifold_lyapunov_derivative(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
     Parameters
     ----------
     delta_expr : sympy.Expr
-        :math:`\delta` as an expression in :func:`~friwalk_verify.approach_function.l_symbol`.
+        :math:`\delta` as an expression in :func:`~friwalk_verify.model.approach_function.l_symbol`.
     kappa : number or sympy.Expr
         Normalised path curvature (default ``0``, a straight path).
 
@@ -103,7 +103,7 @@ def manifold_lyapunov_derivative(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
     Examples
     --------
     >>> import sympy
-    >>> from friwalk_verify.approach_function import l_symbol
+    >>> from friwalk_verify.model.approach_function import l_symbol
     >>> l = l_symbol()
     >>> manifold_lyapunov_derivative(2 * l)
     -5*l*sin(2*l)

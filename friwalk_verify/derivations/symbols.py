@@ -1,6 +1,6 @@
 r"""The sympy symbols and the normalised model shared by every derivation.
 
-``l`` (meaning :math:`\tilde l`) is :func:`friwalk_verify.approach_function.l_symbol`; the
+``l`` (meaning :math:`\tilde l`) is :func:`friwalk_verify.model.approach_function.l_symbol`; the
 heading error :math:`\tilde\theta` is :func:`theta_symbol`.  :func:`normalised_rhs` is the
 normalised Frenet model of :mod:`friwalk_verify.conventions`; the obligation ``a-frenet-model``
 (:mod:`friwalk_verify.derivations.frenet`) derives it from the Cartesian unicycle.
@@ -12,7 +12,7 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.approach_function import l_symbol
+from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.errors import InvalidArgument
 
 __all__ = [

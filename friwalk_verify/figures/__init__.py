@@ -49,8 +49,8 @@ class FigureSpec:
         return getattr(mod, self.compute), getattr(mod, self.plot)
 
 
-_SIM = ("friwalk_verify.simulation",)
-_CURVED = _SIM + ("friwalk_verify.paths", "friwalk_verify.hybrid.curved")
+_SIM = ("friwalk_verify.hybrid.simulation",)
+_CURVED = _SIM + ("friwalk_verify.model.paths", "friwalk_verify.hybrid.curved")
 
 #: Every figure of the paper, in the paper's order.
 FIGURES: dict[str, FigureSpec] = {
@@ -119,7 +119,7 @@ def make_figures(
         If a requested figure's dependency is missing and ``skip_pending`` is false.
     """
     from friwalk_verify.errors import InvalidArgument
-    from friwalk_verify.figures._output import save
+    from friwalk_verify._plot import save
 
     specs = _specs()
     wanted = list(specs) if names is None else list(names)

@@ -1,6 +1,6 @@
 r"""Figure ``PhasePortBicchi``: trajectories A-F of the approach automaton for ``delta = pi/3``.
 
-Each trajectory is simulated by :func:`friwalk_verify.simulation.simulate` (exact semantics,
+Each trajectory is simulated by :func:`friwalk_verify.hybrid.simulation.simulate` (exact semantics,
 closed-form arcs) from a start chosen by the boundary functions (eq. ``Boundary``):
 
 * **A** on ``sigma_R = 0`` (``theta > 0``): Controlled only, Turn Right;
@@ -59,7 +59,7 @@ class ApproachPortrait:
     delta : float
         The approach angle.
     trajectories : dict[str, Trajectory]
-        Label -> the simulated run (:class:`friwalk_verify.simulation.Trajectory`).
+        Label -> the simulated run (:class:`friwalk_verify.hybrid.simulation.Trajectory`).
     """
 
     delta: float
@@ -75,7 +75,7 @@ def approach_portrait(
     *, delta: float = _D, starts: dict[str, tuple[float, float]] | None = None
 ) -> ApproachPortrait:
     """Simulate trajectories A-F of the approach automaton (exact semantics)."""
-    from friwalk_verify.simulation import simulate
+    from friwalk_verify.hybrid.simulation import simulate
 
     starts = PAPER_STARTS if starts is None else starts
     runs = {k: simulate(approach_angle=delta, l=l, theta=th, points_per_segment=200)
@@ -89,7 +89,7 @@ _STYLE = {"A": ("-", 1.2), "B": ("-.", 1.2), "C": ("--", 2.2), "D": (":", 2.2),
 
 def plot_approach_portrait(result: ApproachPortrait, ax: Any = None) -> Any:
     """Draw Fig. ``PhasePortBicchi`` (line styles as in the paper's caption); returns the axes."""
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
     from friwalk_verify.figures.turning import _plot_wrapped
 
     ax = new_axes(ax)

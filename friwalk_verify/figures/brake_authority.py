@@ -105,7 +105,7 @@ def brake_authority(
 
 def plot_brake_authority(result: BrakeAuthority, ax: Any = None) -> tuple[Any, Any]:
     """Draw (a) radius error and (b) time to lock against ``b_max``; returns both axes."""
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
 
     ax_r, ax_t = new_axes(ax, ncols=2)
     b = result.brake_frictions

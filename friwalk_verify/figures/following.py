@@ -1,6 +1,6 @@
 r"""Figures ``VarDelta`` and ``ExampleStab``: the path-following law with a state-dependent delta.
 
-Both are simulated by :func:`friwalk_verify.simulation.simulate` (exact semantics: arcs in
+Both are simulated by :func:`friwalk_verify.hybrid.simulation.simulate` (exact semantics: arcs in
 closed form, the Filippov sliding motion on the manifold ``theta = -delta(l)``).
 
 * ``VarDelta``: ``delta = pi/2 tanh(l)`` (feasible, max ``|u_eq| ~ 0.8355``) from a grid of
@@ -20,9 +20,9 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import approach_heading
-from friwalk_verify.models import PAPER_DELTA_TEXT
+from friwalk_verify.model.canned import PAPER_DELTA_TEXT
 
 __all__ = [
     "PhasePortrait",
@@ -64,7 +64,7 @@ def var_delta_portrait(
     starts: tuple[tuple[float, float], ...] = VAR_DELTA_STARTS,
 ) -> PhasePortrait:
     """Simulate the law from each start (exact semantics)."""
-    from friwalk_verify.simulation import simulate
+    from friwalk_verify.hybrid.simulation import simulate
 
     fn = as_approach_function(delta)
     runs = tuple(simulate(delta=fn, l=l, theta=th) for l, th in starts)
@@ -74,7 +74,7 @@ def var_delta_portrait(
 
 def plot_var_delta(result: PhasePortrait, ax: Any = None) -> Any:
     """Draw Fig. ``VarDelta``; returns the axes."""
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
     from friwalk_verify.figures.turning import _plot_wrapped
 
     ax = new_axes(ax)
@@ -132,8 +132,8 @@ def example_stab(
 ) -> StabExample:
     """Simulate the infeasible example and its Cartesian trajectory."""
     from friwalk_verify.conventions import WalkerParameters
-    from friwalk_verify.kinematics import turn_demand_on_manifold
-    from friwalk_verify.simulation import simulate
+    from friwalk_verify.model.kinematics import turn_demand_on_manifold
+    from friwalk_verify.hybrid.simulation import simulate
 
     fn = as_approach_function(delta)
     run = simulate(delta=fn, l=start[0], theta=start[1], points_per_segment=400)
@@ -150,7 +150,7 @@ def example_stab(
 
 def plot_example_stab(result: StabExample, ax: Any = None) -> tuple[Any, Any]:
     """Draw Fig. ``ExampleStab`` (a) Cartesian, (b) phase portrait; returns both axes."""
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
     from friwalk_verify.figures.turning import _plot_wrapped
 
     ax_xy, ax_ph = new_axes(ax, ncols=2)

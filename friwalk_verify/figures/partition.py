@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from friwalk_verify.boundaries import sigma_left, sigma_negative, sigma_positive, sigma_right
+from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
 
 __all__ = [
     "BoundaryPartition",
@@ -120,7 +120,7 @@ def boundary_partition(
 
 def plot_boundary_partition(result: BoundaryPartition, ax: Any = None) -> Any:
     """Draw Fig. ``Boundaries``; returns the axes."""
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
 
     ax = new_axes(ax)
     ax.contourf(result.grid_l, result.grid_theta, result.light.astype(float), levels=[0.5, 1.5],

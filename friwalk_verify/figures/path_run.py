@@ -1,7 +1,7 @@
 r"""Figures ``PathVehicle`` and ``Errors``: the controlled walker on a generic path.
 
-One run of :func:`friwalk_verify.simulation.simulate_path` (the Cartesian unicycle on the canned
-:func:`~friwalk_verify.paths.generic_path`, sampled data at 50 Hz, ``delta = pi/2 tanh(l)``)
+One run of :func:`friwalk_verify.hybrid.simulation.simulate_path` (the Cartesian unicycle on the canned
+:func:`~friwalk_verify.model.paths.generic_path`, sampled data at 50 Hz, ``delta = pi/2 tanh(l)``)
 from the paper's start pose ``(x, y, theta) = (1, 5, 0)`` (Sec. "Simulations Results").  The
 generic path is the toolkit's assumption: the paper does not give it.
 
@@ -76,10 +76,10 @@ def path_run(
     max_time: float | None = None, sample_rate: float = 50.0,
 ) -> PathRun:
     """Simulate the walker on the generic path (see the module docstring)."""
-    from friwalk_verify.approach_function import as_approach_function
-    from friwalk_verify.models import PAPER_START_POSE
-    from friwalk_verify.paths import generic_path
-    from friwalk_verify.simulation import simulate_path
+    from friwalk_verify.model.approach_function import as_approach_function
+    from friwalk_verify.model.canned import PAPER_START_POSE
+    from friwalk_verify.model.paths import generic_path
+    from friwalk_verify.hybrid.simulation import simulate_path
 
     fn = as_approach_function(delta)
     start = PAPER_START_POSE if pose is None else pose
@@ -100,7 +100,7 @@ def plot_path_vehicle(result: PathRun, ax: Any = None) -> Any:
     """Draw Fig. ``PathVehicle``; returns the axes."""
     from matplotlib.patches import Circle
 
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
 
     ax = new_axes(ax, size=(5.0, 4.0))
     ax.plot(*result.path_xy.T, color="tab:green", lw=2.0, label="path")
@@ -119,7 +119,7 @@ def plot_path_vehicle(result: PathRun, ax: Any = None) -> Any:
 
 def plot_errors(result: PathRun, ax: Any = None) -> tuple[Any, Any]:
     """Draw Fig. ``Errors``: (a) ``l(t)``, (b) ``theta_tilde(t)``; returns both axes."""
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
 
     ax_l, ax_t = new_axes(ax, ncols=2)
     ax_l.plot(result.t, result.l, "k-", lw=0.8)

@@ -94,7 +94,7 @@ def plot_frames(result: FramesFigure, ax: Any = None) -> Any:
     """Draw Fig. ``rf``; returns the axes."""
     from matplotlib.patches import Arc, Polygon
 
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
 
     ax = new_axes(ax, size=(5.0, 4.0))
     ax.plot(*result.path.T, "k-", lw=1.6, label="path")

@@ -1,6 +1,6 @@
 r"""Figure ``PhasePortTurning``: the Turning-state curves and the Straight-state line.
 
-Each Turning curve is computed by the closed-form flow :func:`~friwalk_verify.kinematics.arc_flow`
+Each Turning curve is computed by the closed-form flow :func:`~friwalk_verify.model.kinematics.arc_flow`
 through ``(l_0, 0)``, a full turn long, so that its first integral holds:
 
 .. math::
@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import TURN_DEMAND, Action, approach_heading, wrap_angle
-from friwalk_verify.kinematics import arc_flow
+from friwalk_verify.model.kinematics import arc_flow
 
 __all__ = ["TurningPortrait", "turning_portrait", "plot_turning_portrait"]
 
@@ -92,7 +92,7 @@ def _plot_wrapped(ax: Any, curve: np.ndarray, **kw: Any) -> list[Any]:
 
 def plot_turning_portrait(result: TurningPortrait, ax: Any = None) -> Any:
     """Draw Fig. ``PhasePortTurning``; returns the axes."""
-    from friwalk_verify.figures._output import new_axes
+    from friwalk_verify._plot import new_axes
 
     ax = new_axes(ax)
     for i, curve in enumerate(result.right):

@@ -5,6 +5,6 @@ approach angle, closed-form plans), :mod:`.path_following` (state-dependent ``de
 sliding), :mod:`.handover` (approach, then follow), :mod:`.reversal` (``v < 0``),
 :mod:`.exact` and :mod:`.sampled` (the two semantics; :mod:`.trace` turns their records into
 plottable traces), :mod:`.curved` (Cartesian walker on a
-:class:`~friwalk_verify.paths.Path`) and :mod:`.batch` (deterministic initial states).
+:class:`~friwalk_verify.model.paths.Path`) and :mod:`.batch` (deterministic initial states).
 The user-facing verbs are :func:`friwalk_verify.simulate` and :func:`friwalk_verify.simulate_batch`.
 """

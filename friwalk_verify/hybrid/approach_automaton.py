@@ -89,7 +89,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from friwalk_verify.boundaries import sigma_left, sigma_negative, sigma_positive, sigma_right
+from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
 from friwalk_verify.conventions import Action, wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.modes import Mode

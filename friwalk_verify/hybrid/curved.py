@@ -21,11 +21,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.hybrid.path_following import heading_error
-from friwalk_verify.kinematics import turn_demand_on_manifold
-from friwalk_verify.paths.path import Path
+from friwalk_verify.model.kinematics import turn_demand_on_manifold
+from friwalk_verify.model.paths.path import Path
 
 __all__ = ["CurvedRun", "PathTrajectory", "curved_sampled", "summarise"]
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
 from friwalk_verify.hybrid.modes import Mode
@@ -39,7 +39,7 @@ from friwalk_verify.hybrid.path_following import (
     heading_error,
     switching_demand,
 )
-from friwalk_verify.kinematics import arc_flow
+from friwalk_verify.model.kinematics import arc_flow
 
 __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GRID"]
 

@@ -32,9 +32,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import wrap_angle
-from friwalk_verify.kinematics import turn_demand_on_manifold
+from friwalk_verify.model.kinematics import turn_demand_on_manifold
 
 __all__ = ["heading_error", "equivalent_control", "switching_demand", "ManifoldTable"]
 

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach
 from friwalk_verify.hybrid.path_following import equivalent_control, heading_error

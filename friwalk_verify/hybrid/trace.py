@@ -13,7 +13,7 @@ from friwalk_verify.conventions import Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
 from friwalk_verify.hybrid.exact import Segment
 from friwalk_verify.hybrid.modes import Mode
-from friwalk_verify.kinematics import arc_flow
+from friwalk_verify.model.kinematics import arc_flow
 
 __all__ = ["trace_exact", "trace_sampled"]
 

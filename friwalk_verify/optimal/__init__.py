@@ -6,7 +6,7 @@
 * :mod:`~friwalk_verify.optimal.ocp` -- the same optimum by CasADi + IPOPT (direct multiple
   shooting, free final time) on a straight path;
 * :mod:`~friwalk_verify.optimal.ocp_curved` -- from a Cartesian pose to a curved path (lines,
-  arcs, clothoids of :mod:`friwalk_verify.paths`);
+  arcs, clothoids of :mod:`friwalk_verify.model.paths`);
 * :mod:`~friwalk_verify.optimal.compare` -- hybrid length / optimal length over sampled states;
 * :mod:`~friwalk_verify.optimal.synthesis` -- delta synthesis by a linear program (cvxpy).
 

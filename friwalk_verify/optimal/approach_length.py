@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from friwalk_verify.boundaries import sigma_left, sigma_negative, sigma_positive, sigma_right
+from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.optimal.dubins_line import DubinsLinePath, check_state
 

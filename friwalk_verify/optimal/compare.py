@@ -8,7 +8,7 @@ For each sampled state ``(l_tilde, theta_tilde)`` and each constant approach ang
 
 with ``L*`` the closed-form Dubins-to-line optimum (:mod:`~friwalk_verify.optimal.dubins_line`)
 and ``L_hybrid`` the approach automaton's length, from the simulator (issue #4,
-:func:`friwalk_verify.simulation.simulate`) and/or its closed form
+:func:`friwalk_verify.hybrid.simulation.simulate`) and/or its closed form
 (:mod:`~friwalk_verify.optimal.approach_length`).  When both are available they are compared
 state by state.  The paper's statement (after Balluchi et al., Sec. "Generalised Hybrid
 Solution") that ``delta = pi/2`` gives the minimum-length approach is checked on the sample:
@@ -51,8 +51,8 @@ OCP_TOLERANCE = 1e-3
 
 
 def simulation_available() -> bool:
-    """Whether the simulator of issue #4 (``friwalk_verify.simulation``) is importable."""
-    return importlib.util.find_spec("friwalk_verify.simulation") is not None
+    """Whether the simulator of issue #4 (``friwalk_verify.hybrid.simulation``) is importable."""
+    return importlib.util.find_spec("friwalk_verify.hybrid.simulation") is not None
 
 
 def sample_states(
@@ -166,7 +166,7 @@ def _simulated_lengths(states: np.ndarray, delta: float) -> np.ndarray:
     The simulator's ``approach_rule="paper"`` is the paper's partition, the rule the closed form
     :func:`~friwalk_verify.optimal.approach_length.hybrid_approach_path` reads.
     """
-    from friwalk_verify.simulation import simulate_batch
+    from friwalk_verify.hybrid.simulation import simulate_batch
 
     batch = simulate_batch(approach_angle=delta, initial_states=states, mode="exact",
                            approach_rule="paper")
@@ -326,7 +326,7 @@ def compare_approach(
     source = "simulate" if simulated is not None else "closed-form"
     ratio = used / opt[None, :]
     why = ("simulator not requested (hybrid='closed-form')" if hybrid == "closed-form"
-           else "friwalk_verify.simulation is not available")
+           else "friwalk_verify.hybrid.simulation is not available")
     return Comparison(
         states=states,
         deltas=deltas_arr,

@@ -25,7 +25,7 @@ words in closed form:
 * ``CSC`` with the straight at ``theta = +-pi/2`` (Balluchi et al.'s perpendicular approach).
 
 :func:`dubins_to_line` returns the shortest candidate; every candidate's end point is recomputed
-by the exact flow (:func:`friwalk_verify.kinematics.arc_flow`) and discarded unless it lands on
+by the exact flow (:func:`friwalk_verify.model.kinematics.arc_flow`) and discarded unless it lands on
 the origin.  The candidate set is complete only if no other extremal is shorter; the tests check
 this by a second route (point-to-point Dubins words minimised over the end point).
 """
@@ -40,7 +40,7 @@ import numpy as np
 
 from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.errors import check_finite
-from friwalk_verify.kinematics import arc_flow
+from friwalk_verify.model.kinematics import arc_flow
 
 __all__ = ["DubinsLinePath", "dubins_to_line", "candidate_paths", "check_state"]
 

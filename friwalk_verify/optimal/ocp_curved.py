@@ -1,6 +1,6 @@
 r"""Minimum-length approach from a Cartesian pose to a curved path (CasADi + IPOPT).
 
-The path (lines, arcs, clothoids: :class:`friwalk_verify.paths.Path`) enters only through its
+The path (lines, arcs, clothoids: :class:`friwalk_verify.model.paths.Path`) enters only through its
 curvature ``c(s)``, which is affine on each segment.  In normalised units (``kappa = c R``,
 ``s_tilde = s/R``; paper, eq. ``kin``):
 
@@ -184,7 +184,7 @@ def solve_curved_approach_ocp(
 
     Parameters
     ----------
-    path : friwalk_verify.paths.Path
+    path : friwalk_verify.model.paths.Path
     pose : (x, y, theta)
         Start pose in metres and radians.
     params : WalkerParameters, optional

@@ -1,7 +1,7 @@
 r"""Synthesis of a feasible, fastest approach function ``delta(l_tilde)`` by a linear program.
 
 On the approach manifold ``theta_tilde = -delta(l_tilde)`` the walker needs the turn demand
-(:func:`friwalk_verify.kinematics.turn_demand_on_manifold`; the proof of ``th:StabProof``)
+(:func:`friwalk_verify.model.kinematics.turn_demand_on_manifold`; the proof of ``th:StabProof``)
 
 .. math::
 
@@ -115,7 +115,7 @@ class SynthesisResult:
     max_sampled_turn_demand : float
         ``max |u_eq|`` of the exported expression on a dense grid (a check, not a proof).
     verification : Outcome
-        The certified feasibility verdict from :func:`friwalk_verify.verification.verify`
+        The certified feasibility verdict from :func:`friwalk_verify.check.verify.verify`
         (``NOT_RUN`` if not requested or unavailable).
     report : Any
         The ``VerificationReport`` itself, if run.
@@ -299,8 +299,8 @@ class _quiet_stdout:  # noqa: N801 - a context manager
 
 
 def _sampled_turn_demand(text: str, domain: tuple[float, float], kappa: float) -> float:
-    from friwalk_verify.approach_function import ApproachFunction
-    from friwalk_verify.kinematics import turn_demand_on_manifold
+    from friwalk_verify.model.approach_function import ApproachFunction
+    from friwalk_verify.model.kinematics import turn_demand_on_manifold
 
     af = ApproachFunction.parse(text)
     ls = np.linspace(domain[0], domain[1], 20001)
@@ -335,7 +335,7 @@ def synthesize_delta(
         normalised by the walker's turning radius, ``kappa = K R``.
     settings : SynthesisSettings, optional
     verify : bool
-        Certify the exported expression with :func:`friwalk_verify.verification.verify`.
+        Certify the exported expression with :func:`friwalk_verify.check.verify.verify`.
     params : WalkerParameters, optional
         For ``R`` (default: the documented rollator).
     """
@@ -359,7 +359,7 @@ def synthesize_delta(
     limit = (1.0 - float(margin)) - SLACK
     knots = big * np.linspace(0.0, 1.0, settings.knots) ** 2  # dense near the origin
     c_min = math.cos(settings.delta_max)
-    not_run = Outcome(status=Status.NOT_RUN, method="friwalk_verify.verification.verify",
+    not_run = Outcome(status=Status.NOT_RUN, method="friwalk_verify.check.verify.verify",
                       detail="not requested")
     nan = np.full(knots.size, np.nan)
     if kappa >= limit:
@@ -392,7 +392,7 @@ def synthesize_delta(
         )
     text = delta_text(knots, t_values)
     t_values = exported_tan_half(knots, t_values)
-    from friwalk_verify.expression import MAX_LENGTH
+    from friwalk_verify.model.expression import MAX_LENGTH
 
     if len(text) > MAX_LENGTH:
         return SynthesisResult(
@@ -430,11 +430,11 @@ def _verify(text: str, domain: tuple[float, float], curvature: float, params: An
     """Certified turn-demand bound of the exported text, judged against ``1 - margin``."""
     import importlib.util
 
-    method = "friwalk_verify.verification.verify (interval-certified turn demand bound)"
-    if importlib.util.find_spec("friwalk_verify.verification") is None:
+    method = "friwalk_verify.check.verify.verify (interval-certified turn demand bound)"
+    if importlib.util.find_spec("friwalk_verify.check.verify") is None:
         return Outcome(status=Status.NOT_RUN, method=method,
-                       detail="friwalk_verify.verification is not available"), None
-    from friwalk_verify.verification import verify
+                       detail="friwalk_verify.check.verify is not available"), None
+    from friwalk_verify.check.verify import verify
 
     report = verify(text, domain=domain, curvature=curvature or None, params=params,
                     simulation=False, gain=False)

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import WalkerParameters
 
 __all__ = ["DEV_PROFILE", "CI_PROFILE"]
@@ -57,7 +57,7 @@ def friwalk_params() -> WalkerParameters:
 @pytest.fixture
 def friwalk_paper_delta() -> ApproachFunction:
     """The paper's approach function ``delta(l) = pi/2 tanh(l)``."""
-    from friwalk_verify.models import paper_delta
+    from friwalk_verify.model.canned import paper_delta
 
     return paper_delta()
 

@@ -11,7 +11,7 @@ All values are in the normalised units of :mod:`friwalk_verify.conventions`
 * :func:`approach_functions` -- state-dependent ``delta(l_tilde)`` from smooth odd families that
   satisfy the hypotheses of ``th:StabProof`` (continuous, ``|delta| < pi``, ``l delta(l) > 0``);
   ``feasible=True`` restricts to members that are feasible by a sufficient condition;
-* :func:`paths` -- reference paths of lines, arcs and clothoids (``friwalk_verify.paths``).
+* :func:`paths` -- reference paths of lines, arcs and clothoids (``friwalk_verify.model.paths``).
 
 Feasibility by a sufficient condition: on a straight path the turn demand on the manifold is
 ``u_eq = delta' sin(delta)`` (``turn_demand_on_manifold``), so ``|u_eq| <= max |delta'|``; every
@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
-from friwalk_verify.approach_function import ApproachFunction, l_symbol
+from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.batch import check_domain
 
@@ -149,7 +149,7 @@ def approach_functions(
 def paths(
     *, max_pieces: int = 4, max_curvature: float = 1.0, continuous: bool = True
 ) -> st.SearchStrategy[Any]:
-    """Reference paths (``friwalk_verify.paths.Path``) of lines, arcs and clothoids, in metres.
+    """Reference paths (``friwalk_verify.model.paths.Path``) of lines, arcs and clothoids, in metres.
 
     The paper's planned paths (Sec. "Problem Formulation") are straight segments and circular
     arcs connected by clothoids: with ``continuous=True`` a clothoid is inserted wherever the
@@ -170,7 +170,7 @@ def paths(
         raise InvalidArgument("max_pieces", max_pieces, "an integer >= 1")
     if not (isinstance(max_curvature, int | float) and 0.0 < max_curvature < math.inf):
         raise InvalidArgument("max_curvature", max_curvature, "a positive number (1/m)")
-    from friwalk_verify.paths import Arc, Clothoid, Line, Path
+    from friwalk_verify.model.paths import Arc, Clothoid, Line, Path
 
     lengths = st.floats(0.5, 5.0)
     line = lengths.map(lambda length: ("line", length, 0.0))

@@ -1,7 +1,7 @@
 """Figures of ``friwalk-verify check --report``: δ(l̃), u_eq(l̃) and the closed-loop phase portrait.
 
 Each ``plot_*`` takes the report (and sampled curves from
-:func:`friwalk_verify.verification.check_curves`), draws on an optional ``ax`` and returns it.
+:func:`friwalk_verify.check.verify.check_curves`), draws on an optional ``ax`` and returns it.
 PNG output is deterministic (``metadata={"Software": None}``).
 """
 
@@ -86,7 +86,7 @@ def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
     """Write ``check.md``, ``check.json`` and three PNG figures into ``out_dir``."""
     from matplotlib.figure import Figure
 
-    from friwalk_verify.verification import check_curves, check_phase_trajectories
+    from friwalk_verify.check.verify import check_curves, check_phase_trajectories
 
     out_dir.mkdir(parents=True, exist_ok=True)
     curves = check_curves(report)

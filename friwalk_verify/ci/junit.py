@@ -18,7 +18,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from friwalk_verify.properties import ProjectResult, PropertyResult
+from friwalk_verify.ci.properties import ProjectResult, PropertyResult
 
 __all__ = ["to_junit_xml", "write_junit"]
 
@@ -58,7 +58,7 @@ def to_junit_xml(result: ProjectResult, *, suite_name: str = "friwalk-verify ci"
     Parameters
     ----------
     result : ProjectResult
-        From :func:`friwalk_verify.properties.evaluate_project`.
+        From :func:`friwalk_verify.ci.properties.evaluate_project`.
     suite_name : str
         The ``name`` of the ``<testsuite>``.
     """

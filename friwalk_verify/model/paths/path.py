@@ -1,6 +1,6 @@
 r"""A planned path: segments joined with continuous position and tangent, and the projection.
 
-:class:`Path` chains :class:`~friwalk_verify.paths.segments.Segment` objects from a start pose;
+:class:`Path` chains :class:`~friwalk_verify.model.paths.segments.Segment` objects from a start pose;
 by construction each segment starts at the previous one's end pose, so position and tangent are
 continuous (curvature may jump where a line meets an arc; use a clothoid to avoid it).
 
@@ -27,7 +27,7 @@ import numpy.typing as npt
 
 from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.paths.segments import Segment
+from friwalk_verify.model.paths.segments import Segment
 
 __all__ = ["Path"]
 
@@ -38,7 +38,7 @@ class Path:
 
     Examples
     --------
-    >>> from friwalk_verify.paths.segments import Line, Arc
+    >>> from friwalk_verify.model.paths.segments import Line, Arc
     >>> p = Path((Line(2.0), Arc(1.0, math.pi / 2)))
     >>> [round(float(v), 12) for v in p.pose(p.length)]
     [3.0, 1.0, 1.570796326795]

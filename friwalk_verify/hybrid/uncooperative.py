@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Status
@@ -186,7 +186,7 @@ def uncooperative_study(
     """
     from friwalk_verify.hybrid.batch import sample_initial_states
     from friwalk_verify.hybrid.sampled import BAND_LIMIT_FACTOR, following_policy, sampled_run
-    from friwalk_verify.models import paper_delta
+    from friwalk_verify.model.canned import paper_delta
 
     fn = paper_delta() if delta is None else as_approach_function(delta)
     params = params or WalkerParameters()

@@ -3,7 +3,7 @@ r"""A state-dependent approach angle ``delta(l_tilde)`` as a value: a sympy tree
 The walker is steered to ``theta_tilde = -delta(l_tilde)`` (:func:`conventions.approach_heading`).
 Build one from a trusted sympy expression with :meth:`ApproachFunction.from_sympy`, or from user
 text with :meth:`ApproachFunction.parse` (which goes through the allow-list parser of
-:mod:`friwalk_verify.expression`, never through ``sympify``).
+:mod:`friwalk_verify.model.expression`, never through ``sympify``).
 """
 
 from __future__ import annotations
@@ -70,7 +70,7 @@ class ApproachFunction:
     @classmethod
     def parse(cls, text: str) -> ApproachFunction:
         """Parse user text with the allow-list parser (no ``eval``); see :mod:`expression`."""
-        from friwalk_verify.expression import parse_expression
+        from friwalk_verify.model.expression import parse_expression
 
         return cls.from_sympy(parse_expression(text))
 

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import math
 
-from friwalk_verify.paths.path import Path
-from friwalk_verify.paths.segments import Arc, Clothoid, Line
+from friwalk_verify.model.paths.path import Path
+from friwalk_verify.model.paths.segments import Arc, Clothoid, Line
 
 __all__ = ["generic_path", "GENERIC_START_POSE"]
 

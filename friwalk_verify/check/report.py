@@ -2,7 +2,7 @@
 
 :class:`Report` is a frozen titled mapping that any subsystem can reuse (``to_dict``,
 ``to_json``, ``to_markdown``).  :class:`VerificationReport` is the result of
-:func:`friwalk_verify.verification.verify`; its Markdown is rendered from ``to_dict()`` only, so
+:func:`friwalk_verify.check.verify.verify`; its Markdown is rendered from ``to_dict()`` only, so
 the two can never disagree.
 """
 

@@ -2,7 +2,7 @@
 
 :class:`KeyLines` scans an already valid TOML text once more and maps every key path (keys and
 array indices, as in the parsed document) to its 1-based line, so that
-:mod:`friwalk_verify.project_config` can name the line of a bad key or value;
+:mod:`friwalk_verify.ci.config` can name the line of a bad key or value;
 :func:`dotted_key` writes such a path the way the messages show it.
 """
 

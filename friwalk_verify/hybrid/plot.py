@@ -1,6 +1,6 @@
 """Plots of a simulated run: the walker in the plane, the phase portrait, ``l(t)`` and ``theta(t)``.
 
-Each ``plot_*`` takes a :class:`~friwalk_verify.simulation.Trajectory`, draws on an optional
+Each ``plot_*`` takes a :class:`~friwalk_verify.hybrid.simulation.Trajectory`, draws on an optional
 ``ax`` and returns it; :func:`write_simulation_figures` writes deterministic PNGs
 (``metadata={"Software": None}``).  Straight path along the ``x`` axis, normalised units.
 """
@@ -43,7 +43,7 @@ def plot_plane(traj: Any, ax: Any = None) -> Any:
 def plot_phase_portrait(traj: Any, ax: Any = None, *, approach_angle: float | None = None,
                         delta: Any = None) -> Any:
     """``(l, theta)`` with the boundary functions (eq. ``Boundary``) or the manifold ``-delta``."""
-    from friwalk_verify.boundaries import (
+    from friwalk_verify.model.boundary_functions import (
         sigma_left,
         sigma_negative,
         sigma_positive,

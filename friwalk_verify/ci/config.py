@@ -26,7 +26,7 @@ A project keeps its configuration either in ``friwalk.toml`` (top level) or in t
 The file is read with :mod:`tomllib`; every unknown key and every bad value raises a
 :class:`ConfigError` (an :class:`~friwalk_verify.errors.InvalidArgument`) whose message names
 the file, the line, the key and the value.  :mod:`tomllib` gives no line numbers, so
-:class:`~friwalk_verify.toml_lines.KeyLines` scans the text once more and maps every key
+:class:`~friwalk_verify.ci.toml_lines.KeyLines` scans the text once more and maps every key
 path to its line.
 """
 
@@ -40,10 +40,10 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Final
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.toml_lines import KeyLines, dotted_key
+from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
 
 __all__ = [
     "ConfigError",

@@ -11,7 +11,7 @@ to :math:`\tilde\theta = -\delta(\tilde l)`) are the four hypotheses of
 
 Feasibility against the turning limit (:mod:`friwalk_verify.certify.feasibility`) is reported
 beside the verdict: the paper's argument covers infeasible stretches too.  Simulation evidence
-(:func:`friwalk_verify.simulation.simulate_batch`) is attached when that module is available.
+(:func:`friwalk_verify.hybrid.simulation.simulate_batch`) is attached when that module is available.
 
 Examples
 --------
@@ -28,11 +28,11 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Outcome, Status
-from friwalk_verify.report import VerificationReport
+from friwalk_verify.check.report import VerificationReport
 
 __all__ = ["verify", "largest_feasible_gain", "check_domain", "STABILITY_OBLIGATIONS"]
 
@@ -81,7 +81,7 @@ def _simulation_evidence(
     """Convergence over seeded initial states (sampled evidence, never a proof)."""
     method = "simulate_batch(mode='exact'), seeded uniform initial states"
     try:
-        from friwalk_verify.simulation import simulate_batch
+        from friwalk_verify.hybrid.simulation import simulate_batch
     except ImportError as exc:
         return {
             "status": Status.NOT_RUN.value,
@@ -120,7 +120,7 @@ def _sampled_turn_demand(
     delta: ApproachFunction, domain: tuple[float, float], kappa: float, n: int = 100_001
 ) -> tuple[float, float]:
     """``max |u_eq|`` and its argmax on ``n`` points (a second route, never a certificate)."""
-    from friwalk_verify.kinematics import turn_demand_on_manifold
+    from friwalk_verify.model.kinematics import turn_demand_on_manifold
 
     l = np.linspace(domain[0], domain[1], n)
     with np.errstate(all="ignore"):
@@ -300,7 +300,7 @@ def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.n
     Returns ``l``, ``delta``, ``u_eq`` (worst case over the curvature bound) on ``n`` points of
     the domain, and the Controlled-branch curves ``sigma_R``/``sigma_L`` as ``theta`` arrays.
     """
-    from friwalk_verify.kinematics import turn_demand_on_manifold
+    from friwalk_verify.model.kinematics import turn_demand_on_manifold
 
     af = as_approach_function(report.expression)
     lo, hi = report.domain
@@ -323,7 +323,7 @@ def check_phase_trajectories(report: VerificationReport) -> list[np.ndarray]:
     ``l in domain clipped to [-4, 4]``, ``theta in {-2.5, 0, 2.5}``. A simulator failure is raised,
     never skipped.
     """
-    from friwalk_verify.simulation import simulate
+    from friwalk_verify.hybrid.simulation import simulate
 
     lo, hi = report.domain
     out = []

@@ -12,7 +12,7 @@ Controllers (give exactly one of ``approach_angle`` and ``delta``, or both with 
   (:mod:`friwalk_verify.hybrid.approach_automaton`), ends exactly at the origin; its guard
   rule ``approach_rule`` is ``"paper"`` (default: the paper's partition read literally) or
   ``"shortest"`` (the minimum-length extension over whole Controlled circles);
-* ``delta=`` an :class:`~friwalk_verify.approach_function.ApproachFunction` or its text: the
+* ``delta=`` an :class:`~friwalk_verify.model.approach_function.ApproachFunction` or its text: the
   path-following law (:mod:`friwalk_verify.hybrid.path_following`);
 * both, with ``handover=d_h``: the approach automaton until ``|l| <= d_h``, then the law
   (:mod:`friwalk_verify.hybrid.handover`).
@@ -33,7 +33,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from friwalk_verify.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import Action, WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.modes import Mode
@@ -482,13 +482,13 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
                   band_limit: float | None = None) -> Any:
     """The walker on a curved path (Cartesian unicycle, sampled data; :mod:`.hybrid.curved`).
 
-    Defaults: the canned :func:`~friwalk_verify.paths.generic_path` and the paper's start pose
+    Defaults: the canned :func:`~friwalk_verify.model.paths.generic_path` and the paper's start pose
     ``(1, 5, 0)``; ``max_time`` (s) long enough to reach the path's end at ``|v|`` plus 20 s.
     Returns a :class:`~friwalk_verify.hybrid.curved.PathTrajectory`.
     """
     from friwalk_verify.hybrid.curved import curved_sampled, summarise
-    from friwalk_verify.models import PAPER_START_POSE
-    from friwalk_verify.paths import Path, generic_path
+    from friwalk_verify.model.canned import PAPER_START_POSE
+    from friwalk_verify.model.paths import Path, generic_path
 
     fn = as_approach_function(delta)
     params, _, _ = _options("sampled", params, sample_rate, DEFAULT_BALL)
@@ -496,7 +496,7 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
         raise InvalidArgument("params.speed", params.speed, "a forward speed (> 0) on a path")
     path = generic_path() if path is None else path
     if not isinstance(path, Path):
-        raise InvalidArgument("path", path, "a friwalk_verify.paths.Path")
+        raise InvalidArgument("path", path, "a friwalk_verify.model.paths.Path")
     pose = PAPER_START_POSE if pose is None else pose
     if len(pose) != 3:
         raise InvalidArgument("pose", pose, "(x, y, theta)")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from friwalk_verify.approach_function import ApproachFunction
+from friwalk_verify.model.approach_function import ApproachFunction
 
 __all__ = ["PAPER_DELTA_TEXT", "paper_delta", "PAPER_START_POSE"]
 
@@ -17,6 +17,6 @@ def paper_delta() -> ApproachFunction:
     """``delta(l_tilde) = pi/2 tanh(l_tilde)``, built from a trusted sympy tree."""
     import sympy
 
-    from friwalk_verify.approach_function import l_symbol
+    from friwalk_verify.model.approach_function import l_symbol
 
     return ApproachFunction.from_sympy(sympy.pi / 2 * sympy.tanh(l_symbol()))

@@ -1,16 +1,16 @@
 r"""Evaluate the properties a project file requires of each δ candidate.
 
-Each requirement of :mod:`friwalk_verify.project_config` becomes one frozen
+Each requirement of :mod:`friwalk_verify.ci.config` becomes one frozen
 :class:`PropertyResult`: the measured value, the bound, pass / fail, and how the value was
 obtained (:class:`~friwalk_verify.outcomes.Status`: proved, refuted, inconclusive or sampled
 evidence).  Nothing here verifies or simulates by itself; it calls
 
-* :func:`friwalk_verify.verification.verify` for ``verified``, ``feasible`` and
+* :func:`friwalk_verify.check.verify.verify` for ``verified``, ``feasible`` and
   ``turn_demand_margin`` (the turn demand on the approach manifold, eq. ``kin`` with
   ``theta_tilde = -delta``: ``u_eq = delta' sin delta + kappa cos delta / (1 - kappa l)``,
   feasible where ``|u_eq| <= 1``; paper: ``|delta_dot| <= v/R`` in the proof of
   ``th:StabProof``);
-* :func:`friwalk_verify.simulation.simulate_batch` for ``converged_fraction`` (exact
+* :func:`friwalk_verify.hybrid.simulation.simulate_batch` for ``converged_fraction`` (exact
   semantics) and ``switching_rate`` (sampled-data semantics);
 * :func:`friwalk_verify.optimal.dubins_line.dubins_to_line` (closed form) for ``length_ratio``.
 
@@ -34,9 +34,9 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
-from friwalk_verify.kinematics import turn_demand_on_manifold
+from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.outcomes import Status
-from friwalk_verify.project_config import Candidate, ProjectConfig, Requirement
+from friwalk_verify.ci.config import Candidate, ProjectConfig, Requirement
 
 __all__ = [
     "PropertyResult",
@@ -215,7 +215,7 @@ class _Context:
             raise self._failure
         if self._report is None:
             try:
-                verification = _module("friwalk_verify.verification")
+                verification = _module("friwalk_verify.check.verify")
                 self._report = verification.verify(
                     self.candidate.delta,
                     domain=self.candidate.domain,
@@ -246,7 +246,7 @@ def _verified(ctx: _Context, req: Requirement) -> PropertyResult:
              if o.status is not Status.PROVED]
     detail = "; ".join(open_) if open_ else f"all {len(obligations)} obligations proved"
     return _result(ctx, req, measured=verdict, measured_text=verdict, passed=verdict == "verified",
-                   error=False, status=status, method="friwalk_verify.verification.verify",
+                   error=False, status=status, method="friwalk_verify.check.verify.verify",
                    detail=detail)
 
 
@@ -284,7 +284,7 @@ def _turn_demand_margin(ctx: _Context, req: Requirement) -> PropertyResult:
     report = ctx.report()
     bound = float(report.turn_demand_bound)
     attained = float(report.turn_demand_max)
-    method = "friwalk_verify.verification.verify (interval bound); cross-checked on a grid"
+    method = "friwalk_verify.check.verify.verify (interval bound); cross-checked on a grid"
     grid_max, grid_at = _grid_turn_demand(ctx)
     if "internal disagreement" in report.feasibility.detail:  # verify's own cross-check failed
         raise RuntimeError(f"cross-check failed: {report.feasibility.detail}")
@@ -308,7 +308,7 @@ def _turn_demand_margin(ctx: _Context, req: Requirement) -> PropertyResult:
 
 
 def _converged_fraction(ctx: _Context, req: Requirement) -> PropertyResult:
-    simulation = _module("friwalk_verify.simulation")
+    simulation = _module("friwalk_verify.hybrid.simulation")
     states = sample_initial_states(req)
     batch = simulation.simulate_batch(delta=ctx.candidate.delta, initial_states=states,
                                       mode="exact", params=ctx.params)
@@ -324,14 +324,14 @@ def _converged_fraction(ctx: _Context, req: Requirement) -> PropertyResult:
     assert req.bound is not None
     return _result(ctx, req, measured=fraction, measured_text=_fmt(fraction),
                    passed=fraction >= req.bound, error=False, status=Status.SAMPLED,
-                   method="friwalk_verify.simulation.simulate_batch (exact, straight path)",
+                   method="friwalk_verify.hybrid.simulation.simulate_batch (exact, straight path)",
                    detail=detail)
 
 
 def _switching_rate(ctx: _Context, req: Requirement) -> PropertyResult:
     """Steady-state switches per second in sampled-data mode (zero-order hold at
     ``sample_rate`` Hz), the worst over the sample; at most one switch per sample period."""
-    simulation = _module("friwalk_verify.simulation")
+    simulation = _module("friwalk_verify.hybrid.simulation")
     states = sample_initial_states(req)
     assert req.sample_rate is not None and req.bound is not None
     batch = simulation.simulate_batch(delta=ctx.candidate.delta, initial_states=states,
@@ -348,14 +348,14 @@ def _switching_rate(ctx: _Context, req: Requirement) -> PropertyResult:
     rate = float(per_second[i])
     return _result(ctx, req, measured=rate, measured_text=_fmt(rate), passed=rate <= req.bound,
                    error=False, status=Status.SAMPLED,
-                   method="friwalk_verify.simulation.simulate_batch "
+                   method="friwalk_verify.hybrid.simulation.simulate_batch "
                    f"(sampled, {req.sample_rate:g} Hz, straight path)",
                    detail=f"switches per second in the final window, worst of {req.samples} "
                    f"(seed {req.seed}) at (l, theta) = ({states[i, 0]:.4g}, {states[i, 1]:.4g})")
 
 
 def _length_ratio(ctx: _Context, req: Requirement) -> PropertyResult:
-    simulation = _module("friwalk_verify.simulation")
+    simulation = _module("friwalk_verify.hybrid.simulation")
     optimal = _module("friwalk_verify.optimal.dubins_line")
     states = sample_initial_states(req)
     batch = simulation.simulate_batch(delta=ctx.candidate.delta, initial_states=states,

@@ -1,0 +1,29 @@
+"""The check wing: ``verify`` a δ, its report, the report's rendering and its plots.
+
+* :mod:`.verify` -- :func:`verify`: certificates in, one :class:`VerificationReport` out;
+* :mod:`.report` -- the report object, JSON (the machine truth) and Markdown rendered from it;
+* :mod:`.plot` -- the figures of ``check --report`` (they take a report, compute nothing).
+
+Layer 5. May import: ground floor, ``model``, ``derivations``, ``certify``, ``hybrid``.
+"""
+
+from __future__ import annotations
+
+from friwalk_verify._lazy import lazy_exports
+
+_EXPORTS = {
+    "plot_delta": ".plot",
+    "plot_turn_demand": ".plot",
+    "plot_phase_portrait": ".plot",
+    "write_report": ".plot",
+    "Report": ".report",
+    "VerificationReport": ".report",
+    "render_outcome_table": ".report",
+    "verify": ".verify",
+    "largest_feasible_gain": ".verify",
+    "check_domain": ".verify",
+    "STABILITY_OBLIGATIONS": ".verify",
+}
+
+__all__ = sorted(_EXPORTS)
+__getattr__ = lazy_exports(__name__, _EXPORTS)

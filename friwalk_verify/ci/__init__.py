@@ -1,0 +1,38 @@
+"""The ci wing: the project file, its property checks and their JUnit output.
+
+* :mod:`.toml_lines` -- key -> line numbers of a TOML file (for ``file:line`` errors);
+* :mod:`.config` -- the project file (``friwalk.toml`` or ``[tool.friwalk-verify]``);
+* :mod:`.properties` -- each property evaluated as an outcome;
+* :mod:`.junit` -- the JUnit XML of a run.
+
+Layer 7. May import: everything below it (ground floor up to ``optimal``); not ``figures``,
+``testing`` or ``commands``.
+"""
+
+from __future__ import annotations
+
+from friwalk_verify._lazy import lazy_exports
+
+_EXPORTS = {
+    "ConfigError": ".config",
+    "Requirement": ".config",
+    "Candidate": ".config",
+    "ProjectConfig": ".config",
+    "PROPERTIES": ".config",
+    "find_project_file": ".config",
+    "load_project": ".config",
+    "loads_project": ".config",
+    "to_junit_xml": ".junit",
+    "write_junit": ".junit",
+    "PropertyResult": ".properties",
+    "CandidateResult": ".properties",
+    "ProjectResult": ".properties",
+    "evaluate_candidate": ".properties",
+    "evaluate_project": ".properties",
+    "sample_initial_states": ".properties",
+    "KeyLines": ".toml_lines",
+    "dotted_key": ".toml_lines",
+}
+
+__all__ = sorted(_EXPORTS)
+__getattr__ = lazy_exports(__name__, _EXPORTS)
