@@ -142,9 +142,9 @@ def test_a_missing_module_is_an_error_never_a_pass_nor_an_expected_failure(
     result = run_text(PROJECT)
     assert set(outcomes(result).values()) == {"error"}
     assert not result.ok and not result.candidates[1].ok  # the xfail candidate too
-    details = {p.detail for p in result.properties}
-    assert details == {"not available: friwalk_verify.check.verify missing",
-                       "not available: friwalk_verify.hybrid.simulation missing"}
+    details = {p.detail.split(" (")[0].split(";")[0] for p in result.properties}
+    assert all(d.startswith("evaluation failed: ModuleNotFoundError") for d in details)
+    assert {"friwalk_verify.check.verify" in d for d in details} == {True, False}
 
 
 def test_a_certified_bound_below_the_sampled_turn_demand_is_reported_as_an_error(

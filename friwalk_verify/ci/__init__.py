@@ -2,7 +2,9 @@
 
 * :mod:`.toml_lines` -- key -> line numbers of a TOML file (for ``file:line`` errors);
 * :mod:`.config` -- the project file (``friwalk.toml`` or ``[tool.friwalk-verify]``);
-* :mod:`.properties` -- each property evaluated as an outcome;
+* :mod:`.results` -- the result records (property, candidate, project);
+* :mod:`.evaluators` -- one evaluator per property;
+* :mod:`.properties` -- each candidate's properties evaluated, with expected failures;
 * :mod:`.junit` -- the JUnit XML of a run.
 
 Layer 7. May import: everything below it (ground floor up to ``optimal``); not ``figures``,
@@ -24,12 +26,12 @@ _EXPORTS = {
     "loads_project": ".config",
     "to_junit_xml": ".junit",
     "write_junit": ".junit",
-    "PropertyResult": ".properties",
-    "CandidateResult": ".properties",
-    "ProjectResult": ".properties",
+    "PropertyResult": ".results",
+    "CandidateResult": ".results",
+    "ProjectResult": ".results",
     "evaluate_candidate": ".properties",
     "evaluate_project": ".properties",
-    "sample_initial_states": ".properties",
+    "sample_initial_states": ".evaluators",
     "KeyLines": ".toml_lines",
     "dotted_key": ".toml_lines",
 }

@@ -1,0 +1,251 @@
+r"""One evaluator per property of a project file (the routines behind ``friwalk-verify ci``).
+
+* ``verified``, ``feasible``, ``turn_demand_margin``: one
+  :func:`friwalk_verify.check.verify.verify` call per candidate (cached in :class:`_Context`);
+  the turn demand on the approach manifold (eq. ``kin`` with ``theta_tilde = -delta``:
+  ``u_eq = delta' sin delta + kappa cos delta / (1 - kappa l)``, feasible where ``|u_eq| <= 1``)
+  is cross-checked on a grid;
+* ``converged_fraction`` (exact) and ``switching_rate`` (sampled data):
+  :func:`friwalk_verify.hybrid.simulation.simulate_batch`;
+* ``length_ratio``: the simulator against :func:`friwalk_verify.optimal.dubins_line.dubins_to_line`.
+
+Heavy modules are imported inside the evaluators, so the ``ci`` command stays cheap to load.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from friwalk_verify.ci.config import Candidate, Requirement
+from friwalk_verify.ci.results import PropertyResult
+from friwalk_verify.conventions import WalkerParameters, normalise_curvature
+from friwalk_verify.model.kinematics import turn_demand_on_manifold
+from friwalk_verify.outcomes import Status
+
+__all__ = ["sample_initial_states", "EVALUATORS", "PropertyContext"]
+
+#: Grid of the independent cross-check of the certified turn-demand bound.
+_CROSS_CHECK_POINTS = 4001
+
+
+def sample_initial_states(requirement: Requirement) -> np.ndarray:
+    """Initial states ``(N, 2)`` = ``(l_tilde, theta_tilde)``, uniform in the requirement's box.
+
+    Deterministic: ``numpy.random.default_rng(requirement.seed)``.
+    """
+    rng = np.random.default_rng(requirement.seed)
+    assert requirement.l_range is not None and requirement.theta_range is not None
+    low = [requirement.l_range[0], requirement.theta_range[0]]
+    high = [requirement.l_range[1], requirement.theta_range[1]]
+    return rng.uniform(low, high, size=(requirement.samples, 2))
+
+
+def _fmt(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:.4g}"
+
+
+@dataclass
+class PropertyContext:
+    """Per-candidate cache: one ``verify`` call serves three properties."""
+
+    candidate: Candidate
+    params: WalkerParameters
+    seed: int
+    _report: Any = field(default=None)
+    _failure: BaseException | None = field(default=None)
+
+    def report(self) -> Any:
+        """The candidate's ``VerificationReport`` (a failure is cached and raised again)."""
+        if self._failure is not None:
+            raise self._failure
+        if self._report is None:
+            try:
+                from friwalk_verify.check.verify import verify
+
+                self._report = verify(
+                    self.candidate.delta,
+                    domain=self.candidate.domain,
+                    curvature=self.candidate.curvature,
+                    params=self.params,
+                    simulation=False,
+                    seed=self.seed,
+                    gain=False,
+                )
+            except Exception as exc:
+                self._failure = exc
+                raise
+        return self._report
+
+
+def _result(ctx: PropertyContext, req: Requirement, **kw: Any) -> PropertyResult:
+    """The :class:`PropertyResult` of requirement ``req`` of ``ctx``'s candidate."""
+    return PropertyResult(candidate=ctx.candidate.name, name=req.name, bound=req.bound_text(),
+                          line=req.line, **kw)
+
+
+def _verified(ctx: PropertyContext, req: Requirement) -> PropertyResult:
+    report = ctx.report()
+    verdict = str(report.verdict)
+    status = {"verified": Status.PROVED, "refuted": Status.REFUTED}.get(verdict,
+                                                                       Status.INCONCLUSIVE)
+    obligations = {**report.hypotheses, **report.lyapunov}
+    open_ = [f"{name} {o.status.value}: {o.detail}" for name, o in obligations.items()
+             if o.status is not Status.PROVED]
+    detail = "; ".join(open_) if open_ else f"all {len(obligations)} obligations proved"
+    return _result(ctx, req, measured=verdict, measured_text=verdict, passed=verdict == "verified",
+                   error=False, status=status, method="friwalk_verify.check.verify.verify",
+                   detail=detail)
+
+
+def _feasible(ctx: PropertyContext, req: Requirement) -> PropertyResult:
+    report = ctx.report()
+    outcome = report.feasibility
+    feasible = report.feasible is True and outcome.status is Status.PROVED
+    text = {Status.PROVED: "feasible", Status.REFUTED: "infeasible"}.get(outcome.status,
+                                                                          "inconclusive")
+    intervals = ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in report.infeasible_intervals)
+    detail = outcome.detail + (f"; |u_eq| > 1 on l in {intervals}" if intervals else "")
+    return _result(ctx, req, measured=text, measured_text=text, passed=feasible, error=False,
+                   status=outcome.status, method=outcome.method, detail=detail)
+
+
+def _grid_turn_demand(ctx: PropertyContext) -> tuple[float, float]:
+    """Second route: max |u_eq| on a grid (sampled, a lower bound of the true maximum)."""
+    low, high = ctx.candidate.domain
+    l = np.linspace(low, high, _CROSS_CHECK_POINTS)
+    delta, slope = ctx.candidate.delta.value(l), ctx.candidate.delta.slope(l)
+    worst = np.abs(turn_demand_on_manifold(delta, slope))
+    kappa = float(normalise_curvature(ctx.candidate.curvature or 0.0, ctx.params))
+    if kappa > 0.0:
+        ok = 1.0 - kappa * np.abs(l) > 0.0  # outside this the Frenet frame is singular
+        for k in (kappa, -kappa):
+            u = np.abs(turn_demand_on_manifold(delta[ok], slope[ok], l[ok], k))
+            worst[ok] = np.maximum(worst[ok], u)
+    i = int(np.argmax(worst))
+    return float(worst[i]), float(l[i])
+
+
+def _turn_demand_margin(ctx: PropertyContext, req: Requirement) -> PropertyResult:
+    """``1 - max |u_eq|``: proved from the certified upper bound, refuted from an attained
+    value; the bound is cross-checked against an independent grid evaluation."""
+    report = ctx.report()
+    bound = float(report.turn_demand_bound)
+    attained = float(report.turn_demand_max)
+    method = "friwalk_verify.check.verify.verify (interval bound); cross-checked on a grid"
+    grid_max, grid_at = _grid_turn_demand(ctx)
+    if "internal disagreement" in report.feasibility.detail:  # verify's own cross-check failed
+        raise RuntimeError(f"cross-check failed: {report.feasibility.detail}")
+    if not math.isfinite(bound) or max(grid_max, attained) > bound * (1.0 + 1e-9) + 1e-12:
+        raise RuntimeError(
+            f"cross-check failed: |u_eq| = {max(grid_max, attained):.12g} attained (grid at "
+            f"l = {grid_at:.6g}) exceeds the certified bound {bound:.12g}")
+    margin = 1.0 - bound
+    assert req.bound is not None
+    if margin >= req.bound:
+        return _result(ctx, req, measured=margin, measured_text=_fmt(margin), passed=True,
+                       error=False, status=Status.PROVED, method=method,
+                       detail=f"certified max |u_eq| <= {bound:.6g}; attained "
+                       f"{attained:.6g} at l = {float(report.turn_demand_argmax):.4g}")
+    attained = max(attained, grid_max)
+    status = Status.REFUTED if 1.0 - attained < req.bound else Status.INCONCLUSIVE
+    return _result(ctx, req, measured=margin, measured_text=_fmt(margin), passed=False,
+                   error=False, status=status, method=method,
+                   detail=f"|u_eq| = {attained:.6g} attained (margin {1.0 - attained:.4g}); "
+                   f"certified bound {bound:.6g}")
+
+
+def _converged_fraction(ctx: PropertyContext, req: Requirement) -> PropertyResult:
+    from friwalk_verify.hybrid.simulation import simulate_batch
+
+    states = sample_initial_states(req)
+    batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
+                                      mode="exact", params=ctx.params)
+    fraction = float(batch.converged_fraction)
+    check = float(np.mean(np.asarray(batch.converged, dtype=bool)))
+    if not math.isclose(fraction, check, abs_tol=1e-12):
+        raise RuntimeError(f"converged_fraction {fraction} disagrees with mean(converged) {check}")
+    n_ok = int(np.sum(batch.converged))
+    detail = f"{n_ok}/{req.samples} initial states converged (seed {req.seed})"
+    bad = np.asarray(batch.counterexamples).reshape(-1, 2)
+    if len(bad):
+        detail += f"; e.g. (l, theta) = ({bad[0, 0]:.4g}, {bad[0, 1]:.4g}) did not"
+    assert req.bound is not None
+    return _result(ctx, req, measured=fraction, measured_text=_fmt(fraction),
+                   passed=fraction >= req.bound, error=False, status=Status.SAMPLED,
+                   method="friwalk_verify.hybrid.simulation.simulate_batch (exact, straight path)",
+                   detail=detail)
+
+
+def _switching_rate(ctx: PropertyContext, req: Requirement) -> PropertyResult:
+    """Steady-state switches per second in sampled-data mode (zero-order hold at
+    ``sample_rate`` Hz), the worst over the sample; at most one switch per sample period."""
+    from friwalk_verify.hybrid.simulation import simulate_batch
+
+    states = sample_initial_states(req)
+    assert req.sample_rate is not None and req.bound is not None
+    batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
+                                      mode="sampled", params=ctx.params,
+                                      sample_rate=req.sample_rate)
+    per_tau = np.asarray(batch.switch_rate, dtype=float)  # per unit tau = |v| t / R
+    per_second = per_tau * abs(ctx.params.speed) / ctx.params.turning_radius
+    if per_second.shape != (req.samples,) or not np.all(np.isfinite(per_second)):
+        raise RuntimeError(f"switch_rate of shape {per_second.shape} with non-finite entries")
+    if np.any(per_second > req.sample_rate * (1.0 + 1e-9)):  # one switch per sample, at most
+        raise RuntimeError(f"switch rate {per_second.max():.6g}/s exceeds the sample rate "
+                           f"{req.sample_rate:g} Hz")
+    i = int(np.argmax(per_second))
+    rate = float(per_second[i])
+    return _result(ctx, req, measured=rate, measured_text=_fmt(rate), passed=rate <= req.bound,
+                   error=False, status=Status.SAMPLED,
+                   method="friwalk_verify.hybrid.simulation.simulate_batch "
+                   f"(sampled, {req.sample_rate:g} Hz, straight path)",
+                   detail=f"switches per second in the final window, worst of {req.samples} "
+                   f"(seed {req.seed}) at (l, theta) = ({states[i, 0]:.4g}, {states[i, 1]:.4g})")
+
+
+def _length_ratio(ctx: PropertyContext, req: Requirement) -> PropertyResult:
+    from friwalk_verify.hybrid.simulation import simulate_batch
+    from friwalk_verify.optimal.dubins_line import dubins_to_line
+
+    states = sample_initial_states(req)
+    batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
+                                      mode="exact", params=ctx.params)
+    lengths = np.asarray(batch.length, dtype=float)
+    reference = np.array([dubins_to_line(float(l), float(th)).length for l, th in states])
+    if np.any(reference <= 0.0) or np.any(~np.isfinite(reference)):
+        raise RuntimeError("optimal reference length not positive and finite")
+    converged = np.asarray(batch.converged, dtype=bool)
+    # Second route: no path reaches the path aligned in less than the minimum length; the
+    # slack covers stopping at the convergence ball instead of the origin (an S-turn of
+    # length 2 sqrt(ball) for a lateral offset ball; 0.1 is ample for ball <= 1e-3).
+    short = converged & (lengths < reference - 0.1)
+    if np.any(short):
+        j = int(np.flatnonzero(short)[0])
+        raise RuntimeError(f"simulated length {lengths[j]:.6g} is below the minimum length "
+                           f"{reference[j]:.6g} from (l, theta) = ({states[j, 0]:.6g}, "
+                           f"{states[j, 1]:.6g}): simulator and optimum disagree")
+    ratios = np.where(converged, lengths / reference, np.inf)
+    i = int(np.argmax(ratios))
+    ratio = float(ratios[i])
+    assert req.bound is not None
+    return _result(ctx, req, measured=ratio, measured_text=_fmt(ratio), passed=ratio <= req.bound,
+                   error=False, status=Status.SAMPLED,
+                   method="simulate_batch (exact, straight path) / "
+                   "optimal.dubins_line.dubins_to_line (closed form)",
+                   detail=f"max length / optimal length over {req.samples} initial states "
+                   f"(seed {req.seed}), at (l, theta) = ({states[i, 0]:.4g}, {states[i, 1]:.4g})")
+
+
+EVALUATORS: Mapping[str, Callable[[PropertyContext, Requirement], PropertyResult]] = {
+    "verified": _verified,
+    "feasible": _feasible,
+    "turn_demand_margin": _turn_demand_margin,
+    "converged_fraction": _converged_fraction,
+    "switching_rate": _switching_rate,
+    "length_ratio": _length_ratio,
+}

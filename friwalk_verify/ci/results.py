@@ -1,0 +1,130 @@
+r"""The results of ``friwalk-verify ci``: one :class:`PropertyResult` per property of a candidate,
+gathered into a :class:`CandidateResult` per candidate and a :class:`ProjectResult` per file.
+
+Each serialises to the ``ci --json`` objects (non-finite numbers become ``"inf"``/``null``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from friwalk_verify.outcomes import Status
+
+__all__ = ["PropertyResult", "CandidateResult", "ProjectResult"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class PropertyResult:
+    """One property of one candidate.
+
+    Attributes
+    ----------
+    candidate, name : str
+        The candidate and the property (one of ``project_config.PROPERTIES``).
+    measured : float, str or None
+        The measured value (``None`` when it could not be measured).
+    measured_text, bound : str
+        Both as table cells, e.g. ``"0.1645"`` and ``">= 0.1"``.
+    passed : bool
+        Whether the requirement holds (``False`` for an error).
+    error : bool
+        The property could not be evaluated (missing module, a solver or simulator failure).
+    status : Status
+        How ``measured`` was obtained.
+    method, detail : str
+        The routine(s) used, and one or two sentences of context (counterexample, sample).
+    outcome : str
+        ``"passed"``, ``"failed"``, ``"xfailed"`` (failed in an expected-to-fail candidate),
+        ``"xpassed"`` (in an expected-to-fail candidate none of whose properties failed), or
+        ``"error"``.  Set by :func:`evaluate_candidate`.
+    """
+
+    candidate: str
+    name: str
+    measured: float | str | None
+    measured_text: str
+    bound: str
+    passed: bool
+    error: bool
+    status: Status
+    method: str
+    detail: str = ""
+    line: int | None = None
+    outcome: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary."""
+        return {
+            "candidate": self.candidate,
+            "property": self.name,
+            "measured": _json_number(self.measured),
+            "bound": self.bound,
+            "passed": self.passed,
+            "error": self.error,
+            "status": self.status.value,
+            "method": self.method,
+            "detail": self.detail,
+            "outcome": self.outcome,
+        }
+
+
+@dataclass(frozen=True, kw_only=True)
+class CandidateResult:
+    """All properties of one candidate, and its verdict under ``expect``.
+
+    ``ok`` is ``True`` when no property errored and either ``expect == "pass"`` and every
+    property passed, or ``expect == "fail"`` and at least one failed (strict, like pytest's
+    ``xfail(strict=True)``).
+    """
+
+    name: str
+    expect: str
+    delta: str
+    properties: tuple[PropertyResult, ...]
+
+    @property
+    def ok(self) -> bool:
+        if any(p.error for p in self.properties):
+            return False
+        failed = any(not p.passed for p in self.properties)
+        return failed if self.expect == "fail" else not failed
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "delta": self.delta,
+            "expect": self.expect,
+            "ok": self.ok,
+            "properties": [p.to_dict() for p in self.properties],
+        }
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProjectResult:
+    """Every candidate of a project file; ``ok`` when every candidate is."""
+
+    source: str
+    candidates: tuple[CandidateResult, ...]
+
+    @property
+    def ok(self) -> bool:
+        return all(c.ok for c in self.candidates)
+
+    @property
+    def properties(self) -> tuple[PropertyResult, ...]:
+        return tuple(p for c in self.candidates for p in c.properties)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "source": self.source,
+            "ok": self.ok,
+            "candidates": [c.to_dict() for c in self.candidates],
+        }
+
+
+def _json_number(x: Any) -> Any:
+    if isinstance(x, float) and not math.isfinite(x):
+        return None if math.isnan(x) else ("inf" if x > 0 else "-inf")
+    return x

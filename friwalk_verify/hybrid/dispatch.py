@@ -1,0 +1,146 @@
+r"""Validate a simulation request and hand it to the right engine (exact or sampled semantics).
+
+The front of :mod:`friwalk_verify.hybrid.simulation`: which controller (approach automaton,
+path-following law, or both with a hand-over), which semantics (:mod:`.exact`, :mod:`.sampled`),
+the sampling step ``h = |v|/(f R)`` and the default time limits.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+
+__all__: list[str] = []
+
+_MODES = ("exact", "sampled")
+
+def _controller(approach_angle: Any, delta: Any, handover: Any
+                ) -> tuple[float | None, ApproachFunction | None, float | None]:
+    from friwalk_verify.hybrid.approach_automaton import check_approach_angle
+
+    if handover is not None:
+        if approach_angle is None or delta is None:
+            raise InvalidArgument("handover", handover,
+                                  "to be used with both approach_angle and delta")
+        d_h = check_finite("handover", handover)
+        if d_h <= 0:
+            raise InvalidArgument("handover", handover, "a positive distance (normalised)")
+    elif (approach_angle is None) == (delta is None):
+        raise InvalidArgument("approach_angle/delta", (approach_angle, delta),
+                              "exactly one of approach_angle and delta")
+    else:
+        d_h = None
+    angle = None if approach_angle is None else check_approach_angle(approach_angle)
+    fn = None if delta is None else as_approach_function(delta)
+    return angle, fn, d_h
+
+
+def _rule(approach_rule: Any, angle: float | None) -> str | None:
+    """The validated approach rule, or ``None`` when no approach automaton runs."""
+    from friwalk_verify.hybrid.approach_automaton import RULES
+
+    if not isinstance(approach_rule, str) or approach_rule not in RULES:
+        raise InvalidArgument("approach_rule", approach_rule, "'paper' or 'shortest'")
+    return approach_rule if angle is not None else None
+
+
+def _options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball: Any
+             ) -> tuple[WalkerParameters, float, float]:
+    if mode not in _MODES:
+        raise InvalidArgument("mode", mode, "'exact' or 'sampled'")
+    params = WalkerParameters() if params is None else params
+    if not isinstance(params, WalkerParameters):
+        raise InvalidArgument("params", params, "a WalkerParameters")
+    rate = check_finite("sample_rate", sample_rate)
+    if rate <= 0:
+        raise InvalidArgument("sample_rate", sample_rate, "a positive rate in Hz")
+    eps = check_finite("ball", ball)
+    if not 0 < eps < 1:
+        raise InvalidArgument("ball", ball, "a radius in (0, 1)")
+    h = abs(params.speed) / (rate * params.turning_radius)
+    return params, h, eps
+
+
+def _check_states(initial_states: Any) -> np.ndarray:
+    arr = np.asarray(initial_states, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
+        raise InvalidArgument("initial_states", getattr(arr, "shape", initial_states),
+                              "an array of shape (N, 2) with N >= 1")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidArgument("initial_states", "non-finite values", "finite numbers")
+    return arr
+
+
+# ----------------------------------------------------------------------------- engines
+
+def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events, window,
+         band_limit, record, rule="paper"):
+    """Forward-motion batch run; returns (engine result, hand-over time offset or None)."""
+    from friwalk_verify.hybrid import exact, sampled
+
+    if mode == "exact":
+        if fn is None:
+            return exact.approach_exact(states, angle, record=record, rule=rule,
+                                        max_time=max_time), None
+        if d_h is not None:
+            from dataclasses import replace
+
+            from friwalk_verify.hybrid.handover import handover_point
+
+            start, t_h, used = handover_point(states, angle, d_h, rule)
+            # one time limit for the whole run: the law gets what the approach left of it
+            res = exact.following_exact(start, fn, ball=eps, max_time=max_time - t_h,
+                                        max_events=max_events, record=record)
+            late = t_h > max_time  # the limit falls inside the approach manoeuvre
+            if late.any():
+                cut = exact.approach_exact(states[late], angle, rule=rule, max_time=max_time)
+                final = res.final.copy()
+                final[late] = cut.final
+                conv = res.converged & ~late
+                segs = res.segments
+                if segs is not None:  # the trace is the approach prefix up to max_time
+                    segs = [[] if late[i] else s for i, s in enumerate(segs)]
+                res = replace(res, converged=conv, time=np.where(conv, res.time, np.inf),
+                              final=final, segments=segs)
+                t_h = np.minimum(t_h, max_time)
+            return res, (t_h, start, used)
+        return exact.following_exact(states, fn, ball=eps, max_time=max_time,
+                                     max_events=max_events, record=record), None
+    if fn is None:
+        policy = sampled.approach_policy(angle, h, rule)
+    elif d_h is None:
+        policy = sampled.following_policy(fn, h)
+    else:
+        appr = sampled.approach_policy(angle, h, rule)
+        follow = sampled.following_policy(fn, h)
+        state = {"handed": np.abs(states[:, 0]) <= d_h}
+
+        def policy(l, th):
+            if len(l) != len(state["handed"]):  # pragma: no cover - defensive
+                raise RuntimeError("policy called with a different batch")
+            state["handed"] |= np.abs(l) <= d_h
+            return np.where(state["handed"], follow(l, th), appr(l, th))
+
+    return sampled.sampled_run(states, policy, h=h, max_time=max_time, window=window,
+                               band_limit=band_limit, record=record), None
+
+
+def _default_max_time(mode: str, states: np.ndarray, angle: float | None = None) -> float:
+    """Exact: 200; sampled: ``40 + 2 max |l0|`` (enough for the transient plus the window).
+
+    With the approach automaton in exact mode the limit is 200 plus the automaton's length
+    bound ``4 pi + (max |l0| + 4)/sin(delta)`` (turn <= 2 pi, straight to the corner, final turn
+    <= 2 pi), so that the default never cuts a manoeuvre and leaves a hand-over 200.
+    """
+    if mode != "exact":
+        return 40.0 + 2.0 * float(np.max(np.abs(states[:, 0])))
+    if angle is None:
+        return 200.0
+    reach = float(np.max(np.abs(states[:, 0])))
+    return 200.0 + 4.0 * math.pi + (reach + 4.0) / math.sin(angle)

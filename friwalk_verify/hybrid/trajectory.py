@@ -1,0 +1,169 @@
+r"""The results of a simulation: one :class:`Trajectory`, or a :class:`BatchResult` of ``N`` runs.
+
+Frozen records in normalised units (:mod:`friwalk_verify.conventions`); both serialise to the
+``simulate --json`` objects.  Every claim they carry is sampled evidence
+(:attr:`friwalk_verify.outcomes.Status.SAMPLED`), never a proof.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from friwalk_verify.conventions import Action
+from friwalk_verify.hybrid.modes import Mode
+from friwalk_verify.outcomes import Status, _plain
+
+__all__ = ["Trajectory", "BatchResult", "DEFAULT_BALL"]
+
+#: Radius of the convergence ball ``max(|l|, |theta|) <= ball`` (exact mode).
+DEFAULT_BALL = 1e-3
+
+
+@dataclass(frozen=True, kw_only=True)
+class Trajectory:
+    """One simulated run (normalised units).
+
+    Attributes
+    ----------
+    ts : ndarray (T,)
+        Normalised times.
+    ys : ndarray (T, 2)
+        States ``(l_tilde, theta_tilde)``.
+    segments : tuple of Action
+        The manoeuvres in order (a sliding stretch is ``GO_STRAIGHT``; see ``modes``).
+    modes : tuple of Mode
+        The automaton state of each segment.
+    switch_times : ndarray
+        Start times of segments 2, 3, ...
+    converged : bool
+    time, length : float
+        To convergence (``inf`` if not converged); equal in normalised units.
+    switches : int
+    final : tuple (l, theta)
+    band, switch_rate : sampled mode only (``None`` in exact mode).
+    semantics : str
+        ``"exact"`` or ``"sampled"``.
+    approach_rule : str or None
+        The approach automaton's guard rule (``"paper"`` or ``"shortest"``), ``None`` for the
+        path-following law alone.
+    status : Status
+        Always :attr:`Status.SAMPLED`: a simulation is evidence, not proof.
+    """
+
+    ts: np.ndarray = field(repr=False)
+    ys: np.ndarray = field(repr=False)
+    segments: tuple[Action, ...]
+    modes: tuple[Mode, ...]
+    switch_times: np.ndarray = field(repr=False)
+    converged: bool
+    time: float
+    length: float
+    switches: int
+    final: tuple[float, float]
+    semantics: str
+    band: tuple[float, float] | None = None
+    switch_rate: float | None = None
+    chattering: bool = False
+    zeno: bool = False
+    initial: tuple[float, float] = (0.0, 0.0)
+    approach_rule: str | None = None
+    status: Status = Status.SAMPLED
+
+    def positions(self) -> np.ndarray:
+        """Planar positions ``(T, 2)`` (normalised; path on the ``x`` axis, ``y = l``).
+
+        ``x`` is the trapezoidal integral of ``cos theta`` over ``ts`` (for plots).
+        """
+        x = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(self.ts) * (
+            np.cos(self.ys[1:, 1]) + np.cos(self.ys[:-1, 1])))])
+        return np.column_stack([x, self.ys[:, 0]])
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary (the ``simulate --json`` object)."""
+        out: dict[str, Any] = {
+            "converged": bool(self.converged),
+            "time": _plain(float(self.time)),
+            "length": _plain(float(self.length)),
+            "switches": int(self.switches),
+            "segments": [a.value for a in self.segments],
+            "modes": [m.value for m in self.modes],
+            "final": {"l": float(self.final[0]), "theta": float(self.final[1])},
+            "initial": {"l": float(self.initial[0]), "theta": float(self.initial[1])},
+            "mode": self.semantics,
+            "zeno": bool(self.zeno),
+            "status": self.status.value,
+            "approach_rule": self.approach_rule,
+        }
+        if self.band is not None and self.switch_rate is not None:
+            out["band"] = {"l": float(self.band[0]), "theta": float(self.band[1])}
+            out["switch_rate"] = float(self.switch_rate)
+            out["chattering"] = bool(self.chattering)
+        return out
+
+
+@dataclass(frozen=True, kw_only=True)
+class BatchResult:
+    """A batch of runs from ``N`` initial states (arrays ``(N,)`` unless noted)."""
+
+    n: int
+    initial_states: np.ndarray = field(repr=False)
+    converged: np.ndarray = field(repr=False)
+    converged_fraction: float
+    time: np.ndarray = field(repr=False)
+    length: np.ndarray = field(repr=False)
+    switches: np.ndarray = field(repr=False)
+    counterexamples: np.ndarray = field(repr=False)
+    final: np.ndarray = field(repr=False)
+    semantics: str
+    band: np.ndarray | None = field(default=None, repr=False)
+    switch_rate: np.ndarray | None = field(default=None, repr=False)
+    zeno: np.ndarray | None = field(default=None, repr=False)
+    options: dict[str, Any] = field(default_factory=dict, repr=False)
+    approach_rule: str | None = None
+    status: Status = Status.SAMPLED
+
+    def trajectory(self, index: int) -> Trajectory:
+        """Re-simulate one initial state with its full trajectory (same options)."""
+        from friwalk_verify.hybrid.simulation import simulate
+
+        l, th = (float(x) for x in self.initial_states[index])
+        return simulate(l=l, theta=th, **self.options)
+
+    def counterexample_trajectories(self, limit: int = 10) -> list[Trajectory]:
+        """The trajectories of (up to ``limit``) non-converging initial states."""
+        idx = np.flatnonzero(~self.converged)[:limit]
+        return [self.trajectory(int(i)) for i in idx]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (the ``simulate --sample --json`` object)."""
+
+        def stats(x: np.ndarray) -> dict[str, Any]:
+            ok = x[self.converged]
+            if ok.size == 0:
+                return {"mean": None, "max": None}
+            return {"mean": float(np.mean(ok)), "max": float(np.max(ok))}
+
+        out: dict[str, Any] = {
+            "n": int(self.n),
+            "converged": int(np.count_nonzero(self.converged)),
+            "converged_fraction": float(self.converged_fraction),
+            "time": stats(self.time),
+            "length": stats(self.length),
+            "switches": {"mean": float(np.mean(self.switches)),
+                         "max": int(np.max(self.switches))},
+            "counterexamples": [[float(a), float(b)] for a, b in self.counterexamples],
+            "mode": self.semantics,
+            "status": self.status.value,
+            "approach_rule": self.approach_rule,
+        }
+        if self.zeno is not None:
+            out["zeno"] = int(np.count_nonzero(self.zeno))
+        if self.band is not None and self.switch_rate is not None:
+            out["band"] = {"l": float(np.max(self.band[:, 0])),
+                           "theta": float(np.max(self.band[:, 1]))}
+            out["switch_rate"] = {"mean": float(np.mean(self.switch_rate)),
+                                  "max": float(np.max(self.switch_rate))}
+        return out
