@@ -35,6 +35,7 @@ COMMANDS: dict[str, str] = {
     "figures": "figures",
     "brakes": "brakes",
     "ci": "ci",
+    "sweep": "sweep",
 }
 
 

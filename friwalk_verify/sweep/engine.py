@@ -1,0 +1,241 @@
+r"""Running a sweep on dask.distributed: the cluster, the chunks in flight, resumption.
+
+* :func:`open_client` -- with ``scheduler="tcp://host:8786"`` a client of that existing cluster
+  (which is left as it is); otherwise a ``LocalCluster`` of ``workers`` processes (default:
+  this machine's cores), one thread each, closed on exit.
+* :func:`execute` -- submits every chunk not already stored in ``out``, each with
+  ``retries=`` (a chunk whose task raised is run again; a chunk whose worker *died* is
+  rescheduled by the scheduler, up to its ``allowed-failures``), collects results as they
+  finish, stores each one atomically, and builds the table.  Results are keyed by chunk index:
+  a chunk is taken once, and a second result for the same index is an error, so nothing is
+  lost or counted twice.  Because a chunk is a pure function of its task, a retried chunk gives
+  the same arrays, and the table does not depend on the number of workers.
+
+Every sweep ends: ``timeout`` (s) bounds the whole run; chunks still in flight are cancelled,
+finished ones are kept in ``out`` for the next run, and the result says ``complete=False``.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+import uuid
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.sweep.chunk import ChunkResult, run_check, run_chunk
+from friwalk_verify.sweep.config import SweepConfig
+from friwalk_verify.sweep.plan import ChunkTask, cells, n_blocks, tasks
+from friwalk_verify.sweep.result import SweepResult, cell_row, columns, turn_demand_max
+from friwalk_verify.sweep.store import ChunkStore
+
+__all__ = ["open_client", "execute", "SweepFailed", "DEFAULT_RETRIES", "MAX_WORKERS"]
+
+#: Retries of a chunk whose task raised (a worker that dies is handled by the scheduler).
+DEFAULT_RETRIES = 2
+MAX_WORKERS = 512
+
+
+class SweepFailed(RuntimeError):
+    """A chunk failed after its retries, or a worker returned something it should not have."""
+
+
+def check_workers(workers: Any) -> int:
+    """``workers`` as an integer in ``[1, MAX_WORKERS]`` or :class:`InvalidArgument`."""
+    if isinstance(workers, bool) or not isinstance(workers, int) or not \
+            1 <= workers <= MAX_WORKERS:
+        raise InvalidArgument("workers", workers, f"an integer in [1, {MAX_WORKERS}]")
+    return workers
+
+
+def check_timeout(timeout: Any) -> float | None:
+    """``timeout`` in seconds (``None``: no limit), positive and finite."""
+    if timeout is None:
+        return None
+    if isinstance(timeout, bool) or not isinstance(timeout, int | float) or \
+            not 0 < timeout < float("inf"):
+        raise InvalidArgument("timeout", timeout, "a positive number of seconds")
+    return float(timeout)
+
+
+@contextmanager
+def open_client(*, scheduler: str | None = None, workers: int | None = None,
+                connect_timeout: float = 30.0) -> Iterator[Any]:
+    """A ``distributed.Client`` for the sweep (see the module docstring).
+
+    Raises
+    ------
+    InvalidArgument
+        Both ``scheduler`` and ``workers``, a bad ``workers``, or a scheduler that cannot be
+        reached within ``connect_timeout`` seconds.
+    """
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None and workers is not None:
+        raise InvalidArgument("scheduler/workers", (scheduler, workers),
+                              "at most one of them (an existing cluster has its own workers)")
+    if scheduler is not None:
+        if not isinstance(scheduler, str) or "://" not in scheduler:
+            raise InvalidArgument("scheduler", scheduler, "an address like tcp://host:8786")
+        try:
+            client = Client(scheduler, timeout=connect_timeout)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InvalidArgument("scheduler", scheduler,
+                                  f"the address of a running Dask scheduler ({exc})") from None
+        try:
+            yield client
+        finally:
+            client.close()
+        return
+    n = check_workers(workers if workers is not None else (os.cpu_count() or 1))
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=":0", silence_logs=logging.ERROR)
+    try:
+        client = Client(cluster)
+        try:
+            yield client
+        finally:
+            client.close()
+    finally:
+        cluster.close()
+
+
+def _check_deltas(config: SweepConfig) -> list[str]:
+    """The distinct δ texts of the grid, in cell order."""
+    return list(dict.fromkeys(c.delta for c in cells(config)))
+
+
+_Job = tuple[str, int, Callable[..., Any], tuple[Any, ...]]
+
+
+def _in_process(jobs: list[_Job], deadline: float | None) -> Iterator[tuple[str, int, Any]]:
+    """Run the jobs here, in order (no client): for tests and small sweeps."""
+    for kind, i, fn, args in jobs:
+        if deadline is not None and time.perf_counter() > deadline:
+            return
+        yield kind, i, fn(*args)
+
+
+def _on_cluster(client: Any, jobs: list[_Job], retries: int, deadline: float | None
+                ) -> Iterator[tuple[str, int, Any]]:
+    """Submit the jobs with ``retries=``; yield each result (or its exception) as it finishes.
+
+    On ``deadline`` (or when the consumer stops early) the unfinished futures are cancelled.
+    """
+    from distributed import as_completed
+
+    run_id = uuid.uuid4().hex[:8]
+    futures = {client.submit(fn, *args, key=f"friwalk-sweep-{kind}-{i}-{run_id}",
+                             retries=retries, pure=False): (kind, i)
+               for kind, i, fn, args in jobs}
+    finished = set()
+    remaining = None if deadline is None else max(deadline - time.perf_counter(), 0.0)
+    try:
+        for fut in as_completed(list(futures), timeout=remaining):
+            finished.add(fut)
+            kind, i = futures[fut]
+            yield kind, i, fut.result() if fut.status == "finished" else fut.exception()
+    except TimeoutError:
+        return
+    finally:
+        pending = [f for f in futures if f not in finished]
+        if pending:
+            client.cancel(pending)
+
+
+def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
+            timeout: float | None = None,
+            progress: Callable[[int, int], None] | None = None,
+            retries: int = DEFAULT_RETRIES,
+            chunk_function: Callable[[ChunkTask], ChunkResult] = run_chunk) -> SweepResult:
+    """Run the chunks of ``config`` missing from ``out`` on ``client``; return the table.
+
+    Parameters
+    ----------
+    config : SweepConfig
+    client : distributed.Client or None
+        ``None`` runs the chunks in this process, one after the other.
+    out : path, optional
+        Results directory (:class:`~friwalk_verify.sweep.store.ChunkStore`); a rerun on the
+        same directory computes only the chunks not yet stored.
+    timeout : float, optional
+        Seconds for the whole call.
+    progress : callable, optional
+        ``progress(done, total)`` after each finished chunk or check.
+    retries : int
+        ``retries=`` of every submitted task.
+    chunk_function : callable
+        What runs a chunk (:func:`~friwalk_verify.sweep.chunk.run_chunk`; tests wrap it).
+    """
+    start = time.perf_counter()
+    timeout = check_timeout(timeout)
+    plan = tasks(config)
+    by_index = {t.index: t for t in plan}
+    store = ChunkStore(out, config) if out is not None else None
+    done: dict[int, ChunkResult] = {}
+    if store is not None:
+        for t in plan:
+            stored = store.load_chunk(t.index)
+            if stored is not None and stored.n == t.stop - t.start:
+                done[t.index] = stored
+    reused = tuple(sorted(done))
+    deltas = _check_deltas(config)
+    checks: dict[int, dict[str, Any]] = {}
+    if config.check and store is not None:
+        for i, d in enumerate(deltas):
+            found = store.load_check(i, d)
+            if found is not None:
+                checks[i] = found
+    walker = {k: v for k, v in config.walker.to_dict().items() if k != "turning_radius"}
+    jobs: list[tuple[str, int, Callable[..., Any], tuple[Any, ...]]] = [
+        ("chunk", t.index, chunk_function, (t,)) for t in plan if t.index not in done]
+    if config.check:
+        jobs += [("check", i, run_check, (d, config.l_range, walker))
+                 for i, d in enumerate(deltas) if i not in checks]
+    total = len(plan) + (len(deltas) if config.check else 0)
+    computed: list[int] = []
+    workers = 0 if client is None else len(client.scheduler_info().get("workers", {}))
+    deadline = None if timeout is None else start + timeout
+    results = (_in_process(jobs, deadline) if client is None
+               else _on_cluster(client, jobs, retries, deadline))
+    for kind, i, value in results:
+        if isinstance(value, BaseException):
+            what = f"chunk {i} (cell {by_index[i].cell}, block {by_index[i].block})" \
+                if kind == "chunk" else f"check of delta {deltas[i]!r}"
+            raise SweepFailed(f"{what} failed after {retries} retries: {value!r}")
+        if kind == "check":
+            checks[i] = value
+            if store is not None:
+                store.save_check(i, value)
+        else:
+            t = by_index[i]
+            if value.index != i or value.digest != t.digest or value.n != t.stop - t.start:
+                raise SweepFailed(f"chunk {i} returned chunk {value.index} "
+                                  f"({value.n} runs, expected {t.stop - t.start})")
+            if i in done:
+                raise SweepFailed(f"chunk {i} returned twice")
+            done[i] = value
+            computed.append(i)
+            if store is not None:
+                store.save_chunk(value)
+        if progress is not None:
+            progress(len(done) + len(checks), total)
+    nb = n_blocks(config)
+    demand = {d: turn_demand_max(d, config.l_range) for d in deltas}
+    rows = []
+    for cell in cells(config):
+        parts = [done.get(cell.index * nb + b) for b in range(nb)]
+        check = checks.get(deltas.index(cell.delta)) if config.check else None
+        if any(p is None for p in parts) or (config.check and check is None):
+            continue
+        rows.append(cell_row(cell, parts, config, demand[cell.delta], check))  # type: ignore[arg-type]
+    complete = len(done) == len(plan) and (not config.check or len(checks) == len(deltas))
+    return SweepResult(config=config, columns=columns(config), rows=tuple(rows),
+                       complete=complete, chunks_total=len(plan),
+                       chunks_computed=tuple(sorted(computed)), chunks_reused=reused,
+                       workers=workers, elapsed=time.perf_counter() - start,
+                       out=None if out is None else Path(out))
