@@ -21,6 +21,8 @@ class Status(enum.Enum):
 
     * ``PROVED``: symbolic proof, or an interval-arithmetic certificate;
     * ``REFUTED``: a concrete counterexample is attached;
+    * ``ARGUED``: a human argument written in the proof, not machine-checked (never counted
+      as proved);
     * ``INCONCLUSIVE``: neither; the ``detail`` says why;
     * ``SAMPLED``: evidence from samples or simulation, never a proof;
     * ``NOT_RUN``: the check was not run (the ``detail`` says why).
@@ -28,6 +30,7 @@ class Status(enum.Enum):
 
     PROVED = "proved"
     REFUTED = "refuted"
+    ARGUED = "argued"
     INCONCLUSIVE = "inconclusive"
     SAMPLED = "sampled evidence"
     NOT_RUN = "not run"
@@ -65,6 +68,11 @@ class Outcome:
         For ``REFUTED``: the point (and values there) that refutes the claim.
     detail : str
         One or two sentences: why inconclusive, what was sampled, what the margin means.
+    extra : mapping
+        Further data (e.g. a sampled cross-check).
+    scope : str
+        The set on which a proved claim holds, e.g. ``"[-10, 10] \\ {0}"`` or
+        ``"[-10, 10] (origin by the Taylor argument)"`` (empty: not stated).
     """
 
     status: Status
@@ -73,6 +81,7 @@ class Outcome:
     counterexample: Mapping[str, Any] | None = None
     detail: str = ""
     extra: Mapping[str, Any] = field(default_factory=dict)
+    scope: str = ""
 
     def __post_init__(self) -> None:
         if self.status is Status.REFUTED and self.counterexample is None:
@@ -87,4 +96,5 @@ class Outcome:
             "counterexample": _plain(self.counterexample),
             "detail": self.detail,
             **({"extra": _plain(self.extra)} if self.extra else {}),
+            **({"scope": self.scope} if self.scope else {}),
         }

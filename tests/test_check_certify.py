@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize_scalar
 
 from friwalk_verify.model.approach_function import l_symbol
-from friwalk_verify.certify.feasibility import certify_feasibility, largest_feasible_gain
+from friwalk_verify.certify.feasibility import certify_feasibility
+from friwalk_verify.certify.gain import largest_feasible_gain
 from friwalk_verify.certify.hypotheses import check_hypotheses
 from friwalk_verify.certify.lyapunov import certify_negative, lyapunov_outcomes
 from friwalk_verify.errors import InvalidArgument

@@ -8,9 +8,8 @@ bounds, not estimates).  On top of it:
   of a certified lower bound (attained at a reported point);
 * :func:`certify_sign` proves ``g < 0`` (or ``g <= 0``) on an interval, or refutes it with a
   point where the interval value certifies the opposite, or says why it could not decide;
-* :func:`level_set` covers an interval with boxes certified ``g <= c`` or ``g > c`` and small
-  undecided boxes around the crossings, from which the maximal sub-intervals where ``g > c``
-  are read off with endpoints to a tolerance.
+* :func:`~friwalk_verify.certify.level_set.level_set` (its own module) covers an interval with
+  boxes certified ``g <= c`` or ``g > c`` and reads off where ``g > c``.
 
 Where 53 bits cannot decide (cancellation such as ``1 - tanh(30)**2``), a box is re-evaluated at
 doubled precision, up to :data:`MAX_PRECISION` bits, before it is split.
@@ -35,8 +34,6 @@ __all__ = [
     "Maximum",
     "certify_sign",
     "SignCertificate",
-    "level_set",
-    "LevelSet",
     "MAX_PRECISION",
 ]
 
@@ -129,6 +126,10 @@ class Maximum:
         ``upper - lower <= tol`` was reached within the box budget.
     boxes : int
         Number of boxes evaluated.
+    unevaluated : tuple of float
+        Points where no finite enclosure of ``g`` was found (``g`` may be undefined there: a
+        pole, ``0/0``); they give no lower bound.  ``upper`` still bounds ``g`` at every point
+        of the interval where ``g`` is defined (box enclosures are sets of values).
     """
 
     upper: float
@@ -136,6 +137,7 @@ class Maximum:
     argmax: float
     converged: bool
     boxes: int
+    unevaluated: tuple[float, ...] = ()
 
 
 def maximise(
@@ -152,18 +154,20 @@ def maximise(
     The box with the largest upper bound is split until that bound is within ``tol`` of the
     best certified point value; boxes whose upper bound is below that value are discarded.
     """
-    best_lower, best_x = -_INF, lo
+    best_lower, best_x = -_INF, math.nan
     heap: list[tuple[float, float, float, int]] = []
     boxes = 0
 
-    undefined_at: list[float] = []
+    unevaluated: list[float] = []
 
     def visit_point(x: float, prec: int) -> None:
         nonlocal best_lower, best_x, boxes
         boxes += 1
         a, b = objective(x, x, prec)
-        if b == _INF:  # g is undefined (or unrepresentable) at a point: no finite bound exists
-            undefined_at.append(x)
+        if not (math.isfinite(a) and math.isfinite(b)):  # no value here: never a lower bound
+            if len(unevaluated) < MAX_UNDECIDED:
+                unevaluated.append(x)
+            return
         if a > best_lower:
             best_lower, best_x = a, x
 
@@ -181,7 +185,7 @@ def maximise(
         if a < b:
             push(a, b, 53)
     converged = False
-    while heap and boxes < max_boxes and not undefined_at:
+    while heap and boxes < max_boxes:
         neg_upper, a, b, prec = heap[0]
         if -neg_upper - best_lower <= tol:
             converged = True
@@ -202,12 +206,16 @@ def maximise(
         push(mid, b, prec)
     if not heap:
         converged = True
-    if undefined_at:
-        converged = False
-        heap.append((-_INF, undefined_at[0], undefined_at[0], 53))
     upper = max([-h[0] for h in heap], default=best_lower)
     upper = max(upper, best_lower)
-    return Maximum(upper=upper, lower=best_lower, argmax=best_x, converged=converged, boxes=boxes)
+    return Maximum(
+        upper=upper,
+        lower=best_lower,
+        argmax=best_x,
+        converged=converged and math.isfinite(upper),
+        boxes=boxes,
+        unevaluated=tuple(unevaluated),
+    )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -273,7 +281,7 @@ def certify_sign(
         x = a if mid is None else mid
         p_low, p_up = objective(x, x, prec)
         boxes += 1
-        if fails(p_low):
+        if fails(p_low) and math.isfinite(p_up):  # a finite point value, never a pole
             return SignCertificate(
                 status="refuted", bound=bound, counterexample=x, value=(p_low, p_up), boxes=boxes
             )
@@ -302,107 +310,3 @@ def certify_sign(
             status="inconclusive", bound=bound, undecided=tuple(undecided[:10]), boxes=boxes
         )
     return SignCertificate(status="proved", bound=bound, boxes=boxes)
-
-
-@dataclass(frozen=True, kw_only=True)
-class LevelSet:
-    """Result of :func:`level_set`: where ``g > level`` on ``[lo, hi]``.
-
-    Attributes
-    ----------
-    intervals : tuple of (float, float)
-        The maximal sub-intervals where ``g > level``; each endpoint is the midpoint of the
-        undecided region around the crossing, so it is within ``tolerance`` of the true one.
-    tolerance : float
-        Largest half-width of an undecided region at an endpoint.
-    decided : bool
-        Every undecided region is narrower than the requested resolution and borders a
-        certified ``g > level`` box on one side and ``g <= level`` on the other.
-    boxes : int
-        Number of boxes evaluated.
-    """
-
-    intervals: tuple[tuple[float, float], ...]
-    tolerance: float
-    decided: bool
-    boxes: int
-
-
-def level_set(
-    objective: Objective,
-    lo: float,
-    hi: float,
-    *,
-    level: float = 1.0,
-    resolution: float = 1e-7,
-    max_boxes: int = 20_000,
-) -> LevelSet:
-    """Cover ``[lo, hi]`` by boxes certified ``g <= level`` (F), ``g > level`` (I) or undecided (U).
-
-    Runs ``... F U I I U F ...`` give the infeasible intervals; an undecided run that is not
-    between an F and an I box (a tangency, or ``g`` undefined) makes the result undecided.
-    """
-    stack: list[tuple[float, float, int]] = [(lo, hi, 53)]
-    labelled: list[tuple[float, float, str]] = []
-    boxes = 0
-    while stack:
-        a, b, prec = stack.pop()
-        boxes += 1
-        low, upper = objective(a, b, prec)
-        if upper <= level:
-            labelled.append((a, b, "F"))
-            continue
-        if low > level:
-            labelled.append((a, b, "I"))
-            continue
-        mid = _split(a, b)
-        if mid is None or b - a <= resolution or boxes >= max_boxes:
-            if prec < MAX_PRECISION and boxes < max_boxes and mid is not None:
-                p_low, p_up = objective(mid, mid, prec)
-                if p_low <= level < p_up < _INF:  # the point is undecided too: more bits
-                    stack.append((a, b, 2 * prec))
-                    continue
-            labelled.append((a, b, "U"))
-            continue
-        stack.append((mid, b, prec))
-        stack.append((a, mid, prec))
-    labelled.sort()
-    starts: list[float] = []  # merged consecutive boxes of the same label
-    ends: list[float] = []
-    tags: list[str] = []
-    for a, b, tag in labelled:
-        if tags and tags[-1] == tag:
-            ends[-1] = b
-        else:
-            starts.append(a)
-            ends.append(b)
-            tags.append(tag)
-    n = len(tags)
-    intervals: list[tuple[float, float]] = []
-    tolerance = 0.0
-    decided = True
-    for i in range(n):
-        if tags[i] != "U":
-            continue
-        left = tags[i - 1] if i > 0 else "edge"
-        right = tags[i + 1] if i + 1 < n else "edge"
-        width = ends[i] - starts[i]
-        between = {left, right} == {"F", "I"} or ("edge" in (left, right) and "I" in (left, right))
-        if not between or width > 10 * resolution:
-            decided = False
-        tolerance = max(tolerance, width / 2)
-    # Read off the I runs, extending each endpoint to the middle of an adjacent U run (to the
-    # domain edge when that U run is the first or the last).
-    for i in range(n):
-        if tags[i] != "I":
-            continue
-        start, stop = starts[i], ends[i]
-        if i > 0 and tags[i - 1] == "U":
-            start = starts[0] if i - 1 == 0 else 0.5 * (starts[i - 1] + ends[i - 1])
-        if i + 1 < n and tags[i + 1] == "U":
-            stop = ends[i + 1] if i + 1 == n - 1 else 0.5 * (starts[i + 1] + ends[i + 1])
-        if intervals and start <= intervals[-1][1] + 10 * resolution:
-            intervals[-1] = (intervals[-1][0], stop)
-        else:
-            intervals.append((start, stop))
-    return LevelSet(intervals=tuple(intervals), tolerance=tolerance, decided=decided, boxes=boxes)

@@ -18,33 +18,64 @@ from typing import Any
 import sympy
 
 from friwalk_verify.certify.branch_and_bound import certify_sign, signed
-from friwalk_verify.certify.interval import RealFunction, Unsupported
+from friwalk_verify.certify.counterexample import CONFIRMATION, evaluate_at, exact_number
+from friwalk_verify.certify.interval import RealFunction, Unsupported, working_precision
 from friwalk_verify.certify.origin import sign_near_origin
 from friwalk_verify.certify.sides import Side, sides_of
 from friwalk_verify.outcomes import Outcome, Status
 
-__all__ = ["strict_sign_claim", "weak_sign_claim", "METHOD", "ORIGIN_METHOD"]
+__all__ = ["strict_sign_claim", "weak_sign_claim", "scope_text", "METHOD", "ORIGIN_METHOD"]
 
 METHOD = "interval arithmetic (python-flint arb), branch and bound"
 ORIGIN_METHOD = METHOD + "; Taylor expansion with certified Lagrange remainder at the origin"
 MAX_EXACT = 4  # undecided boxes tried by exact (sympy) evaluation
+TAYLOR = "next to 0 by the Taylor argument of certify/origin.py"
+PRESCREEN_PRECISION = 2048  # bits of the arb pre-screen before sympy is called at a point
+
+
+def scope_text(var: Any, lo: float, hi: float, *, origin: str = "") -> str:
+    """The set a claim is proved on: ``"l in [lo, hi]"``, minus ``{0}`` when 0 is in it.
+
+    ``origin`` says how the neighbourhood of 0 was handled (appended in parentheses).
+    """
+    text = f"{var} in [{lo:g}, {hi:g}]"
+    if lo <= 0.0 <= hi:
+        text += " \\ {0}" + (f" ({origin})" if origin else "")
+    return text
 
 
 def _side_name(side: Side) -> str:
     return "l > 0" if side.sign > 0 else "l < 0"
 
 
-def _value(fn: RealFunction, t: float) -> float:
-    return float(fn.point(t).mid())
-
-
-def _refuted_at(fn: RealFunction, side: Side, t: float, value_name: str, detail: str) -> Outcome:
-    """The claim refuted by interval arithmetic at ``l = side * t`` (a float counterexample)."""
+def _refuted_at(
+    expr: Any,
+    var: Any,
+    x: float,
+    want: int,
+    value_name: str,
+    detail: str,
+    *,
+    strict: bool,
+    method: str = METHOD,
+) -> Outcome:
+    """The claim ``want * expr > 0`` (``>= 0`` if not ``strict``) refuted at ``var = x``, once
+    the value there is confirmed independently (:mod:`.counterexample`); otherwise
+    *inconclusive*, saying that intervals and the second route disagree."""
+    value = evaluate_at(expr, var, x)
+    wrong = value.sign is not None and (value.sign == -want or (strict and value.sign == 0))
+    if wrong:
+        return Outcome(
+            status=Status.REFUTED,
+            method=method,
+            counterexample={"l": x, value_name: value.value, "confirmed": value.text},
+            detail=f"{detail} (value {value.text}, confirmed by {CONFIRMATION})",
+        )
     return Outcome(
-        status=Status.REFUTED,
-        method=METHOD,
-        counterexample={"l": side.to_l(t), value_name: _value(fn, t)},
-        detail=detail,
+        status=Status.INCONCLUSIVE,
+        method=method,
+        detail=f"{detail} by intervals, but the independent evaluation at l = {x:.17g} gives "
+        f"{value.text}, which does not confirm it; please report this",
     )
 
 
@@ -55,19 +86,49 @@ def _undecided_boxes(side: Side, boxes: tuple[tuple[float, float], ...]) -> str:
     )
 
 
+def _point_sign(fn: RealFunction, t: float) -> int | None:
+    """The sign of ``fn(t)`` from its enclosure at rising precision (``None``: contains 0)."""
+    prec = 53
+    while prec <= PRESCREEN_PRECISION:
+        with working_precision(prec):
+            value = fn.point(t)
+        if not value.defined:
+            return None
+        if value > 0 or value < 0:
+            return 1 if value > 0 else -1
+        if value.is_zero():
+            return 0
+        prec *= 2
+    return None
+
+
 def _exact_refutation(
-    g: Any, side: Side, boxes: tuple[tuple[float, float], ...], want: int
+    g: Any, fn: RealFunction, side: Side, boxes: tuple[tuple[float, float], ...], want: int
 ) -> tuple[float, str] | None:
-    """Where intervals cannot decide (a value exactly 0, such as ``sin(pi)``), evaluate ``g``
-    exactly at the undecided boxes' ends and middles; a value of the wrong sign or 0 refutes
-    the strict claim."""
+    """Where intervals cannot decide (a value exactly 0, such as ``sin(pi)``), look at the
+    undecided boxes' ends and middles; a value of the wrong sign or 0 refutes the strict claim.
+
+    Each point is screened first by ``arb`` at rising precision (cheap; a certified sign there
+    decides it), then by ``sympy.evalf`` (strict), and only then by ``sympy.simplify``, which
+    is slow but can prove an exact zero.
+    """
     for u, v in boxes[:MAX_EXACT]:
         for x in (u, v, 0.5 * (u + v)):
             if x == 0.0:
                 continue  # the claim says nothing at the origin
-            value = sympy.simplify(g.subs(side.t, sympy.Rational(*x.as_integer_ratio())))
-            if value.is_number and value.is_real and (value == 0 or (want * value).is_negative):
-                return x, sympy.sstr(value)
+            screened = _point_sign(fn, x)
+            if screened == want:
+                continue
+            value = evaluate_at(g, side.t, x)
+            if value.sign == want:
+                continue
+            if value.sign is not None:  # a certified wrong sign, or an exact zero
+                return x, value.text
+            if value.defined is False:
+                continue
+            exact = sympy.simplify(g.subs(side.t, exact_number(x)))
+            if exact.is_number and exact.is_real and (exact == 0 or (want * exact).is_negative):
+                return x, sympy.sstr(exact)
     return None
 
 
@@ -87,7 +148,7 @@ def strict_sign_claim(
     used_origin = False
     for side in sides_of(lo, hi):
         want = target(side.sign)
-        g = side.expression(expr, var)
+        g = side.regular_expression(expr, var)
         try:
             fn = RealFunction.build(g, side.t)
         except Unsupported as exc:
@@ -97,25 +158,27 @@ def strict_sign_claim(
             used_origin = True
             near = sign_near_origin(g, side.t, side=+1, r_max=min(0.5, b))
             if near.decided and near.sign != want:
-                return Outcome(
-                    status=Status.REFUTED,
+                return _refuted_at(
+                    expr,
+                    var,
+                    side.to_l(near.radius),
+                    want,
+                    value_name,
+                    f"{what}: wrong sign next to the origin ({_side_name(side)}: {near.detail})",
+                    strict=True,
                     method=ORIGIN_METHOD,
-                    counterexample={
-                        "l": side.to_l(near.radius),
-                        value_name: _value(fn, near.radius),
-                    },
-                    detail=f"{what}: wrong sign next to the origin ({_side_name(side)}: "
-                    f"{near.detail})",
                 )
             if not near.decided:
                 for eps in (1e-3, 1e-6, 1e-9):  # a plain counterexample, if there is one
                     if eps <= b and fn.point(eps) * want <= 0:
                         return _refuted_at(
-                            fn,
-                            side,
-                            eps,
+                            expr,
+                            var,
+                            side.to_l(eps),
+                            want,
                             value_name,
                             f"{what}: wrong sign at l = {side.to_l(eps):g}",
+                            strict=True,
                         )
                 return Outcome(
                     status=Status.INCONCLUSIVE,
@@ -133,10 +196,16 @@ def strict_sign_claim(
             t = cert.counterexample
             assert t is not None
             return _refuted_at(
-                fn, side, t, value_name, f"{what}: wrong sign at l = {side.to_l(t):.9g}"
+                expr,
+                var,
+                side.to_l(t),
+                want,
+                value_name,
+                f"{what}: wrong sign at l = {side.to_l(t):.9g}",
+                strict=True,
             )
         if cert.status == "inconclusive":
-            exact = _exact_refutation(g, side, cert.undecided, want)
+            exact = _exact_refutation(g, fn, side, cert.undecided, want)
             if exact is not None:
                 t, value = exact
                 return Outcome(
@@ -152,12 +221,14 @@ def strict_sign_claim(
             )
         margin = min(margin, -cert.bound)
         notes.append(f"{_side_name(side)}: {cert.boxes} boxes")
+    scope = scope_text(var, lo, hi, origin=TAYLOR if used_origin else "")
     return Outcome(
         status=Status.PROVED,
         method=ORIGIN_METHOD if used_origin else METHOD,
         margin=margin if margin != float("inf") else None,
-        detail=f"{what}: certified on [{lo:g}, {hi:g}] minus the origin ({'; '.join(notes)}); "
+        detail=f"{what}: certified on {scope} ({'; '.join(notes)}); "
         "margin = smallest certified |value| outside the origin ball",
+        scope=scope,
     )
 
 
@@ -177,7 +248,7 @@ def weak_sign_claim(
     notes = []
     for side in sides_of(lo, hi):
         want = target(side.sign)
-        g = side.expression(expr, var)
+        g = side.regular_expression(expr, var)
         try:
             fn = RealFunction.build(g, side.t)
         except Unsupported as exc:
@@ -192,7 +263,15 @@ def weak_sign_claim(
                     method=METHOD,
                     detail=f"{what}: the only violation found is the limit at l = 0",
                 )
-            return _refuted_at(fn, side, t, value_name, f"{what}: fails at l = {side.to_l(t):.9g}")
+            return _refuted_at(
+                expr,
+                var,
+                side.to_l(t),
+                want,
+                value_name,
+                f"{what}: fails at l = {side.to_l(t):.9g}",
+                strict=False,
+            )
         if cert.status == "inconclusive":
             where = _undecided_boxes(side, cert.undecided)
             return Outcome(
@@ -200,9 +279,11 @@ def weak_sign_claim(
             )
         margin = min(margin, -cert.bound)
         notes.append(f"{_side_name(side)}: {cert.boxes} boxes")
+    scope = scope_text(var, lo, hi)
     return Outcome(
         status=Status.PROVED,
         method=METHOD,
         margin=margin if margin != float("inf") else None,
-        detail=f"{what}: certified on [{lo:g}, {hi:g}] ({'; '.join(notes)})",
+        detail=f"{what}: certified on {scope} ({'; '.join(notes)})",
+        scope=scope,
     )

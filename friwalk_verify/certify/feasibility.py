@@ -12,8 +12,9 @@ a linear-fractional, hence monotone, function of :math:`\kappa` with no pole whi
 :math:`\kappa = \pm\bar\kappa`: we bound :math:`\max(|u_{eq}(\bar\kappa)|, |u_{eq}(-\bar\kappa)|)`.
 
 :func:`certify_feasibility` gives a certified upper bound of :math:`\max|u_{eq}|`, the best
-estimate and its argmax, and the maximal infeasible sub-intervals; :func:`largest_feasible_gain`
-bisects on the gain ``k`` of the family :math:`\delta(k\tilde l)`.
+estimate and its argmax, and the maximal infeasible sub-intervals
+(:func:`~friwalk_verify.certify.gain.largest_feasible_gain` bisects on the gain ``k`` of the
+family :math:`\delta(k\tilde l)`).
 """
 
 from __future__ import annotations
@@ -24,8 +25,15 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.branch_and_bound import LevelSet, Maximum, abs_max, level_set, maximise
+from friwalk_verify.certify.branch_and_bound import Maximum, abs_max, maximise
+from friwalk_verify.certify.counterexample import (
+    CONFIRMATION,
+    PointValue,
+    evaluate_at,
+    undefined_at,
+)
 from friwalk_verify.certify.interval import RealFunction, Unsupported
+from friwalk_verify.certify.level_set import LevelSet, level_set
 from friwalk_verify.certify.sides import Side, sides_of
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Outcome, Status
@@ -33,9 +41,8 @@ from friwalk_verify.outcomes import Outcome, Status
 __all__ = [
     "FeasibilityCertificate",
     "certify_feasibility",
-    "GainCertificate",
-    "largest_feasible_gain",
     "turn_demand_functions",
+    "TurnDemand",
 ]
 
 METHOD = "interval arithmetic (python-flint arb), branch and bound with mean-value forms"
@@ -73,11 +80,22 @@ class FeasibilityCertificate:
     argmax : float
         Where ``maximum`` is attained (``l_tilde``).
     infeasible_intervals : tuple of (float, float)
-        Maximal sub-intervals of the domain where :math:`|u_{eq}| > 1`.
+        Every sub-interval of the domain found where :math:`|u_{eq}| > 1` (maximal when
+        ``intervals_decided``), however narrow; a certified infeasible point ``x`` that no
+        resolved interval covers is listed as ``(x, x)``.
     endpoint_tolerance : float
         Each endpoint above is within this distance of the true one.
     intervals_decided : bool
-        Every crossing of ``|u_eq| = 1`` was resolved to the tolerance.
+        Every crossing of ``|u_eq| = 1`` was resolved to the tolerance, so
+        ``infeasible_intervals`` is the complete list (the JSON's
+        ``infeasible_intervals_complete``).
+    undecided_intervals : tuple of (float, float)
+        Where the level set was not resolved (``u_eq`` may exceed 1 there, or be undefined).
+    undefined_at : tuple of float
+        Points of the domain where ``u_eq`` is undefined, confirmed by exact evaluation
+        (:mod:`.counterexample`); every bound holds wherever ``u_eq`` is defined.
+    scope : str
+        The set on which the bound is claimed, e.g. ``"[0, 2] \\ {0}"``.
     kappa_max : float
         Normalised curvature bound :math:`\\bar\\kappa = K R` used (0: straight path).
     """
@@ -90,6 +108,9 @@ class FeasibilityCertificate:
     endpoint_tolerance: float
     intervals_decided: bool
     kappa_max: float
+    undecided_intervals: tuple[tuple[float, float], ...] = ()
+    undefined_at: tuple[float, ...] = ()
+    scope: str = ""
 
 
 class TurnDemand:
@@ -111,7 +132,9 @@ class TurnDemand:
 
     def objective(self, side: Side) -> Any:
         if side.sign not in self.side_objectives:
-            fns = [RealFunction.build(side.expression(u, self._l), side.t) for u in self.exprs]
+            fns = [
+                RealFunction.build(side.regular_expression(u, self._l), side.t) for u in self.exprs
+            ]
             self.side_objectives[side.sign] = abs_max(fns)
         return self.side_objectives[side.sign]
 
@@ -120,17 +143,22 @@ class TurnDemand:
         (``scale`` is the gain ``k`` of the family ``delta(k l)``, whose demand is ``k u(k l)``).
         """
         parts: list[tuple[Maximum, Side | None]] = []
+        unevaluated: list[float] = []
         for side in sides_of(lo, hi):
             best = maximise(
                 self.objective(side), scale * side.t_lo, scale * side.t_hi, tol=tol / scale
             )
             parts.append((best, side))
+            # t = 0 is the one-sided limit, not a point of this side: l = 0 is examined below
+            unevaluated += [side.to_l(t) / scale + 0.0 for t in best.unevaluated if t != 0.0]
         if lo <= 0.0 <= hi:
             low, up = self.origin(0.0, 0.0, 53)
-            if math.isfinite(up):
+            if math.isfinite(low) and math.isfinite(up):
                 parts.append(
                     (Maximum(upper=up, lower=low, argmax=0.0, converged=True, boxes=1), None)
                 )
+            else:  # no value at l = 0 itself (0/0, an unbounded slope): never a bound
+                unevaluated.append(0.0)
         upper = max(p.upper for p, _ in parts)
         best, where = max(parts, key=lambda item: item[0].lower)
         arg = (best.argmax if where is None else where.to_l(best.argmax) / scale) + 0.0  # no -0
@@ -140,20 +168,44 @@ class TurnDemand:
             argmax=arg,
             converged=all(p.converged for p, _ in parts),
             boxes=sum(p.boxes for p, _ in parts),
+            unevaluated=tuple(sorted(set(unevaluated))),
         )
+
+    def undefined_points(self, points: tuple[float, ...]) -> tuple[float, ...]:
+        """The ``points`` where some ``u`` is certainly undefined (exact evaluation)."""
+        return tuple(x for x in points if any(undefined_at(u, self._l, x) for u in self.exprs))
+
+    def confirmed_demand(self, x: float) -> PointValue | None:
+        """The worst ``|u(x)|``, evaluated independently, if it certainly exceeds 1."""
+        for u in self.exprs:
+            for sign in (1, -1):
+                excess = evaluate_at(sign * u - 1, self._l, x)
+                if excess.sign == 1:
+                    return evaluate_at(sign * u, self._l, x)
+        return None
 
     def infeasible(self, lo: float, hi: float) -> LevelSet:
         """Maximal sub-intervals of ``[lo, hi]`` where ``|u| > 1``."""
         pieces: list[tuple[float, float]] = []
+        undecided: list[tuple[float, float]] = []
         tolerance, decided, boxes = 0.0, True, 0
         for side in sides_of(lo, hi):
-            levels = level_set(
-                self.objective(side), side.t_lo, side.t_hi, level=1.0, resolution=RESOLUTION
-            )
+            objective = self.objective(side)
+            levels = level_set(objective, side.t_lo, side.t_hi, level=1.0, resolution=RESOLUTION)
             pieces += [side.l_interval(a, b) for a, b in levels.intervals]
             tolerance = max(tolerance, levels.tolerance)
-            decided = decided and levels.decided
             boxes += levels.boxes
+            for a, b in levels.undecided:  # narrower than the resolution: look closer, once
+                finer = level_set(
+                    objective, a, b, level=1.0, resolution=(b - a) * 1e-6, max_boxes=5_000
+                )
+                boxes += finer.boxes
+                pieces += [side.l_interval(u, v) for u, v in finer.intervals]
+                # an undecided run at the edge of [a, b] is a crossing whose endpoint was
+                # put at the edge, so the tolerance is the whole run's width there
+                tolerance = max(tolerance, 2 * finer.tolerance)
+                undecided += [side.l_interval(u, v) for u, v in finer.undecided]
+                decided = decided and finer.decided
         pieces.sort()
         merged: list[tuple[float, float]] = []
         for a, b in pieces:
@@ -161,7 +213,13 @@ class TurnDemand:
                 merged[-1] = (merged[-1][0], max(b, merged[-1][1]))
             else:
                 merged.append((a, b))
-        return LevelSet(intervals=tuple(merged), tolerance=tolerance, decided=decided, boxes=boxes)
+        return LevelSet(
+            intervals=tuple(merged),
+            tolerance=tolerance,
+            decided=decided,
+            boxes=boxes,
+            undecided=tuple(sorted(undecided)),
+        )
 
 
 def certify_feasibility(
@@ -199,163 +257,73 @@ def certify_feasibility(
             intervals_decided=False,
             kappa_max=kappa_max,
         )
+    undefined = demand.undefined_points(best.unevaluated)
+    scope = f"l in [{lo:g}, {hi:g}]" + (
+        " \\ {" + ", ".join(f"{x:.9g}" for x in undefined) + "}" if undefined else ""
+    )
+    where = f"on {scope}" + (
+        " (u_eq is undefined at l = " + ", ".join(f"{x:.9g}" for x in undefined) + ")"
+        if undefined
+        else ""
+    )
+    intervals, complete = levels.intervals, levels.decided
+    counter = None
     if best.upper <= 1.0:
-        status, counter = Status.PROVED, None
-        detail = f"max |u_eq| <= {best.upper:.9g} <= 1 on the whole domain"
-    elif best.lower > 1.0:
+        status = Status.PROVED
+        detail = f"max |u_eq| <= {best.upper:.9g} <= 1 {where}"
+    elif best.lower > 1.0 and (confirmed := demand.confirmed_demand(best.argmax)) is not None:
         status = Status.REFUTED
-        counter = {"l": best.argmax, "turn_demand": best.lower}
+        counter = {
+            "l": best.argmax,
+            "turn_demand": abs(confirmed.value or math.nan),
+            "confirmed": f"|u_eq| = {confirmed.text.lstrip('-')} by {CONFIRMATION}",
+        }
         detail = f"|u_eq| = {best.lower:.9g} > 1 at l = {best.argmax:.9g}"
+        if not any(a <= best.argmax <= b for a, b in intervals):  # never drop a point found
+            intervals = tuple(sorted((*intervals, (best.argmax, best.argmax))))
+            complete = False
     else:
-        status, counter = Status.INCONCLUSIVE, None
-        detail = (
-            "the maximum is within the certification tolerance of 1"
-            if math.isfinite(best.upper)
-            else "no finite enclosure of u_eq somewhere on the domain"
-        )
+        status = Status.INCONCLUSIVE
+        if best.lower > 1.0:
+            detail = (
+                f"internal disagreement: intervals give |u_eq| >= {best.lower:.9g} > 1 at l = "
+                f"{best.argmax:.9g}, which the independent evaluation does not confirm; "
+                "please report this"
+            )
+        elif math.isfinite(best.upper):
+            detail = "the maximum is within the certification tolerance of 1"
+        else:
+            detail = "no finite enclosure of u_eq somewhere on the domain"
+        if undefined:
+            detail += "; u_eq is undefined at l = " + ", ".join(f"{x:.9g}" for x in undefined)
     if not best.converged:
         detail += f"; branch and bound stopped after {best.boxes} boxes (bound not tight)"
-    if not levels.decided:
-        detail += "; some crossings of |u_eq| = 1 were not resolved"
+    if not complete:
+        detail += "; the list of infeasible intervals is incomplete" + (
+            " (undecided near "
+            + ", ".join(f"[{a:.12g}, {b:.12g}]" for a, b in levels.undecided[:3])
+            + ")"
+            if levels.undecided
+            else ""
+        )
     outcome = Outcome(
         status=status,
         method=METHOD,
         margin=1.0 - best.upper,
         counterexample=counter,
         detail=detail,
+        scope=scope if status is Status.PROVED else "",
     )
     return FeasibilityCertificate(
         outcome=outcome,
         bound=best.upper,
         maximum=best.lower,
         argmax=best.argmax,
-        infeasible_intervals=levels.intervals,
+        infeasible_intervals=intervals,
         endpoint_tolerance=levels.tolerance,
-        intervals_decided=levels.decided,
+        intervals_decided=complete,
+        undecided_intervals=levels.undecided,
+        undefined_at=undefined,
+        scope=scope,
         kappa_max=kappa_max,
-    )
-
-
-@dataclass(frozen=True, kw_only=True)
-class GainCertificate:
-    """The largest feasible gain ``k`` of the family :math:`\\delta(k\\tilde l)`.
-
-    Attributes
-    ----------
-    outcome : Outcome
-        ``PROVED`` when both brackets are certified (``k_feasible`` feasible, ``k_infeasible``
-        infeasible); otherwise ``INCONCLUSIVE`` with why.
-    k_feasible : float
-        Largest gain found with certified :math:`\\max|u_{eq}| \\le 1` (best estimate of k*).
-    k_infeasible : float
-        Smallest gain found with a certified point :math:`|u_{eq}| > 1`.
-    """
-
-    outcome: Outcome
-    k_feasible: float
-    k_infeasible: float
-
-
-def _worst_demand(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> Any:
-    """``k -> Maximum`` of the worst turn demand of ``delta(k l)`` on the domain.
-
-    On a straight path the demand of ``delta(k l)`` is ``k u(k l)``: one compiled ``u`` serves
-    every ``k``.  With a curvature term the scaled expression is rebuilt for each ``k``.
-    """
-    from friwalk_verify.model.approach_function import l_symbol
-
-    lo, hi = domain
-    if kappa_max == 0.0:
-        demand = TurnDemand(turn_demand_functions(delta_expr))
-        return lambda k: demand.maximum(lo, hi, scale=k, tol=1e-10)
-    l = l_symbol()
-    gain = sympy.Symbol("k", positive=True)
-    family = turn_demand_functions(delta_expr.subs(l, gain * l), kappa_max)  # derived once
-
-    def worst_curved(k: float) -> Maximum:
-        exprs = [u.subs(gain, _exact(k)) for u in family]
-        return TurnDemand(exprs).maximum(lo, hi, tol=1e-10)
-
-    return worst_curved
-
-
-def _inconclusive_gain(
-    detail: str, low: float = math.nan, high: float = math.nan
-) -> GainCertificate:
-    return GainCertificate(
-        outcome=Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=detail),
-        k_feasible=low,
-        k_infeasible=high,
-    )
-
-
-def largest_feasible_gain(
-    delta_expr: Any,
-    domain: tuple[float, float],
-    *,
-    kappa_max: float = 0.0,
-    rtol: float = 1e-7,
-    k_max: float = 1e6,
-) -> GainCertificate:
-    """Bracket the largest gain with :math:`\\max|u_{eq}| \\le 1` for the family δ(k l̃).
-
-    On a straight path :math:`u_{eq}^{(k)}(\\tilde l) = k\\,u_{eq}^{(1)}(k\\tilde l)`, so for a
-    domain containing 0 the worst demand :math:`g(k) = k\\max_{kD}|u^{(1)}_{eq}|` is
-    non-decreasing in ``k`` and the feasible gains form an interval ``(0, k*]``.  The fixed
-    point :math:`k = 1/\\max_{kD}|u^{(1)}_{eq}|` gives an estimate; certified evaluations on
-    either side of it, then bisection, bracket ``k*`` between a certified feasible and a
-    certified infeasible gain.
-    """
-    try:
-        worst = _worst_demand(delta_expr, domain, kappa_max)
-
-        def classify(k: float) -> int:
-            best = worst(k)
-            return 1 if best.upper <= 1.0 else (-1 if best.lower > 1.0 else 0)
-
-        k, g = 1.0, worst(1.0).lower
-        previous: tuple[float, float] | None = None
-        for _ in range(10):  # secant on g(k) = 1, started by the fixed point k / g(k)
-            if not (math.isfinite(g) and g > 0):
-                return _inconclusive_gain(f"no finite positive turn demand at k = {k:g}")
-            if abs(g - 1.0) <= 1e-9:
-                break
-            k_next = k / g
-            if previous is not None and previous[1] != g:
-                k_prev, g_prev = previous
-                secant = k - (g - 1.0) * (k - k_prev) / (g - g_prev)
-                k_next = secant if secant > 0 else k_next
-            k_next = min(max(k_next, 1.0 / k_max), k_max)
-            previous, k = (k, g), k_next
-            g = worst(k).lower
-        low, high = math.nan, math.nan
-        step = 1e-7
-        while math.isnan(low) or math.isnan(high):
-            if step > 1.0:
-                return _inconclusive_gain("could not bracket the largest feasible gain", low, high)
-            below, above = k * (1 - step), k * (1 + step)
-            if math.isnan(low) and classify(below) == 1:
-                low = below
-            if math.isnan(high) and classify(above) == -1:
-                high = above
-            step *= 8
-    except Unsupported as exc:
-        return _inconclusive_gain(str(exc))
-    while high - low > rtol * low:
-        mid = 0.5 * (low + high)
-        c = classify(mid)
-        if c == 0:  # within tolerance of 1: the bracket is as good as the certificates
-            break
-        low, high = (mid, high) if c == 1 else (low, mid)
-    return GainCertificate(
-        outcome=Outcome(
-            status=Status.PROVED,
-            method=METHOD + ", fixed-point estimate and bisection on k",
-            margin=high - low,
-            detail=f"k = {low:.9g} is certified feasible and k = {high:.9g} infeasible on "
-            f"[{domain[0]:g}, {domain[1]:g}]; feasible gains form an interval when the domain "
-            "contains 0 and the path is straight",
-        ),
-        k_feasible=low,
-        k_infeasible=high,
     )

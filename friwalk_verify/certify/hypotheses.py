@@ -32,6 +32,7 @@ from friwalk_verify.certify.branch_and_bound import (
     maximise,
 )
 from friwalk_verify.certify.claims import strict_sign_claim, weak_sign_claim
+from friwalk_verify.certify.counterexample import CONFIRMATION, evaluate_at, undefined_at
 from friwalk_verify.certify.interval import (
     Interval,
     RealFunction,
@@ -88,12 +89,18 @@ def _jump_refutation(expr: Any, l: Any, node: Any, a: float, b: float) -> dict |
     low_side, high_side = (left, right) if left.hi < right.lo else (right, left)
     if middle.contains(Interval(low_side.hi, high_side.lo)):
         return None
+    # Second route: delta at both ends, evaluated independently, lies on either side of the gap.
+    at_a, at_b = evaluate_at(expr, l, a), evaluate_at(expr, l, b)
+    gap = float(high_side.lo - low_side.hi)
+    if at_a.value is None or at_b.value is None or abs(at_b.value - at_a.value) < 0.5 * gap:
+        return None
     x = 0.5 * (a + b)
     return {
         "l": x,
         "left_limit": float(left.mid()),
         "right_limit": float(right.mid()),
         "jump_within": [a, b],
+        "confirmed": f"delta = {at_a.text} and {at_b.text} at the ends ({CONFIRMATION})",
     }
 
 
@@ -181,6 +188,17 @@ def _continuous_on(
     )
 
 
+def _limit_differs(expr: Any, l: Any, sign: int, at_zero: Any) -> bool:
+    """Second route for a jump at 0: the exact one-sided limit (``sympy.limit``) differs from
+    ``delta(0)``."""
+    try:
+        limit = sympy.limit(expr, l, 0, "+" if sign > 0 else "-")
+        gap = evaluate_at(limit - at_zero, l, 0.0)
+    except (NotImplementedError, ValueError, TypeError):  # pragma: no cover - sympy gave up
+        return False
+    return gap.sign in (-1, 1)
+
+
 def _origin_junction(expr: Any, l: Any, sides: list[Side]) -> Outcome | None:
     """``delta(0)`` equals both one-sided limits (``None``), or a refutation / why not."""
     at_zero = expr.subs(l, 0)
@@ -197,8 +215,13 @@ def _origin_junction(expr: Any, l: Any, sides: list[Side]) -> Outcome | None:
         for side in sides
         if side.touches_origin
     }
-    for limit in limits.values():
+    for sign, limit in limits.items():
         if value.is_finite() and limit.is_finite() and not value.overlaps(limit):
+            if not _limit_differs(expr, l, sign, at_zero):
+                return _inconclusive(
+                    "intervals give a jump at l = 0 that the exact one-sided limit (sympy) does "
+                    "not confirm; please report this"
+                )
             left, right = limits.get(-1, value), limits.get(1, value)
             return Outcome(
                 status=Status.REFUTED,
@@ -232,9 +255,16 @@ def check_continuous(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
     jump node switches; at the origin ``delta(0)`` equals both one-sided limits.
     """
     sides = sides_of(lo, hi)
+    if lo <= 0.0 <= hi and undefined_at(expr, l, 0.0):  # first: it settles the question
+        return Outcome(
+            status=Status.REFUTED,
+            method="symbolic (sympy) evaluation",
+            counterexample={"l": 0.0, "value": evaluate_at(expr, l, 0.0).text},
+            detail="delta is not defined (as a real number) at l = 0",
+        )
     boxes = []
     for side in sides:
-        g = side.expression(expr, l)
+        g = side.regular_expression(expr, l)
         part = _continuous_on(g, side.t, side.t_lo, side.t_hi, to_l=side.to_l)
         if part.status is not Status.PROVED:
             return part
@@ -246,6 +276,7 @@ def check_continuous(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
     return Outcome(
         status=Status.PROVED,
         method=METHOD,
+        scope=f"{l} in [{lo:g}, {hi:g}]",
         detail=f"on each side of the origin every subexpression has a finite enclosure on a "
         f"cover of the side ({' + '.join(boxes)} boxes) with no sign/Heaviside switch, every "
         "admitted function is continuous on its domain"
@@ -253,11 +284,16 @@ def check_continuous(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
     )
 
 
+def _reaches_pi(expr: Any, l: Any, x: float) -> bool:
+    """Second route: ``|delta(x)| >= pi``, evaluated independently."""
+    return any(evaluate_at(s * expr - sympy.pi, l, x).sign in (0, 1) for s in (1, -1))
+
+
 def check_bounded(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
     """``|delta| < pi`` on ``[lo, hi]`` (side by side, and at ``l = 0``)."""
     upper, lower, arg = -math.inf, -math.inf, 0.0
     for side in sides_of(lo, hi):
-        fn = RealFunction.build(side.expression(expr, l), side.t)
+        fn = RealFunction.build(side.regular_expression(expr, l), side.t)
         best = maximise(abs_max([fn]), side.t_lo, side.t_hi, tol=1e-9)
         upper = max(upper, best.upper)
         if best.lower > lower:
@@ -270,9 +306,10 @@ def check_bounded(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
             status=Status.PROVED,
             method=METHOD,
             margin=math.pi - upper,
-            detail=f"max |delta| <= {upper:.9g} < pi",
+            detail=f"max |delta| <= {upper:.9g} < pi on {l} in [{lo:g}, {hi:g}]",
+            scope=f"{l} in [{lo:g}, {hi:g}]",
         )
-    if lower >= math.nextafter(math.pi, math.inf):
+    if lower >= math.nextafter(math.pi, math.inf) and _reaches_pi(expr, l, arg):
         return Outcome(
             status=Status.REFUTED,
             method=METHOD,
@@ -301,6 +338,7 @@ def check_bounded(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
             method=parts[0].method,
             detail=f"max |delta| is within 1e-9 of pi (bound {upper:.12g}); "
             + "; ".join(p.detail for p in parts),
+            scope=parts[0].scope,
         )
     return _inconclusive(f"max |delta| is within the tolerance of pi (bound {upper:.12g})")
 

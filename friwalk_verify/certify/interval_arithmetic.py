@@ -1,7 +1,11 @@
 r"""Interval arithmetic with exact ``arb`` endpoints: the primitives of :mod:`.interval`.
 
 An :class:`Interval` holds two exact ``arb`` points ``lo <= hi`` (possibly infinite), or is
-:data:`UNDEFINED`.  Every operation computes its endpoints with ``arb`` balls and keeps the
+:data:`UNDEFINED`.  It is a set of *real numbers*: an infinite endpoint is an open end (a
+limit, never a value), so ``[1, +inf]`` means :math:`[1, \infty)`, and an interval with no real
+number in it (``[+inf, +inf]``, the "value" of ``0**(-1/2)``) does not exist: it is
+:data:`UNDEFINED`.  That is what makes ``0 * [1, +inf] = [0, 0]`` sound, and what keeps a pole
+from becoming a bound.  Every operation computes its endpoints with ``arb`` balls and keeps the
 outer bound of each ball, so results are rigorous and exact endpoints stay exact.  Monotone
 functions are applied to the endpoints; ``sin``, ``cos`` and ``tan`` go through the ball hull.
 Functions evaluated outside their domain give :data:`UNDEFINED`.  The names starting with an
@@ -140,8 +144,11 @@ def _max(values: list[arb]) -> arb:
 
 
 def _make(lo: arb, hi: arb) -> Interval:
-    """An interval from endpoint balls' outer bounds; undefined if anything is NaN."""
+    """An interval from endpoint balls' outer bounds; undefined if anything is NaN, or if no
+    real number lies in it (``lo = +inf`` or ``hi = -inf``: a pole, not a value)."""
     if lo.is_nan() or hi.is_nan() or not bool(lo <= hi):
+        return UNDEFINED
+    if bool(lo == _INF) or bool(hi == _NINF):
         return UNDEFINED
     return Interval(lo, hi)
 
@@ -157,7 +164,10 @@ def _neg(x: Interval) -> Interval:
 
 
 def _times(a: arb, b: arb) -> arb:
-    if a.is_zero() or b.is_zero():  # 0 * inf = 0 here: the infinite end is a limit, not a value
+    # 0 * inf = 0 here: an infinite end is an open limit, never a member of the interval, so
+    # every product of real members with the exact 0 is 0.  (A point "value" inf cannot reach
+    # this line: an interval with no real member is UNDEFINED, see ``_make``.)
+    if a.is_zero() or b.is_zero():
         return _ZERO
     return a * b
 

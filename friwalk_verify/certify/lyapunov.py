@@ -21,7 +21,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from friwalk_verify.certify.claims import strict_sign_claim
+from friwalk_verify.certify.claims import scope_text, strict_sign_claim
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["certify_negative", "implied_by_hypotheses", "lyapunov_outcomes"]
@@ -44,6 +44,7 @@ def certify_negative(expr: Any, var: Any, lo: float, hi: float, *, what: str) ->
             margin=out.margin,
             counterexample=cx,
             detail=out.detail,
+            scope=out.scope,
         )
     return out
 
@@ -102,6 +103,7 @@ def lyapunov_outcomes(
                 method=implied.method,
                 detail=f"{implied.detail} (the direct interval certificate was inconclusive: "
                 f"{direct.detail})",
+                scope=scope_text(l, domain[0], domain[1]),
             )
     if direct.status is Status.REFUTED and hypotheses is not None:
         if implied_by_hypotheses(hypotheses) is not None:  # two routes disagree: a bug somewhere

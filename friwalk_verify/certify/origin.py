@@ -124,11 +124,11 @@ def sign_near_origin(
                 "does not apply there"
             )
     derivative, previous = expr, None
-    for order in range(MAX_ORDER + 1):
+    for order in range(MAX_ORDER + 1):  # noqa: B007 - the order is read after the loop
         zero = _is_exact_zero(derivative, var)
-        if zero is None and order == 0:
-            return _undecided("could not decide whether the function vanishes at 0")
-        if not zero:  # non-zero, or not defined at 0 itself (an unbounded derivative)
+        # Not zero, or not decided (g may be undefined at 0 itself, a 0/0 form): order 0, i.e.
+        # the sign is read off the enclosure of g on the box, which never uses g(0).
+        if not zero:
             break
         derivative, previous = sympy.diff(derivative, var), derivative
     else:
@@ -155,7 +155,7 @@ def sign_near_origin(
         if usable and not switching and (ball > 0 or ball < 0):
             sign = (1 if ball > 0 else -1) * parity
             how = (
-                "g(0) is certified non-zero and of one sign on the box"
+                "g is certified of one sign on the box"
                 if order == 0
                 else f"g = g^({order})(xi) x^{order}/{order}! with g^({order}) enclosed in "
                 f"[{float(ball.lower()):.6g}, {float(ball.upper()):.6g}] on the box"

@@ -8,6 +8,11 @@ resolves ``sign(l)``, ``Abs(l)``, ``DiracDelta(l)`` and the like, and simplifies
 :math:`u_{eq} = \delta'\sin\delta` that are :math:`0\cdot\infty` forms at the origin become
 finite expressions.  The side expression equals the original on :math:`t > 0`; at :math:`t = 0`
 it is the one-sided limit, so the point :math:`\tilde l = 0` itself is treated apart.
+
+Automatic simplification does not always remove a ``0/0`` form (``t/sqrt(t**2 + t**4)``), and
+then no enclosure next to ``t = 0`` is finite.  :meth:`Side.regular_expression` then tries
+``sympy.simplify`` (an identity on ``t > 0``, checked by a second route: both forms' enclosures
+must overlap at a few points) and keeps the simplified form only if it encloses finitely there.
 """
 
 from __future__ import annotations
@@ -18,6 +23,9 @@ from typing import Any
 import sympy
 
 __all__ = ["Side", "sides_of"]
+
+_PROBE = 1e-6  # width of the box next to the origin whose enclosure must be finite
+_CHECKS = (0.25, 0.5, 0.75)  # fractions of the side where the two forms are compared
 
 
 @dataclass(frozen=True)
@@ -42,6 +50,34 @@ class Side:
     def expression(self, expr: Any, var: Any) -> Any:
         """``expr`` with ``var = sign * t`` (differentiate in ``var`` *before* calling this)."""
         return expr.subs(var, self.sign * self.t)
+
+    def regular_expression(self, expr: Any, var: Any) -> Any:
+        """:meth:`expression`, simplified when that makes it enclose finitely next to 0.
+
+        Only for a side that touches the origin and whose plain form has no finite enclosure
+        on ``[0, 1e-6]``; the simplified form replaces it only where it encloses finitely
+        there and agrees with the plain form (overlapping enclosures) at three points.
+        """
+        from friwalk_verify.certify.interval import Unsupported, box, compile_enclosure
+
+        g = self.expression(expr, var)
+        if not self.touches_origin or self.t_hi <= _PROBE:
+            return g
+        try:
+            if compile_enclosure(g, self.t)(box(0.0, _PROBE)).is_finite():
+                return g
+            simple = sympy.simplify(g)
+            plain, regular = compile_enclosure(g, self.t), compile_enclosure(simple, self.t)
+        except Unsupported:
+            return g
+        if not regular(box(0.0, _PROBE)).is_finite():
+            return g
+        for fraction in _CHECKS:
+            x = self.t_lo + fraction * (self.t_hi - self.t_lo)
+            a, b = plain(x), regular(x)
+            if not (a.is_finite() and b.is_finite() and a.overlaps(b)):
+                return g
+        return simple
 
     def to_l(self, t: float) -> float:
         """The ``l`` of a ``t`` on this side."""

@@ -33,13 +33,15 @@ def _fmt(value: Any) -> str:
 def render_outcome_table(rows: Mapping[str, Mapping[str, Any]]) -> str:
     """A Markdown table of outcome dictionaries (name → ``Outcome.to_dict()``)."""
     lines = [
-        "| obligation | status | method | margin | counterexample |",
-        "| --- | --- | --- | --- | --- |",
+        "| obligation | status | on | method | margin | counterexample |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
     for name, row in rows.items():
+        scope = row.get("scope") or "—"
         lines.append(
-            f"| {name} | {row.get('status')} | {row.get('method', '')} | "
-            f"{_fmt(row.get('margin'))} | {_fmt(row.get('counterexample'))} |"
+            f"| {name} | {row.get('status')} | {scope.replace('|', '∣')} | "
+            f"{row.get('method', '')} | {_fmt(row.get('margin'))} | "
+            f"{_fmt(row.get('counterexample'))} |"
         )
     return "\n".join(lines)
 
@@ -104,7 +106,15 @@ class VerificationReport:
     turn_demand_bound, turn_demand_max, turn_demand_argmax : float
         Certified upper bound of max |u_eq|, best estimate, and where it is attained.
     infeasible_intervals : tuple of (float, float)
-        Maximal sub-intervals where |u_eq| > 1, in l̃.
+        Every sub-interval found where |u_eq| > 1, in l̃ (a point found alone is ``(x, x)``).
+    infeasible_intervals_complete : bool
+        The list above is complete (every crossing of |u_eq| = 1 was resolved); when
+        ``False``, ``undecided_intervals`` says where it may miss some.
+    undecided_intervals : tuple of (float, float)
+        Where the level set |u_eq| = 1 was not resolved.
+    undefined_at : tuple of float
+        Points of the domain where u_eq is undefined (confirmed by exact evaluation); the
+        turn-demand bound holds wherever u_eq is defined.
     endpoint_tolerance : float
         Accuracy of those endpoints (l̃).
     largest_feasible_gain : mapping or None
@@ -134,6 +144,9 @@ class VerificationReport:
     curvature: float | None
     simulation: Mapping[str, Any] | None
     parameters: Mapping[str, float]
+    infeasible_intervals_complete: bool = True
+    undecided_intervals: tuple[tuple[float, float], ...] = ()
+    undefined_at: tuple[float, ...] = ()
     elapsed: Mapping[str, float] = field(default_factory=dict, compare=False)
 
     def to_dict(self) -> dict[str, Any]:
@@ -151,6 +164,9 @@ class VerificationReport:
                 "infeasible_intervals_m": [
                     [a * radius, b * radius] for a, b in self.infeasible_intervals
                 ],
+                "infeasible_intervals_complete": self.infeasible_intervals_complete,
+                "undecided_intervals": [list(iv) for iv in self.undecided_intervals],
+                "turn_demand_undefined_at": list(self.undefined_at),
                 "endpoint_tolerance": self.endpoint_tolerance,
                 "domain": list(self.domain),
                 "curvature": self.curvature,
@@ -168,8 +184,8 @@ class VerificationReport:
         """Deterministic JSON (sorted keys)."""
         return json.dumps(self.to_dict(), indent=indent, sort_keys=True)
 
-    def summary_rows(self) -> list[tuple[str, str, str, str]]:
-        """``(obligation, status, method, margin)`` rows for the human table."""
+    def summary_rows(self) -> list[tuple[str, str, str, str, str]]:
+        """``(obligation, status, on, method, margin)`` rows for the human table."""
         return summary_rows(self.to_dict())
 
     def to_markdown(self, *, figures: Mapping[str, str] | None = None) -> str:
@@ -177,31 +193,49 @@ class VerificationReport:
         return render_markdown(self.to_dict(), figures=figures)
 
 
-def summary_rows(data: Mapping[str, Any]) -> list[tuple[str, str, str, str]]:
-    """Rows of the stdout table, from the JSON dictionary."""
-    rows: list[tuple[str, str, str, str]] = []
+def short_scope(scope: str | None) -> str:
+    """A scope without its parenthesised note (``"l in [-10, 10] \\ {0}"``), or ``"—"``."""
+    return scope.split(" (")[0] if scope else "—"
+
+
+def scope_notes(data: Mapping[str, Any]) -> list[str]:
+    """The distinct parenthesised notes of the scopes (how the origin was handled)."""
+    notes: list[str] = []
+    for group in ("hypotheses", "lyapunov"):
+        for row in data[group].values():
+            scope = row.get("scope") or ""
+            if " (" in scope:
+                note = scope.split(" (", 1)[1].rstrip(")")
+                if note not in notes:
+                    notes.append(note)
+    return notes
+
+
+def summary_rows(data: Mapping[str, Any]) -> list[tuple[str, str, str, str, str]]:
+    """Rows of the stdout table, from the JSON dictionary: every proved claim names its set."""
+    rows: list[tuple[str, str, str, str, str]] = []
 
     def short(method: str) -> str:
         return method.split(",")[0].split(";")[0]
 
+    def row_of(name: str, row: Mapping[str, Any]) -> tuple[str, str, str, str, str]:
+        scope = short_scope(row.get("scope")) if row["status"] == "proved" else "—"
+        return (name, row["status"], scope, short(row["method"]), _fmt(row["margin"]))
+
     for group, prefix in (("hypotheses", ""), ("lyapunov", "V' < 0: ")):
         for name, row in data[group].items():
-            rows.append((prefix + name, row["status"], short(row["method"]), _fmt(row["margin"])))
-    feas = data["feasibility"]
-    rows.append(
-        ("feasible |u_eq| <= 1", feas["status"], short(feas["method"]), _fmt(feas["margin"]))
-    )
+            rows.append(row_of(prefix + name, row))
+    rows.append(row_of("feasible |u_eq| <= 1", data["feasibility"]))
     for name, row in data["printed_theorem"].items():
         if name == "printed_monotone":
-            rows.append(
-                ("printed: " + name, row["status"], short(row["method"]), _fmt(row["margin"]))
-            )
+            rows.append(row_of("printed: " + name, row))
     sim = data.get("simulation")
     if sim is not None:
         rows.append(
             (
                 "simulation",
                 sim["status"],
+                "—",
                 sim.get("method", ""),
                 _fmt(sim.get("converged_fraction")),
             )
@@ -222,7 +256,8 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
         "",
         "## Turn demand on the approach manifold",
         "",
-        f"* certified bound: max |u_eq| ≤ {_fmt(data['turn_demand_bound'])}",
+        f"* certified bound: max |u_eq| ≤ {_fmt(data['turn_demand_bound'])}"
+        + (f" on {data['feasibility']['scope']}" if data["feasibility"].get("scope") else ""),
         f"* best estimate: {_fmt(data['turn_demand_max'])} at l̃ = "
         f"{_fmt(data['turn_demand_argmax'])}",
     ]
@@ -235,8 +270,24 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
             + f" (endpoints ± {data['endpoint_tolerance']:.1e}); in metres: "
             + ", ".join(f"[{a:.6f}, {b:.6f}] m" for a, b in data["infeasible_intervals_m"][:20])
         )
-    else:
+    elif data.get("infeasible_intervals_complete", True):
         out.append("* no infeasible interval")
+    if not data.get("infeasible_intervals_complete", True):
+        undecided = data.get("undecided_intervals") or []
+        out.append(
+            "* the list of infeasible intervals is **incomplete**"
+            + (
+                ": undecided on l̃ ∈ " + ", ".join(f"[{a:.7g}, {b:.7g}]" for a, b in undecided[:20])
+                if undecided
+                else ""
+            )
+        )
+    if data.get("turn_demand_undefined_at"):
+        out.append(
+            "* u_eq is undefined at l̃ = "
+            + ", ".join(f"{x:.9g}" for x in data["turn_demand_undefined_at"])
+            + " (the bound holds wherever u_eq is defined)"
+        )
     gain = data.get("largest_feasible_gain")
     if gain and gain.get("status") != "proved":  # no bracket is certified: say so, and why
         out.append(

@@ -159,7 +159,7 @@ def _cross_checked(
 
 
 def _gain_dict(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> dict[str, Any]:
-    from friwalk_verify.certify.feasibility import largest_feasible_gain as certify_gain
+    from friwalk_verify.certify.gain import largest_feasible_gain as certify_gain
 
     cert = certify_gain(delta_expr, domain, kappa_max=kappa_max)
     return {
@@ -285,6 +285,9 @@ def verify(
         turn_demand_max=feas.maximum,
         turn_demand_argmax=feas.argmax,
         infeasible_intervals=feas.infeasible_intervals,
+        infeasible_intervals_complete=feas.intervals_decided,
+        undecided_intervals=feas.undecided_intervals,
+        undefined_at=feas.undefined_at,
         endpoint_tolerance=feas.endpoint_tolerance,
         largest_feasible_gain=gain_cert,
         curvature=curvature,

@@ -46,9 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _table(rows: list[tuple[str, str, str, str]]) -> str:
-    header = ("obligation", "status", "method", "margin")
-    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(4)]
+def _table(rows: list[tuple[str, ...]]) -> str:
+    header = ("obligation", "status", "on", "method", "margin")
+    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
     lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths, strict=True))]
     lines.append("  ".join("-" * w for w in widths))
     lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
@@ -66,9 +66,10 @@ def _human(data: dict) -> str:
         + (f"   curvature |c| <= {data['curvature']:g} 1/m" if data["curvature"] else ""),
         "",
     ]
-    from friwalk_verify.check.report import summary_rows
+    from friwalk_verify.check.report import scope_notes, summary_rows
 
     out.append(_table(summary_rows(data)))
+    out += [f"  (on: {note})" for note in scope_notes(data)]
     notes = [
         f"  {group}.{name}: {row['status']}: {row['detail']}"
         for group in ("hypotheses", "lyapunov")
@@ -79,7 +80,9 @@ def _human(data: dict) -> str:
         out += ["", "why not proved:", *notes]
     out.append("")
     out.append(
-        f"turn demand: max |u_eq| <= {_num(data['turn_demand_bound'])} (certified); "
+        f"turn demand: max |u_eq| <= {_num(data['turn_demand_bound'])} (certified"
+        + (f" on {data['feasibility']['scope']}" if data["feasibility"].get("scope") else "")
+        + "); "
         f"best estimate {_num(data['turn_demand_max'])} at l = "
         f"{_num(data['turn_demand_argmax'], '.6g')}"
     )
@@ -89,6 +92,15 @@ def _human(data: dict) -> str:
         ivm = ", ".join(f"[{a:.4f}, {b:.4f}]" for a, b in data["infeasible_intervals_m"][:SHOWN])
         more = f" and {n - SHOWN} more (see --json)" if n > SHOWN else ""
         out.append(f"infeasible (|u_eq| > 1) on l in {ivs}  (= {ivm} m){more}")
+    if not data.get("infeasible_intervals_complete", True):
+        undecided = ", ".join(f"[{a:.6g}, {b:.6g}]" for a, b in data["undecided_intervals"][:3])
+        out.append(
+            "the list of infeasible intervals is incomplete"
+            + (f": undecided near {undecided}" if undecided else "")
+        )
+    if data.get("turn_demand_undefined_at"):
+        where = ", ".join(f"{x:.9g}" for x in data["turn_demand_undefined_at"])
+        out.append(f"u_eq is undefined at l = {where}; the bound holds wherever it is defined")
     gain = data.get("largest_feasible_gain")
     if gain and gain.get("status") == "proved":
         out.append(
