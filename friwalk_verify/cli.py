@@ -5,24 +5,64 @@ Each subcommand lives in :mod:`friwalk_verify.commands` as a module exposing ``H
 library function and writes its report; heavy imports happen inside ``run``.
 
 Exit status: ``0`` success / verified, ``1`` refuted or a required property failed, ``2`` input
-error (argparse's own code too), ``3`` inconclusive.  Input errors print one line, no traceback.
+error (argparse's own code too), ``3`` inconclusive (also: the time budget ran out), ``70``
+internal error (a bug: an unexpected exception; never ``1``, which means "refuted"), ``130``
+interrupted (SIGINT).  Every failure prints one line on stderr, no traceback (set
+``FRIWALK_VERIFY_TRACEBACK=1`` to see the traceback of an internal error).
+
+Values that look like negative numbers or expressions (``--domain -1e3 1``, ``--domain -inf inf``,
+``check '-pi/2*tanh(l)'``) are taken as values, not options: no ``--`` is needed.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import os
+import re
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from friwalk_verify.errors import InvalidArgument
 
-__all__ = ["main", "COMMANDS", "EXIT_OK", "EXIT_REFUTED", "EXIT_INPUT_ERROR", "EXIT_INCONCLUSIVE"]
+__all__ = [
+    "main",
+    "COMMANDS",
+    "EXIT_OK",
+    "EXIT_REFUTED",
+    "EXIT_INPUT_ERROR",
+    "EXIT_INCONCLUSIVE",
+    "EXIT_INTERNAL_ERROR",
+    "EXIT_INTERRUPTED",
+]
 
 EXIT_OK = 0
 EXIT_REFUTED = 1
 EXIT_INPUT_ERROR = 2
 EXIT_INCONCLUSIVE = 3
+EXIT_INTERNAL_ERROR = 70  # EX_SOFTWARE of sysexits.h
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports it
+
+#: An argument starting with "-" that is a value, not an option: a number (``-1e3``, ``-.5``,
+#: ``-inf``, ``-nan``), or an expression (``-pi/2*tanh(l)``, ``-l``, ``-(l)``).
+_VALUE_LIKE = re.compile(
+    r"^-(?:[0-9.(]|(?i:inf|infinity|nan)$|(?:l|pi|E)$|[A-Za-z_][A-Za-z_0-9]*\s*[-+*/(])"
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with negative numbers and leading-minus expressions as values, one-line errors."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        self._negative_number_matcher = _VALUE_LIKE
+
+    def error(self, message: str) -> NoReturn:
+        """One line on stderr, exit 2 (argparse prints the usage block first; we point to it)."""
+        self.exit(
+            EXIT_INPUT_ERROR, f"{self.prog}: error: {message} (see {self.prog} --help)\n"
+        )
 
 #: Subcommand name -> module under ``friwalk_verify.commands``.
 COMMANDS: dict[str, str] = {
@@ -54,13 +94,13 @@ def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with one subparser per available subcommand."""
     from friwalk_verify import __version__
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="friwalk-verify",
         description="Machine-checked analysis of the FriWalk bang-bang path follower "
         "(Divan, Fontanelli, Palopoli).",
     )
     parser.add_argument("--version", action="version", version=f"friwalk-verify {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name, module in _available().items():
         p = sub.add_parser(name, help=module.HELP, description=module.HELP)  # type: ignore[attr-defined]
@@ -69,15 +109,46 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line(text: str, limit: int = 400) -> str:
+    line = " ".join(str(text).split())
+    return line if len(line) <= limit else line[: limit - 3] + "..."
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the console script; returns the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Entry point of the console script; returns the exit status (see the module docstring).
+
+    Input errors (:class:`~friwalk_verify.errors.InvalidArgument`) exit 2; an exhausted time
+    budget exits 3 (inconclusive); SIGINT exits 130; any other exception is a bug of this tool
+    and exits 70 with one line.  Never a traceback, never exit 1 for a crash.
+    """
+    from friwalk_verify.budget import BudgetExhausted
+
+    prog = "friwalk-verify"
     try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        prog = f"friwalk-verify {args.command}"
         return int(args._run(args))
     except InvalidArgument as exc:
-        print(f"friwalk-verify {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{prog}: error: {_one_line(str(exc))}", file=sys.stderr)
         return EXIT_INPUT_ERROR
+    except BudgetExhausted as exc:
+        print(f"{prog}: inconclusive: {_one_line(str(exc))}; nothing written", file=sys.stderr)
+        return EXIT_INCONCLUSIVE
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted; no partial output written", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except MemoryError:
+        print(f"{prog}: error: out of memory (a size limit is missing: please report)",
+              file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
+    except Exception as exc:  # noqa: BLE001 - the last guard: a bug is reported, never "refuted"
+        if os.environ.get("FRIWALK_VERIFY_TRACEBACK"):
+            raise
+        print(f"{prog}: internal error: {type(exc).__name__}: {_one_line(str(exc), 300)} "
+              "(a bug in friwalk-verify; please report it with the command line)",
+              file=sys.stderr)
+        return EXIT_INTERNAL_ERROR
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -83,15 +83,23 @@ def plot_phase_portrait(
 
 
 def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
-    """Write ``check.md``, ``check.json`` and three PNG figures into ``out_dir``."""
+    """Write ``check.md``, ``check.json`` and three PNG figures into ``out_dir``, as a unit.
+
+    Everything is rendered in memory first and committed by
+    :func:`friwalk_verify._atomic.write_directory` with ``check.json`` as the manifest (removed
+    first, written last): an interrupted run never leaves new figures beside an old report.
+    """
+    import io
+
     from matplotlib.figure import Figure
 
+    from friwalk_verify._atomic import write_directory
     from friwalk_verify.check.verify import check_curves, check_phase_trajectories
 
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = Path(out_dir)
     curves = check_curves(report)
     trajectories = check_phase_trajectories(report)
-    figures: dict[str, Path] = {}
+    files: dict[str, bytes] = {}
     for name, draw in (
         ("delta", lambda ax: plot_delta(report, curves, ax)),
         ("turn_demand", lambda ax: plot_turn_demand(report, curves, ax)),
@@ -103,10 +111,12 @@ def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
         fig = Figure(figsize=(6.0, 3.8))
         draw(fig.subplots())
         fig.tight_layout()
-        path = out_dir / f"{name}.png"
-        fig.savefig(path, format="png", dpi=120, metadata={"Software": None})
-        figures[name] = path
-    (out_dir / "check.json").write_text(report.to_json() + "\n")
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=120, metadata={"Software": None})
+        files[f"{name}.png"] = buffer.getvalue()
+    figures = {name[: -len(".png")]: out_dir / name for name in files}
     md = report.to_markdown(figures={k: v.name for k, v in figures.items()})
-    (out_dir / "check.md").write_text(md + "\n")
+    files["check.md"] = (md + "\n").encode("utf-8")
+    files["check.json"] = (report.to_json() + "\n").encode("utf-8")
+    write_directory(out_dir, files, manifest="check.json")
     return figures

@@ -236,6 +236,8 @@ def verify(
         raise InvalidArgument("params", params, "a WalkerParameters")
     if isinstance(sample, bool) or not isinstance(sample, int) or not 1 <= sample <= 100_000:
         raise InvalidArgument("sample", sample, "an integer in [1, 100000]")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
+        raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
     kappa = float(normalise_curvature(curvature or 0.0, params))
     elapsed: dict[str, float] = {}
 

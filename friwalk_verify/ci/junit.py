@@ -74,7 +74,7 @@ def to_junit_xml(result: ProjectResult, *, suite_name: str = "friwalk-verify ci"
 
 
 def write_junit(result: ProjectResult, path: str | Path) -> Path:
-    """Write :func:`to_junit_xml` to ``path`` (UTF-8); returns the path."""
-    p = Path(path)
-    p.write_text(to_junit_xml(result), encoding="utf-8")
-    return p
+    """Write :func:`to_junit_xml` to ``path`` (UTF-8, atomically); returns the path."""
+    from friwalk_verify._atomic import write_text
+
+    return write_text(Path(path), to_junit_xml(result))  # atomic: concurrent writers never mix

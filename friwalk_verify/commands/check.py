@@ -121,8 +121,11 @@ def _human(data: dict) -> str:
 def run(args: argparse.Namespace) -> int:
     """Run ``check``; returns the exit status."""
     from friwalk_verify.cli import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
+    from friwalk_verify._atomic import check_directory_target
     from friwalk_verify.check.verify import verify
 
+    if args.report:  # checked before the work, not after minutes of it
+        check_directory_target("--report", args.report)
     report = verify(
         args.expression,
         domain=tuple(args.domain),

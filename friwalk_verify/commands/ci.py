@@ -96,14 +96,15 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
-    from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.ci.junit import write_junit
     from friwalk_verify.ci.config import find_project_file, load_project
     from friwalk_verify.ci.properties import evaluate_project
 
+    from friwalk_verify._atomic import check_file_target, write_text
+
     for flag, target in (("--junit", args.junit), ("--json", args.json)):
-        if target is not None and not Path(target).parent.is_dir():
-            raise InvalidArgument(flag, target, "a file in an existing directory")
+        if target is not None:  # checked before the work, not after it
+            check_file_target(flag, target)
     path = Path(args.config) if args.config else find_project_file(Path("."))
     config = load_project(path)
     total = sum(len(c.requirements) for c in config.candidates)
@@ -121,7 +122,6 @@ def run(args: argparse.Namespace) -> int:
     if args.junit:
         print(f"wrote {write_junit(result, args.junit)}")
     if args.json:
-        Path(args.json).write_text(json.dumps(result.to_dict(), indent=2) + "\n",
-                                   encoding="utf-8")
+        write_text(Path(args.json), json.dumps(result.to_dict(), indent=2) + "\n")
         print(f"wrote {args.json}")
     return EXIT_OK if result.ok else EXIT_REFUTED

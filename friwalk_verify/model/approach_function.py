@@ -48,23 +48,29 @@ class ApproachFunction:
     _slope: Callable[[np.ndarray], np.ndarray] = field(repr=False, compare=False)
 
     @classmethod
-    def from_sympy(cls, expr: Any) -> ApproachFunction:
-        """Wrap a trusted sympy expression whose only free symbol is ``l``."""
+    def from_sympy(cls, expr: Any, *, name: str = "delta") -> ApproachFunction:
+        """Wrap a sympy expression in ``l`` after checking it against the allow-list of trees
+        (:func:`~friwalk_verify.model.expression_tree.check_expression_tree`): only admitted
+        functions, real, finite.  Nothing is compiled: numerics walk the tree
+        (:func:`~friwalk_verify.model.numeric.value_and_slope`)."""
         import sympy
 
-        if not isinstance(expr, sympy.Expr):
-            raise InvalidArgument("delta", expr, "a sympy expression in l")
-        l = l_symbol()
-        extra = expr.free_symbols - {l}
-        if extra:
-            names = ", ".join(sorted(str(s) for s in extra))
-            raise InvalidArgument("delta", str(expr), f"an expression in l only (found {names})")
-        # lambdify compiles a *trusted sympy tree* (never user text) to numpy code.
-        value = sympy.lambdify(l, expr, modules="numpy")
-        # The derivative of sign/Heaviside pieces holds DiracDelta terms, which numpy cannot
-        # print; numerically the slope is the almost-everywhere derivative, where they vanish.
-        derivative = sympy.diff(expr, l).replace(sympy.DiracDelta, lambda *args: sympy.S.Zero)
-        slope = sympy.lambdify(l, derivative, modules="numpy")
+        from friwalk_verify.model.expression_tree import check_expression_tree
+        from friwalk_verify.model.numeric import value_and_slope
+
+        if isinstance(expr, sympy.Expr):
+            # a user's Symbol("l") without assumptions means the real l of this package
+            plain = sympy.Symbol("l")
+            if plain in expr.free_symbols:
+                expr = expr.xreplace({plain: l_symbol()})
+        check_expression_tree(expr, name=name)
+
+        def value(l: np.ndarray) -> np.ndarray:
+            return value_and_slope(expr, l)[0]
+
+        def slope(l: np.ndarray) -> np.ndarray:
+            return value_and_slope(expr, l)[1]
+
         return cls(expr=expr, text=sympy.sstr(expr), _value=value, _slope=slope)
 
     @classmethod

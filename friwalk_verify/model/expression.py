@@ -24,7 +24,12 @@ Limits, so that no input can hang, exhaust memory or crash the process:
 * at most :data:`MAX_DEPTH` nested parentheses, calls, unary signs or powers;
 * exponents must be constant with ``|exponent| <= MAX_EXPONENT``, and a power of a constant
   must have a magnitude within ``10**±MAX_CONSTANT_DIGITS``; numeric literals must have a
-  decimal exponent within ``±MAX_CONSTANT_DIGITS``.
+  decimal exponent within ``±MAX_CONSTANT_DIGITS``;
+* only ASCII characters (look-alike digits such as ``３`` or ``٣`` are refused, saying so);
+* the finished tree passes :func:`~friwalk_verify.model.expression_tree.check_expression_tree`
+  (the same check the Python API applies to sympy input): every *value* within
+  ``10**±MAX_CONSTANT_DIGITS`` (``1e300*1e300`` is refused, not only each literal), every
+  constant finite and real.
 
 Examples
 --------
@@ -42,6 +47,13 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
 
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.expression_tree import (
+    MAX_CONSTANT_DIGITS,
+    MAX_EXPONENT,
+    MAX_PERIODIC_COEFFICIENT,
+    check_expression_tree,
+    constant_value,
+)
 
 if TYPE_CHECKING:
     import sympy
@@ -57,8 +69,6 @@ __all__ = [
 
 MAX_LENGTH: Final[int] = 2000
 MAX_DEPTH: Final[int] = 64
-MAX_EXPONENT: Final[int] = 100
-MAX_CONSTANT_DIGITS: Final[int] = 300
 
 #: Admitted function name -> (sympy attribute, minimum arity, maximum arity).
 FUNCTIONS: Final[dict[str, tuple[str, int, int]]] = {
@@ -83,11 +93,13 @@ FUNCTIONS: Final[dict[str, tuple[str, int, int]]] = {
 
 _CONSTANTS: Final[tuple[str, ...]] = ("l", "pi", "E")
 
+# ASCII only: ``\d`` and ``\s`` would admit look-alike digits such as "３" or "٣" (re.ASCII).
 _TOKEN = re.compile(
-    r"(?P<space>\s+)"
-    r"|(?P<number>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)"
+    r"(?P<space>[ \t\r\n]+)"
+    r"|(?P<number>(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)"
     r"|(?P<name>[A-Za-z_][A-Za-z_0-9]*)"
-    r"|(?P<op>\*\*|[-+*/(),])"
+    r"|(?P<op>\*\*|[-+*/(),])",
+    re.ASCII,
 )
 
 
@@ -110,7 +122,8 @@ def _tokenize(text: str) -> list[_Token]:
     while pos < len(text):
         match = _TOKEN.match(text, pos)
         if match is None:  # reported by the parser when reached, so errors come in order
-            tokens.append(_Token("bad", text[pos], pos + 1))
+            kind = "bad" if text[pos].isascii() else "non-ascii"
+            tokens.append(_Token(kind, text[pos], pos + 1))
             break
         kind = match.lastgroup or ""
         if kind != "space":
@@ -118,6 +131,20 @@ def _tokenize(text: str) -> list[_Token]:
         pos = match.end()
     tokens.append(_Token("end", "", len(text) + 1))
     return tokens
+
+
+def _refuse_bad(tok: _Token) -> None:
+    if tok.kind == "bad":
+        raise _error(tok.text, tok.column, "a number, a name, or one of + - * / ** ( ) ,")
+    if tok.kind == "non-ascii":
+        import unicodedata
+
+        what = unicodedata.name(tok.text, "unnamed character")
+        raise _error(
+            tok.text,
+            tok.column,
+            f"ASCII characters only (found U+{ord(tok.text):04X} {what}; write digits as 0-9)",
+        )
 
 
 class _Parser:
@@ -135,14 +162,12 @@ class _Parser:
     # -- helpers ---------------------------------------------------------------------------
     def peek(self) -> _Token:
         tok = self.tokens[self.i]
-        if tok.kind == "bad":
-            raise _error(tok.text, tok.column, "a number, a name, or one of + - * / ** ( ) ,")
+        _refuse_bad(tok)
         return tok
 
     def take(self) -> _Token:
         tok = self.tokens[self.i]
-        if tok.kind == "bad":
-            raise _error(tok.text, tok.column, "a number, a name, or one of + - * / ** ( ) ,")
+        _refuse_bad(tok)
         self.i += 1
         return tok
 
@@ -217,6 +242,13 @@ class _Parser:
                 raise _error(
                     "**", tok.column, f"a constant power within 10**±{MAX_CONSTANT_DIGITS}"
                 )
+            value = sp.Pow(base, exponent)
+            if _real_value(value) is None:
+                raise _error(
+                    "**", tok.column, f"a real power (δ must be a finite real expression; {value} "
+                    "is not finite and real)"
+                )
+            return value
         return sp.Pow(base, exponent)
 
     def atom(self) -> Any:
@@ -259,7 +291,20 @@ class _Parser:
             arity = f"{low}" if low == high else f"{low} to {high}"
             raise _error(name.text, name.column, f"{arity} argument(s) to {name.text}")
         del close
-        value = getattr(self.sp, attr)(*args)
+        if attr in ("sin", "cos", "tan"):
+            big = [a for a in args[0].atoms(self.sp.Number) if a != 0 and abs(a) > MAX_PERIODIC_COEFFICIENT]
+            if big:
+                raise _error(
+                    name.text, name.column, f"coefficients of magnitude at most {MAX_PERIODIC_COEFFICIENT:g} inside "
+                    f"{name.text}(...) (its enclosure cannot be computed at working precision)"
+                )
+        try:
+            value = getattr(self.sp, attr)(*args)
+        except Exception as exc:  # noqa: BLE001 - sympy's own failures on extreme constants
+            raise _error(
+                name.text, name.column, f"arguments sympy can evaluate ({type(exc).__name__}: "
+                f"{_first_line(exc)})"
+            ) from None
         if not value.free_symbols:
             magnitude = _log10_magnitude(value)
             if magnitude is None or abs(magnitude) > MAX_CONSTANT_DIGITS:
@@ -277,8 +322,10 @@ def _number(tok: _Token) -> Any:
     text = tok.text
     mantissa, _, exp_text = text.lower().partition("e")
     exp10 = int(exp_text) if exp_text else 0
-    digits = mantissa.replace(".", "").lstrip("0")
-    if abs(exp10) > MAX_CONSTANT_DIGITS or len(digits) + exp10 > MAX_CONSTANT_DIGITS + 1:
+    whole_digits = len(mantissa.partition(".")[0].lstrip("0"))
+    if abs(exp10) > MAX_CONSTANT_DIGITS + len(mantissa) or whole_digits + exp10 > (
+        MAX_CONSTANT_DIGITS + 1
+    ):
         raise _error(text, tok.column, f"a number within 10**±{MAX_CONSTANT_DIGITS}")
     if "." not in mantissa and not exp_text:
         return sympy.Integer(int(mantissa))
@@ -291,15 +338,7 @@ def _number(tok: _Token) -> Any:
     return sympy.Rational(numerator, 10**-shift)
 
 
-def _real_value(expr: Any) -> float | None:
-    """A float value of a constant sympy expression, or ``None`` if not finite real."""
-    try:
-        value = complex(expr.evalf(20))
-    except (TypeError, ValueError, OverflowError, ArithmeticError):
-        return None
-    if value.imag != 0.0 or not math.isfinite(value.real):
-        return None
-    return value.real
+_real_value = constant_value
 
 
 def _magnitude(expr: Any) -> float | None:
@@ -313,6 +352,11 @@ def _log10_magnitude(expr: Any) -> float | None:
     if value is None:
         return None
     return 0.0 if value == 0.0 else math.log10(value)
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return (text[0] if text else type(exc).__name__)[:120]
 
 
 def parse_expression(text: str) -> sympy.Expr:
@@ -347,11 +391,15 @@ def parse_expression(text: str) -> sympy.Expr:
         expr = parser.expr()
     except RecursionError:  # pragma: no cover - MAX_DEPTH keeps us far from the limit
         raise _error(text[:12], 1, f"at most {MAX_DEPTH} levels of nesting") from None
+    except (TypeError, ValueError, ArithmeticError) as exc:
+        if isinstance(exc, InvalidArgument):
+            raise
+        # sympy refuses a node (e.g. Min(l, zoo): "not comparable"): never a traceback
+        raise InvalidArgument(
+            "expression", text, f"a finite real expression (δ must be a finite real expression; "
+            f"{_first_line(exc)})"
+        ) from None
     end = parser.peek()
     if end.kind != "end":
         raise _error(end.text, end.column, "an operator or the end of the expression")
-    import sympy
-
-    if expr.has(sympy.zoo, sympy.oo, -sympy.oo, sympy.nan, sympy.I):
-        raise InvalidArgument("expression", text, "a finite real expression")
-    return expr
+    return check_expression_tree(expr, name="expression", text=text)

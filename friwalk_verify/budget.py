@@ -1,0 +1,144 @@
+r"""Time budgets: every run ends, and an expired budget is an *inconclusive* answer, not a hang.
+
+A :class:`Budget` is a frozen deadline on the monotonic clock, handed down explicitly to the verbs
+that loop (``verify``, the simulators, ``evaluate_project``).  Code checks it cooperatively with
+:meth:`Budget.check` at loop heads and between stages; on expiry that raises
+:class:`BudgetExhausted`, which the verb turns into an inconclusive outcome that lists what was
+decided before the deadline.
+
+Cooperative checks cannot interrupt one long library call (a sympy simplification, a lambdify of
+a huge tree), so :func:`backstop` adds a timer signal in the main thread that raises
+:class:`BudgetExhausted` at the deadline plus a grace period wherever the interpreter is.  The
+CLI installs it around each subcommand; structural limits (expression size, derivative size,
+array sizes) keep the backstop a rare event.
+
+Examples
+--------
+>>> b = Budget.start(10.0)
+>>> b.expired(), 0.0 < b.remaining() <= 10.0
+(False, True)
+>>> Budget.unlimited().remaining()
+inf
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import signal
+import threading
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+from friwalk_verify.errors import InvalidArgument
+
+__all__ = ["Budget", "BudgetExhausted", "check_timeout", "backstop", "MAX_TIMEOUT"]
+
+#: The largest accepted ``timeout`` in seconds (one day).
+MAX_TIMEOUT = 86_400.0
+
+#: Seconds past the deadline after which the backstop interrupts whatever is running.
+GRACE = 2.0
+
+
+class BudgetExhausted(Exception):
+    """The time budget ran out while ``stage`` was running (data for an inconclusive answer).
+
+    Deliberately not an :class:`~friwalk_verify.errors.InvalidArgument`: the input was fine, the
+    budget was too small for it.
+    """
+
+    def __init__(self, stage: str, seconds: float) -> None:
+        self.stage = stage
+        self.seconds = seconds
+        super().__init__(f"time budget of {seconds:g} s exhausted during {stage}")
+
+
+def check_timeout(name: str, value: Any) -> float | None:
+    """``None`` (no budget) or a finite number of seconds in ``(0, MAX_TIMEOUT]``, else raise."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InvalidArgument(name, value, f"a number of seconds in (0, {MAX_TIMEOUT:g}]")
+    if not math.isfinite(value) or not 0 < value <= MAX_TIMEOUT:
+        raise InvalidArgument(name, value, f"a number of seconds in (0, {MAX_TIMEOUT:g}]")
+    return float(value)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Budget:
+    """A deadline on :func:`time.monotonic`.
+
+    Attributes
+    ----------
+    seconds : float
+        The budget as given (``inf`` for no limit).
+    deadline : float
+        ``time.monotonic()`` value after which the budget is exhausted.
+    """
+
+    seconds: float
+    deadline: float
+
+    @classmethod
+    def start(cls, seconds: float | None) -> Budget:
+        """A budget of ``seconds`` from now (``None``: unlimited); validates ``seconds``."""
+        checked = check_timeout("timeout", seconds)
+        if checked is None:
+            return cls.unlimited()
+        return cls(seconds=checked, deadline=time.monotonic() + checked)
+
+    @classmethod
+    def unlimited(cls) -> Budget:
+        """No deadline."""
+        return cls(seconds=math.inf, deadline=math.inf)
+
+    def remaining(self) -> float:
+        """Seconds left (``inf`` when unlimited, ``0.0`` once expired)."""
+        return max(0.0, self.deadline - time.monotonic())
+
+    def expired(self) -> bool:
+        """Whether the deadline has passed."""
+        return time.monotonic() >= self.deadline
+
+    def check(self, stage: str) -> None:
+        """Raise :class:`BudgetExhausted` naming ``stage`` if the deadline has passed."""
+        if self.expired():
+            raise BudgetExhausted(stage, self.seconds)
+
+    def fraction(self, share: float) -> Budget:
+        """A sub-budget ending after ``share`` of the remaining time (the parent's deadline at
+        most), for a stage that must leave time to the ones after it."""
+        if math.isinf(self.deadline):
+            return self
+        return Budget(seconds=self.seconds, deadline=time.monotonic() + share * self.remaining())
+
+
+@contextlib.contextmanager
+def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
+    """Raise :class:`BudgetExhausted` in the main thread at ``deadline + grace`` (``SIGALRM``).
+
+    A no-op for an unlimited budget, outside the main thread or where ``setitimer`` is missing.
+    The previous handler and timer are restored on exit.
+    """
+    usable = (
+        math.isfinite(budget.deadline)
+        and threading.current_thread() is threading.main_thread()
+        and hasattr(signal, "setitimer")
+    )
+    if not usable:
+        yield
+        return
+
+    def _expire(signum: int, frame: Any) -> None:
+        raise BudgetExhausted("a computation that does not check the budget", budget.seconds)
+
+    previous = signal.signal(signal.SIGALRM, _expire)
+    signal.setitimer(signal.ITIMER_REAL, max(budget.remaining() + grace, 1e-3))
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)

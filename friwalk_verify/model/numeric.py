@@ -1,0 +1,115 @@
+r"""Float evaluation of an admitted δ tree and its slope, by forward-mode differentiation.
+
+:func:`value_and_slope` walks the sympy tree once and carries, for every node, the pair
+``(f(l), f'(l))`` as numpy arrays (dual numbers).  No code is generated (no ``lambdify``, so no
+name in the tree is ever printed as Python code) and the work is linear in the size of the tree:
+
+* ``Min``/``Max`` take the slope of the argument that attains the extremum (the first one at a
+  tie), instead of the sum over ``Heaviside`` products that ``sympy.diff`` produces and whose
+  compiled size grows steeply with the number of arguments;
+* ``sign`` has slope 0 and ``Abs(u)`` slope ``sign(u) u'``: the almost-everywhere derivative,
+  as the sampled routes need (the certified routes enclose the jumps themselves);
+* values outside a function's real domain are NaN, never complex.
+
+Examples
+--------
+>>> import sympy, numpy as np
+>>> l = sympy.Symbol("l", real=True)
+>>> v, s = value_and_slope(sympy.pi / 2 * sympy.tanh(l), np.array([0.0, 1.0]))
+>>> np.round(v, 6).tolist(), np.round(s, 6).tolist()
+([0.0, 1.196309], [1.570796, 0.659694])
+>>> value_and_slope(sympy.Min(l, 2 * l), np.array([-1.0, 1.0]))[1].tolist()
+[2.0, 1.0]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+__all__ = ["value_and_slope"]
+
+Pair = tuple[np.ndarray, np.ndarray]
+
+
+def _unary(name: str) -> Callable[[np.ndarray], Pair] | None:
+    """``u -> (f(u), f'(u))`` of an admitted one-argument function."""
+    table: dict[str, Callable[[np.ndarray], Pair]] = {
+        "tanh": lambda u: (np.tanh(u), 1.0 - np.tanh(u) ** 2),
+        "atan": lambda u: (np.arctan(u), 1.0 / (1.0 + u * u)),
+        "sin": lambda u: (np.sin(u), np.cos(u)),
+        "cos": lambda u: (np.cos(u), -np.sin(u)),
+        "tan": lambda u: (np.tan(u), 1.0 + np.tan(u) ** 2),
+        "asin": lambda u: (np.arcsin(u), 1.0 / np.sqrt(1.0 - u * u)),
+        "acos": lambda u: (np.arccos(u), -1.0 / np.sqrt(1.0 - u * u)),
+        "sinh": lambda u: (np.sinh(u), np.cosh(u)),
+        "cosh": lambda u: (np.cosh(u), np.sinh(u)),
+        "atanh": lambda u: (np.arctanh(u), 1.0 / (1.0 - u * u)),
+        "exp": lambda u: (np.exp(u), np.exp(u)),
+        "log": lambda u: (np.log(u), 1.0 / u),
+        "Abs": lambda u: (np.abs(u), np.sign(u)),
+        "sign": lambda u: (np.sign(u), np.zeros_like(u)),
+    }
+    return table.get(name)
+
+
+def _power(base: Pair, exponent: float) -> Pair:
+    u, du = base
+    value = np.power(u, exponent)  # NaN for a negative base and a fractional exponent
+    slope = exponent * np.power(u, exponent - 1.0) * du
+    return value, np.where(du == 0, 0.0, slope)
+
+
+def value_and_slope(expr: Any, l: np.ndarray) -> Pair:
+    """``(δ(l), δ'(l))`` of an admitted tree (see :mod:`friwalk_verify.model.expression_tree`)
+    on the float array ``l``; NaN where δ is undefined.  Floating-point warnings are silenced:
+    non-finite values are the data the callers check."""
+    import sympy
+
+    l = np.asarray(l, dtype=float)
+    cache: dict[Any, Pair] = {}
+
+    def ev(node: Any) -> Pair:
+        hit = cache.get(node)
+        if hit is not None:
+            return hit
+        if not node.free_symbols:
+            out: Pair = (np.full(l.shape, float(node.evalf(17))), np.zeros(l.shape))
+        elif isinstance(node, sympy.Symbol):
+            out = (l, np.ones(l.shape))
+        elif isinstance(node, sympy.Add):
+            parts = [ev(a) for a in node.args]
+            out = (sum(p[0] for p in parts), sum(p[1] for p in parts))  # type: ignore[assignment]
+        elif isinstance(node, sympy.Mul):
+            value, slope = ev(node.args[0])
+            for arg in node.args[1:]:
+                v, s = ev(arg)
+                value, slope = value * v, slope * v + value * s
+            out = (value, slope)
+        elif isinstance(node, sympy.Pow):
+            out = _power(ev(node.base), float(node.exp))
+        elif isinstance(node, sympy.Min | sympy.Max):
+            parts = [ev(a) for a in node.args]
+            values = np.stack([p[0] for p in parts])
+            slopes = np.stack([p[1] for p in parts])
+            pick = np.argmin if isinstance(node, sympy.Min) else np.argmax
+            index = pick(values, axis=0)[None, ...]  # NaN propagates, as in numpy's amin
+            out = (
+                np.take_along_axis(values, index, 0)[0],
+                np.take_along_axis(slopes, index, 0)[0],
+            )
+        else:
+            fn = _unary(type(node).__name__)
+            if fn is None or len(node.args) != 1:
+                raise TypeError(f"not an admitted node: {type(node).__name__}")
+            u, du = ev(node.args[0])
+            f, df = fn(u)
+            out = (f, np.where(du == 0, 0.0, df * du))
+        cache[node] = out
+        return out
+
+    with np.errstate(all="ignore"):
+        value, slope = ev(expr)
+    return np.asarray(value, dtype=float), np.asarray(slope, dtype=float)
