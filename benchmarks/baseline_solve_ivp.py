@@ -1,7 +1,9 @@
 """The baseline a user would otherwise write: one ``scipy.integrate.solve_ivp`` run per trajectory.
 
-Exact semantics: integrate the arc ``l' = sin theta, theta' = u`` with a terminal event on the
-manifold ``sin((theta + delta(l))/2) = 0`` and on the ball, then the sliding motion
+Exact semantics: integrate the arc ``l' = sin theta, theta' = u`` with terminal events on the
+manifold ``M`` (``theta + delta(l) = 2 pi k``), the anti-manifold ``A``
+(``theta + delta(l) = 2 pi k - u pi``, crossed where ``|u_eq| > 1``: the law switches the turn)
+and on the ball, then the sliding motion
 ``l' = -sin delta(l)`` with a terminal event on the ball (``rtol=1e-10``, ``atol=1e-12``).
 The exact-mode tests use the same function, tighter and with a dense scan for the ball, as
 their reference independent of :mod:`friwalk_verify`.
@@ -40,12 +42,13 @@ def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: fl
 
     in_ball.terminal = True
     in_ball.direction = -1
+    crossed_anti, u = False, 1.0
     for _ in range(max_events):
         if max(abs(l), abs(math.remainder(th, 2 * math.pi))) <= ball:
             return t
         e = math.remainder(th + float(value(l)), 2 * math.pi)
         ueq = float(slope(l)) * math.sin(float(value(l)))
-        if abs(e) < 1e-9 and abs(ueq) < 1:
+        if abs(e) < 1e-9 and abs(ueq) < 1 and not crossed_anti:
             def edge(_t, y):
                 return max(abs(y[0]), abs(float(value(y[0])))) - ball
 
@@ -64,24 +67,34 @@ def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: fl
             t, l = float(sol.t_events[1][0]), float(sol.y_events[1][0][0])
             th = -float(value(l))
             e, ueq = 0.0, float(slope(l)) * math.sin(float(value(l)))
-        u = -1.0 if e > 0 else 1.0
-        if abs(e) < 1e-9:  # leaving M at an infeasible point: turn at the limit
+            crossed_anti = False
+        if crossed_anti:  # the law switches the turn after a transversal crossing of A
+            u = -u
+        elif abs(e) < 1e-9:  # leaving M at an infeasible point: turn at the limit
             u = 1.0 if ueq > 0 else -1.0
+        elif abs(e) > math.pi - 1e-12:  # on A: turn left, unless A is crossed at once
+            u = 1.0 if ueq >= -1 else -1.0
+        else:
+            u = -1.0 if e > 0 else 1.0
 
         def arc(_t, y, u=u):
             return [math.sin(y[1]), u]
 
-        def hit(_t, y):
-            return math.sin((y[1] + float(value(y[0]))) / 2)
+        # on an arc of demand u the unwrapped error E stays between M (E = 2 pi k) and
+        # A (E = 2 pi k - u pi); M is reached moving in the direction u, A in the direction -u
+        k = round((th + float(value(l)) + u * math.pi / 2) / (2 * math.pi))
 
-        hit.terminal = True
-        # e crosses its branch 2 pi k upwards when turning left, downwards when turning right;
-        # sin(E/2) has slope sign (-1)^k there
-        k = round((th + float(value(l))) / (2 * math.pi))
-        hit.direction = u * (-1.0) ** k
+        def hit(_t, y, k=k):
+            return y[1] + float(value(y[0])) - 2 * math.pi * k
+
+        def anti(_t, y, k=k, u=u):
+            return y[1] + float(value(y[0])) - 2 * math.pi * k + u * math.pi
+
+        hit.terminal = anti.terminal = True
+        hit.direction, anti.direction = u, -u
         span = (t, t + 2 * math.pi + 0.2)
         if scan_ball:
-            sol = solve_ivp(arc, span, [l, th], events=[hit], rtol=rtol, atol=atol,
+            sol = solve_ivp(arc, span, [l, th], events=[hit, anti], rtol=rtol, atol=atol,
                             max_step=0.05, dense_output=True)
             # the ball can be crossed inside one step: scan the dense output finely
             grid = np.arange(t, float(sol.t[-1]), ball / 8)
@@ -95,16 +108,22 @@ def exact_time(delta, l0: float, th0: float, *, ball: float = 1e-3, max_time: fl
                     return brentq(lambda s, sol=sol: in_ball(s, sol.sol(s)), grid[j - 1],
                                   grid[j], xtol=1e-14)
         else:
-            sol = solve_ivp(arc, span, [l, th], events=[hit, in_ball], rtol=rtol, atol=atol,
-                            max_step=0.05)
-            if sol.t_events[1].size and (not sol.t_events[0].size
-                                         or sol.t_events[1][0] <= sol.t_events[0][0]):
-                return float(sol.t_events[1][0])
-        if not sol.t_events[0].size:
+            sol = solve_ivp(arc, span, [l, th], events=[hit, anti, in_ball], rtol=rtol,
+                            atol=atol, max_step=0.05)
+            first = min((float(sol.t_events[j][0]) for j in (0, 1) if sol.t_events[j].size),
+                        default=math.inf)
+            if sol.t_events[2].size and sol.t_events[2][0] <= first:
+                return float(sol.t_events[2][0])
+        crossed_anti = bool(sol.t_events[1].size) and (
+            not sol.t_events[0].size or sol.t_events[1][0] < sol.t_events[0][0])
+        j = 1 if crossed_anti else 0
+        if not sol.t_events[j].size:
             return math.inf
-        t = float(sol.t_events[0][0])
-        l = float(sol.y_events[0][0][0])
-        th = -float(value(l))
+        t = float(sol.t_events[j][0])
+        l = float(sol.y_events[j][0][0])
+        th = float(sol.y_events[j][0][1])
+        if not crossed_anti:
+            th = -float(value(l))
     return math.inf
 
 
@@ -115,9 +134,12 @@ def sampled_run(delta, l0: float, th0: float, *, h: float, steps: int) -> np.nda
     out[0] = y
     for k in range(steps):
         l, th = y
-        e = math.remainder(th + float(delta.value(l)), 2 * math.pi)
-        ueq = float(delta.slope(l)) * math.sin(float(delta.value(l)))
-        u = float(np.clip(np.round(ueq - e / h), -1, 1))
+        e = (th + float(delta.value(l)) + math.pi) % (2 * math.pi) - math.pi
+        if e != 0.0:
+            u = -1.0 if e > 0 else 1.0  # the law (friwalk_verify.hybrid.law), held for h
+        else:
+            ueq = float(delta.slope(l)) * math.sin(float(delta.value(l)))
+            u = float(np.rint(np.clip(ueq, -1, 1)))
         sol = solve_ivp(lambda _t, z, u=u: [math.sin(z[1]), u], (0.0, h), y, rtol=1e-8,
                         atol=1e-10)
         y = sol.y[:, -1]

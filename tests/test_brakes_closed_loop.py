@@ -43,13 +43,16 @@ def test_both_loops_start_together_and_end_near_the_path(runs) -> None:
 
 
 def test_kinematic_reference_is_the_public_sampled_simulation(runs) -> None:
-    # second route: simulate(mode="sampled") with the same rate
-    from friwalk_verify.hybrid.simulation import simulate
+    # second route: the public sampled engine, called directly with the quantised realisation
+    from friwalk_verify.hybrid.sampled import following_policy, sampled_run
+    from friwalk_verify.model.canned import paper_delta
 
     r = runs[3.0]
-    tr = simulate(delta="pi/2*tanh(l)", l=1.5, theta=0.0, mode="sampled", sample_rate=50.0,
-                  max_time=float(r.sigma[-1]) + 1.0)
-    l_ref = np.interp(r.sigma, tr.ts, tr.ys[:, 0])
+    h = P.speed / 50.0 / P.turning_radius
+    run = sampled_run(np.array([[1.5, 0.0]]), following_policy(paper_delta(), h,
+                                                               realisation="quantised"),
+                      h=h, max_time=float(r.sigma[-1]) + 1.0, record=True)
+    l_ref = np.interp(r.sigma, run.ts, run.ys[0, :, 0])
     np.testing.assert_allclose(r.kinematic[:, 0], l_ref, atol=1e-9)
 
 

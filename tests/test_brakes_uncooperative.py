@@ -18,15 +18,17 @@ def study():
 
 
 def test_a_cooperative_user_reproduces_simulate_batch(study) -> None:
-    # second route: the public simulate_batch on the same starts
+    # second route: the public sampled engine on the same starts (quantised realisation)
     from friwalk_verify.hybrid.batch import sample_initial_states
-    from friwalk_verify.hybrid.simulation import simulate_batch
+    from friwalk_verify.hybrid.sampled import following_policy, sampled_run
+    from friwalk_verify.model.canned import paper_delta
 
     states = sample_initial_states(32, seed=0, domain_l=(-5.0, 5.0))
-    ref = simulate_batch(delta="pi/2*tanh(l)", initial_states=states, mode="sampled",
-                         max_time=60.0)
+    h = 0.5 / 50.0 / 0.3
+    ref = sampled_run(states, following_policy(paper_delta(), h, realisation="quantised"),
+                      h=h, max_time=60.0)
     row = study.row("against", 0.0)
-    assert row.converged_fraction == ref.converged_fraction
+    assert row.converged_fraction == float(np.mean(ref.converged))
     assert row.mean_time == pytest.approx(float(np.mean(ref.time[ref.converged])))
     assert row.band == pytest.approx((float(np.max(ref.band[:, 0])),
                                       float(np.max(ref.band[:, 1]))))

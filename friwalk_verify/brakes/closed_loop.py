@@ -1,8 +1,10 @@
 r"""The sampled bang-bang controller driving the dynamic model, against the kinematic abstraction.
 
-The controller is the toolkit's sampled path-following law
-(:func:`friwalk_verify.hybrid.sampled.following_policy`, designed for the nominal hold
-``h = v T_s / R``): every ``T_s = 1/sample_rate`` s it reads ``(l_tilde, theta_tilde)`` of the
+The controller is the toolkit's sampled path-following law in its quantised realisation
+(:func:`friwalk_verify.hybrid.sampled.following_policy` with ``realisation="quantised"``: the
+paper's Turning / Go Straight alternation on the manifold, designed for the nominal hold
+``h = v T_s / R``; the plain zero-order hold chatters between the two turns and keeps one
+brake locked at every sample): every ``T_s = 1/sample_rate`` s it reads ``(l_tilde, theta_tilde)`` of the
 walker with respect to a straight path (the ``X_w`` axis: ``l = y``, ``theta_tilde = theta``)
 and commands an action, which eq. ``BangBangBrake`` turns into brake coefficients
 (:func:`~friwalk_verify.conventions.brake_command`) for the dynamic model of
@@ -140,7 +142,7 @@ def closed_loop_comparison(
     big_r = p.turning_radius
     period = 1.0 / sample_rate
     h = p.speed * period / big_r
-    policy = following_policy(fn, h)
+    policy = following_policy(fn, h, realisation="quantised")
     f0, n0 = push.wrench(np.array(0.0))
     tau0 = hub_torques(f0, n0, p)
     if np.any(tau0 <= 0.0):
@@ -156,8 +158,8 @@ def closed_loop_comparison(
         if travelled >= length:
             break
         v_now, _ = body_velocity(np.array(state.wheel_speeds), p)
-        law = (following_policy(fn, max(abs(float(v_now)), 1e-3 * p.speed) * period / big_r)
-               if adapt_hold else policy)
+        law = (following_policy(fn, max(abs(float(v_now)), 1e-3 * p.speed) * period / big_r,
+                                realisation="quantised") if adapt_hold else policy)
         u = int(law(np.array([state.y / big_r]), np.array([wrap_angle(state.theta)]))[0])
         f, torque = push.wrench_at(state.t, float(v_now))
         state, _ = advance(model, state, period, brake_command(_ACTION[u], p),

@@ -1,8 +1,9 @@
 """Hybrid controllers of the FriWalk and their semantics.
 
 One module per concept: :mod:`.modes` (automaton states), :mod:`.approach_automaton` (constant
-approach angle, closed-form plans), :mod:`.path_following` (state-dependent ``delta(l)``,
-sliding), :mod:`.handover` (approach, then follow), :mod:`.reversal` (``v < 0``),
+approach angle, closed-form plans), :mod:`.law` (the one path-following law: turn demand of
+the state, guards), :mod:`.path_following` (state-dependent ``delta(l)``, sliding),
+:mod:`.handover` (approach, then follow), :mod:`.reversal` (``v < 0``),
 :mod:`.exact` and :mod:`.sampled` (the two semantics; :mod:`.trace` turns their records into
 plottable traces), :mod:`.curved` (Cartesian walker on a
 :class:`~friwalk_verify.model.paths.Path`) and :mod:`.batch` (deterministic initial states).

@@ -2,13 +2,15 @@ r"""The walker on a curved path: the Cartesian unicycle, with the controller see
 
 As on the FriWalk, the plant is the unicycle (paper, eq. ``kin``) in the plane and the
 controller only sees ``Path.project(x, y, theta) = (s, l, theta_tilde, c)`` at each sample
-(sampled data, zero-order hold ``T_s = 1/f``).  The law is the sampled path-following law of
-:mod:`~friwalk_verify.hybrid.sampled` with the path term of the equivalent control
+(sampled data, zero-order hold ``T_s = 1/f``).  The law is the one path-following law of
+:mod:`~friwalk_verify.hybrid.law` held for one sample
+(:func:`~friwalk_verify.hybrid.law.held_demand`), with the path term of the equivalent
+control (used on ``e = 0`` exactly)
 
 .. math:: u_{eq} = \delta'(\tilde l)\sin\delta(\tilde l)
           + \frac{\kappa\cos\delta(\tilde l)}{1-\kappa\tilde l},\qquad \kappa = c R,
 
-``u = clip(round(u_eq - e/h), -1, 1)`` and ``omega = u v / R``.  Between samples the unicycle
+and ``omega = u v / R``.  Between samples the unicycle
 moves exactly on an arc or a line.  Within ``stop_margin`` of the path's end the controller
 issues **Stop** (both wheels locked, eq. ``BangBangBrake``) and the walker stays there.
 Forward motion (``v > 0``) only.
@@ -21,9 +23,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.hybrid.path_following import heading_error
+from friwalk_verify.hybrid.law import heading_error, held_demand
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.model.paths.path import Path
 
@@ -68,7 +70,7 @@ def curved_sampled(path: Path, delta: ApproachFunction, poses: np.ndarray, *,
         lt, kappa = l / r, c * r
         e = heading_error(delta, lt, tt)
         ueq = turn_demand_on_manifold(delta.value(lt), delta.slope(lt), lt, kappa)
-        u = np.clip(np.rint(ueq - e / h), -1, 1)
+        u = held_demand(e, ueq)
         us[:, k] = np.where(stopped, np.nan, u)
         omega = u * v / r
         th1 = th + omega * ts

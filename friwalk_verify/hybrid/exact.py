@@ -6,12 +6,17 @@ so between switches the trajectory is analytic:
 * the **approach automaton** (constant ``delta``) is solved in closed form
   (:func:`~friwalk_verify.hybrid.approach_automaton.plan_approach`, guard rule ``"paper"`` or
   ``"shortest"``): it reaches the origin exactly;
-* the **path-following law** (``delta(l)``) alternates arcs and sliding stretches.  On an arc the
-  manifold crossing is the first root of ``g(tau) = u e(tau)`` going from negative to
-  non-negative, bracketed on a grid of ``ARC_GRID`` points over one revolution (``e`` changes by
-  ``2 pi`` per revolution, so the root exists) and bisected to rounding; the entry into the
-  convergence ball is found in closed form from the arc's invariant (``sigma_R`` or
-  ``sigma_L``).  On the manifold the motion is the Filippov sliding motion, timed by quadrature
+* the **path-following law** (``delta(l)``, :mod:`~friwalk_verify.hybrid.law`) is solved in
+  the Filippov sense: arcs at the turning limit and sliding stretches on ``M``.  On an arc of
+  demand ``u`` the guard value ``a = u E`` (``E`` the unwrapped heading error) must stay in
+  ``[-pi, 0)``; the arc ends where ``a`` reaches 0 (the manifold ``M``: slide where
+  ``|u_eq| < 1``, else cross and switch to ``u = sign(u_eq)``) or falls below ``-pi`` (the
+  anti-manifold ``A = {e = -pi}``, crossed only where ``|u_eq| > 1``: the wrapped error jumps
+  and the law switches the turn).  The first guard crossing is bracketed on a grid of
+  ``ARC_GRID`` points over one revolution (``a`` grows by ``2 pi`` per revolution, so one
+  exists), evaluated lazily, and bisected to rounding; the entry into the convergence ball is
+  found in closed form from the arc's invariant (``sigma_R`` or ``sigma_L``).  On the manifold
+  the motion is the Filippov sliding motion, timed by quadrature
   (:class:`~friwalk_verify.hybrid.path_following.ManifoldTable`).
 
 **Converged** means: the state enters the ball ``max(|l|, |theta|) <= ball`` (default
@@ -29,22 +34,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
-from friwalk_verify.hybrid.modes import Mode
-from friwalk_verify.hybrid.path_following import (
-    ManifoldTable,
+from friwalk_verify.hybrid.law import (
+    crossing_demand,
     equivalent_control,
     heading_error,
-    switching_demand,
+    held_demand,
 )
+from friwalk_verify.hybrid.modes import Mode
+from friwalk_verify.hybrid.path_following import ManifoldTable
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import arc_flow
 
 __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GRID"]
 
 #: Bracketing grid points per revolution for the manifold crossing on an arc.
 ARC_GRID = 128
+#: Grid columns evaluated per pass (the lazy bracket stops at the first block with a crossing).
+_BLOCK = 16
 _CHUNK = 4096
 _TWO_PI = 2.0 * math.pi
 _ACTION = {-1: Action.TURN_RIGHT, 0: Action.GO_STRAIGHT, 1: Action.TURN_LEFT}
@@ -153,41 +161,56 @@ def _value(delta: ApproachFunction, x: np.ndarray) -> np.ndarray:
     return out if out.shape == x.shape else delta.value(x)
 
 
-def _manifold_crossing(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.ndarray,
-                       e0: np.ndarray) -> np.ndarray:
-    """First tau in (0, 2 pi + 0.1] where ``u e(tau)`` goes from < 0 to >= 0 (inf if none).
+def _arc_event(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.ndarray,
+               a0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """First ``tau`` in ``(0, 2 pi]`` where the guard value ``a`` leaves ``[-pi, 0)``.
 
-    ``e(tau) = e0 + u tau + delta(l(tau)) - delta(l0)`` on the arc ``l = l0 - u (cos theta -
-    cos theta0)`` (``u = +-1``).  Bracket on the grid, then bisection and a safeguarded Newton
-    polish (``g' = 1 + u delta'(l) sin theta``).
+    ``a(tau) = a0 + tau + u (delta(l(tau)) - delta(l0))`` on the arc ``l = l0 - u (cos theta -
+    cos theta0)`` (:func:`~friwalk_verify.hybrid.law.arc_guard_value`; ``u = +-1``).  The start
+    counts as inside (``a0 = 0`` leaves ``M``, ``a0 = -pi`` leaves ``A``).  The grid is
+    evaluated lazily, ``_BLOCK`` columns at a time and only on rows not yet bracketed; the root
+    is then bisected and polished by safeguarded Newton (``a' = 1 + u delta'(l) sin theta``).
+
+    Returns
+    -------
+    (tau, hits_anti) : ndarrays (N,)
+        The crossing time and whether the guard that fired is ``A`` (else ``M``).
     """
+    n = len(l0)
     d0 = _value(delta, l0)
     c0, s0 = np.cos(th0), np.sin(th0)
-    grid = np.linspace(0.0, _TWO_PI + 0.1, ARC_GRID + 1)[1:]
+    grid = np.linspace(0.0, _TWO_PI, ARC_GRID + 1)[1:]
     cg, sg = np.cos(grid), np.sin(grid)
-    # An arc that starts on M (leaving it, or crossing it at an infeasible point) starts with
-    # g decreasing from 0: e' = u - u_eq has the sign of -u there.  So it counts as negative.
-    start_neg = ((u * e0) < 0) | (e0 == 0)
-    k = np.zeros(len(l0), dtype=int)
-    has = np.zeros(len(l0), dtype=bool)
-    for a in range(0, len(l0), _CHUNK):  # chunks keep the (n, ARC_GRID) arrays in cache
-        b = min(a + _CHUNK, len(l0))
-        ua = u[a:b, None]
-        cos_th = c0[a:b, None] * cg - (u[a:b] * s0[a:b])[:, None] * sg
-        lg = l0[a:b, None] - ua * (cos_th - c0[a:b, None])
-        values = ((u * e0 - u * d0)[a:b, None] + grid) + ua * _value(delta, lg)
-        seen = np.logical_or.accumulate(np.column_stack([start_neg[a:b],
-                                                         values[:, :-1] < 0]), axis=1)
-        fired = (values >= 0) & seen
-        has[a:b] = fired.any(axis=1)
-        k[a:b] = np.argmax(fired, axis=1)
+    base = a0 - u * d0
+    k = np.full(n, ARC_GRID - 1)
+    anti = np.zeros(n, dtype=bool)
+    for r0 in range(0, n, _CHUNK):  # row chunks keep the (rows, _BLOCK) arrays in cache
+        rows = np.arange(r0, min(r0 + _CHUNK, n))
+        for j in range(0, ARC_GRID, _BLOCK):
+            if rows.size == 0:
+                break
+            cols = slice(j, min(j + _BLOCK, ARC_GRID))
+            ur = u[rows, None]
+            cos_th = c0[rows, None] * cg[cols] - (ur * s0[rows, None]) * sg[cols]
+            lg = l0[rows, None] - ur * (cos_th - c0[rows, None])
+            a = (base[rows, None] + grid[cols]) + ur * _value(delta, lg)
+            out = (a >= 0.0) | (a < -math.pi)
+            fired = out.any(axis=1)
+            first = np.argmax(out, axis=1)[fired]
+            hit = rows[fired]
+            k[hit] = j + first
+            anti[hit] = a[fired, first] < -math.pi
+            rows = rows[~fired]
     hi = grid[k]
     lo = np.where(k > 0, grid[np.maximum(k - 1, 0)], 0.0)
+    # g = s (a - c) goes from < 0 to >= 0: s = +1, c = 0 for M; s = -1, c = -pi for A
+    sgn = np.where(anti, -1.0, 1.0)
+    target = np.where(anti, -math.pi, 0.0)
 
     def g(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         th = th0 + u * tau
         l = l0 - u * (np.cos(th) - c0)
-        return u * e0 + tau + u * (_value(delta, l) - d0), l, th
+        return sgn * (base + tau + u * _value(delta, l) - target), l, th
 
     for _ in range(14):
         mid = 0.5 * (lo + hi)
@@ -197,14 +220,14 @@ def _manifold_crossing(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray,
     tau = 0.5 * (lo + hi)
     for _ in range(4):
         val, l, th = g(tau)
-        slope = 1.0 + u * delta.slope(l) * np.sin(th)
+        slope = sgn * (1.0 + u * delta.slope(l) * np.sin(th))
         with np.errstate(divide="ignore", invalid="ignore"):
             step = np.where(slope > 0, tau - val / slope, 0.5 * (lo + hi))
         inside = (step >= lo) & (step <= hi)
         lo = np.where(val < 0, tau, lo)
         hi = np.where(val >= 0, tau, hi)
         tau = np.where(inside, step, 0.5 * (lo + hi))
-    return np.where(has, tau, np.inf)
+    return tau, anti
 
 
 def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float = 1e-3,
@@ -228,14 +251,11 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
     done = np.zeros(n, bool)
     zeno = np.zeros(n, bool)
     sliding = np.zeros(n, bool)
-    # demand of the current arc (+-1); e0 is the error at the arc's start (0 after leaving M)
-    e = heading_error(delta, l, th)
-    u = switching_demand(e)
-    e0 = e.copy()
+    # demand of the current arc (+-1) and its guard value a0 = u E at the arc's start (law.py)
+    u, a0, on_m = _start_rule(delta, l, th)
     inside = np.maximum(np.abs(l), np.abs(th)) <= ball
     converged |= inside
     done |= inside
-    on_m = (e == 0) & (np.abs(equivalent_control(delta, l)) < 1)
     sliding |= on_m & ~done
     segs: list[list[Segment]] | None = [[] for _ in range(n)] if record else None
     while True:
@@ -252,10 +272,10 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
         arc = active[~sliding[active]]
         sl = active[sliding[active]]
         if arc.size:
-            _step_arc(delta, arc, l, th, t, u, e0, sliding, done, converged, ball, budget,
+            _step_arc(delta, arc, l, th, t, u, a0, sliding, done, converged, ball, budget,
                       segs)
         if sl.size:
-            _step_slide(delta, table, sl, l, th, t, u, e0, sliding, done, converged, budget,
+            _step_slide(delta, table, sl, l, th, t, u, a0, sliding, done, converged, budget,
                         segs)
     final = np.column_stack([l, wrap_angle(th)])
     time = np.where(converged, t, np.inf)
@@ -274,9 +294,30 @@ def _log(segs, idx, mode, demand, t0, dur, l0, th0) -> None:
                                     theta0=float(th0[j]), demand=d))
 
 
-def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, budget, segs):
+def _start_rule(delta: ApproachFunction, l: np.ndarray,
+                th: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The law at ``tau = 0``: ``(u, a0, sliding)`` per state (:mod:`~.hybrid.law`).
+
+    Off ``M`` and ``A``: ``u = -sign(e)``, ``a0 = u e``.  On ``M``: slide where ``|u_eq| < 1``,
+    else leave with ``u = sign(u_eq)`` (``a0 = 0``).  On ``A`` (``e = -pi``): ``u = +1``,
+    unless ``u_eq < -1``, where the flow crosses ``A`` at once and ``u = -1`` (``a0 = -pi``).
+    """
+    e = heading_error(delta, l, th)
+    ueq = equivalent_control(delta, l)
+    u = held_demand(e)
+    a0 = u * e
+    on_m = (e == 0) & (np.abs(ueq) < 1)
+    leave = (e == 0) & ~on_m
+    u = np.where(leave, crossing_demand(ueq), u)
+    cross_a = (e == -math.pi) & (ueq < -1)
+    u = np.where(cross_a, -1.0, u)
+    a0 = np.where(leave, 0.0, np.where(cross_a | (e == -math.pi), -math.pi, a0))
+    return u, a0, on_m
+
+
+def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budget, segs):
     l0, th0, uu = l[idx], th[idx], u[idx].astype(float)
-    tau_m = _manifold_crossing(delta, l0, th0, uu, e0[idx])
+    tau_m, anti = _arc_event(delta, l0, th0, uu, a0[idx])
     tau_b = _ball_entry(l0, th0, uu, ball)
     tau_t = budget[idx] - t[idx]
     tau = np.minimum(np.minimum(tau_m, tau_b), tau_t)
@@ -287,10 +328,10 @@ def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, budge
     l[idx], th[idx], t[idx] = l1, th1, t[idx] + tau
     hit_ball = (tau_b <= tau_m) & (tau_b <= tau_t)
     timeout = (tau_t < np.minimum(tau_m, tau_b)) | ~np.isfinite(tau)
-    hit_m = ~hit_ball & ~timeout
+    hit = ~hit_ball & ~timeout
     converged[idx[hit_ball]] = True
     done[idx[hit_ball | timeout]] = True
-    m = idx[hit_m]
+    m = idx[hit & ~anti]
     if m.size:
         # put the state exactly on M and decide: slide (|u_eq| < 1) or cross (turn at limit)
         th[m] = -delta.value(l[m])
@@ -298,31 +339,26 @@ def _step_arc(delta, idx, l, th, t, u, e0, sliding, done, converged, ball, budge
         feasible = np.abs(ueq) < 1
         sliding[m[feasible]] = True
         cross = m[~feasible]
-        u[cross] = np.where(ueq[~feasible] > 0, 1, -1)
-        e0[cross] = 0.0
+        u[cross] = crossing_demand(ueq[~feasible])
+        a0[cross] = 0.0
+    x = idx[hit & anti]
+    if x.size:
+        # a transversal crossing of A: the wrapped error jumps by 2 pi, the law switches
+        th[x] = wrap_angle(math.pi - delta.value(l[x]))
+        u[x] = -u[x]
+        a0[x] = -math.pi
 
 
-def _step_slide(delta, table, idx, l, th, t, u, e0, sliding, done, converged, budget, segs):
+def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, budget, segs):
     l0 = l[idx]
     l_end, dur, reason = table.slide(l0)
     tau_t = budget[idx] - t[idx]
     timeout = dur > tau_t
     _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0, -delta.value(l0))
-    # on a timeout, find the point on M reached at max_time (bisection on the sliding time)
-    if timeout.any():
+    if timeout.any():  # the point on M reached at max_time (bisection on the sliding time)
         k = np.flatnonzero(timeout)
-        target = np.where(np.isfinite(l_end[k]) & (reason[k] != 2), l_end[k],
-                          l0[k] - np.sign(np.sin(delta.value(l0[k]))) * 1e-12)
-        lo, hi = l0[k].copy(), target
-        if np.any(reason[k] == 2):
-            hi = np.where(reason[k] == 2, _far_point(table, l0[k]), hi)
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            before = table.duration(l0[k], mid) <= tau_t[k]
-            lo = np.where(before, mid, lo)
-            hi = np.where(before, hi, mid)
         l_end = l_end.copy()
-        l_end[k] = lo
+        l_end[k] = table.position(l0[k], l_end[k], tau_t[k])
         dur = np.where(timeout, tau_t, dur)
     l[idx] = l_end
     th[idx] = -delta.value(l_end)
@@ -333,12 +369,5 @@ def _step_slide(delta, table, idx, l, th, t, u, e0, sliding, done, converged, bu
     done[idx[~leave]] = True
     lv = idx[leave]
     sliding[lv] = False
-    ueq = equivalent_control(delta, l[lv])
-    u[lv] = np.where(ueq > 0, 1, -1)
-    e0[lv] = 0.0
-
-
-def _far_point(table: ManifoldTable, l0: np.ndarray) -> np.ndarray:
-    """The equilibrium cell's inner edge in the sliding direction (for timeout bisection)."""
-    l_end, _, _ = table.slide(l0)
-    return l_end
+    u[lv] = crossing_demand(equivalent_control(delta, l[lv]))
+    a0[lv] = 0.0

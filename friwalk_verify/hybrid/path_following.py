@@ -1,27 +1,22 @@
-r"""The path-following law with a state-dependent approach angle (paper, "Following the Path").
+r"""Sliding on the manifold of a state-dependent ``delta(l)`` (paper, "Following the Path").
 
-The walker is steered to the approach manifold ``M = {theta = -delta(l)}``
-(:func:`~friwalk_verify.conventions.approach_heading`).  With the signed heading error
+The law itself (the turn demand as a function of the state, the rule at ``e = +-pi``, the
+Filippov sliding motion on ``M = {theta = -delta(l)}`` with ``u_eq = delta' sin delta``) is
+defined once in :mod:`friwalk_verify.hybrid.law`; :func:`heading_error` and
+:func:`equivalent_control` are re-exported from there.  This module holds the sliding motion
 
-.. math:: e(\tilde l, \tilde\theta) = \operatorname{wrap}(\tilde\theta + \delta(\tilde l))
-          \in [-\pi, \pi)
+.. math:: \tilde l' = -\sin\delta(\tilde l)\ \text{on}\ M,
 
-the law is: **Turn Right** (``u = -1``) where ``e > 0``, **Turn Left** (``u = +1``) where
-``e < 0`` (so ``e = -pi`` turns left), and on ``M`` the Filippov sliding motion with the
-equivalent control (theorem ``th:StabProof``, paper: "switching continuously between the
-Turning State and the Go Straight")
-
-.. math:: u_{eq} = \delta'(\tilde l)\sin\delta(\tilde l)
-          + \frac{\kappa\cos\delta}{1-\kappa\tilde l}, \qquad
-          \tilde l' = -\sin\delta(\tilde l)\ \text{on}\ M,
-
-which is a convex combination of the available actions exactly where ``|u_eq| <= 1``.  On ``M``
-``e' = u - u_eq``, so ``M`` is attractive from both sides iff ``|u_eq| < 1``.  Where
-``|u_eq| > 1`` the walker turns at the limit ``u = sign(u_eq)`` and leaves ``M`` (the paper's
-"unfeasible" stretch); it re-enters ``M`` where the arc meets it at a feasible point.
+feasible where ``|u_eq| < 1``.
 
 Sliding time is computed by quadrature of ``d tau = -d l / sin(delta(l))``
-(:class:`ManifoldTable`), accurately and vectorised.
+(:class:`ManifoldTable`), accurately and vectorised.  The points where sliding stops are
+located by root isolation (bisection on a sign change, to rounding), never at a grid cell's
+end: the equilibria ``sin delta(l) = 0`` (an offset ``delta`` settles on a parallel line there)
+and the feasibility boundaries ``|u_eq(l)| = 1``.  The time table is split at every
+equilibrium and anchored, on each stretch between two of them, where ``|sin delta|`` is
+largest, so that no prefix sum runs through the near-singular cells of another stretch (when
+``delta'(0) = 0``, ``1/sin delta`` grows like ``1/l^3`` at the origin).
 """
 
 from __future__ import annotations
@@ -30,13 +25,11 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import numpy.typing as npt
 
+from friwalk_verify.hybrid.law import equivalent_control, heading_error
 from friwalk_verify.model.approach_function import ApproachFunction
-from friwalk_verify.conventions import wrap_angle
-from friwalk_verify.model.kinematics import turn_demand_on_manifold
 
-__all__ = ["heading_error", "equivalent_control", "switching_demand", "ManifoldTable"]
+__all__ = ["heading_error", "equivalent_control", "ManifoldTable"]
 
 # 12-point Gauss-Legendre rule on [0, 1].
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
@@ -44,38 +37,27 @@ _GL_X = 0.5 * (_GL_X + 1.0)
 _GL_W = 0.5 * _GL_W
 
 
-def heading_error(delta: ApproachFunction, l: npt.ArrayLike, theta: npt.ArrayLike) -> np.ndarray:
-    """``e = wrap(theta + delta(l))``: positive where the walker heads left of the manifold."""
-    l = np.asarray(l, dtype=float)
-    return wrap_angle(np.asarray(theta, dtype=float) + delta.value(l))
-
-
-def equivalent_control(delta: ApproachFunction, l: npt.ArrayLike) -> np.ndarray:
-    """``u_eq(l) = delta'(l) sin(delta(l))`` on a straight path (``kinematics``)."""
-    l = np.asarray(l, dtype=float)
-    return turn_demand_on_manifold(delta.value(l), delta.slope(l))
-
-
-def switching_demand(error: npt.ArrayLike) -> np.ndarray:
-    """The off-manifold turn demand: ``-1`` where ``e > 0``, ``+1`` where ``e <= 0``."""
-    return np.where(np.asarray(error) > 0.0, -1, 1)
-
-
 @dataclass(frozen=True, kw_only=True)
 class ManifoldTable:
     """Precomputed sliding data of one ``delta`` on ``[-extent, extent]`` (straight path).
 
-    Grid nodes are dense near ``l = 0`` (geometric) and uniform away from it.  For each cell the
-    integral of ``1/|sin delta|`` is exact to rounding by a 12-point Gauss-Legendre rule; a
-    sliding time is a prefix-sum difference plus two partial cells.
+    Grid nodes are dense (geometric) near ``l = 0`` and near every equilibrium, uniform
+    elsewhere, and include every located stop point.  For each cell the integral of
+    ``1/|sin delta|`` is exact to rounding by a 12-point Gauss-Legendre rule.  On each stretch
+    between equilibria, ``cumulative`` is the signed integral from the stretch's anchor node, so
+    a sliding time is a difference of two values of one stretch plus partial cells.
 
     Attributes
     ----------
     nodes : ndarray (M,)
         Increasing grid of ``l``.
-    stop : ndarray (M-1,) of bool
-        Cells where sliding cannot continue: ``|u_eq| >= 1`` somewhere at the cell's nodes,
-        or ``sin delta`` changes sign (an equilibrium) in the cell.
+    cumulative : ndarray (M-1, 2)
+        Per cell, the stretch's cumulative integral at the cell's left and right node.
+    anchor_side : ndarray (M-1,) of bool
+        Whether a cell lies left of its stretch's anchor (its right node is the reference).
+    stops : ndarray (S,)
+        Sorted stop points: ball edges (kind 0), ``|u_eq| = 1`` (kind 1), equilibria and the
+        table's edges (kind 2); ``kinds`` holds the kinds.
     """
 
     delta: ApproachFunction
@@ -83,120 +65,116 @@ class ManifoldTable:
     extent: float
     nodes: np.ndarray = field(repr=False)
     cumulative: np.ndarray = field(repr=False)
-    stop: np.ndarray = field(repr=False)
-    ball_low: float = 0.0
-    ball_high: float = 0.0
+    anchor_side: np.ndarray = field(repr=False)
+    stops: np.ndarray = field(repr=False)
+    kinds: np.ndarray = field(repr=False)
+    equilibria: np.ndarray = field(repr=False)
+    ball_low: float = math.inf
+    ball_high: float = -math.inf
 
     @classmethod
     def build(cls, delta: ApproachFunction, *, ball: float, extent: float) -> ManifoldTable:
         """Tabulate ``delta`` for sliding on ``[-extent, extent]``; ``ball`` is epsilon."""
         pos = np.concatenate([np.geomspace(1e-9, 1.0, 1200), np.linspace(1.0, extent, 40 * int(
             math.ceil(extent)) + 1)[1:]])
-        nodes = np.unique(np.concatenate([-pos[::-1], [0.0], pos]))
+        base = np.unique(np.concatenate([-pos[::-1], [0.0], pos]))
+        sin_d = lambda x: np.sin(delta.value(x))  # noqa: E731
+        excess = lambda x: np.abs(equivalent_control(delta, x)) - 1.0  # noqa: E731
+        equilibria = _roots(sin_d, base)
+        leaves = _roots(excess, base)
+        low, high = _ball_edges(delta, ball)
+        near = np.geomspace(1e-13, 0.05, 240)
+        extra = [equilibria, leaves] + [q + sgn * near for q in equilibria if q != 0.0
+                                        for sgn in (-1.0, 1.0)]
+        if math.isfinite(low):
+            extra.append(np.array([low, high]))
+        nodes = np.unique(np.concatenate([base] + extra))
+        nodes = nodes[np.abs(nodes) <= extent]
         a, b = nodes[:-1], nodes[1:]
-        x = a[:, None] + (b - a)[:, None] * _GL_X[None, :]
-        s = np.sin(delta.value(x))
         with np.errstate(divide="ignore"):
-            cell = ((b - a)[:, None] * _GL_W[None, :] / np.abs(s)).sum(axis=1)
-        sa, sb = np.sin(delta.value(a)), np.sin(delta.value(b))
-        ua, ub = np.abs(equivalent_control(delta, a)), np.abs(equivalent_control(delta, b))
-        stop = (np.sign(sa) != np.sign(sb)) | (sa == 0) | (sb == 0) | (ua >= 1) | (ub >= 1)
-        stop |= ~np.isfinite(cell)
-        cumulative = np.concatenate([[0.0], np.cumsum(np.where(stop, 0.0, cell))])
-        table = cls(delta=delta, ball=ball, extent=extent, nodes=nodes, cumulative=cumulative,
-                    stop=stop)
-        low = table._ball_edge(-1.0)
-        high = table._ball_edge(+1.0)
-        object.__setattr__(table, "ball_low", low)
-        object.__setattr__(table, "ball_high", high)
-        return table
-
-    def _ball_edge(self, side: float) -> float:
-        """The ``l`` on the side ``sign(l) = side`` where ``max(|l|, |delta(l)|) = ball``."""
-        g = lambda v: max(abs(v), abs(float(self.delta.value(v)))) - self.ball  # noqa: E731
-        lo, hi = 0.0, side * self.ball  # g(0) < 0 (delta(0) = 0 is assumed), g(hi) >= 0
-        if g(hi) < 0:  # delta(0) != 0: no ball edge on this side
-            return hi
-        for _ in range(200):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if g(mid) < 0 else (lo, mid)
-        return 0.5 * (lo + hi)
+            cell = _gl(sin_d, a, b)
+        singular = np.isin(nodes, equilibria)
+        cell[singular[:-1] | singular[1:]] = np.inf
+        cumulative, anchor_side = _stretches(nodes, cell, singular, np.abs(sin_d(nodes)))
+        eq_out = equilibria[(equilibria < low) | (equilibria > high)]
+        stops = [(eq_out, 2), (leaves, 1), (np.array([-extent, extent]), 2)]
+        if math.isfinite(low):
+            stops.append((np.array([low, high]), 0))
+        pts = np.concatenate([p for p, _ in stops])
+        kinds = np.concatenate([np.full(len(p), k) for p, k in stops])
+        order = np.argsort(pts, kind="stable")
+        return cls(delta=delta, ball=ball, extent=extent, nodes=nodes, cumulative=cumulative,
+                   anchor_side=anchor_side, stops=pts[order],
+                   kinds=kinds[order], equilibria=equilibria, ball_low=low, ball_high=high)
 
     def _partial(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """``int_a^b dl / |sin delta(l)|`` by Gauss-Legendre (a, b in one cell)."""
-        x = a[:, None] + (b - a)[:, None] * _GL_X[None, :]
-        s = np.abs(np.sin(self.delta.value(x)))
-        return np.abs(((b - a)[:, None] * _GL_W[None, :] / s).sum(axis=1))
+        """``int_a^b dl / |sin delta(l)|`` by Gauss-Legendre (a, b in one cell), signed."""
+        return _gl(lambda x: np.sin(self.delta.value(x)), a, b)
+
+    def _cell(self, l: np.ndarray) -> np.ndarray:
+        return np.clip(np.searchsorted(self.nodes, l, side="right") - 1, 0, len(self.nodes) - 2)
+
+    def _value(self, l: np.ndarray, cell: np.ndarray) -> np.ndarray:
+        """The stretch's cumulative integral at ``l`` (in ``cell``), from its non-singular end."""
+        left = self.anchor_side[cell]
+        right_ref = self.cumulative[cell, 1] - self._partial(l, self.nodes[cell + 1])
+        left_ref = self.cumulative[cell, 0] + self._partial(self.nodes[cell], l)
+        return np.where(left, right_ref, left_ref)
 
     def slide(self, l0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Slide from each ``l0`` (on ``M``, feasible) until the ball or a stop.
+        """Slide from each ``l0`` (on ``M``, feasible) until the ball or a stop point.
 
         Returns
         -------
         (l_end, duration, reason) : ndarrays (N,)
             ``reason`` is ``0`` = reached the ball (converged), ``1`` = left ``M`` where
-            ``|u_eq| = 1``, ``2`` = an equilibrium of the sliding motion or the table's edge
-            (never converges).
+            ``|u_eq| = 1``, ``2`` = an equilibrium of the sliding motion (``duration = inf``,
+            ``l_end`` the equilibrium) or the table's edge (never converges).
         """
         l0 = np.asarray(l0, dtype=float)
-        nodes = self.nodes
-        direction = -np.sign(np.sin(self.delta.value(l0)))
-        i0 = np.clip(np.searchsorted(nodes, l0, side="right") - 1, 0, len(nodes) - 2)
-        # first stop cell at or beyond i0 in the sliding direction
-        stop_idx = np.flatnonzero(self.stop)
-        k = np.searchsorted(stop_idx, i0)
-        nxt = np.where(k < len(stop_idx), stop_idx[np.minimum(k, len(stop_idx) - 1)], len(nodes))
-        k2 = np.searchsorted(stop_idx, i0, side="right") - 1
-        prv = np.where(k2 >= 0, stop_idx[np.maximum(k2, 0)], -1)
-        ball_target = np.where(direction < 0, self.ball_high, self.ball_low)
-        # the ball edge is reached first if it lies before the first stop cell
-        up = direction > 0
-        stop_cell = np.where(up, nxt, prv)
-        ball_cell = np.searchsorted(nodes, ball_target, side="right") - 1
-        ball_first = np.where(up, ball_cell <= stop_cell, ball_cell >= stop_cell) & (
-            np.where(up, ball_target >= l0, ball_target <= l0))
-        # end point when a stop cell is hit: refine |u_eq| = 1 (or the equilibrium) in the cell
-        in_table = (stop_cell >= 0) & (stop_cell < len(nodes) - 1)
-        sc = np.clip(stop_cell, 0, len(nodes) - 2)
-        a = np.where(up, nodes[sc], nodes[sc + 1])
-        b = np.where(up, nodes[sc + 1], nodes[sc])
-        a = np.where(up, np.maximum(a, l0), np.minimum(a, l0))
-        leave, reason_stop = self._refine_stop(a, b)
-        reason = np.where(ball_first, 0, np.where(in_table, reason_stop, 2))
-        l_end = np.where(ball_first, ball_target, np.where(in_table, leave, l0))
-        duration = np.where(reason == 2, np.inf, self.duration(l0, l_end))
+        up = -np.sin(self.delta.value(l0)) > 0
+        still = np.sin(self.delta.value(l0)) == 0
+        j = np.searchsorted(self.stops, l0, side="right")
+        i = np.searchsorted(self.stops, l0, side="left") - 1
+        k = np.clip(np.where(up, j, i), 0, len(self.stops) - 1)
+        l_end = self.stops[k]
+        reason = self.kinds[k].copy()
+        eq = np.isin(l_end, self.equilibria)
+        duration = np.where(eq, np.inf, self.duration(l0, l_end))
         inside = (l0 >= self.ball_low) & (l0 <= self.ball_high)
-        l_end = np.where(inside, l0, l_end)
-        duration = np.where(inside, 0.0, duration)
-        reason = np.where(inside, 0, reason)
+        l_end = np.where(inside | still, l0, l_end)
+        duration = np.where(inside, 0.0, np.where(still, np.inf, duration))
+        reason = np.where(inside, 0, np.where(still, 2, reason))
         return l_end, duration, reason.astype(int)
 
-    def _refine_stop(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """First point from ``a`` towards ``b`` with ``|u_eq| >= 1`` (reason 1), else the
-        equilibrium ``sin delta = 0`` in the cell (reason 2); bisection to rounding."""
-        ua = np.abs(equivalent_control(self.delta, a)) >= 1
-        ub = np.abs(equivalent_control(self.delta, b)) >= 1
-        feas_hit = ~ua & ub
-        lo, hi = a.copy(), b.copy()
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            bad = np.abs(equivalent_control(self.delta, mid)) >= 1
-            hi = np.where(bad, mid, hi)
-            lo = np.where(bad, lo, mid)
-        leave = np.where(ua, a, np.where(feas_hit, hi, b))
-        return leave, np.where(ua | feas_hit, 1, 2)
-
     def duration(self, l0: np.ndarray, l1: np.ndarray) -> np.ndarray:
-        """Sliding time ``|int_{l0}^{l1} dl / sin delta(l)|`` (no stop cell in between)."""
-        lo, hi = np.minimum(l0, l1), np.maximum(l0, l1)
-        nodes = self.nodes
-        i = np.clip(np.searchsorted(nodes, lo, side="right") - 1, 0, len(nodes) - 2)
-        j = np.clip(np.searchsorted(nodes, hi, side="right") - 1, 0, len(nodes) - 2)
-        same = i == j
-        inner = self.cumulative[j] - self.cumulative[i + 1]
-        head = self._partial(lo, np.where(same, hi, nodes[i + 1]))
-        tail = self._partial(nodes[j], hi)
-        return np.where(same, head, head + np.maximum(inner, 0.0) + tail)
+        """Sliding time ``|int_{l0}^{l1} dl / sin delta(l)|`` (no equilibrium in between)."""
+        l0, l1 = np.asarray(l0, dtype=float), np.asarray(l1, dtype=float)
+        c0, c1 = self._cell(l0), self._cell(l1)
+        same = c0 == c1
+        direct = np.abs(self._partial(l0, l1))
+        # the end at an equilibrium node belongs to the stretch of the start
+        c1 = np.where((self.nodes[np.minimum(c1, len(self.nodes) - 1)] == l1) & (l1 > l0)
+                      & (c1 > 0), c1 - 1, c1)
+        with np.errstate(invalid="ignore"):
+            far = np.abs(self._value(l1, c1) - self._value(l0, c0))
+        return np.where(same, direct, far)
+
+    def position(self, l0: np.ndarray, l_end: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The point reached after sliding ``tau`` from ``l0`` towards ``l_end``.
+
+        ``tau`` must not exceed the sliding time to ``l_end``.  Bisection to rounding on the
+        sliding time, ``l`` between ``l0`` and ``l_end``.
+        """
+        lo, hi = np.asarray(l0, dtype=float).copy(), np.asarray(l_end, dtype=float).copy()
+        for _ in range(1100):
+            mid = 0.5 * (lo + hi)
+            if np.all((mid == lo) | (mid == hi)):
+                break
+            before = self.duration(l0, mid) <= tau
+            lo = np.where(before, mid, lo)
+            hi = np.where(before, hi, mid)
+        return lo
 
     def times_along(self, l0: float, l1: float, count: int) -> tuple[np.ndarray, np.ndarray]:
         """``count`` points ``l`` from ``l0`` to ``l1`` on ``M`` and their sliding times."""
@@ -204,3 +182,81 @@ class ManifoldTable:
         ls = l1 + (l0 - l1) * np.linspace(1.0, 0.0, count) ** 3
         ts = self.duration(np.full(count, l0), ls)
         return ts, ls
+
+
+def _gl(sin_d, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``int_a^b dl / |sin_d(l)|`` (12-point Gauss-Legendre, signed by ``b - a``)."""
+    x = a[:, None] + (b - a)[:, None] * _GL_X[None, :]
+    with np.errstate(divide="ignore"):
+        return ((b - a)[:, None] * _GL_W[None, :] / np.abs(sin_d(x))).sum(axis=1)
+
+
+def _roots(f, grid: np.ndarray) -> np.ndarray:
+    """Every sign change of ``f`` between grid nodes, bisected to adjacent floats.
+
+    A node where ``f`` is exactly 0 is a root.  Two roots inside one cell cancel and are not
+    seen (the grid is the resolution of this isolation).
+    """
+    v = f(grid)
+    zero = grid[v == 0.0]
+    sv = np.sign(v)
+    k = np.flatnonzero((sv[:-1] * sv[1:]) < 0)
+    lo, hi = grid[k].copy(), grid[k + 1].copy()
+    s_lo = sv[k]
+    for _ in range(1100):
+        mid = 0.5 * (lo + hi)
+        done = (mid == lo) | (mid == hi)
+        if np.all(done):
+            break
+        fm = np.sign(f(mid))
+        same = fm == s_lo
+        hit = fm == 0
+        lo = np.where(same & ~done, mid, lo)
+        hi = np.where(~same & ~done, mid, hi)
+        lo = np.where(hit, mid, lo)
+        hi = np.where(hit, mid, hi)
+    flo, fhi = np.abs(f(lo)), np.abs(f(hi))
+    return np.unique(np.concatenate([zero, np.where(flo <= fhi, lo, hi)]))
+
+
+def _ball_edges(delta: ApproachFunction, ball: float) -> tuple[float, float]:
+    """``[low, high]``: the part of ``M`` in ``max(|l|, |delta(l)|) <= ball`` around ``l = 0``.
+
+    Empty (``(inf, -inf)``) when ``|delta(0)| > ball``: then ``M`` does not pass through the
+    ball at the origin and no sliding motion converges.
+    """
+    g = lambda v: max(abs(v), abs(float(delta.value(v)))) - ball  # noqa: E731
+    if g(0.0) > 0:
+        return math.inf, -math.inf
+    edges = []
+    for side in (-1.0, 1.0):
+        lo, hi = 0.0, side * ball  # g(lo) <= 0 <= g(hi)
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if mid in (lo, hi):
+                break
+            lo, hi = (mid, hi) if g(mid) <= 0 else (lo, mid)
+        edges.append(lo)
+    return edges[0], edges[1]
+
+
+def _stretches(nodes: np.ndarray, cell: np.ndarray, singular: np.ndarray,
+               weight: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per-cell cumulative integrals on each stretch between equilibria (see the class)."""
+    m = len(cell)
+    cumulative = np.empty((m, 2))
+    anchor_side = np.zeros(m, dtype=bool)
+    cuts = [0] + [int(i) for i in np.flatnonzero(singular) if 0 < i < len(nodes) - 1] + [
+        len(nodes) - 1]
+    for p, q in zip(cuts[:-1], cuts[1:], strict=True):
+        w = weight[p:q + 1].copy()
+        w[[0, -1]] = np.where(singular[[p, q]], -1.0, w[[0, -1]])
+        anchor = p + int(np.argmax(w))
+        c = np.zeros(q - p + 1)
+        with np.errstate(invalid="ignore"):
+            c[anchor - p + 1:] = np.cumsum(cell[anchor:q])
+            c[:anchor - p] = -np.cumsum(cell[p:anchor][::-1])[::-1]
+        cumulative[p:q, 0] = c[:-1]
+        cumulative[p:q, 1] = c[1:]
+        anchor_side[p:q] = np.arange(p, q) < anchor
+    return cumulative, anchor_side

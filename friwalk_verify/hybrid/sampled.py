@@ -7,10 +7,13 @@ exactly ``+-h``.  The plant between samples is integrated exactly (``kinematics.
 
 Controllers
 -----------
-* path-following law: the action whose predicted heading error after one hold,
-  ``e + (u - u_eq) h``, is smallest, i.e. ``u = clip(round(u_eq - e/h), -1, 1)`` (``e``, ``u_eq``
-  from :mod:`~friwalk_verify.hybrid.path_following`).  This is the paper's "switching
-  continuously between the Turning State and the Go Straight".
+* path-following law: the law of :mod:`~friwalk_verify.hybrid.law` under zero-order hold,
+  ``u_k = held_demand(e(l_k, theta_k))``: Turn Right where ``e > 0``, Turn Left where
+  ``e < 0`` (and at ``e = -pi``), the action nearest to ``u_eq`` at ``e = 0`` exactly.  Near
+  ``M`` it chatters between the two turns at the sample rate, the zero-order-hold realisation
+  of the Filippov sliding motion; as ``h -> 0`` its trajectories converge to the exact ones.
+  The ``"quantised"`` realisation (:func:`following_policy`) replaces the chatter near ``M``
+  by the paper's Turning / Go Straight alternation.
 * approach automaton: the first action of the exact plan (of the chosen guard rule) from the
   sampled state (:func:`~friwalk_verify.hybrid.approach_automaton.plan_approach`), skipping a
   segment shorter than ``h/2`` (the nearest achievable heading).
@@ -35,13 +38,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import wrap_angle
+from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.approach_automaton import plan_approach
-from friwalk_verify.hybrid.path_following import equivalent_control, heading_error
+from friwalk_verify.hybrid.law import equivalent_control, heading_error, held_demand
+from friwalk_verify.model.approach_function import ApproachFunction
 
 __all__ = ["SampledBatch", "following_policy", "approach_policy", "sampled_run",
-           "BAND_LIMIT_FACTOR"]
+           "BAND_LIMIT_FACTOR", "REALISATIONS"]
 
 #: ``band_limit = BAND_LIMIT_FACTOR * h`` unless given.
 BAND_LIMIT_FACTOR = 8.0
@@ -66,12 +70,41 @@ class SampledBatch:
     us: np.ndarray | None = field(default=None, repr=False)  # (N, K) when recorded
 
 
-def following_policy(delta: ApproachFunction, h: float) -> Policy:
-    """The sampled path-following law ``u = clip(round(u_eq - e/h), -1, 1)``."""
+#: Zero-order-hold realisations of the law's sliding branch (:func:`following_policy`).
+REALISATIONS = ("zoh", "quantised")
+
+
+def following_policy(delta: ApproachFunction, h: float, *, realisation: str = "zoh") -> Policy:
+    """The path-following law of :mod:`~.hybrid.law` under zero-order hold ``h``.
+
+    ``realisation="zoh"`` (default) holds the law's value at the sample,
+    :func:`~friwalk_verify.hybrid.law.held_demand`: the two turns chatter across ``M`` at the
+    sample rate.  ``realisation="quantised"`` realises the sliding branch as the paper
+    describes it ("switching continuously between the Turning State and the Go Straight"):
+    the action whose one-hold prediction ``e + (u - u_eq) h`` is nearest 0,
+    ``u = clip(rint(u_eq - e/h), -1, 1)``.  It equals the law wherever
+    ``|e| >= (3/2 + |u_eq|) h`` (there ``rint`` saturates at ``-sign(e)``), so it differs
+    only in a band of width ``O(h)`` around ``M`` and has the same limit as ``h -> 0``
+    (``tests/test_sim_law.py``); it is a sampled realisation, not a second law.
+    """
+    if realisation not in REALISATIONS:
+        raise InvalidArgument("realisation", realisation, "'zoh' or 'quantised'")
+    if realisation == "quantised":
+
+        def quantised(l: np.ndarray, th: np.ndarray) -> np.ndarray:
+            e = heading_error(delta, l, th)
+            return np.clip(np.rint(equivalent_control(delta, l) - e / h), -1, 1)
+
+        return quantised
 
     def policy(l: np.ndarray, th: np.ndarray) -> np.ndarray:
         e = heading_error(delta, l, th)
-        return np.clip(np.rint(equivalent_control(delta, l) - e / h), -1, 1)
+        on = e == 0.0
+        if not np.any(on):
+            return np.where(e > 0.0, -1.0, 1.0)
+        ueq = np.zeros_like(e)
+        ueq[on] = equivalent_control(delta, l[on])
+        return held_demand(e, ueq)
 
     return policy
 

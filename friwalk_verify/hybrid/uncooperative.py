@@ -15,7 +15,8 @@ both brakes are free and the walker goes where the user steers.  Two behaviours:
   nothing else: under the kinematic abstraction a stopped walker's state is frozen.
 
 Everything runs on the toolkit's sampled semantics (:mod:`friwalk_verify.hybrid.sampled`: the
-sampled path-following law, zero-order hold, exact arcs between samples) over a deterministic
+sampled path-following law in its quantised realisation, the one that commands Go Straight on
+the manifold, zero-order hold, exact arcs between samples) over a deterministic
 batch of initial states (:func:`friwalk_verify.hybrid.batch.sample_initial_states`); the user's
 choices come from ``numpy.random.default_rng(seed)``.  The statistics are sampled evidence.
 """
@@ -28,9 +29,9 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.outcomes import Status
 
 __all__ = ["UncooperativeRow", "UncooperativeStudy", "uncooperative_policy",
@@ -202,7 +203,7 @@ def uncooperative_study(
     speed = abs(params.speed)
     big_r = params.turning_radius
     h = speed / (sample_rate * big_r)
-    base = following_policy(fn, h)
+    base = following_policy(fn, h, realisation="quantised")  # it commands Go Straight
     limit = BAND_LIMIT_FACTOR * h  # the nominal band limit for every level, slow ones included
     rows: list[UncooperativeRow] = []
     for behaviour in ("against", "drift"):
