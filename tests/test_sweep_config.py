@@ -241,3 +241,16 @@ def test_progress_is_off_under_ci_and_off_a_terminal(monkeypatch) -> None:
     assert _show_progress(args)
     monkeypatch.setattr("sys.stdout", io.StringIO())
     assert not _show_progress(args)
+
+
+def test_the_example_sweep_file_is_valid_and_is_the_one_in_the_readme() -> None:
+    from pathlib import Path
+
+    from friwalk_verify.sweep.config import load_sweep
+
+    root = Path(__file__).resolve().parents[1]
+    cfg = load_sweep(root / "examples" / "sweep.toml")
+    assert len(cells(cfg)) == 15 and cfg.check and cfg.x == "k"
+    text = (root / "examples" / "sweep.toml").read_text()
+    body = text[text.index("delta = "):]  # the file without its header comment
+    assert body in (root / "README.md").read_text()

@@ -30,7 +30,13 @@ from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.sweep.chunk import ChunkResult, run_check, run_chunk
 from friwalk_verify.sweep.config import SweepConfig
 from friwalk_verify.sweep.plan import ChunkTask, cells, n_blocks, tasks
-from friwalk_verify.sweep.result import SweepResult, cell_row, columns, turn_demand_max
+from friwalk_verify.sweep.result import (
+    SweepResult,
+    cell_row,
+    check_columns,
+    columns,
+    turn_demand_max,
+)
 from friwalk_verify.sweep.store import ChunkStore
 
 __all__ = ["open_client", "execute", "SweepFailed", "DEFAULT_RETRIES", "MAX_WORKERS"]
@@ -147,6 +153,32 @@ def _on_cluster(client: Any, jobs: list[_Job], retries: int, deadline: float | N
             client.cancel(pending)
 
 
+class _Collector:
+    """Chunks by cell: a cell's statistics are taken, and its arrays dropped, once it is whole
+    (so the client holds the runs of unfinished cells only).  A chunk index seen twice is an
+    error: nothing is counted twice."""
+
+    def __init__(self, config: SweepConfig, demand: dict[str, float]) -> None:
+        self.config, self.demand = config, demand
+        self.cells = cells(config)
+        self.blocks = n_blocks(config)
+        self.seen: set[int] = set()
+        self.pending: dict[int, dict[int, ChunkResult]] = {}
+        self.rows: dict[int, tuple[Any, ...]] = {}
+
+    def add(self, chunk: ChunkResult) -> None:
+        if chunk.index in self.seen:
+            raise SweepFailed(f"chunk {chunk.index} returned twice")
+        self.seen.add(chunk.index)
+        parts = self.pending.setdefault(chunk.cell, {})
+        parts[chunk.block] = chunk
+        if len(parts) == self.blocks:
+            cell = self.cells[chunk.cell]
+            self.rows[cell.index] = cell_row(cell, [parts[b] for b in range(self.blocks)],
+                                             self.config, self.demand[cell.delta])
+            del self.pending[chunk.cell]
+
+
 def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
             timeout: float | None = None,
             progress: Callable[[int, int], None] | None = None,
@@ -175,15 +207,15 @@ def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
     timeout = check_timeout(timeout)
     plan = tasks(config)
     by_index = {t.index: t for t in plan}
+    deltas = _check_deltas(config)
+    table = _Collector(config, {d: turn_demand_max(d, config.l_range) for d in deltas})
     store = ChunkStore(out, config) if out is not None else None
-    done: dict[int, ChunkResult] = {}
     if store is not None:
-        for t in plan:
+        for t in plan:  # cell by cell, so that whole cells are reduced and dropped as we go
             stored = store.load_chunk(t.index)
             if stored is not None and stored.n == t.stop - t.start:
-                done[t.index] = stored
-    reused = tuple(sorted(done))
-    deltas = _check_deltas(config)
+                table.add(stored)
+    reused = tuple(sorted(table.seen))
     checks: dict[int, dict[str, Any]] = {}
     if config.check and store is not None:
         for i, d in enumerate(deltas):
@@ -191,8 +223,8 @@ def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
             if found is not None:
                 checks[i] = found
     walker = {k: v for k, v in config.walker.to_dict().items() if k != "turning_radius"}
-    jobs: list[tuple[str, int, Callable[..., Any], tuple[Any, ...]]] = [
-        ("chunk", t.index, chunk_function, (t,)) for t in plan if t.index not in done]
+    jobs: list[_Job] = [("chunk", t.index, chunk_function, (t,)) for t in plan
+                        if t.index not in table.seen]
     if config.check:
         jobs += [("check", i, run_check, (d, config.l_range, walker))
                  for i, d in enumerate(deltas) if i not in checks]
@@ -216,24 +248,24 @@ def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
             if value.index != i or value.digest != t.digest or value.n != t.stop - t.start:
                 raise SweepFailed(f"chunk {i} returned chunk {value.index} "
                                   f"({value.n} runs, expected {t.stop - t.start})")
-            if i in done:
-                raise SweepFailed(f"chunk {i} returned twice")
-            done[i] = value
-            computed.append(i)
             if store is not None:
                 store.save_chunk(value)
+            table.add(value)
+            computed.append(i)
         if progress is not None:
-            progress(len(done) + len(checks), total)
-    nb = n_blocks(config)
-    demand = {d: turn_demand_max(d, config.l_range) for d in deltas}
+            progress(len(table.seen) + len(checks), total)
     rows = []
     for cell in cells(config):
-        parts = [done.get(cell.index * nb + b) for b in range(nb)]
-        check = checks.get(deltas.index(cell.delta)) if config.check else None
-        if any(p is None for p in parts) or (config.check and check is None):
+        row = table.rows.get(cell.index)
+        if row is None:
             continue
-        rows.append(cell_row(cell, parts, config, demand[cell.delta], check))  # type: ignore[arg-type]
-    complete = len(done) == len(plan) and (not config.check or len(checks) == len(deltas))
+        if config.check:
+            found = checks.get(deltas.index(cell.delta))
+            if found is None:
+                continue
+            row += check_columns(found)
+        rows.append(row)
+    complete = len(table.seen) == len(plan) and (not config.check or len(checks) == len(deltas))
     return SweepResult(config=config, columns=columns(config), rows=tuple(rows),
                        complete=complete, chunks_total=len(plan),
                        chunks_computed=tuple(sorted(computed)), chunks_reused=reused,

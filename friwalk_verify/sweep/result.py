@@ -37,7 +37,8 @@ from friwalk_verify.sweep.chunk import ChunkResult
 from friwalk_verify.sweep.config import CHECK_COLUMNS, STAT_COLUMNS, SweepConfig
 from friwalk_verify.sweep.plan import Cell
 
-__all__ = ["SweepResult", "cell_row", "columns", "turn_demand_max", "QUANTILES"]
+__all__ = ["SweepResult", "cell_row", "check_columns", "columns", "turn_demand_max",
+           "QUANTILES"]
 
 QUANTILES = (0.5, 0.9, 0.99)
 
@@ -65,8 +66,9 @@ def turn_demand_max(delta: str, l_range: tuple[float, float], n: int = 20_001) -
 
 
 def cell_row(cell: Cell, chunks: Sequence[ChunkResult], config: SweepConfig,
-             demand: float, check: Mapping[str, Any] | None) -> tuple[Any, ...]:
-    """The statistics of one cell from its chunks (in block order); see the module docstring."""
+             demand: float) -> tuple[Any, ...]:
+    """The parameters and statistics of one cell from its chunks (in block order; see the
+    module docstring), without the check columns."""
     def join(name: str) -> np.ndarray:
         return np.concatenate([getattr(c, name) for c in chunks])
 
@@ -85,9 +87,12 @@ def cell_row(cell: Cell, chunks: Sequence[ChunkResult], config: SweepConfig,
     row += [float(np.mean(switches)), int(np.max(switches)), _max(band_l), _max(band_t),
             float(np.mean(rate_hz)) if rate_hz.size and not np.all(np.isnan(rate_hz))
             else math.nan, _max(rate_hz), demand]
-    if check is not None:
-        row += [check["verdict"], check["feasible"], check["turn_demand_bound"]]
     return tuple(v for _, v in cell.values) + tuple(row)
+
+
+def check_columns(check: Mapping[str, Any]) -> tuple[Any, ...]:
+    """The check columns of a row from :func:`~friwalk_verify.sweep.chunk.run_check`."""
+    return (check["verdict"], check["feasible"], check["turn_demand_bound"])
 
 
 def _walker(config: SweepConfig, speed: float) -> WalkerParameters:
@@ -188,7 +193,8 @@ class SweepResult:
         cols = list(columns) if columns is not None else names + [
             c for c in ("rate_hz", "speed_mps", "n", "converged_fraction", "time_s_q50",
                         "time_s_q90", "length_m_q90", "band_theta_max", "switch_rate_hz_max",
-                        "turn_demand_max", "check_verdict", "turn_demand_bound")
+                        "turn_demand_max", "check_verdict", "check_feasible",
+                        "turn_demand_bound")
             if c in self.columns]
         idx = [self.columns.index(c) for c in cols]
 
