@@ -27,10 +27,10 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     import numpy as np
     import sympy
 
-    from friwalk_verify.model.approach_function import l_symbol
     from friwalk_verify.certify.feasibility import certify_feasibility
-    from friwalk_verify.derivations.feasibility import turn_demand_expression
     from friwalk_verify.check.verify import verify
+    from friwalk_verify.derivations.feasibility import turn_demand_expression
+    from friwalk_verify.model.symbols import l_symbol
 
     l = l_symbol()
     delta = sympy.pi / 2 * sympy.tanh(l)

@@ -19,7 +19,8 @@ import time
 
 import numpy as np
 
-from friwalk_verify.optimal.compare import compare_approach, ocp_cross_check, sample_states
+from friwalk_verify.model.sampling import sample_initial_states
+from friwalk_verify.optimal.compare import compare_approach, ocp_cross_check
 from friwalk_verify.optimal.ocp import solve_approach_ocp
 
 DELTAS = [math.pi / 6, math.pi / 4, math.pi / 3, 5 * math.pi / 12, math.pi / 2,
@@ -42,7 +43,7 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--states", type=int, default=200, help="states of the comparison")
     args = parser.parse_args(argv)
 
-    states = sample_states(args.solves, seed=1, l_range=(0.0, 4.0))
+    states = sample_initial_states(args.solves, seed=1, domain_l=(0.0, 4.0), design="two_sided")
     t0 = time.perf_counter()
     solve_approach_ocp(1.0, 0.5)  # builds and caches the warm NLP (reported separately)
     solve_approach_ocp(1.0, 0.5, warm_start="cold")
@@ -50,7 +51,7 @@ def main(argv: list[str] | None = None) -> dict:
     warm, warm_ok = _solve_times(states, "dubins")
     cold, cold_ok = _solve_times(states, "cold")
 
-    comp_states = sample_states(args.states, seed=0)
+    comp_states = sample_initial_states(args.states, seed=0, domain_l=(2.0, 6.0), design="two_sided")
     t0 = time.perf_counter()
     compare_approach(comp_states, DELTAS, hybrid="closed-form")
     base = time.perf_counter() - t0

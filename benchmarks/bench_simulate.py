@@ -21,7 +21,7 @@ import tracemalloc
 import numpy as np
 
 from benchmarks.baseline_solve_ivp import exact_time, sampled_run
-from friwalk_verify.hybrid.batch import sample_initial_states
+from friwalk_verify.model.sampling import sample_initial_states
 from friwalk_verify.hybrid.simulation import simulate_batch
 from friwalk_verify.model.canned import paper_delta
 

@@ -4,8 +4,8 @@ Each subcommand lives in :mod:`friwalk_verify.commands` as a module exposing ``H
 ``add_arguments(parser)`` and ``run(args) -> int``.  A subcommand parses its arguments, calls one
 library function and writes its report; heavy imports happen inside ``run``.
 
-Exit status: ``0`` success / verified, ``1`` refuted or a required property failed, ``2`` input
-error (argparse's own code too), ``3`` inconclusive (also: the time budget ran out), ``70``
+Exit status (the codes live in :mod:`friwalk_verify.outcomes`): ``0`` success / verified, ``1``
+refuted or a required property failed, ``2`` input error (argparse's own code too), ``3`` inconclusive (also: the time budget ran out), ``70``
 internal error (a bug: an unexpected exception; never ``1``, which means "refuted"), ``130``
 interrupted (SIGINT).  Every failure prints one line on stderr, no traceback (set
 ``FRIWALK_VERIFY_TRACEBACK=1`` to see the traceback of an internal error).
@@ -17,14 +17,34 @@ Values that look like negative numbers or expressions (``--domain -1e3 1``, ``--
 from __future__ import annotations
 
 import argparse
-import importlib
 import os
 import re
 import sys
 from collections.abc import Sequence
+from types import ModuleType
 from typing import NoReturn
 
+from friwalk_verify.commands import (
+    brakes,
+    check,
+    ci,
+    compare,
+    derive,
+    figures,
+    optimal,
+    simulate,
+    sweep,
+    synthesize,
+)
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import (
+    EXIT_INCONCLUSIVE,
+    EXIT_INPUT_ERROR,
+    EXIT_INTERNAL_ERROR,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_REFUTED,
+)
 
 __all__ = [
     "main",
@@ -36,13 +56,6 @@ __all__ = [
     "EXIT_INTERNAL_ERROR",
     "EXIT_INTERRUPTED",
 ]
-
-EXIT_OK = 0
-EXIT_REFUTED = 1
-EXIT_INPUT_ERROR = 2
-EXIT_INCONCLUSIVE = 3
-EXIT_INTERNAL_ERROR = 70  # EX_SOFTWARE of sysexits.h
-EXIT_INTERRUPTED = 130  # 128 + SIGINT, as a shell reports it
 
 #: An argument starting with "-" that is a value, not an option: a number (``-1e3``, ``-.5``,
 #: ``-inf``, ``-nan``), or an expression (``-pi/2*tanh(l)``, ``-l``, ``-(l)``).
@@ -64,34 +77,23 @@ class _Parser(argparse.ArgumentParser):
             EXIT_INPUT_ERROR, f"{self.prog}: error: {message} (see {self.prog} --help)\n"
         )
 
-#: Subcommand name -> module under ``friwalk_verify.commands``.
-COMMANDS: dict[str, str] = {
-    "derive": "derive",
-    "check": "check",
-    "simulate": "simulate",
-    "optimal": "optimal",
-    "compare": "compare",
-    "synthesize": "synthesize",
-    "figures": "figures",
-    "brakes": "brakes",
-    "ci": "ci",
-    "sweep": "sweep",
+#: Subcommand name -> its module under ``friwalk_verify.commands`` (in ``--help`` order).
+COMMANDS: dict[str, ModuleType] = {
+    "derive": derive,
+    "check": check,
+    "simulate": simulate,
+    "optimal": optimal,
+    "compare": compare,
+    "synthesize": synthesize,
+    "figures": figures,
+    "brakes": brakes,
+    "ci": ci,
+    "sweep": sweep,
 }
 
 
-def _available() -> dict[str, object]:
-    modules: dict[str, object] = {}
-    for name, module in COMMANDS.items():
-        try:
-            modules[name] = importlib.import_module(f"friwalk_verify.commands.{module}")
-        except ModuleNotFoundError as exc:  # a subcommand not built yet is simply absent
-            if exc.name != f"friwalk_verify.commands.{module}":
-                raise
-    return modules
-
-
 def build_parser() -> argparse.ArgumentParser:
-    """The top-level parser with one subparser per available subcommand."""
+    """The top-level parser with one subparser per subcommand."""
     from friwalk_verify import __version__
 
     parser = _Parser(
@@ -102,10 +104,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"friwalk-verify {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for name, module in _available().items():
-        p = sub.add_parser(name, help=module.HELP, description=module.HELP)  # type: ignore[attr-defined]
-        module.add_arguments(p)  # type: ignore[attr-defined]
-        p.set_defaults(_run=module.run)  # type: ignore[attr-defined]
+    for name, module in COMMANDS.items():
+        p = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        module.add_arguments(p)
+        p.set_defaults(_run=module.run)
     return parser
 
 

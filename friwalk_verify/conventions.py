@@ -78,6 +78,7 @@ __all__ = [
     "BrakeCommand",
     "WalkerParameters",
     "TURN_DEMAND",
+    "ACTION_FROM_TURN_DEMAND",
     "ANGLE_LOW",
     "ANGLE_HIGH",
     "wrap_angle",
@@ -86,6 +87,7 @@ __all__ = [
     "normalise_distance",
     "normalise_time",
     "normalise_curvature",
+    "normalise_step",
 ]
 
 #: The interval into which every heading error is wrapped: ``[ANGLE_LOW, ANGLE_HIGH)``.
@@ -113,6 +115,9 @@ TURN_DEMAND: Final[dict[Action, int]] = {
     Action.TURN_RIGHT: -1,
     Action.TURN_LEFT: +1,
 }
+
+#: The inverse of :data:`TURN_DEMAND`: the moving action of each turn demand ``-1, 0, +1``.
+ACTION_FROM_TURN_DEMAND: Final[dict[int, Action]] = {u: a for a, u in TURN_DEMAND.items()}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -264,3 +269,14 @@ def normalise_time(t: npt.ArrayLike, params: WalkerParameters) -> np.ndarray:
 def normalise_curvature(c: npt.ArrayLike, params: WalkerParameters) -> np.ndarray:
     """``kappa = c R`` (dimensionless) from a curvature in 1/m."""
     return np.asarray(c, dtype=float) * params.turning_radius
+
+
+def normalise_step(sample_rate: float, params: WalkerParameters) -> float:
+    """``h = |v| / (f R)`` (dimensionless): the normalised time of one sample period ``1/f``.
+
+    Examples
+    --------
+    >>> normalise_step(50.0, WalkerParameters())  # 0.5 m/s, R = 0.3 m
+    0.03333333333333333
+    """
+    return abs(params.speed) / (sample_rate * params.turning_radius)

@@ -1,9 +1,14 @@
-"""The one error type for bad input.
+"""The one error type for bad input, and the validators shared by every wing.
 
 Every public function validates what a user hands it at the boundary and raises
 :class:`InvalidArgument` (a :class:`ValueError`) whose message names the argument, the value
 and what was expected.  Outcomes of checks (a refuted hypothesis, an infeasible δ, a solver that
 did not converge) are *data*, never this exception.
+
+The validators (``check_*``: return the cleaned value or raise) live here once: a finite number
+(:func:`check_finite`), an interval (:func:`check_domain`), a constant approach angle
+(:func:`check_approach_angle`), a curvature bound (:func:`check_curvature`) and a batch of
+initial states (:func:`check_initial_states`).  Ground floor: imports nothing of ours.
 """
 
 from __future__ import annotations
@@ -11,7 +16,14 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["InvalidArgument", "check_finite"]
+__all__ = [
+    "InvalidArgument",
+    "check_finite",
+    "check_domain",
+    "check_approach_angle",
+    "check_curvature",
+    "check_initial_states",
+]
 
 
 def _short(value: Any, limit: int = 80) -> str:
@@ -67,3 +79,70 @@ def check_finite(name: str, value: Any) -> float:
     if not math.isfinite(as_float):
         raise InvalidArgument(name, value, "a finite number")
     return as_float
+
+
+def check_domain(name: str, domain: Any, *, limit: float | None = None) -> tuple[float, float]:
+    """A finite interval ``(lo, hi)`` with ``lo < hi`` (and ``|lo|, |hi| <= limit``) as floats.
+
+    Examples
+    --------
+    >>> check_domain("domain", [-2, 3])
+    (-2.0, 3.0)
+    >>> check_domain("domain", (1, 1))
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: domain=(1, 1): expected finite numbers with lo < hi
+    """
+    try:
+        lo, hi = (float(x) for x in domain)
+    except (TypeError, ValueError):
+        raise InvalidArgument(name, domain, "a pair of numbers (lo, hi)") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise InvalidArgument(name, domain, "finite numbers with lo < hi")
+    if limit is not None and max(abs(lo), abs(hi)) > limit:
+        raise InvalidArgument(name, domain, f"|lo|, |hi| <= {limit:g}")
+    return lo, hi
+
+
+def check_approach_angle(angle: Any, *, name: str = "approach_angle") -> float:
+    """A constant approach angle in ``(0, pi)`` (rad) as a float.
+
+    Examples
+    --------
+    >>> check_approach_angle(1)
+    1.0
+    >>> check_approach_angle(4.0, name="delta")
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: delta=4.0: expected an approach angle in (0, pi) rad
+    """
+    if isinstance(angle, bool) or not isinstance(angle, int | float):
+        raise InvalidArgument(name, angle, "a real approach angle in (0, pi) rad")
+    value = float(angle)
+    if not 0.0 < value < math.pi:
+        raise InvalidArgument(name, angle, "an approach angle in (0, pi) rad")
+    return value
+
+
+def check_curvature(curvature: Any) -> float | None:
+    """A curvature bound ``K >= 0`` in 1/m (``|c| <= K`` on the path) as a float, or ``None``."""
+    if curvature is None:
+        return None
+    if isinstance(curvature, bool) or not isinstance(curvature, int | float):
+        raise InvalidArgument("curvature", curvature, "a number (1/m)")
+    if not math.isfinite(curvature) or curvature < 0:
+        raise InvalidArgument("curvature", curvature, "a finite bound |c| <= K >= 0 in 1/m")
+    return float(curvature)
+
+
+def check_initial_states(initial_states: Any) -> Any:
+    """Initial states as a finite float array of shape ``(N, 2)``, ``N >= 1``."""
+    import numpy as np
+
+    arr = np.asarray(initial_states, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
+        raise InvalidArgument("initial_states", getattr(arr, "shape", initial_states),
+                              "an array of shape (N, 2) with N >= 1")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidArgument("initial_states", "non-finite values", "finite numbers")
+    return arr

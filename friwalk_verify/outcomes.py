@@ -1,8 +1,16 @@
 """Outcomes are data: every claim the toolkit makes says how it was obtained.
 
-A check returns an :class:`Outcome`: a :class:`Status` (proved / refuted / inconclusive /
-sampled evidence / not run), the method that produced it, an optional margin and, for a
-refutation, the counterexample.  Exceptions are for misuse and bugs only.
+The one outcome vocabulary of the package (ground floor; imports nothing of ours):
+
+* :class:`Status` -- how one claim was obtained (proved / refuted / inconclusive / sampled
+  evidence / not run); an :class:`Outcome` carries it with the method, a margin and, for a
+  refutation, the counterexample;
+* :class:`Verdict` -- the verdict of ``verify`` on a whole δ (verified / refuted / inconclusive);
+* :class:`PropertyOutcome` -- a ``ci`` property under its candidate's expectation (passed /
+  failed / xfailed / xpassed / error, pytest's words);
+* the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`).
+
+Exceptions are for misuse and bugs only.
 """
 
 from __future__ import annotations
@@ -13,7 +21,31 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Status", "Outcome"]
+__all__ = [
+    "Status",
+    "Outcome",
+    "Verdict",
+    "PropertyOutcome",
+    "EXIT_OK",
+    "EXIT_REFUTED",
+    "EXIT_INPUT_ERROR",
+    "EXIT_INCONCLUSIVE",
+    "EXIT_INTERNAL_ERROR",
+    "EXIT_INTERRUPTED",
+]
+
+#: Exit status: success, verified, every required property holds.
+EXIT_OK = 0
+#: Exit status: refuted, or a required property failed.
+EXIT_REFUTED = 1
+#: Exit status: bad input (one line on stderr, no traceback; argparse's own code too).
+EXIT_INPUT_ERROR = 2
+#: Exit status: inconclusive (neither proved nor refuted).
+EXIT_INCONCLUSIVE = 3
+#: Exit status: internal error, a bug (an unexpected exception; ``EX_SOFTWARE`` of sysexits.h).
+EXIT_INTERNAL_ERROR = 70
+#: Exit status: interrupted by the user (Ctrl-C; 128 + SIGINT, as a shell reports it).
+EXIT_INTERRUPTED = 130
 
 
 class Status(enum.Enum):
@@ -34,6 +66,53 @@ class Status(enum.Enum):
     INCONCLUSIVE = "inconclusive"
     SAMPLED = "sampled evidence"
     NOT_RUN = "not run"
+
+
+class Verdict(enum.StrEnum):
+    """The verdict of :func:`friwalk_verify.verify` on one δ (a ``str``, so JSON is unchanged).
+
+    * ``VERIFIED``: every stability obligation is proved;
+    * ``REFUTED``: one of them is refuted (with its counterexample);
+    * ``INCONCLUSIVE``: otherwise.
+
+    Examples
+    --------
+    >>> Verdict("verified") is Verdict.VERIFIED, Verdict.REFUTED == "refuted"
+    (True, True)
+    >>> Verdict.INCONCLUSIVE.exit_code
+    3
+    """
+
+    VERIFIED = "verified"
+    REFUTED = "refuted"
+    INCONCLUSIVE = "inconclusive"
+
+    @property
+    def exit_code(self) -> int:
+        """The command's exit status for this verdict (0, 1 or 3)."""
+        return {Verdict.VERIFIED: EXIT_OK, Verdict.REFUTED: EXIT_REFUTED}.get(
+            self, EXIT_INCONCLUSIVE)
+
+    @property
+    def status(self) -> Status:
+        """The :class:`Status` of a claim resting on this verdict (verified is proved)."""
+        return {Verdict.VERIFIED: Status.PROVED, Verdict.REFUTED: Status.REFUTED}.get(
+            self, Status.INCONCLUSIVE)
+
+
+class PropertyOutcome(enum.StrEnum):
+    """A ``ci`` property under its candidate's ``expect`` (pytest's words; a ``str``).
+
+    ``PASSED`` and ``FAILED`` under ``expect = "pass"``; ``XFAILED`` (failed, as expected) and
+    ``XPASSED`` (every property of an expected-to-fail candidate passed) under
+    ``expect = "fail"``; ``ERROR`` when the property could not be evaluated, never a pass.
+    """
+
+    PASSED = "passed"
+    FAILED = "failed"
+    XFAILED = "xfailed"
+    XPASSED = "xpassed"
+    ERROR = "error"
 
 
 def _plain(value: Any) -> Any:

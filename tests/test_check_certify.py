@@ -15,13 +15,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize_scalar
 
-from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.certify.feasibility import certify_feasibility
 from friwalk_verify.certify.gain import largest_feasible_gain
 from friwalk_verify.certify.hypotheses import check_hypotheses
 from friwalk_verify.certify.lyapunov import certify_negative, lyapunov_outcomes
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.expression import parse_expression
+from friwalk_verify.model.symbols import l_symbol
 from friwalk_verify.outcomes import Status
 
 L = l_symbol()

@@ -12,8 +12,8 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.certify.interval import Interval, RealFunction, box, compile_enclosure
+from friwalk_verify.model.symbols import l_symbol
 
 L = l_symbol()
 

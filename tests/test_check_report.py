@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
+from friwalk_verify.check.verify import verify
 from friwalk_verify.cli import main
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.check.verify import verify
 
 PY = sys.executable
 KEYS = {
@@ -115,7 +115,7 @@ def test_input_errors_name_the_argument() -> None:
         verify("l", curvature=-1.0)
 
 
-def test_simulation_not_run_without_simulator_and_wired_when_present(monkeypatch) -> None:
+def test_simulation_evidence_is_wired_to_simulate_batch(monkeypatch) -> None:
     calls = {}
 
     class Batch:
@@ -137,9 +137,6 @@ def test_simulation_not_run_without_simulator_and_wired_when_present(monkeypatch
     assert calls == {"shape": (50, 2), "mode": "exact", "delta": "pi*tanh(l)/2"}
     assert report.simulation["status"] == "sampled evidence"
     assert report.simulation["converged_fraction"] == 1.0
-    monkeypatch.setitem(sys.modules, "friwalk_verify.hybrid.simulation", None)  # import fails
-    missing = verify("pi/2*tanh(l)", gain=False)
-    assert missing.simulation["status"] == "not run"
 
 
 @pytest.mark.parametrize(
@@ -209,12 +206,3 @@ def test_a_certified_bound_below_the_samples_is_reported_as_a_disagreement(monke
     assert 0.0 <= paper_maximum_by_scipy()[0] - report.feasibility.extra["sampled_max"] < 1e-6
 
 
-def test_generic_report_renders_from_its_dict() -> None:
-    from friwalk_verify.outcomes import Outcome, Status
-    from friwalk_verify.check.report import Report
-
-    outcome = Outcome(status=Status.PROVED, method="m", margin=float("inf"))
-    report = Report(title="T", data={"b": outcome.to_dict(), "a": np.float64(1.5)})
-    assert json.loads(report.to_json()) == {"a": 1.5, "b": {**outcome.to_dict(), "margin": "inf"}}
-    assert report.to_json() == Report(title="T", data=dict(report.data)).to_json()
-    assert report.to_markdown().startswith("# T\n") and "## a" in report.to_markdown()

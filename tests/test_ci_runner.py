@@ -18,11 +18,12 @@ import numpy as np
 import pytest
 
 from friwalk_verify import cli
-from friwalk_verify.commands import ci as ci_command
-from friwalk_verify.ci.junit import to_junit_xml
-from friwalk_verify.outcomes import Outcome, Status
+from friwalk_verify import outcomes as exits
 from friwalk_verify.ci.config import loads_project
-from friwalk_verify.ci.properties import evaluate_project, sample_initial_states
+from friwalk_verify.ci.junit import to_junit_xml
+from friwalk_verify.ci.properties import evaluate_project
+from friwalk_verify.commands import ci as ci_command
+from friwalk_verify.outcomes import Outcome, Status
 
 # Certified-looking bounds the fake verifier reports, per delta text.  For pi/2 tanh(k l) the
 # true max |u_eq| is k * 0.83548... (substitute x = k l); 0.8356 and 1.672 are upper bounds.
@@ -115,7 +116,7 @@ def test_passing_and_expected_failing_candidates(fakes: None) -> None:
     assert math.isclose(margin.measured, 1.0 - 0.8356) and margin.status is Status.PROVED
     # switches per second from the fake's |l| switches per unit tau, tau = |v| t / R
     # (R = 0.3 m, v = 0.5 m/s)
-    states = sample_initial_states(loads_project(PROJECT).candidates[0].requirements[4])
+    states = loads_project(PROJECT).candidates[0].requirements[4].initial_states()
     expected = np.max(np.abs(states[:, 0])) * 0.5 / 0.3
     assert math.isclose(by["paper.switching_rate"].measured, expected)
 
@@ -172,11 +173,11 @@ def test_a_feasibility_cross_check_failure_in_verify_is_an_error_not_a_proved_ma
 
 def test_sampled_states_are_deterministic_for_a_seed_and_inside_the_box() -> None:
     req = loads_project(PROJECT).candidates[0].requirements[3]
-    a, b = sample_initial_states(req), sample_initial_states(req)
+    a, b = req.initial_states(), req.initial_states()
     assert a.shape == (20, 2) and np.array_equal(a, b)
     assert np.all((a[:, 0] >= -3) & (a[:, 0] <= 3) & (np.abs(a[:, 1]) <= math.pi))
     other = loads_project(PROJECT.replace("seed = 4", "seed = 5")).candidates[0].requirements[3]
-    assert not np.array_equal(a, sample_initial_states(other))
+    assert not np.array_equal(a, other.initial_states())
 
 
 def test_junit_has_one_case_per_property_right_counts_and_is_deterministic(fakes: None) -> None:
@@ -228,14 +229,14 @@ def test_command_exit_status_table_and_junit(fakes: None, tmp_path: Path,
             "XFAIL"] in rows
     assert ET.parse(junit).getroot().get("tests") == "7"
     bad = write(tmp_path, PROJECT.replace('expect = "fail"', ""))
-    assert cli.main(["ci", "--config", str(bad)]) == cli.EXIT_REFUTED
+    assert cli.main(["ci", "--config", str(bad)]) == exits.EXIT_REFUTED
     assert "FAILED (candidates: steep)" in capsys.readouterr().out
 
 
 def test_command_input_errors_exit_2_with_one_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                                    capsys: pytest.CaptureFixture[str]) -> None:
     config = write(tmp_path, PROJECT.replace("feasible = true", "feasible = 1", 1))
-    assert cli.main(["ci", "--config", str(config)]) == cli.EXIT_INPUT_ERROR
+    assert cli.main(["ci", "--config", str(config)]) == exits.EXIT_INPUT_ERROR
     err = capsys.readouterr().err.strip()
     assert err == (f"friwalk-verify ci: error: {config}:5: candidate[0].require.feasible=1: "
                    "expected true or false")
@@ -243,7 +244,7 @@ def test_command_input_errors_exit_2_with_one_line(tmp_path: Path, monkeypatch: 
     empty = tmp_path / "empty"
     empty.mkdir()
     monkeypatch.chdir(empty)
-    assert cli.main(["ci"]) == cli.EXIT_INPUT_ERROR
+    assert cli.main(["ci"]) == exits.EXIT_INPUT_ERROR
     assert "friwalk.toml or a pyproject.toml" in capsys.readouterr().err
 
 
@@ -317,7 +318,7 @@ def test_length_ratio_is_the_worst_ratio_to_the_closed_form_optimum(fakes: None)
     text = ('[[candidate]]\nname = "x"\ndelta = "pi/2*tanh(l)"\n'
             "require.length_ratio = { max = 100, samples = 6, seed = 9, l_range = [1, 6] }\n")
     (p,) = run_text(text).properties
-    states = sample_initial_states(loads_project(text).candidates[0].requirements[0])
+    states = loads_project(text).candidates[0].requirements[0].initial_states()
     # the fake counts |l| >= 4 as not converged: an infinite ratio, so the property fails
     ratios = [2.0 * (abs(l) + 1.0) / dubins_to_line(l, th).length if abs(l) < 4 else math.inf
               for l, th in states]
@@ -367,6 +368,6 @@ def test_output_files_in_missing_directories_are_input_errors_before_the_run(
     config = write(tmp_path, PROJECT)
     for flag in ("--junit", "--json"):
         target = str(tmp_path / "missing" / "out")
-        assert cli.main(["ci", "--config", str(config), flag, target]) == cli.EXIT_INPUT_ERROR
+        assert cli.main(["ci", "--config", str(config), flag, target]) == exits.EXIT_INPUT_ERROR
         out = capsys.readouterr()
         assert out.out == "" and f"{flag}=" in out.err

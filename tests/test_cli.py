@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from friwalk_verify import cli
+from friwalk_verify import cli, outcomes
 
 
 def test_help_lists_every_available_subcommand(capsys: pytest.CaptureFixture[str]) -> None:
@@ -15,14 +15,14 @@ def test_help_lists_every_available_subcommand(capsys: pytest.CaptureFixture[str
         cli.main(["--help"])
     assert exc.value.code == 0
     out = capsys.readouterr().out
-    for name in cli._available():
+    for name in cli.COMMANDS:
         assert name in out
 
 
 def test_unknown_subcommand_is_an_input_error(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:
         cli.main(["no-such-command"])
-    assert exc.value.code == cli.EXIT_INPUT_ERROR
+    assert exc.value.code == outcomes.EXIT_INPUT_ERROR
     assert "invalid choice" in capsys.readouterr().err
 
 

@@ -15,16 +15,16 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.derivations.feasibility import turn_demand_expression
 from friwalk_verify.derivations.lyapunov import (
     controlled_branch_lyapunov_derivatives,
     manifold_lyapunov_derivative,
 )
-from friwalk_verify.derivations.symbols import delta_function, theta_symbol
+from friwalk_verify.derivations.symbols import delta_function
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.model.kinematics import frenet_rhs, turn_demand_on_manifold
 from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.kinematics import frenet_rhs, turn_demand_on_manifold
+from friwalk_verify.model.symbols import l_symbol, theta_symbol
 
 L = l_symbol()
 TH = theta_symbol()

@@ -13,8 +13,8 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from friwalk_verify.derivations import feasibility
-from friwalk_verify.model.kinematics import frenet_rhs, turn_demand_on_manifold
 from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.kinematics import frenet_rhs, turn_demand_on_manifold
 from friwalk_verify.outcomes import Status
 
 DELTA = paper_delta()

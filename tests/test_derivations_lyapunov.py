@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations import lyapunov
-from friwalk_verify.derivations.symbols import l_symbol, theta_symbol
+from friwalk_verify.model.symbols import l_symbol, theta_symbol
 from friwalk_verify.outcomes import Status
 
 L, TH = l_symbol(), theta_symbol()

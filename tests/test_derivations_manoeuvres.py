@@ -12,14 +12,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from friwalk_verify.model import boundary_functions as numeric
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations import boundaries, manoeuvres
-from friwalk_verify.derivations.symbols import l_symbol, theta_symbol
+from friwalk_verify.model import boundary_functions as numeric
 from friwalk_verify.model.kinematics import arc_flow
+from friwalk_verify.model.symbols import delta_symbol, l_symbol, theta_symbol
 from friwalk_verify.outcomes import Status
 
-L, TH, D = l_symbol(), theta_symbol(), boundaries.delta_symbol()
+L, TH, D = l_symbol(), theta_symbol(), delta_symbol()
 states = st.tuples(st.floats(-4.0, 4.0), st.floats(-math.pi, math.pi))
 actions = st.sampled_from(list(manoeuvres.MOVING_ACTIONS))
 deltas = st.floats(0.05, math.pi - 0.05)

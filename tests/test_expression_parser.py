@@ -12,9 +12,10 @@ import sympy
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.expression import FUNCTIONS, MAX_LENGTH, parse_expression
+from friwalk_verify.model.symbols import l_symbol
 
 L = l_symbol()
 PY = sys.executable

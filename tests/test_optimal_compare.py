@@ -9,13 +9,18 @@ import pytest
 
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.optimal.approach_length import hybrid_approach_path
-from friwalk_verify.optimal.compare import compare_approach, sample_states, simulation_available
+from friwalk_verify.model.sampling import sample_initial_states
+from friwalk_verify.optimal.compare import compare_approach
 from friwalk_verify.optimal.dubins_line import dubins_to_line
 
+
+
+def sample_states(n, *, seed, l_range=(2.0, 6.0)):
+    """``n`` states, ``|l|`` uniform in ``l_range`` on a random side (the compare command's)."""
+    return sample_initial_states(n, seed=seed, domain_l=l_range, design="two_sided")
+
+
 STATES = sample_states(200, seed=5)
-needs_simulator = pytest.mark.skipif(
-    not simulation_available(), reason="friwalk_verify.hybrid.simulation (issue #4) is not importable"
-)
 
 
 def _mean_ratio_by_hand(states: np.ndarray, delta: float) -> float:
@@ -70,7 +75,6 @@ def test_hybrid_is_never_shorter_than_the_optimum():
     assert np.all(ratio >= 1.0 - 1e-12)
 
 
-@needs_simulator
 def test_simulated_hybrid_at_pi_2_equals_the_optimum():
     result = compare_approach(STATES, [math.pi / 2], hybrid="simulate")
     assert result.hybrid_source == "simulate"
@@ -78,7 +82,6 @@ def test_simulated_hybrid_at_pi_2_equals_the_optimum():
     np.testing.assert_allclose(result.ratio[0], 1.0, rtol=0, atol=1e-7)
 
 
-@needs_simulator
 def test_simulated_hybrid_at_pi_3_matches_the_closed_form():
     result = compare_approach(STATES, [math.pi / 3], hybrid="simulate")
     assert result.routes.status.value == "sampled evidence", result.routes
@@ -88,7 +91,6 @@ def test_simulated_hybrid_at_pi_3_matches_the_closed_form():
                                atol=1e-9)
 
 
-@needs_simulator
 @pytest.mark.parametrize("delta", [0.4, math.pi / 3, math.pi / 2, 2.5])
 def test_shortest_rule_is_never_longer_than_the_paper_rule(delta):
     from friwalk_verify.hybrid.simulation import simulate_batch
@@ -171,7 +173,6 @@ def test_a_length_by_one_route_only_is_a_disagreement(monkeypatch):
         out[2] = np.nan
         return out
 
-    monkeypatch.setattr(compare, "simulation_available", lambda: True)
     monkeypatch.setattr(compare, "_simulated_lengths", lose_one)
     result = compare_approach(states, [math.pi / 3], hybrid="simulate")
     assert result.routes.status.value == "refuted"

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from benchmarks.baseline_solve_ivp import exact_time
-from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
-from friwalk_verify.hybrid.batch import sample_initial_states
-from friwalk_verify.model.canned import paper_delta
 from friwalk_verify.hybrid.simulation import simulate, simulate_batch
+from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.sampling import sample_initial_states
+from friwalk_verify.model.symbols import l_symbol
 
 
 def ivp_time(delta, l0, th0):

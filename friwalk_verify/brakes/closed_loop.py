@@ -25,12 +25,12 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.brakes.dynamics import BrakeModel, DynamicState, advance
 from friwalk_verify.brakes.push import ConstantPush, NoisyPush, WalkingPush
 from friwalk_verify.brakes.rolling import body_velocity, hub_torques
-from friwalk_verify.conventions import TURN_DEMAND, brake_command, wrap_angle
+from friwalk_verify.conventions import TURN_DEMAND, brake_command, normalise_step, wrap_angle
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 
 __all__ = ["TrackingComparison", "closed_loop_comparison"]
 
@@ -141,7 +141,7 @@ def closed_loop_comparison(
         raise InvalidArgument("params", p, "positive rolling_friction and speed")
     big_r = p.turning_radius
     period = 1.0 / sample_rate
-    h = p.speed * period / big_r
+    h = normalise_step(sample_rate, p)
     policy = following_policy(fn, h, realisation="quantised")
     f0, n0 = push.wrench(np.array(0.0))
     tau0 = hub_torques(f0, n0, p)

@@ -122,7 +122,7 @@ class TurnDemand:
     """
 
     def __init__(self, exprs: list[Any]) -> None:
-        from friwalk_verify.model.approach_function import l_symbol
+        from friwalk_verify.model.symbols import l_symbol
 
         l = l_symbol()
         self.exprs = exprs

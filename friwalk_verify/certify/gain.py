@@ -52,7 +52,7 @@ def _worst_demand(delta_expr: Any, domain: tuple[float, float], kappa_max: float
     On a straight path the demand of ``delta(k l)`` is ``k u(k l)``: one compiled ``u`` serves
     every ``k``.  With a curvature term the scaled expression is rebuilt for each ``k``.
     """
-    from friwalk_verify.model.approach_function import l_symbol
+    from friwalk_verify.model.symbols import l_symbol
 
     lo, hi = domain
     if kappa_max == 0.0:
@@ -71,7 +71,7 @@ def _worst_demand(delta_expr: Any, domain: tuple[float, float], kappa_max: float
 
 def _confirmed_infeasible(delta_expr: Any, kappa_max: float, k: float, x: float) -> bool:
     """Second route: ``|u_eq| > 1`` at ``l = x`` for ``delta(k l)``, by exact evaluation."""
-    from friwalk_verify.model.approach_function import l_symbol
+    from friwalk_verify.model.symbols import l_symbol
 
     if not math.isfinite(x):
         return False

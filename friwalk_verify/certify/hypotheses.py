@@ -346,7 +346,7 @@ def check_bounded(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
 def check_hypotheses(expr: Any, domain: tuple[float, float]) -> dict[str, Outcome]:
     """All hypotheses of both readings: ``continuous``, ``bounded``, ``monotone``,
     ``printed_monotone`` and ``sign``."""
-    from friwalk_verify.model.approach_function import l_symbol
+    from friwalk_verify.model.symbols import l_symbol
 
     l = l_symbol()
     lo, hi = domain

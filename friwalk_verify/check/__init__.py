@@ -16,12 +16,12 @@ _EXPORTS = {
     "plot_turn_demand": ".plot",
     "plot_phase_portrait": ".plot",
     "write_report": ".plot",
-    "Report": ".report",
     "VerificationReport": ".report",
     "render_outcome_table": ".report",
     "verify": ".verify",
     "largest_feasible_gain": ".verify",
-    "check_domain": ".verify",
+    "check_curves": ".verify",
+    "check_phase_trajectories": ".verify",
     "STABILITY_OBLIGATIONS": ".verify",
 }
 

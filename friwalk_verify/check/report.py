@@ -1,7 +1,6 @@
-"""One report object: JSON is the machine truth, Markdown is rendered from that JSON.
+"""The report of ``check``: JSON is the machine truth, Markdown is rendered from that JSON.
 
-:class:`Report` is a frozen titled mapping that any subsystem can reuse (``to_dict``,
-``to_json``, ``to_markdown``).  :class:`VerificationReport` is the result of
+:class:`VerificationReport` is the result of
 :func:`friwalk_verify.check.verify.verify`; its Markdown is rendered from ``to_dict()`` only, so
 the two can never disagree.
 """
@@ -13,9 +12,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from friwalk_verify.outcomes import Outcome, _plain
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.outcomes import Outcome, Verdict, _plain
 
-__all__ = ["Report", "VerificationReport", "render_outcome_table"]
+__all__ = ["VerificationReport", "render_outcome_table"]
 
 
 def _fmt(value: Any) -> str:
@@ -47,42 +47,6 @@ def render_outcome_table(rows: Mapping[str, Mapping[str, Any]]) -> str:
 
 
 @dataclass(frozen=True, kw_only=True)
-class Report:
-    """A titled, JSON-ready mapping with a generic Markdown rendering.
-
-    Attributes
-    ----------
-    title : str
-        The heading of the Markdown rendering.
-    data : mapping
-        The content; must be JSON-serialisable after :func:`outcomes._plain`.
-    """
-
-    title: str
-    data: Mapping[str, Any] = field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        """The content as plain JSON-ready Python values."""
-        return _plain(dict(self.data))
-
-    def to_json(self, *, indent: int | None = 2) -> str:
-        """Deterministic JSON (sorted keys)."""
-        return json.dumps(self.to_dict(), indent=indent, sort_keys=True)
-
-    def to_markdown(self) -> str:
-        """Generic rendering: one section per top-level key."""
-        out = [f"# {self.title}", ""]
-        for key, value in self.to_dict().items():
-            out.append(f"## {key}")
-            out.append("")
-            out.append("```json")
-            out.append(json.dumps(value, indent=2, sort_keys=True))
-            out.append("```")
-            out.append("")
-        return "\n".join(out)
-
-
-@dataclass(frozen=True, kw_only=True)
 class VerificationReport:
     """Everything ``friwalk-verify check`` establishes about one approach function.
 
@@ -90,7 +54,7 @@ class VerificationReport:
     ----------
     expression : str
         The approach function δ(l̃) (canonical text).
-    verdict : str
+    verdict : Verdict
         ``"verified"`` (every stability obligation proved), ``"refuted"`` (one refuted) or
         ``"inconclusive"``.
     feasible : bool
@@ -128,7 +92,7 @@ class VerificationReport:
     """
 
     expression: str
-    verdict: str
+    verdict: Verdict
     feasible: bool
     domain: tuple[float, float]
     hypotheses: Mapping[str, Outcome]
@@ -183,6 +147,11 @@ class VerificationReport:
     def to_json(self, *, indent: int | None = 2) -> str:
         """Deterministic JSON (sorted keys)."""
         return json.dumps(self.to_dict(), indent=indent, sort_keys=True)
+
+    def walker_parameters(self) -> WalkerParameters:
+        """The :class:`~friwalk_verify.conventions.WalkerParameters` the report was made with."""
+        return WalkerParameters(**{k: v for k, v in self.parameters.items()
+                                   if k != "turning_radius"})
 
     def summary_rows(self) -> list[tuple[str, str, str, str, str]]:
         """``(obligation, status, on, method, margin)`` rows for the human table."""

@@ -11,12 +11,12 @@ to :math:`\tilde\theta = -\delta(\tilde l)`) are the four hypotheses of
 
 Feasibility against the turning limit (:mod:`friwalk_verify.certify.feasibility`) is reported
 beside the verdict: the paper's argument covers infeasible stretches too.  Simulation evidence
-(:func:`friwalk_verify.hybrid.simulation.simulate_batch`) is attached when that module is available.
+(:func:`friwalk_verify.hybrid.simulation.simulate_batch`) is attached unless ``simulation=False``.
 
 Examples
 --------
 >>> report = verify("pi/2*tanh(l)", simulation=False, gain=False)
->>> report.verdict, report.feasible, round(report.turn_demand_max, 4)
+>>> str(report.verdict), report.feasible, round(report.turn_demand_max, 4)
 ('verified', True, 0.8355)
 """
 
@@ -28,13 +28,20 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
-from friwalk_verify.conventions import WalkerParameters, normalise_curvature
-from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.outcomes import Outcome, Status
 from friwalk_verify.check.report import VerificationReport
+from friwalk_verify.conventions import WalkerParameters, normalise_curvature
+from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.turn_demand import max_turn_demand, worst_turn_demand
+from friwalk_verify.outcomes import Outcome, Status, Verdict
 
-__all__ = ["verify", "largest_feasible_gain", "check_domain", "STABILITY_OBLIGATIONS"]
+__all__ = ["verify", "largest_feasible_gain", "STABILITY_OBLIGATIONS", "check_curves",
+           "check_phase_trajectories"]
+
+#: Grid of the sampled cross-check of the certified turn-demand bound.
+_CROSS_CHECK_POINTS = 100_001
+#: Largest ``|l_tilde|`` accepted in a domain.
+_DOMAIN_LIMIT = 1e6
 
 #: The obligations whose proofs make a δ "verified".
 STABILITY_OBLIGATIONS = (
@@ -48,29 +55,6 @@ STABILITY_OBLIGATIONS = (
 )
 
 
-def check_domain(domain: Any) -> tuple[float, float]:
-    """Return ``(lo, hi)`` as floats with ``lo < hi``, both finite, or raise ``InvalidArgument``."""
-    try:
-        lo, hi = (float(v) for v in domain)
-    except (TypeError, ValueError):
-        raise InvalidArgument("domain", domain, "two numbers LO HI") from None
-    if not (math.isfinite(lo) and math.isfinite(hi)) or lo >= hi:
-        raise InvalidArgument("domain", domain, "finite LO < HI")
-    if max(abs(lo), abs(hi)) > 1e6:
-        raise InvalidArgument("domain", domain, "|LO|, |HI| <= 1e6 (normalised l)")
-    return lo, hi
-
-
-def _check_curvature(curvature: Any) -> float | None:
-    if curvature is None:
-        return None
-    if isinstance(curvature, bool) or not isinstance(curvature, int | float):
-        raise InvalidArgument("curvature", curvature, "a number (1/m)")
-    if not math.isfinite(curvature) or curvature < 0:
-        raise InvalidArgument("curvature", curvature, "a finite bound |c| <= K >= 0 in 1/m")
-    return float(curvature)
-
-
 def _simulation_evidence(
     delta: ApproachFunction,
     domain: tuple[float, float],
@@ -79,18 +63,14 @@ def _simulation_evidence(
     sample: int,
 ) -> dict[str, Any]:
     """Convergence over seeded initial states (sampled evidence, never a proof)."""
+    from friwalk_verify.hybrid.simulation import simulate_batch
+    from friwalk_verify.model.sampling import sample_initial_states
+
     method = "simulate_batch(mode='exact'), seeded uniform initial states"
-    try:
-        from friwalk_verify.hybrid.simulation import simulate_batch
-    except ImportError as exc:
-        return {
-            "status": Status.NOT_RUN.value,
-            "method": method,
-            "detail": f"the simulator is not available ({exc})",
-        }
-    rng = np.random.default_rng(seed)
     lo, hi = max(domain[0], -5.0), min(domain[1], 5.0)
-    states = np.column_stack([rng.uniform(lo, hi, sample), rng.uniform(-math.pi, math.pi, sample)])
+    if lo >= hi:  # a domain beyond |l| = 5: sample the domain itself
+        lo, hi = domain
+    states = sample_initial_states(sample, seed=seed, domain_l=(lo, hi), design="uniform")
     try:
         result = simulate_batch(delta=delta, initial_states=states, mode="exact", params=params)
     except Exception as exc:  # a simulator failure is reported, never hidden or turned into data
@@ -116,24 +96,6 @@ def _simulation_evidence(
     }
 
 
-def _sampled_turn_demand(
-    delta: ApproachFunction, domain: tuple[float, float], kappa: float, n: int = 100_001
-) -> tuple[float, float]:
-    """``max |u_eq|`` and its argmax on ``n`` points (a second route, never a certificate)."""
-    from friwalk_verify.model.kinematics import turn_demand_on_manifold
-
-    l = np.linspace(domain[0], domain[1], n)
-    with np.errstate(all="ignore"):
-        d, s = delta.value(l), delta.slope(l)
-        worst = np.abs(turn_demand_on_manifold(d, s, l, kappa))
-        if kappa:
-            worst = np.fmax(worst, np.abs(turn_demand_on_manifold(d, s, l, -kappa)))
-    if not np.any(np.isfinite(worst)):
-        return math.nan, math.nan
-    i = int(np.nanargmax(np.where(np.isfinite(worst), worst, np.nan)))
-    return float(worst[i]), float(l[i])
-
-
 def _cross_checked(
     cert: Any, delta: ApproachFunction, domain: tuple[float, float], kappa: float
 ) -> Any:
@@ -141,9 +103,10 @@ def _cross_checked(
     bound is a bug, reported as an inconclusive outcome rather than hidden."""
     from dataclasses import replace
 
-    sampled, where = _sampled_turn_demand(delta, domain, kappa)
+    sampled, where = max_turn_demand(delta, domain, kappa, n=_CROSS_CHECK_POINTS)
     outcome = cert.outcome
-    extra = {**outcome.extra, "sampled_max": sampled, "sampled_argmax": where, "samples": 100_001}
+    extra = {**outcome.extra, "sampled_max": sampled, "sampled_argmax": where,
+             "samples": _CROSS_CHECK_POINTS}
     if math.isfinite(sampled) and sampled > cert.bound * (1 + 1e-12) + 1e-12:
         outcome = Outcome(
             status=Status.INCONCLUSIVE,
@@ -182,9 +145,9 @@ def largest_feasible_gain(
     ``k_infeasible`` (certified infeasible), ``method``, ``detail``.
     """
     af = as_approach_function(delta)
-    domain = check_domain(domain)
+    domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
     params = params or WalkerParameters()
-    kappa = float(normalise_curvature(_check_curvature(curvature) or 0.0, params))
+    kappa = float(normalise_curvature(check_curvature(curvature) or 0.0, params))
     return _gain_dict(af.expr, domain, kappa)
 
 
@@ -228,8 +191,8 @@ def verify(
     from friwalk_verify.certify.lyapunov import lyapunov_outcomes
 
     af = as_approach_function(delta)
-    domain = check_domain(domain)
-    curvature = _check_curvature(curvature)
+    domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
+    curvature = check_curvature(curvature)
     if params is None:
         params = WalkerParameters()
     elif not isinstance(params, WalkerParameters):
@@ -269,11 +232,11 @@ def verify(
 
     obligations: list[Outcome] = list(hypotheses.values()) + list(lyapunov.values())
     if any(o.status is Status.REFUTED for o in obligations):
-        verdict = "refuted"
+        verdict = Verdict.REFUTED
     elif all(o.status is Status.PROVED for o in obligations):
-        verdict = "verified"
+        verdict = Verdict.VERIFIED
     else:
-        verdict = "inconclusive"
+        verdict = Verdict.INCONCLUSIVE
     return VerificationReport(
         expression=af.text,
         verdict=verdict,
@@ -305,20 +268,13 @@ def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.n
     Returns ``l``, ``delta``, ``u_eq`` (worst case over the curvature bound) on ``n`` points of
     the domain, and the Controlled-branch curves ``sigma_R``/``sigma_L`` as ``theta`` arrays.
     """
-    from friwalk_verify.model.kinematics import turn_demand_on_manifold
-
     af = as_approach_function(report.expression)
     lo, hi = report.domain
     l = np.linspace(lo, hi, n)
-    kappa = (report.curvature or 0.0) * float(report.parameters["turning_radius"])
+    kappa = float(normalise_curvature(report.curvature or 0.0, report.walker_parameters()))
     with np.errstate(all="ignore"):  # an unbounded slope at a point shows as a gap in the plot
         delta = af.value(l)
-        slope = af.slope(l)
-        u = turn_demand_on_manifold(delta, slope, l, kappa)
-        if kappa:
-            u_other = turn_demand_on_manifold(delta, slope, l, -kappa)
-            u = np.where(np.abs(u_other) > np.abs(u), u_other, u)
-    return {"l": l, "delta": delta, "u_eq": u}
+    return {"l": l, "delta": delta, "u_eq": worst_turn_demand(af, l, kappa)}
 
 
 def check_phase_trajectories(report: VerificationReport) -> list[np.ndarray]:

@@ -31,7 +31,6 @@ _EXPORTS = {
     "ProjectResult": ".results",
     "evaluate_candidate": ".properties",
     "evaluate_project": ".properties",
-    "sample_initial_states": ".evaluators",
     "KeyLines": ".toml_lines",
     "dotted_key": ".toml_lines",
 }

@@ -40,10 +40,12 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Final
 
-from friwalk_verify.model.approach_function import ApproachFunction
+import numpy as np
+
+from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
+from friwalk_verify.model.approach_function import ApproachFunction
 
 __all__ = [
     "ConfigError",
@@ -142,6 +144,18 @@ class Requirement:
         if self.name == "feasible":
             return "feasible"
         return f"{'>=' if self.lower else '<='} {self.bound:g}"
+
+    def initial_states(self) -> np.ndarray:
+        """Initial states ``(samples, 2)``, uniform in the box ``l_range x theta_range``.
+
+        Deterministic: :func:`friwalk_verify.model.sampling.sample_initial_states` with
+        ``design="uniform"`` (``numpy.random.default_rng(seed)``).
+        """
+        from friwalk_verify.model.sampling import sample_initial_states
+
+        assert self.l_range is not None and self.theta_range is not None
+        return sample_initial_states(self.samples, seed=self.seed, domain_l=self.l_range,
+                                     domain_theta=self.theta_range, design="uniform")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -24,25 +24,13 @@ import numpy as np
 from friwalk_verify.ci.config import Candidate, Requirement
 from friwalk_verify.ci.results import PropertyResult
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
-from friwalk_verify.model.kinematics import turn_demand_on_manifold
-from friwalk_verify.outcomes import Status
+from friwalk_verify.model.turn_demand import max_turn_demand
+from friwalk_verify.outcomes import Status, Verdict
 
-__all__ = ["sample_initial_states", "EVALUATORS", "PropertyContext"]
+__all__ = ["EVALUATORS", "PropertyContext"]
 
 #: Grid of the independent cross-check of the certified turn-demand bound.
 _CROSS_CHECK_POINTS = 4001
-
-
-def sample_initial_states(requirement: Requirement) -> np.ndarray:
-    """Initial states ``(N, 2)`` = ``(l_tilde, theta_tilde)``, uniform in the requirement's box.
-
-    Deterministic: ``numpy.random.default_rng(requirement.seed)``.
-    """
-    rng = np.random.default_rng(requirement.seed)
-    assert requirement.l_range is not None and requirement.theta_range is not None
-    low = [requirement.l_range[0], requirement.theta_range[0]]
-    high = [requirement.l_range[1], requirement.theta_range[1]]
-    return rng.uniform(low, high, size=(requirement.samples, 2))
 
 
 def _fmt(x: float | None) -> str:
@@ -90,15 +78,14 @@ def _result(ctx: PropertyContext, req: Requirement, **kw: Any) -> PropertyResult
 
 def _verified(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     report = ctx.report()
-    verdict = str(report.verdict)
-    status = {"verified": Status.PROVED, "refuted": Status.REFUTED}.get(verdict,
-                                                                       Status.INCONCLUSIVE)
+    verdict = Verdict(str(report.verdict))
     obligations = {**report.hypotheses, **report.lyapunov}
     open_ = [f"{name} {o.status.value}: {o.detail}" for name, o in obligations.items()
              if o.status is not Status.PROVED]
     detail = "; ".join(open_) if open_ else f"all {len(obligations)} obligations proved"
-    return _result(ctx, req, measured=verdict, measured_text=verdict, passed=verdict == "verified",
-                   error=False, status=status, method="friwalk_verify.check.verify.verify",
+    return _result(ctx, req, measured=verdict.value, measured_text=verdict.value,
+                   passed=verdict is Verdict.VERIFIED, error=False, status=verdict.status,
+                   method="friwalk_verify.check.verify.verify",
                    detail=detail)
 
 
@@ -116,18 +103,9 @@ def _feasible(ctx: PropertyContext, req: Requirement) -> PropertyResult:
 
 def _grid_turn_demand(ctx: PropertyContext) -> tuple[float, float]:
     """Second route: max |u_eq| on a grid (sampled, a lower bound of the true maximum)."""
-    low, high = ctx.candidate.domain
-    l = np.linspace(low, high, _CROSS_CHECK_POINTS)
-    delta, slope = ctx.candidate.delta.value(l), ctx.candidate.delta.slope(l)
-    worst = np.abs(turn_demand_on_manifold(delta, slope))
     kappa = float(normalise_curvature(ctx.candidate.curvature or 0.0, ctx.params))
-    if kappa > 0.0:
-        ok = 1.0 - kappa * np.abs(l) > 0.0  # outside this the Frenet frame is singular
-        for k in (kappa, -kappa):
-            u = np.abs(turn_demand_on_manifold(delta[ok], slope[ok], l[ok], k))
-            worst[ok] = np.maximum(worst[ok], u)
-    i = int(np.argmax(worst))
-    return float(worst[i]), float(l[i])
+    return max_turn_demand(ctx.candidate.delta, ctx.candidate.domain, kappa,
+                           n=_CROSS_CHECK_POINTS)
 
 
 def _turn_demand_margin(ctx: PropertyContext, req: Requirement) -> PropertyResult:
@@ -162,7 +140,7 @@ def _turn_demand_margin(ctx: PropertyContext, req: Requirement) -> PropertyResul
 def _converged_fraction(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     from friwalk_verify.hybrid.simulation import simulate_batch
 
-    states = sample_initial_states(req)
+    states = req.initial_states()
     batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
                                       mode="exact", params=ctx.params)
     fraction = float(batch.converged_fraction)
@@ -186,13 +164,13 @@ def _switching_rate(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     ``sample_rate`` Hz), the worst over the sample; at most one switch per sample period."""
     from friwalk_verify.hybrid.simulation import simulate_batch
 
-    states = sample_initial_states(req)
+    states = req.initial_states()
     assert req.sample_rate is not None and req.bound is not None
     batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
                                       mode="sampled", params=ctx.params,
                                       sample_rate=req.sample_rate)
     per_tau = np.asarray(batch.switch_rate, dtype=float)  # per unit tau = |v| t / R
-    per_second = per_tau * abs(ctx.params.speed) / ctx.params.turning_radius
+    per_second = per_tau * ctx.params.turning_limit  # d tau / d t = |v| / R
     if per_second.shape != (req.samples,) or not np.all(np.isfinite(per_second)):
         raise RuntimeError(f"switch_rate of shape {per_second.shape} with non-finite entries")
     if np.any(per_second > req.sample_rate * (1.0 + 1e-9)):  # one switch per sample, at most
@@ -212,7 +190,7 @@ def _length_ratio(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     from friwalk_verify.hybrid.simulation import simulate_batch
     from friwalk_verify.optimal.dubins_line import dubins_to_line
 
-    states = sample_initial_states(req)
+    states = req.initial_states()
     batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
                                       mode="exact", params=ctx.params)
     lengths = np.asarray(batch.length, dtype=float)

@@ -18,15 +18,16 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from friwalk_verify.ci.properties import ProjectResult, PropertyResult
+from friwalk_verify.ci.results import ProjectResult, PropertyResult
+from friwalk_verify.outcomes import PropertyOutcome
 
 __all__ = ["to_junit_xml", "write_junit"]
 
 
 def _counts(props: tuple[PropertyResult, ...]) -> dict[str, str]:
-    failures = sum(p.outcome in ("failed", "xpassed") for p in props)
-    errors = sum(p.outcome == "error" for p in props)
-    skipped = sum(p.outcome == "xfailed" for p in props)
+    failures = sum(p.outcome in (PropertyOutcome.FAILED, PropertyOutcome.XPASSED) for p in props)
+    errors = sum(p.outcome == PropertyOutcome.ERROR for p in props)
+    skipped = sum(p.outcome == PropertyOutcome.XFAILED for p in props)
     return {"tests": str(len(props)), "failures": str(failures), "errors": str(errors),
             "skipped": str(skipped)}
 
@@ -38,15 +39,15 @@ def _case(suite: ET.Element, p: PropertyResult, source: str) -> None:
     case = ET.SubElement(suite, "testcase", attrs)
     summary = f"measured {p.measured_text}, required {p.bound} ({p.status.value})"
     body = f"{summary}\nmethod: {p.method}\n{p.detail}".rstrip()
-    if p.outcome == "failed":
+    if p.outcome == PropertyOutcome.FAILED:
         ET.SubElement(case, "failure", {"message": summary, "type": "property failed"}).text = body
-    elif p.outcome == "xpassed":
+    elif p.outcome == PropertyOutcome.XPASSED:
         message = f"XPASS(strict): candidate {p.candidate} is expected to fail but passed"
         ET.SubElement(case, "failure", {"message": message, "type": "xpass strict"}).text = body
-    elif p.outcome == "xfailed":
+    elif p.outcome == PropertyOutcome.XFAILED:
         ET.SubElement(case, "skipped", {"message": f"expected failure: {summary}",
                                         "type": "xfail"}).text = body
-    elif p.outcome == "error":
+    elif p.outcome == PropertyOutcome.ERROR:
         ET.SubElement(case, "error", {"message": p.detail, "type": "not evaluated"}).text = body
     else:
         ET.SubElement(case, "system-out").text = body

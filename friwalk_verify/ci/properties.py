@@ -19,8 +19,9 @@ three ``verify`` properties; the sampled ones say "straight path" in their metho
 
 A property whose evaluation raised is an **error**: never a pass,
 and never the "expected failure" of a candidate marked ``expect = "fail"``.  Sampled
-properties draw their initial states from ``numpy.random.default_rng(seed)``, so a run is
-deterministic for fixed seeds.
+properties draw their initial states with :meth:`Requirement.initial_states
+<friwalk_verify.ci.config.Requirement.initial_states>` (uniform, ``default_rng(seed)``), so a run
+is deterministic for fixed seeds.
 """
 
 from __future__ import annotations
@@ -32,11 +33,10 @@ from friwalk_verify.ci.config import Candidate, ProjectConfig, Requirement
 from friwalk_verify.ci.evaluators import (
     EVALUATORS,
     PropertyContext,
-    sample_initial_states,
 )
 from friwalk_verify.ci.results import CandidateResult, ProjectResult, PropertyResult
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.outcomes import Status
+from friwalk_verify.outcomes import PropertyOutcome, Status
 
 __all__ = [
     "PropertyResult",
@@ -44,7 +44,6 @@ __all__ = [
     "ProjectResult",
     "evaluate_candidate",
     "evaluate_project",
-    "sample_initial_states",
 ]
 
 
@@ -60,13 +59,13 @@ def _evaluate(ctx: PropertyContext, req: Requirement) -> PropertyResult:
 
 def _with_outcome(p: PropertyResult, expect: str, any_failed: bool) -> PropertyResult:
     if p.error:
-        outcome = "error"
+        outcome = PropertyOutcome.ERROR
     elif expect == "pass":
-        outcome = "passed" if p.passed else "failed"
+        outcome = PropertyOutcome.PASSED if p.passed else PropertyOutcome.FAILED
     elif not p.passed:
-        outcome = "xfailed"
+        outcome = PropertyOutcome.XFAILED
     else:
-        outcome = "passed" if any_failed else "xpassed"
+        outcome = PropertyOutcome.PASSED if any_failed else PropertyOutcome.XPASSED
     return replace(p, outcome=outcome)
 
 

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from friwalk_verify.outcomes import Status
+from friwalk_verify.outcomes import PropertyOutcome, Status
 
 __all__ = ["PropertyResult", "CandidateResult", "ProjectResult"]
 
@@ -35,10 +35,11 @@ class PropertyResult:
         How ``measured`` was obtained.
     method, detail : str
         The routine(s) used, and one or two sentences of context (counterexample, sample).
-    outcome : str
-        ``"passed"``, ``"failed"``, ``"xfailed"`` (failed in an expected-to-fail candidate),
-        ``"xpassed"`` (in an expected-to-fail candidate none of whose properties failed), or
-        ``"error"``.  Set by :func:`evaluate_candidate`.
+    outcome : PropertyOutcome or str
+        A :class:`~friwalk_verify.outcomes.PropertyOutcome` (a ``str``): ``"passed"``,
+        ``"failed"``, ``"xfailed"`` (failed in an expected-to-fail candidate), ``"xpassed"`` (in
+        an expected-to-fail candidate none of whose properties failed), or ``"error"``; ``""``
+        until set by :func:`~friwalk_verify.ci.properties.evaluate_candidate`.
     """
 
     candidate: str
@@ -52,7 +53,7 @@ class PropertyResult:
     method: str
     detail: str = ""
     line: int | None = None
-    outcome: str = ""
+    outcome: PropertyOutcome | str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary."""
@@ -66,7 +67,7 @@ class PropertyResult:
             "status": self.status.value,
             "method": self.method,
             "detail": self.detail,
-            "outcome": self.outcome,
+            "outcome": str(self.outcome),
         }
 
 

@@ -120,7 +120,7 @@ def _human(data: dict) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``check``; returns the exit status."""
-    from friwalk_verify.cli import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
     from friwalk_verify._atomic import check_directory_target
     from friwalk_verify.check.verify import verify
 

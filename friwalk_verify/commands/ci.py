@@ -95,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
 
-    from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
     from friwalk_verify.ci.junit import write_junit
     from friwalk_verify.ci.config import find_project_file, load_project
     from friwalk_verify.ci.properties import evaluate_project

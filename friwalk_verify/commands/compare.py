@@ -44,11 +44,13 @@ def run(args: argparse.Namespace) -> int:
     """Compare, print the table (or JSON), optionally plot; exit 1 if a check is refuted."""
     from pathlib import Path
 
-    from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
-    from friwalk_verify.optimal.compare import compare_approach, sample_states
+    from friwalk_verify.model.sampling import sample_initial_states
+    from friwalk_verify.optimal.compare import compare_approach
+    from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
 
     deltas = [_angle(t) for t in args.delta_values]
-    states = sample_states(args.sample, seed=args.seed, l_range=tuple(args.l_range))
+    states = sample_initial_states(args.sample, seed=args.seed,
+                                   domain_l=tuple(args.l_range), design="two_sided")
     result = compare_approach(states, deltas, hybrid=args.hybrid, seed=args.seed)
     if args.json:
         print(json.dumps(result.to_dict(), indent=2, sort_keys=True))

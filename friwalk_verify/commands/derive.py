@@ -25,11 +25,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Derive every obligation, print the table, then write or check ``args.out``."""
-    from friwalk_verify.cli import EXIT_OK, EXIT_REFUTED
     from friwalk_verify.derivations.proofs_io import check_proofs, write_proofs
     from friwalk_verify.derivations.registry import derive_all
     from friwalk_verify.derivations.render import render_table
     from friwalk_verify.errors import InvalidArgument
+    from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
 
     if not isinstance(args.out, str) or not args.out.strip():
         raise InvalidArgument("--out", args.out, "a directory path")

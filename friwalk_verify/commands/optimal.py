@@ -29,12 +29,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Solve, compare with the closed form, print; exit 0 agree, 1 refuted, 3 no answer."""
-    from friwalk_verify.cli import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
     from friwalk_verify.errors import InvalidArgument
+    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
 
     if args.pose is not None:
-        from friwalk_verify.optimal.ocp_curved import solve_curved_approach_ocp
         from friwalk_verify.model.paths import generic_path
+        from friwalk_verify.optimal.ocp_curved import solve_curved_approach_ocp
 
         curved = solve_curved_approach_ocp(generic_path(), tuple(args.pose))
         out = curved.to_dict()
@@ -51,9 +51,11 @@ def run(args: argparse.Namespace) -> int:
     if args.sample is not None:
         if args.l is not None or args.theta is not None:
             raise InvalidArgument("--sample", args.sample, "either --sample or --l/--theta")
-        from friwalk_verify.optimal.compare import ocp_cross_check, sample_states
+        from friwalk_verify.model.sampling import sample_initial_states
+        from friwalk_verify.optimal.compare import ocp_cross_check
 
-        states = sample_states(args.sample, seed=args.seed, l_range=tuple(args.l_range))
+        states = sample_initial_states(args.sample, seed=args.seed,
+                                   domain_l=tuple(args.l_range), design="two_sided")
         check = ocp_cross_check(states, multistart=args.multistart)
         out = {"seed": args.seed, **check.to_dict()}
         if args.json:

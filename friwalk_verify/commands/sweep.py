@@ -47,7 +47,7 @@ def _show_progress(args: argparse.Namespace) -> bool:
 def run(args: argparse.Namespace) -> int:
     import json
 
-    from friwalk_verify.cli import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
     from friwalk_verify.sweep.config import load_sweep
     from friwalk_verify.sweep.engine import SweepFailed
     from friwalk_verify.sweep.run import sweep

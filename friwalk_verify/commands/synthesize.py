@@ -29,8 +29,8 @@ def run(args: argparse.Namespace) -> int:
     """Synthesise, verify, write files; exit 0 certified, 1 LP failed, 3 not certified."""
     from pathlib import Path
 
-    from friwalk_verify.cli import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
     from friwalk_verify.optimal.synthesis import SynthesisSettings, synthesize_delta
+    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
 
     result = synthesize_delta(
         domain=tuple(args.domain),

@@ -18,20 +18,15 @@ import math
 import numpy as np
 import sympy
 
-from friwalk_verify.model import boundary_functions as numeric
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations.manoeuvres import first_integral, lie_derivative
 from friwalk_verify.derivations.obligation import Obligation, Result
-from friwalk_verify.derivations.symbols import l_symbol, theta_symbol
 from friwalk_verify.derivations.tools import is_identity, num, tex
+from friwalk_verify.model import boundary_functions as numeric
+from friwalk_verify.model.symbols import delta_symbol, l_symbol, theta_symbol
 from friwalk_verify.outcomes import Status
 
-__all__ = ["derive", "derived_boundaries", "paper_boundaries", "delta_symbol"]
-
-
-def delta_symbol() -> sympy.Symbol:
-    r"""The constant approach angle :math:`\delta`, taken in :math:`(0, \pi)`."""
-    return sympy.Symbol("delta", positive=True)
+__all__ = ["derive", "derived_boundaries", "paper_boundaries"]
 
 
 def paper_boundaries() -> dict[str, sympy.Expr]:

@@ -85,7 +85,7 @@ def turn_demand_expression(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
     Examples
     --------
     >>> import sympy
-    >>> from friwalk_verify.model.approach_function import l_symbol
+    >>> from friwalk_verify.model.symbols import l_symbol
     >>> l = l_symbol()
     >>> turn_demand_expression(sympy.pi / 2 * sympy.tanh(l))
     pi*(1 - tanh(l)**2)*sin(pi*tanh(l)/2)/2

@@ -23,11 +23,10 @@ from friwalk_verify.derivations.symbols import (
     check_delta_expr,
     check_kappa,
     delta_function,
-    l_symbol,
     normalised_rhs,
-    theta_symbol,
 )
 from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.symbols import delta_symbol, l_symbol, theta_symbol
 
 __all__ = [
     "lyapunov_function",
@@ -91,7 +90,7 @@ def manifold_lyapunov_derivative(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
     Parameters
     ----------
     delta_expr : sympy.Expr
-        :math:`\delta` as an expression in :func:`~friwalk_verify.model.approach_function.l_symbol`.
+        :math:`\delta` as an expression in :func:`~friwalk_verify.model.symbols.l_symbol`.
     kappa : number or sympy.Expr
         Normalised path curvature (default ``0``, a straight path).
 
@@ -103,7 +102,7 @@ def manifold_lyapunov_derivative(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
     Examples
     --------
     >>> import sympy
-    >>> from friwalk_verify.model.approach_function import l_symbol
+    >>> from friwalk_verify.model.symbols import l_symbol
     >>> l = l_symbol()
     >>> manifold_lyapunov_derivative(2 * l)
     -5*l*sin(2*l)
@@ -124,7 +123,7 @@ def controlled_branch_lyapunov_derivatives() -> dict[str, sympy.Expr]:
       :math:`\dot V = (1 - \cos\tilde\theta)\sin\tilde\theta + \tilde\theta`.
 
     Both are negative on their open intervals (obligation ``e-lyapunov``).  The expressions are
-    in :func:`~friwalk_verify.derivations.symbols.theta_symbol` (straight path).
+    in :func:`~friwalk_verify.model.symbols.theta_symbol` (straight path).
 
     Examples
     --------
@@ -203,7 +202,7 @@ def derive() -> Any:
         paper_statement=True,
     )
     # e.3: Straight state on the approach line theta = -sign(l) delta
-    d = sympy.Symbol("delta", positive=True)
+    d = delta_symbol()
     lp = sympy.Symbol("l_p", positive=True)
     vd_s = lyapunov_derivative(0)
     right = sympy.simplify(vd_s.subs({l: lp, th: -d}))

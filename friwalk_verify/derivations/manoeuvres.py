@@ -13,8 +13,9 @@ import sympy
 
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations.obligation import Obligation, Result
-from friwalk_verify.derivations.symbols import l_symbol, normalised_rhs, theta_symbol
+from friwalk_verify.derivations.symbols import normalised_rhs
 from friwalk_verify.derivations.tools import eq_tex, is_identity, tex
+from friwalk_verify.model.symbols import l_symbol, theta_symbol
 from friwalk_verify.outcomes import Status
 
 __all__ = ["derive", "first_integral", "lie_derivative", "MOVING_ACTIONS"]

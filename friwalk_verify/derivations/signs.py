@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import sympy
 
-from friwalk_verify.derivations.symbols import delta_function, l_symbol
+from friwalk_verify.derivations.symbols import delta_function
+from friwalk_verify.model.symbols import l_symbol
 
 __all__ = ["sin_sign_on", "manifold_vdot_negative_under_h2_h4", "branch_vdot_negative"]
 

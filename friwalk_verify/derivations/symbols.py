@@ -1,7 +1,7 @@
 r"""The sympy symbols and the normalised model shared by every derivation.
 
-``l`` (meaning :math:`\tilde l`) is :func:`friwalk_verify.model.approach_function.l_symbol`; the
-heading error :math:`\tilde\theta` is :func:`theta_symbol`.  :func:`normalised_rhs` is the
+The symbols ``l`` (:math:`\tilde l`), ``theta`` (:math:`\tilde\theta`) and ``delta`` are
+:mod:`friwalk_verify.model.symbols`.  :func:`normalised_rhs` is the
 normalised Frenet model of :mod:`friwalk_verify.conventions`; the obligation ``a-frenet-model``
 (:mod:`friwalk_verify.derivations.frenet`) derives it from the Cartesian unicycle.
 """
@@ -12,22 +12,15 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.symbols import l_symbol, theta_symbol  # noqa: F401 (for importers)
 
 __all__ = [
-    "l_symbol",
-    "theta_symbol",
     "delta_function",
     "normalised_rhs",
     "check_delta_expr",
     "check_kappa",
 ]
-
-
-def theta_symbol() -> sympy.Symbol:
-    r"""The heading-error symbol ``theta`` (meaning :math:`\tilde\theta`), real."""
-    return sympy.Symbol("theta", real=True)
 
 
 def delta_function() -> sympy.Expr:

@@ -21,9 +21,10 @@ import sympy
 from friwalk_verify.derivations.lyapunov import manifold_lyapunov_derivative
 from friwalk_verify.derivations.obligation import Obligation, Result
 from friwalk_verify.derivations.signs import manifold_vdot_negative_under_h2_h4, sin_sign_on
-from friwalk_verify.derivations.symbols import delta_function, l_symbol
+from friwalk_verify.derivations.symbols import delta_function
 from friwalk_verify.derivations.tools import num, tex
 from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.symbols import l_symbol
 from friwalk_verify.outcomes import Status
 
 __all__ = ["derive", "CORRECTED_HYPOTHESES", "PRINTED_HYPOTHESES", "example_hypotheses"]

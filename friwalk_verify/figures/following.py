@@ -132,7 +132,7 @@ def example_stab(
 ) -> StabExample:
     """Simulate the infeasible example and its Cartesian trajectory."""
     from friwalk_verify.conventions import WalkerParameters
-    from friwalk_verify.model.kinematics import turn_demand_on_manifold
+    from friwalk_verify.model.turn_demand import worst_turn_demand
     from friwalk_verify.hybrid.simulation import simulate
 
     fn = as_approach_function(delta)
@@ -142,7 +142,7 @@ def example_stab(
     c = np.cos(ys[:, 1])
     x = np.concatenate([[0.0], np.cumsum(0.5 * (c[1:] + c[:-1]) * np.diff(ts))]) * big_r
     ml, mt = _manifold(fn, 4.0)
-    u = turn_demand_on_manifold(fn.value(ml), fn.slope(ml))
+    u = worst_turn_demand(fn, ml)
     return StabExample(delta=fn.text, run=run, cartesian=np.column_stack([x, ys[:, 0] * big_r]),
                        manifold_l=ml, manifold_theta=mt, max_turn_demand=float(np.max(np.abs(u))),
                        radius=big_r)

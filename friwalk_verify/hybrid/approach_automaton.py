@@ -89,12 +89,17 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
-from friwalk_verify.conventions import Action, wrap_angle
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.conventions import ACTION_FROM_TURN_DEMAND, Action, wrap_angle
+from friwalk_verify.errors import InvalidArgument, check_approach_angle
 from friwalk_verify.hybrid.modes import Mode
+from friwalk_verify.model.boundary_functions import (
+    sigma_left,
+    sigma_negative,
+    sigma_positive,
+    sigma_right,
+)
 
-__all__ = ["ApproachPlan", "RULES", "check_approach_angle", "check_rule", "plan_approach",
+__all__ = ["ApproachPlan", "RULES", "check_rule", "plan_approach",
            "plan_segments"]
 
 _TWO_PI = 2.0 * math.pi
@@ -104,16 +109,6 @@ _ANGLE_TOL = 1e-12
 _SIGMA_TOL = 1e-12
 #: Plans whose lengths differ by less than this are ties (see the module docstring).
 _TIE = 1e-9
-
-
-def check_approach_angle(approach_angle: float) -> float:
-    """The approach angle as a float in ``(0, pi)``, or :class:`InvalidArgument`."""
-    if isinstance(approach_angle, bool) or not isinstance(approach_angle, int | float):
-        raise InvalidArgument("approach_angle", approach_angle, "a real number in (0, pi)")
-    value = float(approach_angle)
-    if not (0.0 < value < math.pi):
-        raise InvalidArgument("approach_angle", approach_angle, "a number in (0, pi)")
-    return value
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -327,7 +322,6 @@ def plan_approach(l: npt.ArrayLike, theta: npt.ArrayLike, approach_angle: float,
     )
 
 
-_ACTION = {-1: Action.TURN_RIGHT, 0: Action.GO_STRAIGHT, 1: Action.TURN_LEFT}
 
 
 def plan_segments(plan: ApproachPlan, index: int = 0) -> list[tuple[Mode, Action, float, int]]:
@@ -339,9 +333,9 @@ def plan_segments(plan: ApproachPlan, index: int = 0) -> list[tuple[Mode, Action
     ca = float(np.ravel(plan.control_angle)[index])
     cd = int(np.ravel(plan.control_demand)[index])
     if ta > 0:
-        out.append((Mode.TURNING, _ACTION[td], ta, td))
+        out.append((Mode.TURNING, ACTION_FROM_TURN_DEMAND[td], ta, td))
     if st > 0:
         out.append((Mode.STRAIGHT, Action.GO_STRAIGHT, st, 0))
     if ca > 0:
-        out.append((Mode.CONTROLLED, _ACTION[cd], ca, cd))
+        out.append((Mode.CONTROLLED, ACTION_FROM_TURN_DEMAND[cd], ca, cd))
     return out

@@ -23,7 +23,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.conventions import (
+    WalkerParameters,
+    normalise_curvature,
+    normalise_distance,
+    normalise_step,
+)
 from friwalk_verify.hybrid.law import heading_error, held_demand
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import turn_demand_on_manifold
@@ -51,7 +56,7 @@ def curved_sampled(path: Path, delta: ApproachFunction, poses: np.ndarray, *,
     """Simulate ``N`` walkers from ``poses (N, 3)`` for ``max_time`` seconds (vectorised)."""
     v, r = params.speed, params.turning_radius
     ts = 1.0 / sample_rate
-    h = abs(v) * ts / r
+    h = normalise_step(sample_rate, params)
     steps = int(math.ceil(max_time / ts))
     n = len(poses)
     x, y, th = (poses[:, k].astype(float).copy() for k in range(3))
@@ -67,7 +72,7 @@ def curved_sampled(path: Path, delta: ApproachFunction, poses: np.ndarray, *,
         if k == steps:
             break
         stopped |= s >= path.length - stop_margin
-        lt, kappa = l / r, c * r
+        lt, kappa = normalise_distance(l, params), normalise_curvature(c, params)
         e = heading_error(delta, lt, tt)
         ueq = turn_demand_on_manifold(delta.value(lt), delta.slope(lt), lt, kappa)
         u = held_demand(e, ueq)

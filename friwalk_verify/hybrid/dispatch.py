@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.conventions import WalkerParameters, normalise_step
+from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_finite
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 
 __all__: list[str] = []
@@ -22,8 +22,6 @@ _MODES = ("exact", "sampled")
 
 def _controller(approach_angle: Any, delta: Any, handover: Any
                 ) -> tuple[float | None, ApproachFunction | None, float | None]:
-    from friwalk_verify.hybrid.approach_automaton import check_approach_angle
-
     if handover is not None:
         if approach_angle is None or delta is None:
             raise InvalidArgument("handover", handover,
@@ -63,18 +61,8 @@ def _options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball:
     eps = check_finite("ball", ball)
     if not 0 < eps < 1:
         raise InvalidArgument("ball", ball, "a radius in (0, 1)")
-    h = abs(params.speed) / (rate * params.turning_radius)
+    h = normalise_step(rate, params)
     return params, h, eps
-
-
-def _check_states(initial_states: Any) -> np.ndarray:
-    arr = np.asarray(initial_states, dtype=float)
-    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
-        raise InvalidArgument("initial_states", getattr(arr, "shape", initial_states),
-                              "an array of shape (N, 2) with N >= 1")
-    if not np.all(np.isfinite(arr)):
-        raise InvalidArgument("initial_states", "non-finite values", "finite numbers")
-    return arr
 
 
 # ----------------------------------------------------------------------------- engines

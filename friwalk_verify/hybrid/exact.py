@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.conventions import Action, wrap_angle
+from friwalk_verify.conventions import ACTION_FROM_TURN_DEMAND, Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
 from friwalk_verify.hybrid.law import (
     crossing_demand,
@@ -55,7 +55,6 @@ ARC_GRID = 128
 _BLOCK = 16
 _CHUNK = 4096
 _TWO_PI = 2.0 * math.pi
-_ACTION = {-1: Action.TURN_RIGHT, 0: Action.GO_STRAIGHT, 1: Action.TURN_LEFT}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -288,7 +287,7 @@ def _log(segs, idx, mode, demand, t0, dur, l0, th0) -> None:
         return
     for j in range(len(idx)):
         d = None if demand is None else int(demand[j])
-        action = Action.GO_STRAIGHT if d is None else _ACTION[d]
+        action = Action.GO_STRAIGHT if d is None else ACTION_FROM_TURN_DEMAND[d]
         segs[idx[j]].append(Segment(mode=mode, action=action, t0=float(t0[j]),
                                     duration=float(dur[j]), l0=float(l0[j]),
                                     theta0=float(th0[j]), demand=d))

@@ -33,9 +33,8 @@ from typing import Any, cast
 import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.errors import InvalidArgument, check_finite, check_initial_states
 from friwalk_verify.hybrid.dispatch import (
-    _check_states,
     _controller,
     _default_max_time,
     _options,
@@ -153,7 +152,7 @@ def simulate_batch(*, approach_angle: float | None = None,
     """Simulate ``N`` runs at once (vectorised; no Python loop per trajectory).
 
     Give ``initial_states`` ``(N, 2)``, or ``sample=N`` for deterministic states from
-    :func:`~friwalk_verify.hybrid.batch.sample_initial_states` (grid + Sobol' with ``seed``).
+    :func:`~friwalk_verify.model.sampling.sample_initial_states` (grid + Sobol' with ``seed``).
     ``approach_rule`` is the approach automaton's guard rule, as in :func:`simulate`.
 
     Examples
@@ -169,12 +168,12 @@ def simulate_batch(*, approach_angle: float | None = None,
         raise InvalidArgument("initial_states/sample", (initial_states, sample),
                               "exactly one of initial_states and sample")
     if initial_states is None:
-        from friwalk_verify.hybrid.batch import sample_initial_states
+        from friwalk_verify.model.sampling import sample_initial_states
 
         states = sample_initial_states(cast(int, sample), seed=seed, domain_l=domain_l,
                                        domain_theta=domain_theta)
     else:
-        states = _check_states(initial_states)
+        states = check_initial_states(initial_states)
     backward = params.speed < 0
     run_states = states.copy()
     if backward:

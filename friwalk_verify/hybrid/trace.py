@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from friwalk_verify.conventions import Action, wrap_angle
+from friwalk_verify.conventions import ACTION_FROM_TURN_DEMAND, Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
 from friwalk_verify.hybrid.exact import Segment
 from friwalk_verify.hybrid.modes import Mode
@@ -17,7 +17,6 @@ from friwalk_verify.model.kinematics import arc_flow
 
 __all__ = ["trace_exact", "trace_sampled"]
 
-_ACTION = {-1: Action.TURN_RIGHT, 0: Action.GO_STRAIGHT, 1: Action.TURN_LEFT}
 
 
 def _approach_prefix(state, angle, t_h, rule="paper") -> list[Segment]:
@@ -74,7 +73,7 @@ def trace_sampled(res):
     us = res.us[0].astype(int)
     change = np.flatnonzero(np.diff(us) != 0) + 1
     starts = np.concatenate([[0], change])
-    actions = [_ACTION[int(us[i])] for i in starts]
+    actions = [ACTION_FROM_TURN_DEMAND[int(us[i])] for i in starts]
     modes = [Mode.STRAIGHT if a is Action.GO_STRAIGHT else Mode.TURNING for a in actions]
     return res.ts, res.ys[0], actions, modes, list(starts * res.h)
 

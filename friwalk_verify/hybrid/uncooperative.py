@@ -17,7 +17,7 @@ both brakes are free and the walker goes where the user steers.  Two behaviours:
 Everything runs on the toolkit's sampled semantics (:mod:`friwalk_verify.hybrid.sampled`: the
 sampled path-following law in its quantised realisation, the one that commands Go Straight on
 the manifold, zero-order hold, exact arcs between samples) over a deterministic
-batch of initial states (:func:`friwalk_verify.hybrid.batch.sample_initial_states`); the user's
+batch of initial states (:func:`friwalk_verify.model.sampling.sample_initial_states`); the user's
 choices come from ``numpy.random.default_rng(seed)``.  The statistics are sampled evidence.
 """
 
@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.conventions import WalkerParameters, normalise_step
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.outcomes import Status
@@ -185,9 +185,9 @@ def uncooperative_study(
     stop_fraction : float
         Fraction of the time the slow user stands still, in ``[0, 1)``.
     """
-    from friwalk_verify.hybrid.batch import sample_initial_states
     from friwalk_verify.hybrid.sampled import BAND_LIMIT_FACTOR, following_policy, sampled_run
     from friwalk_verify.model.canned import paper_delta
+    from friwalk_verify.model.sampling import sample_initial_states
 
     fn = paper_delta() if delta is None else as_approach_function(delta)
     params = params or WalkerParameters()
@@ -202,7 +202,7 @@ def uncooperative_study(
     states = sample_initial_states(n, seed=seed, domain_l=domain_l)
     speed = abs(params.speed)
     big_r = params.turning_radius
-    h = speed / (sample_rate * big_r)
+    h = normalise_step(sample_rate, params)
     base = following_policy(fn, h, realisation="quantised")  # it commands Go Straight
     limit = BAND_LIMIT_FACTOR * h  # the nominal band limit for every level, slow ones included
     rows: list[UncooperativeRow] = []

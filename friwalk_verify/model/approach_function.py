@@ -15,24 +15,18 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.symbols import l_symbol
 
 if TYPE_CHECKING:
-    import sympy
+    pass
 
-__all__ = ["ApproachFunction", "l_symbol"]
-
-
-def l_symbol() -> sympy.Symbol:
-    """The one symbol of approach-function expressions: ``l`` (meaning ``l_tilde``), real."""
-    import sympy
-
-    return sympy.Symbol("l", real=True)
+__all__ = ["ApproachFunction"]
 
 
 @dataclass(frozen=True)
 class ApproachFunction:
-    """``delta(l_tilde)``: a sympy expression in :func:`l_symbol` and its compiled numerics.
+    """``delta(l_tilde)``: a sympy expression in ``l`` (:mod:`~friwalk_verify.model.symbols`)
+    and its compiled numerics.
 
     Attributes
     ----------

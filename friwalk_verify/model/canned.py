@@ -17,6 +17,6 @@ def paper_delta() -> ApproachFunction:
     """``delta(l_tilde) = pi/2 tanh(l_tilde)``, built from a trusted sympy tree."""
     import sympy
 
-    from friwalk_verify.model.approach_function import l_symbol
+    from friwalk_verify.model.symbols import l_symbol
 
     return ApproachFunction.from_sympy(sympy.pi / 2 * sympy.tanh(l_symbol()))

@@ -54,6 +54,7 @@ from friwalk_verify.model.expression_tree import (
     check_expression_tree,
     constant_value,
 )
+from friwalk_verify.model.symbols import l_symbol
 
 if TYPE_CHECKING:
     import sympy
@@ -154,7 +155,7 @@ class _Parser:
         import sympy
 
         self.sp = sympy
-        self.l = sympy.Symbol("l", real=True)
+        self.l = l_symbol()
         self.tokens = tokens
         self.i = 0
         self.depth = 0

@@ -37,20 +37,16 @@ import math
 
 import numpy as np
 
-from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_approach_angle
+from friwalk_verify.model.boundary_functions import (
+    sigma_left,
+    sigma_negative,
+    sigma_positive,
+    sigma_right,
+)
 from friwalk_verify.optimal.dubins_line import DubinsLinePath, check_state
 
-__all__ = ["hybrid_approach_path", "check_approach_angle"]
-
-
-def check_approach_angle(delta: float) -> float:
-    """A constant approach angle in ``(0, pi)`` (rad), as a float."""
-    if isinstance(delta, bool) or not isinstance(delta, int | float):
-        raise InvalidArgument("delta", delta, "a real approach angle in (0, pi) rad")
-    if not 0.0 < float(delta) < math.pi:
-        raise InvalidArgument("delta", delta, "an approach angle in (0, pi) rad")
-    return float(delta)
+__all__ = ["hybrid_approach_path"]
 
 
 def _turn_to(u: int, theta: float, target: float) -> float:
@@ -103,7 +99,7 @@ def hybrid_approach_path(l: float, theta: float, delta: float) -> DubinsLinePath
     ('RSL', 5.14159265359, 5.14159265359)
     """
     l, theta = check_state(l, theta)
-    delta = check_approach_angle(delta)
+    delta = check_approach_angle(delta, name="delta")
     if l == 0.0:
         raise InvalidArgument("l", l, "a non-zero distance (the approach side is sign(l))")
     s_r, s_l = sigma_right(l, theta), sigma_left(l, theta)

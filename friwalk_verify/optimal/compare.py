@@ -21,7 +21,6 @@ closed form and detects OCP local optima by multi-start.
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -29,47 +28,23 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.optimal.approach_length import check_approach_angle, hybrid_approach_path
+from friwalk_verify.errors import InvalidArgument, check_approach_angle
+from friwalk_verify.optimal.approach_length import hybrid_approach_path
 from friwalk_verify.optimal.dubins_line import candidate_paths, dubins_to_line
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = [
-    "sample_states",
     "DeltaRow",
     "Comparison",
     "compare_approach",
     "OcpCrossCheck",
     "ocp_cross_check",
-    "simulation_available",
 ]
 
 #: Ratios within this of 1 count as "at the optimum" (floating-point noise of closed forms).
 EQUAL_TOLERANCE = 1e-9
 #: OCP vs closed form: relative disagreement that counts as a different (local) optimum.
 OCP_TOLERANCE = 1e-3
-
-
-def simulation_available() -> bool:
-    """Whether the simulator of issue #4 (``friwalk_verify.hybrid.simulation``) is importable."""
-    return importlib.util.find_spec("friwalk_verify.hybrid.simulation") is not None
-
-
-def sample_states(
-    n: int, *, seed: int, l_range: tuple[float, float] = (2.0, 6.0)
-) -> np.ndarray:
-    """``n`` seeded states, ``|l_tilde|`` uniform in ``l_range``, random side, heading uniform.
-
-    Returns shape ``(n, 2)``: columns ``(l_tilde, theta_tilde)``.
-    """
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise InvalidArgument("n", n, "a positive integer")
-    lo, hi = (float(v) for v in l_range)
-    if not 0.0 <= lo < hi or not math.isfinite(hi):
-        raise InvalidArgument("l_range", l_range, "0 <= lo < hi, finite")
-    rng = np.random.default_rng(seed)
-    side = rng.choice([-1.0, 1.0], n)
-    return np.column_stack([side * rng.uniform(lo, hi, n), rng.uniform(-math.pi, math.pi, n)])
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -295,8 +270,8 @@ def compare_approach(
     deltas : sequence of float
         Constant approach angles in ``(0, pi)`` rad.
     hybrid : {"auto", "simulate", "closed-form"}
-        Source of the hybrid length; ``"auto"`` uses the simulator if it is importable (and then
-        also compares it with the closed form).
+        Source of the hybrid length; ``"auto"`` (the same as ``"simulate"``) uses the simulator
+        and compares it with the closed form; ``"closed-form"`` skips the simulator.
     route_tolerance : float
         Largest accepted difference between simulator and closed form (normalised length).
     seed : int, optional
@@ -307,12 +282,12 @@ def compare_approach(
         raise InvalidArgument("states", states.shape, "an array of shape (N, 2)")
     if np.any(states[:, 0] == 0.0) or not np.all(np.isfinite(states)):
         raise InvalidArgument("states", "l == 0 or non-finite", "finite states with l != 0")
-    deltas_arr = np.array([check_approach_angle(float(d)) for d in deltas])
+    deltas_arr = np.array([check_approach_angle(float(d), name="delta") for d in deltas])
     if deltas_arr.size == 0:
         raise InvalidArgument("deltas", list(deltas), "at least one approach angle")
     if hybrid not in ("auto", "simulate", "closed-form"):
         raise InvalidArgument("hybrid", hybrid, '"auto", "simulate" or "closed-form"')
-    use_sim = hybrid == "simulate" or (hybrid == "auto" and simulation_available())
+    use_sim = hybrid != "closed-form"
 
     opt = np.array([dubins_to_line(l, th).length for l, th in states])
     closed = np.full((deltas_arr.size, states.shape[0]), np.nan)
@@ -325,8 +300,7 @@ def compare_approach(
     used = simulated if simulated is not None else closed
     source = "simulate" if simulated is not None else "closed-form"
     ratio = used / opt[None, :]
-    why = ("simulator not requested (hybrid='closed-form')" if hybrid == "closed-form"
-           else "friwalk_verify.hybrid.simulation is not available")
+    why = "simulator not requested (hybrid='closed-form')"
     return Comparison(
         states=states,
         deltas=deltas_arr,

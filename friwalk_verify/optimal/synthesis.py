@@ -50,6 +50,8 @@ import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.model.turn_demand import max_turn_demand
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["SynthesisSettings", "SynthesisResult", "synthesize_delta", "delta_text"]
@@ -57,6 +59,8 @@ __all__ = ["SynthesisSettings", "SynthesisResult", "synthesize_delta", "delta_te
 #: Safety gap below ``1 - margin`` used by the LP, so that float rounding of the exported
 #: coefficients and the certification tolerance cannot push the certified bound over.
 SLACK = 1e-6
+#: Grid of the sampled max |u_eq| of the exported text (evidence beside the certified bound).
+_SAMPLED_POINTS = 20001
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -298,20 +302,6 @@ class _quiet_stdout:  # noqa: N801 - a context manager
         os.close(self.null)
 
 
-def _sampled_turn_demand(text: str, domain: tuple[float, float], kappa: float) -> float:
-    from friwalk_verify.model.approach_function import ApproachFunction
-    from friwalk_verify.model.kinematics import turn_demand_on_manifold
-
-    af = ApproachFunction.parse(text)
-    ls = np.linspace(domain[0], domain[1], 20001)
-    d, s = af.value(ls), af.slope(ls)
-    worst = np.abs(turn_demand_on_manifold(d, s))
-    if kappa:
-        for k in (kappa, -kappa):
-            worst = np.maximum(worst, np.abs(turn_demand_on_manifold(d, s, ls, k)))
-    return float(np.max(worst))
-
-
 def synthesize_delta(
     *,
     domain: tuple[float, float],
@@ -404,7 +394,8 @@ def synthesize_delta(
     exported_c = (1.0 - t_values**2) / (1.0 + t_values**2)
     dx = np.diff(knots)
     weights = np.concatenate([dx / 2, [0.0]]) + np.concatenate([[0.0], dx / 2])
-    sampled = _sampled_turn_demand(text, (lo, hi), kappa)
+    sampled = max_turn_demand(ApproachFunction.parse(text), (lo, hi), kappa,
+                              n=_SAMPLED_POINTS)[0]
     outcome, report = not_run, None
     if verify:
         outcome, report = _verify(text, (lo, hi), curvature, params, margin)
@@ -428,13 +419,9 @@ def synthesize_delta(
 def _verify(text: str, domain: tuple[float, float], curvature: float, params: Any,
             margin: float) -> tuple[Outcome, Any]:
     """Certified turn-demand bound of the exported text, judged against ``1 - margin``."""
-    import importlib.util
+    from friwalk_verify.check.verify import verify
 
     method = "friwalk_verify.check.verify.verify (interval-certified turn demand bound)"
-    if importlib.util.find_spec("friwalk_verify.check.verify") is None:
-        return Outcome(status=Status.NOT_RUN, method=method,
-                       detail="friwalk_verify.check.verify is not available"), None
-    from friwalk_verify.check.verify import verify
 
     report = verify(text, domain=domain, curvature=curvature or None, params=params,
                     simulation=False, gain=False)

@@ -41,19 +41,20 @@ def assert_delta_verified(delta: Any, *, domain: tuple[float, float] = (-10.0, 1
 
     Examples
     --------
-    >>> assert_delta_verified("pi/2*tanh(l)").verdict
+    >>> str(assert_delta_verified("pi/2*tanh(l)").verdict)
     'verified'
     """
     report = _verify(delta, domain, curvature, params, seed)
-    if report.verdict != "verified":
-        from friwalk_verify.outcomes import Status
+    from friwalk_verify.outcomes import Status, Verdict
+
+    if report.verdict != Verdict.VERIFIED:
 
         obligations = {**report.hypotheses, **report.lyapunov}
         why = "; ".join(f"{name} {o.status.value}: {o.detail}" for name, o in obligations.items()
                         if o.status is not Status.PROVED)
         raise AssertionError(
             f"delta(l) = {_name(delta)} is not verified on l in {list(domain)}: verdict "
-            f"{report.verdict!r}" + (f" ({why})" if why else ""))
+            f"{str(report.verdict)!r}" + (f" ({why})" if why else ""))
     return report
 
 

@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
-from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.model.approach_function import ApproachFunction
 
 __all__ = ["DEV_PROFILE", "CI_PROFILE"]
 

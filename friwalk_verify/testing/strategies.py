@@ -28,9 +28,9 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
-from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
-from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.hybrid.batch import check_domain
+from friwalk_verify.errors import InvalidArgument, check_domain
+from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.model.symbols import l_symbol
 
 __all__ = [
     "FAMILIES",
@@ -149,7 +149,7 @@ def approach_functions(
 def paths(
     *, max_pieces: int = 4, max_curvature: float = 1.0, continuous: bool = True
 ) -> st.SearchStrategy[Any]:
-    """Reference paths (``friwalk_verify.model.paths.Path``) of lines, arcs and clothoids, in metres.
+    """Reference paths (:class:`~friwalk_verify.model.paths.Path`): lines, arcs, clothoids (m).
 
     The paper's planned paths (Sec. "Problem Formulation") are straight segments and circular
     arcs connected by clothoids: with ``continuous=True`` a clothoid is inserted wherever the

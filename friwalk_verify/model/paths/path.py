@@ -1,8 +1,8 @@
 r"""A planned path: segments joined with continuous position and tangent, and the projection.
 
-:class:`Path` chains :class:`~friwalk_verify.model.paths.segments.Segment` objects from a start pose;
-by construction each segment starts at the previous one's end pose, so position and tangent are
-continuous (curvature may jump where a line meets an arc; use a clothoid to avoid it).
+:class:`Path` chains :class:`~friwalk_verify.model.paths.segments.Segment` objects from a start
+pose; by construction each segment starts at the previous one's end pose, so position and
+tangent are continuous (curvature may jump where a line meets an arc; use a clothoid to avoid it).
 
 :meth:`Path.project` maps Cartesian poses to the Frenet quantities the controller sees
 (conventions: ``l > 0`` on the left, ``theta_tilde = wrap(theta - theta_d)``):
