@@ -19,8 +19,8 @@ from friwalk_verify.certify.counterexample import PointValue, evaluate_at
 from friwalk_verify.certify.feasibility import certify_feasibility
 from friwalk_verify.certify.interval import RealFunction, box, compile_enclosure
 from friwalk_verify.cli import main
-from friwalk_verify.model.symbols import l_symbol
 from friwalk_verify.model.expression import parse_expression
+from friwalk_verify.model.symbols import l_symbol
 from friwalk_verify.outcomes import Status
 
 L = l_symbol()

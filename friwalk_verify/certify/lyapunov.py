@@ -78,14 +78,13 @@ def lyapunov_outcomes(
     When the direct certificate on the manifold is inconclusive (an unbounded ``delta'`` at
     the origin, say) and ``hypotheses`` are given, :func:`implied_by_hypotheses` is tried.
     """
-    from friwalk_verify.model.symbols import l_symbol
     from friwalk_verify.derivations.lyapunov import (
         CONTROLLED_BRANCHES,
         controlled_branch_lyapunov_derivatives,
         manifold_lyapunov_derivative,
     )
-    from friwalk_verify.model.symbols import theta_symbol
     from friwalk_verify.model.expression import parse_expression
+    from friwalk_verify.model.symbols import l_symbol, theta_symbol
 
     l = l_symbol()
     direct = certify_negative(

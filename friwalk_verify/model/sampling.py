@@ -33,6 +33,12 @@ __all__ = ["sample_initial_states", "DESIGNS"]
 DESIGNS = ("grid_sobol", "uniform", "two_sided")
 
 
+def _check_seed(seed: Any) -> int | np.random.SeedSequence:
+    if isinstance(seed, np.random.SeedSequence):
+        return seed
+    return _check_count("seed", seed, 0)
+
+
 def _check_count(name: str, value: Any, low: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
         expected = "a positive integer" if low == 1 else "a non-negative integer"
@@ -40,7 +46,7 @@ def _check_count(name: str, value: Any, low: int) -> int:
     return int(value)
 
 
-def sample_initial_states(n: int, *, seed: int = 0,
+def sample_initial_states(n: int, *, seed: int | np.random.SeedSequence = 0,
                           domain_l: tuple[float, float] = (-10.0, 10.0),
                           domain_theta: tuple[float, float] = (-math.pi, math.pi),
                           design: str = "grid_sobol") -> np.ndarray:
@@ -50,8 +56,9 @@ def sample_initial_states(n: int, *, seed: int = 0,
     ----------
     n : int
         Number of states, ``>= 1``.
-    seed : int
-        Seed of the Sobol' scrambling or of ``numpy.random.default_rng``, ``>= 0``.
+    seed : int or numpy.random.SeedSequence
+        Seed of the Sobol' scrambling or of ``numpy.random.default_rng``, ``>= 0`` (a
+        ``SeedSequence`` gives independent streams per block, as in ``sweep``).
     domain_l, domain_theta : (float, float)
         The box (normalised ``l_tilde``, rad); for ``"two_sided"``, ``domain_l`` bounds ``|l|``.
     design : {"grid_sobol", "uniform", "two_sided"}
@@ -72,7 +79,7 @@ def sample_initial_states(n: int, *, seed: int = 0,
     True
     """
     n = _check_count("n", n, 1)
-    seed = _check_count("seed", seed, 0)
+    seed = _check_seed(seed)
     if design not in DESIGNS:
         raise InvalidArgument("design", design, "one of " + ", ".join(map(repr, DESIGNS)))
     llo, lhi = check_domain("domain_l", domain_l)

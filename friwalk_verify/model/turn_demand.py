@@ -81,7 +81,8 @@ def max_turn_demand(delta: Any, domain: tuple[float, float], kappa: float = 0.0,
     -------
     (float, float)
         The maximum and the ``l_tilde`` where it is attained (the first such point); both NaN if
-        ``u_eq`` is nowhere finite.  Non-finite points are ignored.
+        ``u_eq`` is NaN everywhere.  NaN points (``delta`` undefined) are ignored; an infinite
+        ``u_eq`` (an unbounded slope hit by a sample) is the maximum, ``inf``.
 
     Examples
     --------
@@ -92,8 +93,8 @@ def max_turn_demand(delta: Any, domain: tuple[float, float], kappa: float = 0.0,
     """
     l = np.linspace(domain[0], domain[1], n)
     worst = np.abs(worst_turn_demand(delta, l, kappa))
-    finite = np.isfinite(worst)
-    if not np.any(finite):
+    defined = ~np.isnan(worst)
+    if not np.any(defined):
         return math.nan, math.nan
-    i = int(np.argmax(np.where(finite, worst, -np.inf)))
+    i = int(np.argmax(np.where(defined, worst, -np.inf)))
     return float(worst[i]), float(l[i])

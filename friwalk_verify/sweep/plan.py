@@ -142,8 +142,8 @@ def block_states(task: ChunkTask) -> np.ndarray:
     >>> bool(np.array_equal(block_states(t[1]), block_states(t[4])))  # same block, other cell
     True
     """
-    rng = np.random.default_rng(np.random.SeedSequence(task.seed, spawn_key=(task.block,)))
-    n = task.stop - task.start
-    (llo, lhi), (tlo, thi) = task.l_range, task.theta_range
-    u = rng.random((n, 2))
-    return np.column_stack([llo + (lhi - llo) * u[:, 0], tlo + (thi - tlo) * u[:, 1]])
+    from friwalk_verify.model.sampling import sample_initial_states
+
+    seed = np.random.SeedSequence(task.seed, spawn_key=(task.block,))
+    return sample_initial_states(task.stop - task.start, seed=seed, domain_l=task.l_range,
+                                 domain_theta=task.theta_range, design="uniform")

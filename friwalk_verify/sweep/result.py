@@ -55,14 +55,10 @@ def _max(x: np.ndarray) -> float:
 
 def turn_demand_max(delta: str, l_range: tuple[float, float], n: int = 20_001) -> float:
     """``max |delta'(l) sin delta(l)|`` on ``n`` points of ``l_range`` (sampled evidence)."""
-    from friwalk_verify.model.kinematics import turn_demand_on_manifold
+    from friwalk_verify.model.turn_demand import max_turn_demand
     from friwalk_verify.sweep.chunk import _delta
 
-    fn = _delta(delta)
-    l = np.linspace(l_range[0], l_range[1], n)
-    with np.errstate(all="ignore"):
-        u = np.abs(turn_demand_on_manifold(fn.value(l), fn.slope(l)))
-    return float(np.nanmax(u)) if np.any(np.isfinite(u)) else math.nan
+    return max_turn_demand(_delta(delta), l_range, n=n)[0]
 
 
 def cell_row(cell: Cell, chunks: Sequence[ChunkResult], config: SweepConfig,
