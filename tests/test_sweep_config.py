@@ -254,3 +254,39 @@ def test_the_example_sweep_file_is_valid_and_is_the_one_in_the_readme() -> None:
     text = (root / "examples" / "sweep.toml").read_text()
     body = text[text.index("delta = "):]  # the file without its header comment
     assert body in (root / "README.md").read_text()
+
+
+def test_a_failing_chunk_is_reported_as_a_failure() -> None:
+    from friwalk_verify.sweep.engine import SweepFailed
+
+    def broken(task):
+        raise FloatingPointError("boom")
+
+    with pytest.raises(SweepFailed, match=r"chunk 0 \(cell 0, block 0\) failed .*boom"):
+        execute(loads_sweep(TINY), client=None, chunk_function=broken)
+
+
+def test_bad_engine_arguments_are_input_errors() -> None:
+    from friwalk_verify.sweep.engine import open_client
+
+    with pytest.raises(InvalidArgument, match="workers=0"):
+        with open_client(workers=0):
+            pass
+    with pytest.raises(InvalidArgument, match="scheduler='8786'"):
+        with open_client(scheduler="8786"):
+            pass
+    with pytest.raises(InvalidArgument, match="a running Dask scheduler"):
+        with open_client(scheduler="tcp://127.0.0.1:9", connect_timeout=1.0):
+            pass
+    with pytest.raises(InvalidArgument, match="timeout"):
+        execute(loads_sweep(TINY), client=None, timeout=-1)
+
+
+def test_progress_counts_every_chunk_once_up_to_the_total(tmp_path) -> None:
+    seen: list[tuple[int, int]] = []
+    execute(loads_sweep(TINY), client=None, progress=lambda d, t: seen.append((d, t)))
+    assert seen == [(i, 12) for i in range(13)]
+    execute(loads_sweep(TINY), client=None, out=tmp_path)
+    seen.clear()
+    execute(loads_sweep(TINY), client=None, out=tmp_path, progress=lambda d, t: seen.append((d, t)))
+    assert seen == [(12, 12)]  # all read back

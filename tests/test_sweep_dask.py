@@ -168,4 +168,4 @@ def test_cli_sweep_on_an_existing_scheduler_leaves_it_as_it_is(two, tmp_path, ca
     assert (out / "sweep.csv").read_text() == ref.to_csv()
     # the same command again reuses every chunk
     assert main(["sweep", "--config", str(path), "--scheduler", address, "--out", str(out)]) == 0
-    assert "0 chunks computed, 8 reused" in capsys.readouterr().out
+    assert "read back in process, 0 chunks computed, 8 reused" in capsys.readouterr().out

@@ -78,9 +78,11 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(result.to_dict(), indent=2, sort_keys=True))
     else:
         n = len(result.rows)
+        engine = (f"{result.workers} worker{'s' * (result.workers != 1)}" if result.workers
+                  else "read back in process")
         print(f"friwalk-verify sweep: {args.config} ({n} cell{'s' * (n != 1)}, "
-              f"{config.count} states each, {config.mode} mode; {result.workers} "
-              f"worker{'s' * (result.workers != 1)}, {len(result.chunks_computed)} chunks "
+              f"{config.count} states each, {config.mode} mode; {engine}, "
+              f"{len(result.chunks_computed)} chunks "
               f"computed, {len(result.chunks_reused)} reused)")
         print(result.format_table())
         print("simulation statistics: sampled evidence"

@@ -123,7 +123,11 @@ def _in_process(jobs: list[_Job], deadline: float | None) -> Iterator[tuple[str,
     for kind, i, fn, args in jobs:
         if deadline is not None and time.perf_counter() > deadline:
             return
-        yield kind, i, fn(*args)
+        try:
+            value = fn(*args)
+        except Exception as exc:  # reported as a failed chunk, like on a cluster
+            value = exc
+        yield kind, i, value
 
 
 def _on_cluster(client: Any, jobs: list[_Job], retries: int, deadline: float | None
@@ -197,7 +201,8 @@ def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
     timeout : float, optional
         Seconds for the whole call.
     progress : callable, optional
-        ``progress(done, total)`` after each finished chunk or check.
+        ``progress(done, total)`` once before the first job and after each finished chunk or
+        check (``done`` counts the chunks and checks read back from ``out`` too).
     retries : int
         ``retries=`` of every submitted task.
     chunk_function : callable
@@ -232,6 +237,8 @@ def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
     computed: list[int] = []
     workers = 0 if client is None else len(client.scheduler_info().get("workers", {}))
     deadline = None if timeout is None else start + timeout
+    if progress is not None:
+        progress(len(table.seen) + len(checks), total)
     results = (_in_process(jobs, deadline) if client is None
                else _on_cluster(client, jobs, retries, deadline))
     for kind, i, value in results:

@@ -38,6 +38,18 @@ def write_outputs(result: SweepResult, out: str | Path) -> tuple[Path, ...]:
     return tuple(paths)
 
 
+def _all_stored(config: SweepConfig, out: str | Path) -> bool:
+    """Whether ``out`` holds a file for every chunk (and check) of ``config``."""
+    from friwalk_verify.sweep.engine import _check_deltas
+    from friwalk_verify.sweep.plan import tasks
+    from friwalk_verify.sweep.store import ChunkStore
+
+    store = ChunkStore(out, config)
+    n_checks = len(_check_deltas(config)) if config.check else 0
+    return all(store.chunk_path(t.index).is_file() for t in tasks(config)) and all(
+        store.check_path(i).is_file() for i in range(n_checks))
+
+
 def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None = None,
           workers: int | None = None, client: Any = None, out: str | Path | None = None,
           timeout: float | None = None, progress: Callable[[int, int], None] | None = None,
@@ -57,8 +69,9 @@ def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None
     client : distributed.Client, optional
         Use this client (neither ``scheduler`` nor ``workers`` then).
     out : path, optional
-        Results directory: chunks are stored as they finish, so a rerun resumes; the table,
-        figures and summary are written there.
+        Results directory: chunks are stored as they finish, so a rerun resumes (and a
+        finished sweep is read back without starting a cluster); the table, figures and
+        summary are written there.
     timeout : float, optional
         Seconds for the whole sweep; past it the result is ``complete=False``.
     progress : callable, optional
@@ -79,9 +92,13 @@ def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None
     check_timeout(timeout)
     if isinstance(retries, bool) or not isinstance(retries, int) or not 0 <= retries <= 10:
         raise InvalidArgument("retries", retries, "an integer in [0, 10]")
-    if client is not None:
-        if scheduler is not None or workers is not None:
-            raise InvalidArgument("client", client, "no scheduler or workers beside a client")
+    if client is not None and (scheduler is not None or workers is not None):
+        raise InvalidArgument("client", client, "no scheduler or workers beside a client")
+    if client is None and out is not None and _all_stored(config, out):
+        # a finished sweep is read back here: no cluster to start
+        result = execute(config, client=None, out=out, timeout=timeout, progress=progress,
+                         retries=retries)
+    elif client is not None:
         result = execute(config, client=client, out=out, timeout=timeout, progress=progress,
                          retries=retries)
     else:
