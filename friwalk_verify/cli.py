@@ -32,6 +32,7 @@ from friwalk_verify.commands import (
     derive,
     figures,
     optimal,
+    robustness,
     simulate,
     sweep,
     synthesize,
@@ -89,6 +90,7 @@ COMMANDS: dict[str, ModuleType] = {
     "brakes": brakes,
     "ci": ci,
     "sweep": sweep,
+    "robustness": robustness,
 }
 
 

@@ -22,6 +22,9 @@ A project keeps its configuration either in ``friwalk.toml`` (top level) or in t
     require.converged_fraction = { min = 0.99, samples = 64, seed = 1 }
     require.switching_rate = { max = 40.0, sample_rate = 50.0, samples = 8 }
     require.length_ratio = { max = 2.0, samples = 16 }
+    require.band_within = { max = 0.005, rate = 50.0 }       # certified band |l| <= 5 mm
+    require.tolerates_delay = { min = 0.04, rate = 50.0, band_limit = 0.02 }  # s
+    require.min_rate = { max = 20.0, band_limit = 0.02 }     # band certified at 20 Hz
 
 The file is read with :mod:`tomllib`; every unknown key and every bad value raises a
 :class:`ConfigError` (an :class:`~friwalk_verify.errors.InvalidArgument`) whose message names
@@ -66,9 +69,18 @@ PROPERTIES: Final[tuple[str, ...]] = (
     "converged_fraction",
     "switching_rate",
     "length_ratio",
+    "band_within",
+    "tolerates_delay",
+    "min_rate",
 )
 _BOOLEAN: Final = ("verified", "feasible")
-_LOWER: Final = ("turn_demand_margin", "converged_fraction")  # bound is a minimum
+_LOWER: Final = ("turn_demand_margin", "converged_fraction", "tolerates_delay")  # a minimum
+#: Band properties (certified, friwalk_verify.certify.band): extra keys they accept.
+_BAND_KEYS: Final[dict[str, tuple[str, ...]]] = {
+    "band_within": ("rate",),
+    "tolerates_delay": ("rate", "band_limit"),
+    "min_rate": ("band_limit",),
+}
 _SAMPLED: Final = ("converged_fraction", "switching_rate", "length_ratio")
 _PYPROJECT_TABLE: Final = ("tool", "friwalk-verify")
 _DEFAULT_SAMPLES: Final = 64
@@ -111,7 +123,10 @@ class Requirement:
         ``None`` for ``verified`` / ``feasible``; a minimum for ``turn_demand_margin`` and
         ``converged_fraction``; a maximum for ``switching_rate`` (steady-state switches per
         second in sampled-data mode, at most ``sample_rate``) and ``length_ratio`` (path length
-        to convergence over the minimum length, ``optimal.dubins_line``).
+        to convergence over the minimum length, ``optimal.dubins_line``); ``band_within``: a
+        maximum certified lateral band in m at ``sample_rate``; ``tolerates_delay``: a delay in
+        s at which the band must be certified; ``min_rate``: a rate in Hz at which the band
+        must be certified (both within ``band_limit`` m).
     samples, seed : int
         Sample size and seed of the sampled properties (``0`` / unused otherwise).
     sample_rate : float or None
@@ -130,6 +145,7 @@ class Requirement:
     sample_rate: float | None = None
     l_range: tuple[float, float] | None = None
     theta_range: tuple[float, float] | None = None
+    band_limit: float | None = None
     line: int | None = None
 
     @property
@@ -276,16 +292,30 @@ class _Checker:
                              else ())
         if name == "switching_rate":
             allowed += ("sample_rate",)
+        allowed += _BAND_KEYS.get(name, ())
         spec: Mapping[str, Any] = value if isinstance(value, Mapping) else {word: value}
         if isinstance(value, Mapping):
             self.table(path, value, allowed)
             if word not in value:
                 raise self.fail(path, dict(value), f"a table with the bound '{word}'")
         at = path + (word,) if isinstance(value, Mapping) else path
-        if name in _LOWER:  # a margin or a fraction, both in [0, 1]
+        if name in _LOWER:  # a margin, a fraction or a delay in s, all in [0, 1]
             bound = self.number(at, spec[word], low=0.0, high=1.0)
         else:
             bound = self.number(at, spec[word], low=0.0, strict_low=True)
+        if name in _BAND_KEYS:
+            rate = self.number(path + ("rate",), spec.get("rate", 50.0), low=0.0,
+                               strict_low=True, high=1000.0)
+            limit = self.number(path + ("band_limit",), spec.get("band_limit", 0.02), low=0.0,
+                                strict_low=True, high=0.15)
+            if name == "min_rate" and bound > 1000.0:
+                raise self.fail(at, bound, "a rate in (0, 1000] Hz")
+            if name == "band_within" and bound > 0.15:
+                raise self.fail(at, bound, "a lateral band in (0, 0.15] m")
+            if name == "tolerates_delay" and bound * rate >= 7:
+                raise self.fail(at, bound, f"a delay below 7 samples = {7 / rate:g} s")
+            return Requirement(name=name, bound=bound, sample_rate=rate, band_limit=limit,
+                               line=line)
         if name not in _SAMPLED:
             return Requirement(name=name, bound=bound, line=line)
         n = self.integer(path + ("samples",), spec.get("samples", samples), low=1,

@@ -219,6 +219,13 @@ def _length_ratio(ctx: PropertyContext, req: Requirement) -> PropertyResult:
                    f"(seed {req.seed}), at (l, theta) = ({states[i, 0]:.4g}, {states[i, 1]:.4g})")
 
 
+def _band(ctx: PropertyContext, req: Requirement, name: str) -> PropertyResult:
+    """The certified-band properties (:mod:`friwalk_verify.ci.band_properties`)."""
+    from friwalk_verify.ci.band_properties import evaluate
+
+    return _result(ctx, req, **evaluate(name, ctx.candidate, req, ctx.params))
+
+
 EVALUATORS: Mapping[str, Callable[[PropertyContext, Requirement], PropertyResult]] = {
     "verified": _verified,
     "feasible": _feasible,
@@ -226,4 +233,7 @@ EVALUATORS: Mapping[str, Callable[[PropertyContext, Requirement], PropertyResult
     "converged_fraction": _converged_fraction,
     "switching_rate": _switching_rate,
     "length_ratio": _length_ratio,
+    "band_within": lambda ctx, req: _band(ctx, req, "band_within"),
+    "tolerates_delay": lambda ctx, req: _band(ctx, req, "tolerates_delay"),
+    "min_rate": lambda ctx, req: _band(ctx, req, "min_rate"),
 }

@@ -1,0 +1,364 @@
+r"""Certified ultimate band of the sampled path follower: invariant and attractive.
+
+For a ``delta``, a controller rate and the disturbances of :class:`~.band_map.BandSettings`
+this module certifies a set ``B`` (a union of grid cells in ``(l_tilde, theta_tilde)`` times
+the pending-command queue) with
+
+* **invariance**: one sample step maps ``B`` into ``B``.  ``B`` is the forward closure of a seed
+  set under the cell map: every cell's one-step image is enclosed
+  (:func:`~.band_map.build_tables`), the sampled decision is taken per cell (a cell on which
+  ``e`` may have either sign takes both branches), and every grid cell the enclosure touches is
+  added until nothing new is reached.  Then ``F(B) subset B`` by construction.  A closure that
+  leaves the grid (the band limit) is *inconclusive*;
+* **attraction**: every start of the compact domain ``D`` (with any pending commands) enters
+  ``B`` within ``N`` steps.  ``D`` is covered by boxes that are pushed forward exactly (heading
+  on the lattice, ``l`` as outward-rounded float intervals, no re-gridding), splitting into both
+  branches where the decision is undecided; boxes of the same heading cell and queue whose ``l``
+  intervals overlap are replaced by their union (exact).  A box is done when it lies inside
+  ``B``; the largest step count is ``N``.  Boxes that leave the grid or outlive the step budget
+  are reported as the undecided set.
+
+The band is reported as the bounding box ``|l| <= b_l``, ``|theta| <= b_theta`` of ``B`` at the
+sample instants, and ``b_l_between`` bounds ``|l|`` between samples.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from friwalk_verify.certify.band_map import CODE, BandSettings, StepTables
+from friwalk_verify.outcomes import Status
+
+__all__ = ["BandCertificate", "closure", "attraction", "RangeTable", "decide"]
+
+_DOWN = -np.inf
+_UP = np.inf
+
+
+class RangeTable:
+    """Range minimum/maximum over index intervals (sparse table, vectorised queries)."""
+
+    def __init__(self, lo: np.ndarray, hi: np.ndarray) -> None:
+        self.mins = [lo]
+        self.maxs = [hi]
+        k = 1
+        while 2 * k <= len(lo):
+            self.mins.append(np.minimum(self.mins[-1][:-k], self.mins[-1][k:]))
+            self.maxs.append(np.maximum(self.maxs[-1][:-k], self.maxs[-1][k:]))
+            k *= 2
+
+    def query(self, i0: np.ndarray, i1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(min lo[i0..i1], max hi[i0..i1])`` for each pair (inclusive)."""
+        n = i1 - i0 + 1
+        level = np.floor(np.log2(np.maximum(n, 1))).astype(int)
+        out_lo = np.empty(len(i0))
+        out_hi = np.empty(len(i0))
+        for k in np.unique(level):
+            s = level == k
+            span = 1 << int(k)
+            a, b = i0[s], i1[s] - span + 1
+            out_lo[s] = np.minimum(self.mins[k][a], self.mins[k][b])
+            out_hi[s] = np.maximum(self.maxs[k][a], self.maxs[k][b])
+        return out_lo, out_hi
+
+
+def _sum_down(*xs: np.ndarray) -> np.ndarray:
+    out = xs[0]
+    for x in xs[1:]:
+        out = np.nextafter(out + x, _DOWN)
+    return out
+
+
+def _sum_up(*xs: np.ndarray) -> np.ndarray:
+    out = xs[0]
+    for x in xs[1:]:
+        out = np.nextafter(out + x, _UP)
+    return out
+
+
+def decide(t: StepTables, rt: RangeTable, jj: np.ndarray, i0: np.ndarray,
+           i1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Which actions the sampled law may hold on heading cell ``jj``, ``l`` cells ``i0..i1``.
+
+    ``e = theta + delta(l)`` over the cells widened by the noise; Turn Right (``-1``) is
+    possible where ``e > 0`` is, Turn Left (``+1``) where ``e < 0`` is, and Go Straight (``0``,
+    the held action on ``M`` where ``|u_eq| < 1/2``) where ``e = 0`` is; on ``M`` the law may
+    also hold ``+-1``, which the two others cover because ``e = 0`` lies in the closed range.
+    Returns ``(minus, plus, zero)`` boolean arrays.
+    """
+    d_lo, d_hi = rt.query(i0, i1)
+    e_lo = _sum_down(t.theta_lo[jj], np.full(len(jj), -t.noise_theta), d_lo)
+    e_hi = _sum_up(t.theta_hi[jj], np.full(len(jj), t.noise_theta), d_hi)
+    zero = (e_lo <= 0) & (e_hi >= 0)
+    return (e_hi > 0) | zero, (e_lo < 0) | zero, zero
+
+
+def _commands(t: StepTables, q: np.ndarray, u: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(pair index c, new queue)`` for decision ``u`` with pending commands ``q``.
+
+    ``q`` holds two bits per pending command (:data:`~.band_map.CODE`), the most recent in the
+    lowest bits: digit ``t - 1`` is ``u_{k-t}``.  Step ``k`` applies ``a = u_{k-m-1}`` for
+    ``rho h`` and ``b = u_{k-m}`` for the rest.
+    """
+    m, rho = t.settings.delay_split
+    nq = t.settings.queue_length
+    code = CODE[u]
+    if nq == 0:
+        a = b = np.full(len(q), code)
+    else:
+        b = np.full(len(q), code) if m == 0 else (q >> (2 * (m - 1))) & 3
+        a = (q >> (2 * (nq - 1))) & 3 if rho > 0 else b
+    newq = ((q << 2) | code) & ((1 << (2 * nq)) - 1)
+    return 3 * a + b, newq
+
+
+def _expand(q: np.ndarray, jlo: np.ndarray, jhi: np.ndarray, ilo: np.ndarray,
+            ihi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """All ``(q, j, i)`` in the given index ranges."""
+    nj = jhi - jlo + 1
+    ni = ihi - ilo + 1
+    total = nj * ni
+    rep = np.repeat(np.arange(len(q)), total)
+    start = np.repeat(np.cumsum(total) - total, total)
+    off = np.arange(int(total.sum())) - start
+    return q[rep], jlo[rep] + off // ni[rep], ilo[rep] + off % ni[rep]
+
+
+def closure(t: StepTables, seed: tuple[np.ndarray, np.ndarray, np.ndarray], *,
+            limit: tuple[int, int], max_cells: int = 3_000_000) -> tuple[np.ndarray | None, str]:
+    """Forward closure of the seed cells ``(q, jj, ii)`` under the cell map.
+
+    ``limit = (n_l, n_theta)``: the closure must stay in the cells ``-n_l <= i < n_l``,
+    ``-n_theta <= j < n_theta`` (the band limit).  Returns the sorted keys
+    ``(q * J + jj) * I + ii`` of ``B``, or ``None`` with the reason when the closure leaves the
+    limit or exceeds ``max_cells``.
+    """
+    J, I = 2 * t.n_theta, 2 * t.n_l
+    i_min, i_max = t.n_l - limit[0], t.n_l + limit[0]
+    j_min, j_max = t.n_theta - limit[1], t.n_theta + limit[1]
+    rt = RangeTable(t.delta_lo, t.delta_hi)
+    edges = (np.arange(I + 1) - t.n_l) * t.w_l
+    visited = np.unique((seed[0] * J + seed[1]) * I + seed[2])
+    frontier = visited
+    while len(frontier):
+        ii = frontier % I
+        jj = (frontier // I) % J
+        q = frontier // (I * J)
+        minus, plus, zero = decide(t, rt, jj, ii, ii)
+        new = []
+        for u, ok in ((-1, minus), (1, plus), (0, zero)):
+            if not ok.any():
+                continue
+            c, nq = _commands(t, q[ok], u)
+            j0, i0 = jj[ok], ii[ok]
+            lo = np.nextafter(edges[i0] + t.dl_lo[c, j0], _DOWN)
+            hi = np.nextafter(edges[i0 + 1] + t.dl_hi[c, j0], _UP)
+            ilo = np.floor(lo / t.w_l).astype(np.int64) + t.n_l
+            ihi = np.ceil(hi / t.w_l).astype(np.int64) - 1 + t.n_l
+            jlo, jhi = j0 + t.shift_lo[c], j0 + t.shift_hi[c]
+            if ((ilo < i_min).any() or (ihi >= i_max).any() or (jlo < j_min).any()
+                    or (jhi >= j_max).any()):
+                return None, "the forward closure leaves the band limit"
+            qq, j2, i2 = _expand(nq, jlo, jhi, ilo, ihi)
+            new.append((qq * J + j2) * I + i2)
+        keys = np.unique(np.concatenate(new)) if new else np.zeros(0, np.int64)
+        frontier = np.setdiff1d(keys, visited, assume_unique=True)
+        visited = np.union1d(visited, frontier)
+        if len(visited) > max_cells:
+            return None, f"the forward closure exceeds {max_cells} cells"
+    return visited, ""
+
+
+def _merge(q: np.ndarray, jj: np.ndarray, lo: np.ndarray,
+           hi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Union of overlapping ``l`` intervals within each ``(q, jj)`` group (exact)."""
+    order = np.lexsort((lo, jj, q))
+    q, jj, lo, hi = q[order], jj[order], lo[order], hi[order]
+    group = np.concatenate([[True], (q[1:] != q[:-1]) | (jj[1:] != jj[:-1])])
+    gid = np.cumsum(group) - 1
+    run = hi.copy()
+    s = 1
+    while s < len(run):  # segmented prefix maximum (Hillis-Steele)
+        same = gid[s:] == gid[:-s]
+        run[s:] = np.where(same, np.maximum(run[s:], run[:-s]), run[s:])
+        s *= 2
+    start = group.copy()
+    start[1:] |= lo[1:] > run[:-1]
+    sid = np.cumsum(start) - 1
+    new_hi = np.full(int(sid[-1]) + 1, -np.inf) if len(sid) else np.zeros(0)
+    np.maximum.at(new_hi, sid, hi)
+    return q[start], jj[start], lo[start], new_hi
+
+
+def _chop(q: np.ndarray, jj: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+          width: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Cut each ``l`` interval into ``ceil(len/width)`` pieces sharing their edges."""
+    n = np.maximum(1, np.ceil((hi - lo) / width)).astype(np.int64)
+    if (n == 1).all():
+        return q, jj, lo, hi
+    rep = np.repeat(np.arange(len(q)), n)
+    k = np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)
+    nn, a, b = n[rep], lo[rep], hi[rep]
+    left = np.where(k == 0, a, np.clip(a + (b - a) * (k / nn), a, b))
+    right = np.where(k == nn - 1, b, np.clip(a + (b - a) * ((k + 1) / nn), a, b))
+    return q[rep], jj[rep], left, right
+
+
+def attraction(t: StepTables, band: np.ndarray, domain: tuple[float, float], *,
+               max_steps: int, stall: int, near: tuple[float, float] | None = None,
+               box_cells: int = 16,
+               max_boxes: int = 2_000_000) -> tuple[int | None, dict[str, object]]:
+    """Steps within which every start of ``|l| <= domain[0], |theta| <= domain[1]`` enters ``B``.
+
+    Returns ``(N, info)``; ``N`` is ``None`` when some boxes are undecided (``info`` says which).
+    When the number of boxes outside ``B`` has not fallen for ``stall`` steps and all of them lie
+    in the box ``|l| <= near[0]``, ``|theta| <= near[1]``, the search stops
+    and ``info["stalled"]`` holds the cells ``(q, jj, ii)`` covering them: the caller may add
+    them to the seed of ``B`` (the start then enters the new closure at step ``N``).
+    """
+    J, I = 2 * t.n_theta, 2 * t.n_l
+    nq = t.settings.queue_length
+    digits = np.arange(4 ** nq)
+    valid = np.ones(len(digits), bool)
+    for k in range(nq):  # pending commands at the start: any of the three actions
+        valid &= ((digits >> (2 * k)) & 3) != 3
+    queues = digits[valid]
+    Q = len(queues)
+    rt = RangeTable(t.delta_lo, t.delta_hi)
+    dl, dth = domain
+    i_lo, i_hi = -int(math.ceil(dl / t.w_l)), int(math.ceil(dl / t.w_l))
+    starts = np.arange(i_lo, i_hi, box_cells)
+    lo0 = starts * t.w_l
+    hi0 = np.minimum(starts + box_cells, i_hi) * t.w_l
+    j_lo = int(math.floor(-dth / t.w_theta)) - 1 + t.n_theta
+    j_hi = int(math.ceil(dth / t.w_theta)) + t.n_theta
+    if i_lo + t.n_l < 0 or i_hi > t.n_l or j_lo < 0 or j_hi > J:
+        return None, {"reason": "the domain is larger than the grid"}
+    jj_all = np.arange(j_lo, j_hi)
+    q = np.repeat(queues, len(jj_all) * len(lo0))
+    jj = np.tile(np.repeat(jj_all, len(lo0)), Q)
+    lo = np.tile(lo0, Q * len(jj_all))
+    hi = np.tile(hi0, Q * len(jj_all))
+    pieces = len(q)
+    best, best_step = len(q) + 1, 0
+    merged = len(q)
+    for step in range(max_steps + 1):
+        i0 = np.floor(lo / t.w_l).astype(np.int64) + t.n_l
+        i1 = np.ceil(hi / t.w_l).astype(np.int64) - 1 + t.n_l
+        out = (i0 < 0) | (i1 >= I) | (jj < 0) | (jj >= J)
+        if out.any():
+            return None, {"reason": "boxes leave the grid", "step": step,
+                          "undecided_boxes": int(out.sum()),
+                          "undecided_box": _bbox(t, jj[out], lo[out], hi[out])}
+        base = (q * J + jj) * I
+        count = np.searchsorted(band, base + i1, "right") - np.searchsorted(band, base + i0)
+        keep = count < i1 - i0 + 1
+        q, jj, lo, hi, i0, i1 = q[keep], jj[keep], lo[keep], hi[keep], i0[keep], i1[keep]
+        if not len(q):
+            return step, {"boxes": pieces}
+        if len(q) < best:
+            best, best_step = len(q), step
+        elif step - best_step >= stall and near is not None and bool(
+                (np.abs(lo) <= near[0]).all() and (np.abs(hi) <= near[0]).all()
+                and (np.abs(t.theta_lo[jj]) <= near[1]).all()
+                and (np.abs(t.theta_hi[jj]) <= near[1]).all()):
+            cells = _expand(q, jj, jj, i0, i1)
+            return step, {"boxes": pieces, "stalled": cells, "stalled_boxes": int(len(q)),
+                          "stalled_box": _bbox(t, jj, lo, hi)}
+        if step == max_steps:
+            break
+        q, jj, lo, hi = _chop(q, jj, lo, hi, box_cells * t.w_l)
+        i0 = np.floor(lo / t.w_l).astype(np.int64) + t.n_l
+        i1 = np.ceil(hi / t.w_l).astype(np.int64) - 1 + t.n_l
+        minus, plus, zero = decide(t, rt, jj, i0, i1)
+        parts = []
+        for u, ok in ((-1, minus), (1, plus), (0, zero)):
+            if not ok.any():
+                continue
+            c, nq = _commands(t, q[ok], u)
+            j0 = jj[ok]
+            nlo = np.nextafter(lo[ok] + t.dl_lo[c, j0], _DOWN)
+            nhi = np.nextafter(hi[ok] + t.dl_hi[c, j0], _UP)
+            for s in range(int((t.shift_hi - t.shift_lo).max()) + 1):
+                sel = t.shift_lo[c] + s <= t.shift_hi[c]
+                parts.append((nq[sel], j0[sel] + t.shift_lo[c][sel] + s, nlo[sel], nhi[sel]))
+        q, jj, lo, hi = (np.concatenate([p[k] for p in parts]) for k in range(4))
+        if len(q) > 1.3 * merged:  # union of overlapping boxes when their number has grown
+            q, jj, lo, hi = _merge(q, jj, lo, hi)
+            merged = len(q)
+        pieces += len(q)
+        if len(q) > max_boxes:
+            return None, {"reason": f"more than {max_boxes} boxes", "step": step}
+    return None, {"reason": f"boxes still outside the band after {max_steps} steps",
+                  "step": max_steps, "undecided_boxes": int(len(q)),
+                  "undecided_box": _bbox(t, jj, lo, hi)}
+
+
+def _bbox(t: StepTables, jj: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> dict[str, float]:
+    return {"l_min": float(lo.min()), "l_max": float(hi.max()),
+            "theta_min": float(t.theta_lo[jj].min()), "theta_max": float(t.theta_hi[jj].max())}
+
+
+@dataclass(frozen=True, kw_only=True)
+class BandCertificate:
+    """The outcome of one band certificate (normalised units unless a name says otherwise).
+
+    Attributes
+    ----------
+    status : Status
+        ``PROVED`` when ``B`` is invariant and attracts the domain; else ``INCONCLUSIVE``.
+    b_l, b_theta : float or None
+        Bounding box of ``B`` at the sample instants (``|l_tilde| <= b_l``, rad).
+    b_l_between : float or None
+        Bound of ``|l_tilde|`` between samples.
+    entry_steps : int or None
+        Every start of ``domain`` is in ``B`` after at most this many samples.
+    cells : int
+        Cells of ``B`` (with the queue of pending commands).
+    keys : ndarray or None
+        Sorted cell keys ``(q J + j + n_theta) I + i + n_l`` of ``B`` (``grid`` gives ``w_l``,
+        ``w_theta``, ``n_l``, ``n_theta``); not serialised.
+    """
+
+    status: Status
+    settings: BandSettings
+    domain: tuple[float, float]
+    b_l: float | None
+    b_theta: float | None
+    b_l_between: float | None
+    entry_steps: int | None
+    cells: int
+    grid: dict[str, float]
+    detail: str = ""
+    undecided: dict[str, object] = field(default_factory=dict)
+    keys: np.ndarray | None = field(default=None, repr=False, compare=False)
+    method: str = ("interval enclosure (python-flint arb, outward-rounded floats) of the "
+                   "closed-form one-step map over a cell cover; forward closure for invariance, "
+                   "exact box propagation for attraction")
+
+    @property
+    def holds(self) -> bool:
+        """The band is proved (invariant and attractive)."""
+        return self.status is Status.PROVED
+
+    @property
+    def entry_time(self) -> float | None:
+        """Entry-time bound in seconds (``entry_steps / rate``)."""
+        return None if self.entry_steps is None else self.entry_steps / self.settings.rate
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready values; lengths also in metres."""
+        R = self.settings.params.turning_radius
+        return {
+            "status": self.status.value, "method": self.method, "detail": self.detail,
+            "settings": self.settings.to_dict(),
+            "domain": {"l": self.domain[0], "theta": self.domain[1]},
+            "band": None if self.b_l is None else {
+                "l": self.b_l, "theta": self.b_theta, "l_m": self.b_l * R,
+                "l_between_samples": self.b_l_between},
+            "entry_steps": self.entry_steps, "entry_time_s": self.entry_time,
+            "cells": self.cells, "grid": self.grid, "undecided": self.undecided,
+        }

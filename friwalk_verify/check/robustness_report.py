@@ -1,0 +1,128 @@
+"""The robustness report: JSON is the machine truth, Markdown is rendered from that JSON."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+from friwalk_verify.outcomes import _plain
+
+__all__ = ["RobustnessReport"]
+
+
+def _g(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return "—"
+    if isinstance(value, float):
+        return f"{value:.{digits}g}"
+    return str(value)
+
+
+_UNITS = {"delay": "s", "noise_l": "m", "noise_theta": "rad", "rate": "Hz"}
+
+
+@dataclass(frozen=True, kw_only=True)
+class RobustnessReport:
+    """Result of :func:`friwalk_verify.check.robustness.robustness`.
+
+    Attributes
+    ----------
+    certificate : dict
+        The band certificate at the given settings (``BandCertificate.to_dict()``).
+    evidence : dict
+        Sampled evidence at the same settings.
+    margins : dict
+        Name -> margin bracket (``Margin.to_dict()``).
+    curves : dict
+        ``rate`` / ``delay`` -> rows of certified and simulated band (the figure's points).
+    """
+
+    delta: str
+    settings: dict[str, Any]
+    certificate: dict[str, Any]
+    evidence: dict[str, Any]
+    margins: dict[str, dict[str, Any]]
+    evidence_at_margins: dict[str, dict[str, Any]]
+    curves: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
+    band_limit_m: float = 0.0
+    domain: tuple[float, float] = (0.0, 0.0)
+    certificates: int = 0
+    elapsed_s: float = 0.0
+
+    @property
+    def status(self) -> str:
+        """The band certificate's status at the given settings."""
+        return str(self.certificate["status"])
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready values (the machine truth)."""
+        return _plain({
+            "delta": self.delta, "settings": self.settings, "status": self.status,
+            "certificate": self.certificate, "evidence": self.evidence,
+            "margins": self.margins, "evidence_at_margins": self.evidence_at_margins,
+            "curves": self.curves, "band_limit_m": self.band_limit_m,
+            "domain": list(self.domain), "certificates": self.certificates,
+            "elapsed_s": self.elapsed_s,
+        })
+
+    def to_json(self) -> str:
+        """:meth:`to_dict` as JSON text."""
+        return json.dumps(self.to_dict(), indent=2, sort_keys=True)
+
+    def to_markdown(self) -> str:
+        """Markdown rendered from :meth:`to_dict` only."""
+        d = self.to_dict()
+        s, c, ev = d["settings"], d["certificate"], d["evidence"]
+        lines = [f"# Robustness of delta = {d['delta']}", "",
+                 f"Settings: {s['rate_hz']:g} Hz, speed {s['speed_m_s'][0]:g}–"
+                 f"{s['speed_m_s'][1]:g} m/s (h = {_g(s['h'][1])}), delay {s['delay_s']:g} s, "
+                 f"noise l {s['noise_l_m']:g} m, noise θ {s['noise_theta_rad']:g} rad, "
+                 f"curvature |c| <= {s['curvature_per_m']:g} 1/m.", "",
+                 f"## Certified band: {c['status']}", ""]
+        band = c.get("band")
+        dom = d["domain"]
+        if band:
+            entry = c.get("entry_steps")
+            lines += [
+                f"- at the samples: |l̃| <= {_g(band['l'])} ({_g(band['l_m'] * 100)} cm), "
+                f"|θ̃| <= {_g(band['theta'])} rad; between samples |l̃| <= "
+                f"{_g(band['l_between_samples'])}",
+                f"- invariant: one sample step maps B ({c['cells']} cells) into B",
+                f"- attraction from |l̃| <= {dom[0]:g}, |θ̃| <= {dom[1]:g} (any pending commands): "
+                + (f"within {entry} samples ({_g(c['entry_time_s'])} s)" if entry is not None
+                   else f"undecided ({c['detail']})"),
+                f"- method: {c['method']}"]
+        else:
+            lines.append(f"- {c['detail']}")
+        lines += ["", "Sampled evidence (same settings, "
+                  f"{ev['starts']} seeded starts, {ev['noise_model']} noise, tail "
+                  f"{_g(ev['tail_s'])} s of {_g(ev['duration_s'])} s): |l̃| <= "
+                  f"{_g(ev['band']['l'])}, |θ̃| <= {_g(ev['band']['theta'])}; "
+                  f"{_g(ev['switches_per_s'])} switches/s, {_g(ev['switches_per_m'])} "
+                  f"switches/m, {_g(ev['brake_commands_per_s'])} brake lock commands/s.", ""]
+        if d["margins"]:
+            lines += [f"## Margins (band proved at a; fails or undecided at b; band limit "
+                      f"{_g(d['band_limit_m'] * 100)} cm)", "",
+                      "| margin | proved at a | fails at b | evaluations | simulated band at a "
+                      "(l̃, θ̃) | switches/s at a |", "| --- | --- | --- | --- | --- | --- |"]
+            for name, m in d["margins"].items():
+                u = _UNITS[name]
+                at = d["evidence_at_margins"].get(name)
+                sim = (f"{_g(at['band']['l'])}, {_g(at['band']['theta'])}" if at else "—")
+                sw = _g(at["switches_per_s"]) if at else "—"
+                fails = (f"{_g(m['fails'])} {u}" if m["fails"] is not None
+                         else f"none up to {_g(m['search_end'])} {u}")
+                lines.append(f"| {name} | {_g(m['certified'])} {u} | {fails} | "
+                             f"{m['evaluations']} | {sim} | {sw} |")
+            lines.append("")
+        for name, rows in d["curves"].items():
+            lines += [f"Band versus {name}:", "", f"| {name} | status | certified l̃ | "
+                      "certified θ̃ | simulated l̃ | simulated θ̃ |",
+                      "| --- | --- | --- | --- | --- | --- |"]
+            lines += [f"| {_g(r[name])} | {r['status']} | {_g(r['certified_l'])} | "
+                      f"{_g(r['certified_theta'])} | {_g(r['simulated_l'])} | "
+                      f"{_g(r['simulated_theta'])} |" for r in rows]
+            lines.append("")
+        lines.append(f"{d['certificates']} certificates in {d['elapsed_s']:.1f} s.")
+        return "\n".join(lines) + "\n"

@@ -1,0 +1,71 @@
+"""``friwalk-verify robustness EXPR``: certified band of the sampled controller and its margins.
+
+Exit status: 0 band proved at the given settings, 2 input error, 3 inconclusive.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+HELP = ("certified band of the sampled controller under delay, noise, speed and curvature, "
+        "and the certified delay/noise/rate margins")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``robustness``."""
+    parser.add_argument("expression", metavar="EXPR",
+                        help="delta as an expression in l, e.g. 'pi/2*tanh(l)'")
+    parser.add_argument("--rate", type=float, default=50.0, metavar="HZ",
+                        help="controller rate in Hz (default 50)")
+    parser.add_argument("--delay", type=float, default=0.0, metavar="S",
+                        help="input delay in s: a command acts S after its sample (default 0)")
+    parser.add_argument("--noise-l", type=float, default=0.0, metavar="M",
+                        help="bound of the measurement error on l, m (default 0)")
+    parser.add_argument("--noise-theta", type=float, default=0.0, metavar="RAD",
+                        help="bound of the measurement error on the heading, rad (default 0)")
+    parser.add_argument("--speed-range", type=float, nargs=2, default=None,
+                        metavar=("LO", "HI"),
+                        help="walking speed range in m/s (default 0.5 0.5)")
+    parser.add_argument("--curvature", type=float, default=0.0, metavar="K",
+                        help="bound on the path curvature |c| in 1/m (default 0)")
+    parser.add_argument("--band-limit", type=float, default=0.02, metavar="M",
+                        help="lateral band beyond which the band fails, m (default 0.02)")
+    parser.add_argument("--margins", default="delay,noise_l,noise_theta,rate",
+                        help="margins to search, comma separated, or 'none' "
+                        "(default delay,noise_l,noise_theta,rate)")
+    parser.add_argument("--bisection-steps", type=int, default=4, metavar="K",
+                        help="halvings of each margin bracket (default 4)")
+    parser.add_argument("--no-curves", action="store_true",
+                        help="skip the band-vs-rate and band-vs-delay points")
+    parser.add_argument("--sample", type=int, default=200,
+                        help="simulated starts per setting (default 200)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the simulations (default 0)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--report", metavar="DIR", default=None,
+                        help="write robustness.json, robustness.md and the figure to DIR")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run :func:`friwalk_verify.check.robustness.robustness` and print it."""
+    from friwalk_verify.certify.band_map import BandSettings
+    from friwalk_verify.check.robustness import robustness
+    from friwalk_verify.errors import InvalidArgument
+    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK
+
+    speed = tuple(args.speed_range) if args.speed_range else (0.5, 0.5)
+    settings = BandSettings(rate=args.rate, speed=speed, delay=args.delay,  # type: ignore[arg-type]
+                            noise_l=args.noise_l, noise_theta=args.noise_theta,
+                            curvature=args.curvature)
+    names = () if args.margins.strip() == "none" else tuple(
+        m.strip() for m in args.margins.split(",") if m.strip())
+    if args.seed < 0:
+        raise InvalidArgument("seed", args.seed, "a non-negative integer")
+    report = robustness(args.expression, settings, band_limit=args.band_limit, margins=names,
+                        bisection_steps=args.bisection_steps, curves=not args.no_curves,
+                        sample=args.sample, seed=args.seed)
+    if args.report:
+        from friwalk_verify.check.robustness_plot import write_robustness_report
+
+        write_robustness_report(report, args.report)
+    print(report.to_json() if args.json else report.to_markdown(), end="\n" if args.json else "")
+    return EXIT_OK if report.status == "proved" else EXIT_INCONCLUSIVE

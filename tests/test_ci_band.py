@@ -1,0 +1,49 @@
+"""Project-file properties of the certified band: band_within, tolerates_delay, min_rate."""
+
+from __future__ import annotations
+
+import pytest
+
+from friwalk_verify.ci.config import ConfigError, loads_project
+from friwalk_verify.ci.properties import evaluate_candidate
+from friwalk_verify.outcomes import Status
+
+PROJECT = """
+[[candidate]]
+name = "paper"
+delta = "pi/2*tanh(l)"
+require.band_within = {{ max = {band}, rate = 50.0 }}
+require.tolerates_delay = {{ min = {delay}, rate = 50.0, band_limit = 0.02 }}
+require.min_rate = {{ max = {rate}, band_limit = 0.02 }}
+"""
+
+
+def _run(**kw):
+    config = loads_project(PROJECT.format(**kw))
+    result = evaluate_candidate(config.candidates[0], params=config.params)
+    return {p.name: p for p in result.properties}
+
+
+@pytest.mark.slow
+def test_band_properties_pass_and_fail_on_certificates():
+    good = _run(band=0.006, delay=0.03, rate=20.0)
+    assert all(p.passed and p.status is Status.PROVED for p in good.values())
+    assert 0.004 < good["band_within"].measured <= 0.006  # 0.3 m * b_l, b_l ~ 0.0156
+    bad = _run(band=0.002, delay=0.09, rate=8.0)
+    assert not any(p.passed for p in bad.values())
+    assert not any(p.error for p in bad.values())
+    assert bad["band_within"].status is Status.PROVED  # certified, but wider than 2 mm
+    assert bad["tolerates_delay"].status is Status.INCONCLUSIVE
+
+
+@pytest.mark.parametrize("line,expected", [
+    ("require.band_within = { max = 0.005, samples = 3 }", "a known key"),
+    ("require.tolerates_delay = { min = 0.5, rate = 50.0 }", "a delay below 7 samples"),
+    ("require.min_rate = { max = 20.0, band_limit = -1 }", "a number > 0"),
+    ("require.band_within = 1.0", "a lateral band"),
+])
+def test_band_property_config_errors_name_file_and_line(line, expected):
+    text = f'[[candidate]]\nname = "p"\ndelta = "pi/2*tanh(l)"\n{line}\n'
+    with pytest.raises(ConfigError) as err:
+        loads_project(text, source="friwalk.toml")
+    assert str(err.value).startswith("friwalk.toml:4:") and expected in str(err.value)
