@@ -99,3 +99,35 @@ def test_write_then_check_round_trip(tmp_path: Path, capsys, obligations) -> Non
     assert main(["derive", "--out", str(tmp_path / "p")]) == 0
     assert "wrote 8 files" in capsys.readouterr().out
     assert check_proofs(tmp_path / "p", obligations) == []
+
+
+def test_argued_results_are_counted_apart_and_never_as_proved(obligations) -> None:
+    """Issue 11 §3: a human argument is *argued*, distinct from proved, in every count."""
+    from friwalk_verify.derivations.obligation import Result, summarise
+
+    argued = {f"{ob.id}/{r.id}" for ob in obligations for r in ob.argued}
+    assert argued == {"g-theorem-1/g.1", "g-theorem-1/g.6"}
+    for ob in obligations:
+        for r in ob.argued:
+            assert r.steps and r.why and "machine" in r.why + r.method
+    assert summarise([Status.PROVED, Status.ARGUED]) is Status.ARGUED
+    index = (PROOFS / "README.md").read_text()
+    assert "## Argued, not machine-checked" in index
+    assert "g.1: The printed hypotheses admit some delta (refuted)" not in index
+    assert "| 3 proved, 2 argued, 1 refuted, 1 inconclusive |" in index
+    with pytest.raises(ValueError, match="ARGUED"):
+        Result(id="x", title="t", statement="s", status=Status.ARGUED, method="m")
+
+
+def test_d5_is_decided_from_the_model_not_hand_set(monkeypatch) -> None:
+    """d.5 follows the model's eq. kin: with a model where theta drifts on Go Straight the
+    argument no longer applies, and d.5 is no longer refuted."""
+    import sympy
+
+    from friwalk_verify.derivations import boundaries
+
+    assert boundaries.derive().result("d.5").status is Status.REFUTED
+    monkeypatch.setattr(
+        boundaries, "normalised_rhs", lambda l, th, u, kappa=0: (-sympy.sin(th), u + 1)
+    )
+    assert boundaries.derive().result("d.5").status is Status.INCONCLUSIVE

@@ -120,8 +120,8 @@ def test_convergence_on_manifold_without_monotonicity_while_v_increases() -> Non
 def test_obligation_statuses() -> None:
     ob = theorem.derive()
     got = {r.id: r.status for r in ob.results}
-    assert got == {"g.1": Status.REFUTED, "g.2": Status.REFUTED, "g.3": Status.PROVED,
-                   "g.4": Status.PROVED, "g.5": Status.PROVED, "g.6": Status.PROVED,
+    assert got == {"g.1": Status.ARGUED, "g.2": Status.REFUTED, "g.3": Status.PROVED,
+                   "g.4": Status.PROVED, "g.5": Status.PROVED, "g.6": Status.ARGUED,
                    "g.7": Status.INCONCLUSIVE}
     assert set(theorem.CORRECTED_HYPOTHESES) == {"continuous", "bounded", "monotone", "sign"}
 

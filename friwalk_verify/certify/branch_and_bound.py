@@ -148,11 +148,14 @@ def maximise(
     tol: float = 1e-9,
     max_boxes: int = 20_000,
     initial: int = 64,
+    open_lo: bool = False,
 ) -> Maximum:
     """Certified maximum of ``g`` on ``[lo, hi]`` by best-first branch and bound.
 
     The box with the largest upper bound is split until that bound is within ``tol`` of the
     best certified point value; boxes whose upper bound is below that value are discarded.
+    With ``open_lo`` the set is ``(lo, hi]``: the value at ``lo`` (a one-sided limit, say)
+    is never taken as an attained lower bound.
     """
     best_lower, best_x = -_INF, math.nan
     heap: list[tuple[float, float, float, int]] = []
@@ -168,7 +171,7 @@ def maximise(
             if len(unevaluated) < MAX_UNDECIDED:
                 unevaluated.append(x)
             return
-        if a > best_lower:
+        if a > best_lower and not (open_lo and x == lo):
             best_lower, best_x = a, x
 
     def push(a: float, b: float, prec: int) -> None:

@@ -67,9 +67,9 @@ def _refuted_at(
     if wrong:
         return Outcome(
             status=Status.REFUTED,
-            method=method,
+            method=f"{method}; counterexample confirmed by {CONFIRMATION}",
             counterexample={"l": x, value_name: value.value, "confirmed": value.text},
-            detail=f"{detail} (value {value.text}, confirmed by {CONFIRMATION})",
+            detail=f"{detail}; value {value.value:.12g} confirmed by sympy evalf",
         )
     return Outcome(
         status=Status.INCONCLUSIVE,

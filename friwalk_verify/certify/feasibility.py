@@ -146,7 +146,11 @@ class TurnDemand:
         unevaluated: list[float] = []
         for side in sides_of(lo, hi):
             best = maximise(
-                self.objective(side), scale * side.t_lo, scale * side.t_hi, tol=tol / scale
+                self.objective(side),
+                scale * side.t_lo,
+                scale * side.t_hi,
+                tol=tol / scale,
+                open_lo=side.touches_origin,  # t = 0 is a limit; l = 0 is examined below
             )
             parts.append((best, side))
             # t = 0 is the one-sided limit, not a point of this side: l = 0 is examined below

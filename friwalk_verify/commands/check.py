@@ -69,7 +69,7 @@ def _human(data: dict) -> str:
     from friwalk_verify.check.report import scope_notes, summary_rows
 
     out.append(_table(summary_rows(data)))
-    out += [f"  (on: {note})" for note in scope_notes(data)]
+    out += [f"  sets marked \\ {{0}}: {note}" for note in scope_notes(data)]
     notes = [
         f"  {group}.{name}: {row['status']}: {row['detail']}"
         for group in ("hypotheses", "lyapunov")

@@ -21,6 +21,7 @@ import sympy
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations.manoeuvres import first_integral, lie_derivative
 from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.symbols import normalised_rhs
 from friwalk_verify.derivations.tools import is_identity, num, tex
 from friwalk_verify.model import boundary_functions as numeric
 from friwalk_verify.model.symbols import delta_symbol, l_symbol, theta_symbol
@@ -170,13 +171,16 @@ def derive() -> Obligation:
         why="a finite grid of points, not a proof (the functions are typed independently)",
     )
     # trajectory E as printed: turn right until theta = +delta, go straight, turn left
-    delta_fig = math.pi / 3
-    l_e = 2.0
-    rate = math.sin(delta_fig)  # l' = sin(theta) on the printed straight line
-    # the straight segment at +delta would have to end on the Turn Left branch sigma_L = 0,
-    # theta in (-pi, 0); and it approaches the path only if l < 0 (l' = sin(delta) > 0)
-    on_turn_left_branch = bool(sympy.Interval.open(-sympy.pi, 0).contains(sympy.pi / 3))
-    printed_ok = rate < 0 and on_turn_left_branch
+    # Decided by sympy from the model (eq. kin, straight path): on Go Straight (u = 0) theta
+    # is constant, so the segment at theta = +delta ends with theta = delta; the Turn Left
+    # Controlled branch sigma_L = 0 has theta in (-pi, 0); and l' = sin(delta) there.
+    delta_fig = sympy.pi / 3
+    l_e = sympy.Integer(2)
+    l_rate, theta_rate = normalised_rhs(l, th, 0)
+    rate = l_rate.subs(th, delta_fig)
+    theta_constant = sympy.simplify(theta_rate) == 0
+    on_turn_left_branch = bool(sympy.Interval.open(-sympy.pi, 0).contains(delta_fig))
+    printed_ok = not theta_constant or (bool(rate.is_negative) and on_turn_left_branch)
     d5 = Result(
         id="d.5",
         title="The paper's approach line of trajectory E",
@@ -185,8 +189,9 @@ def derive() -> Obligation:
         r"Turn Left (Controlled state), for $\delta = \pi/3$.",
         # two necessary conditions: failing one refutes, passing both proves nothing
         status=Status.INCONCLUSIVE if printed_ok else Status.REFUTED,
-        method="l' = sin(theta) on the straight segment; the Turn Left Controlled branch "
-        "(sigma_L = 0) has theta in (-pi, 0)",
+        method="sympy: eq. kin with u = 0 (theta' = 0, l' = sin(theta)) on the straight "
+        "segment, and membership of theta = delta in the Turn Left Controlled branch "
+        "(sigma_L = 0, theta in (-pi, 0))",
         steps=(
             r"A final Turn Left into the origin rides $\sigma_L = 0$, "
             r"$\tilde\theta \in (-\pi, 0)$, where $\tilde l = 1 - \cos\tilde\theta > 0$; a "
@@ -205,7 +210,8 @@ def derive() -> Obligation:
         else (
             ("delta", "pi/3"),
             ("state on the straight segment", f"l_tilde = {num(l_e)}, theta_tilde = pi/3"),
-            ("d l_tilde / d tau", f"sin(pi/3) = {num(rate)} > 0 (moving away)"),
+            ("d l_tilde / d tau", f"{sympy.sstr(rate)} = {num(rate)} > 0 (moving away)"),
+            ("theta_tilde at the end of the segment", "pi/3, outside (-pi, 0) of sigma_L = 0"),
         ),
         why="both necessary conditions hold; they do not prove the printed sequence"
         if printed_ok else "",

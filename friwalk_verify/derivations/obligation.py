@@ -21,6 +21,7 @@ __all__ = ["Result", "Obligation", "summarise", "STATUS_ORDER"]
 #: Display order of statuses (also the order of the counts in the index table).
 STATUS_ORDER: tuple[Status, ...] = (
     Status.PROVED,
+    Status.ARGUED,
     Status.REFUTED,
     Status.INCONCLUSIVE,
     Status.SAMPLED,
@@ -83,19 +84,27 @@ class Result:
             raise ValueError(f"result {self.id}: a REFUTED result must carry its counterexample")
         if self.status is Status.INCONCLUSIVE and not self.why:
             raise ValueError(f"result {self.id}: an INCONCLUSIVE result must say why")
+        if self.status is Status.ARGUED and not (self.steps and self.why):
+            raise ValueError(
+                f"result {self.id}: an ARGUED result must write its argument (steps) and say "
+                "why it is not machine-checked (why)"
+            )
 
 
 def summarise(statuses: Iterable[Status]) -> Status:
     """The status of an obligation from those of its results.
 
     ``REFUTED`` if any result is refuted (some statement, usually the paper's as printed, does
-    not hold), else ``INCONCLUSIVE`` if any is, else ``PROVED`` if at least one result is proved
-    (sampled results are then cross-checks), else ``SAMPLED``; ``NOT_RUN`` for no results.
+    not hold), else ``INCONCLUSIVE`` if any is, else ``ARGUED`` if any result rests on a human
+    argument only (an obligation is never *proved* through one), else ``PROVED`` if at least
+    one result is proved (sampled results are then cross-checks), else ``SAMPLED``;
+    ``NOT_RUN`` for no results.
     """
     present = set(statuses)
     if not present:
         return Status.NOT_RUN
-    for status in (Status.REFUTED, Status.INCONCLUSIVE, Status.PROVED, Status.SAMPLED):
+    order = (Status.REFUTED, Status.INCONCLUSIVE, Status.ARGUED, Status.PROVED, Status.SAMPLED)
+    for status in order:
         if status in present:
             return status
     return Status.NOT_RUN
@@ -153,6 +162,11 @@ class Obligation:
         return tuple(
             r for r in self.results if r.paper_statement and r.status is Status.REFUTED
         )
+
+    @property
+    def argued(self) -> tuple[Result, ...]:
+        """The results that rest on a human argument, not on a machine check."""
+        return tuple(r for r in self.results if r.status is Status.ARGUED)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary, with the summary status and every result."""

@@ -27,7 +27,7 @@ OBLIGATION_IDS: tuple[str, ...] = (
     "g-theorem-1",
 )
 
-P, R, I, S = Status.PROVED, Status.REFUTED, Status.INCONCLUSIVE, Status.SAMPLED
+P, R, I, S, A = Status.PROVED, Status.REFUTED, Status.INCONCLUSIVE, Status.SAMPLED, Status.ARGUED
 
 #: Recorded status of every result, keyed ``"<obligation id>/<result id>"``.
 EXPECTED_STATUS: dict[str, Status] = {
@@ -47,7 +47,7 @@ EXPECTED_STATUS: dict[str, Status] = {
     "d-boundaries/d.2": P,
     "d-boundaries/d.3": P,
     "d-boundaries/d.4": S,
-    "d-boundaries/d.5": R,  # paper: trajectory E approaches with theta_tilde = +delta
+    "d-boundaries/d.5": R,  # paper: trajectory E approaches with theta_tilde = +delta (sympy)
     "e-lyapunov/e.1": P,
     "e-lyapunov/e.2": P,
     "e-lyapunov/e.3": P,
@@ -59,12 +59,12 @@ EXPECTED_STATUS: dict[str, Status] = {
     "f-feasibility/f.3": R,  # paper: |delta_dot| <= v/R suffices (false on curved paths)
     "f-feasibility/f.4": P,
     "f-feasibility/f.5": S,
-    "g-theorem-1/g.1": R,  # paper: the printed hypotheses are mutually inconsistent
+    "g-theorem-1/g.1": A,  # paper: the printed hypotheses are mutually inconsistent (argued)
     "g-theorem-1/g.2": R,  # paper: pi/2 tanh violates the printed monotonicity clause
     "g-theorem-1/g.3": P,
     "g-theorem-1/g.4": P,
     "g-theorem-1/g.5": P,
-    "g-theorem-1/g.6": P,
+    "g-theorem-1/g.6": A,  # the convergence step is a human argument
     "g-theorem-1/g.7": I,
 }
 

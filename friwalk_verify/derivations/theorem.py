@@ -21,7 +21,7 @@ import sympy
 from friwalk_verify.derivations.lyapunov import manifold_lyapunov_derivative
 from friwalk_verify.derivations.obligation import Obligation, Result
 from friwalk_verify.derivations.signs import manifold_vdot_negative_under_h2_h4, sin_sign_on
-from friwalk_verify.derivations.symbols import delta_function
+from friwalk_verify.derivations.symbols import delta_function, normalised_rhs
 from friwalk_verify.derivations.tools import num, tex
 from friwalk_verify.model.canned import paper_delta
 from friwalk_verify.model.symbols import l_symbol
@@ -84,8 +84,9 @@ def derive() -> Obligation:
         title="The printed hypotheses admit some delta",
         statement=r"Implicit in `th:StabProof`: some $\delta$ satisfies P1-P4 (the theorem is "
         r"not vacuous).",
-        status=Status.REFUTED,
-        method="deductive proof (continuity, mean value theorem)",
+        status=Status.ARGUED,
+        method="human argument (continuity, mean value theorem), written below; not "
+        "machine-checked",
         steps=(
             r"P4: $\delta > 0$ on $(0, \infty)$ and $\delta < 0$ on $(-\infty, 0)$; with P1, "
             r"$\delta(0) = \lim_{\tilde l \to 0^+}\delta \ge 0$ and "
@@ -99,10 +100,9 @@ def derive() -> Obligation:
             r"$\delta$ can be. The intended clause is $\operatorname{sign}(\tilde l)\,"
             r"\partial\delta/\partial\tilde l \ge 0$ on each side, i.e. H3.",
         ),
-        counterexample=(
-            ("every continuous delta with P3 and P4",
-             "delta(0) = 0 and delta(1) <= delta(0) = 0, so P4 fails at l_tilde = 1"),
-        ),
+        why="a statement about every continuous delta: the argument is deductive, and neither "
+        "sympy nor the interval certifier checks it (g.2 refutes P3 for the paper's own "
+        "example by machine)",
         paper_statement=True,
     )
     # g.2: the paper's example against the printed hypotheses
@@ -184,15 +184,19 @@ def derive() -> Obligation:
         steps=(rf"$$\dot V = {tex(v_neg)}$$",),
         why="" if ok_g5 else "a sign could not be decided",
     )
-    # g.6: on the manifold, convergence needs only H1, H2, H4
-    # d/dtau (l^2/2) = l * l' = -l sin(delta(l)); per side, sin(delta) has the sign of l
-    # (H2 + H4 and the sign of sin on (0, pi) / (-pi, 0))
-    ok_g6 = True
+    # g.6: on the manifold, convergence needs only H1, H2, H4.  The sign step is decided by
+    # sympy from the model (l' = sin(theta) at theta = -delta); the convergence step is a
+    # human argument, so the result is ARGUED, never PROVED.
+    theta = sympy.Symbol("theta", real=True)
+    l_rate = normalised_rhs(l, theta, 0)[0].subs(theta, -d)  # l' on the manifold
+    half_sq_rate = sympy.simplify(l * l_rate)  # d/dtau (l^2/2)
+    ok_g6 = sympy.simplify(half_sq_rate + l * sympy.sin(d)) == 0
     for kw, lo, hi in (({"positive": True}, 0, sympy.pi), ({"negative": True}, -sympy.pi, 0)):
         l_side = sympy.Symbol("l_s", **kw)
         s_kw = {"positive": True} if sin_sign_on(lo, hi) > 0 else {"negative": True}
         s_side = sympy.Symbol("s_s", **s_kw)
-        ok_g6 = ok_g6 and bool((-l_side * s_side).is_negative) and sin_sign_on(lo, hi) != 0
+        rate_side = half_sq_rate.subs(sympy.sin(d), s_side).subs(l, l_side)
+        ok_g6 = ok_g6 and bool(rate_side.is_negative) and sin_sign_on(lo, hi) != 0
     g6 = Result(
         id="g.6",
         title="On the manifold, H1, H2, H4 already give convergence",
@@ -201,11 +205,23 @@ def derive() -> Obligation:
         r"and $\tfrac{d}{d\tau}\tfrac{\tilde l^2}{2} = -\tilde l\sin\delta(\tilde l) < 0$ for "
         r"$\tilde l \neq 0$; so $\tilde l \to 0$ and $\tilde\theta = -\delta(\tilde l) \to 0$. "
         r"H3 is needed only for the paper's $V$ to decrease (g.4).",
-        status=Status.PROVED if ok_g6 else Status.INCONCLUSIVE,
-        method="sympy sign inference; monotone bounded l converges to an equilibrium, and "
-        "sin(delta(l*)) = 0 with H2, H4 forces l* = 0; continuity (H1) gives theta -> 0",
-        steps=(),
-        why="" if ok_g6 else "a sign could not be decided",
+        status=Status.ARGUED if ok_g6 else Status.INCONCLUSIVE,
+        method="sympy: l' = sin(theta) at theta = -delta(l) (eq. kin), and the sign of "
+        "d/dtau(l^2/2) = -l sin(delta) per side under H2, H4; the convergence step is a human "
+        "argument",
+        steps=(
+            rf"Decided by sympy: $\tfrac{{d}}{{d\tau}}\tfrac{{\tilde l^2}}{{2}} = "
+            rf"{tex(half_sq_rate)}$, negative for $\tilde l \neq 0$ since $\sin\delta$ has the "
+            r"sign of $\tilde l$ (H2, H4).",
+            r"Argued: $|\tilde l|$ is then monotone and bounded, so it converges to some "
+            r"$\tilde l^*$, an equilibrium: $\sin\delta(\tilde l^*) = 0$, which H2 and H4 "
+            r"allow only at $\tilde l^* = 0$; continuity (H1) gives "
+            r"$\tilde\theta = -\delta(\tilde l) \to 0$.",
+        ),
+        why="the convergence step (a monotone bounded solution tends to an equilibrium) is a "
+        "human argument, not machine-checked; only the sign step is decided by sympy"
+        if ok_g6
+        else "a sign could not be decided",
     )
     g7 = Result(
         id="g.7",
