@@ -14,6 +14,7 @@ alone (paper, proof of ``th:StabProof``).
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import sympy
@@ -68,16 +69,24 @@ def lyapunov_derivative(u: Any, kappa: Any = 0) -> sympy.Expr:
     return sympy.diff(v, l) * dl + sympy.diff(v, theta) * dtheta
 
 
+@functools.lru_cache(maxsize=16)
 def generic_manifold_lyapunov_derivative(kappa: Any = 0) -> sympy.Expr:
     r""":math:`\dot V` on :math:`\tilde\theta = -\delta(\tilde l)` for a generic :math:`\delta`.
 
     The equivalent control of :func:`~friwalk_verify.derivations.feasibility.generic_turn_demand`
     is substituted into :func:`lyapunov_derivative`, then :math:`\tilde\theta = -\delta`.
+    It does not depend on :math:`\delta`, so it is simplified once per process and cached
+    (sympy expressions are immutable; ``kappa`` is hashable).
     """
     theta = theta_symbol()
     u_eq = generic_turn_demand(kappa)
     vdot = lyapunov_derivative(u_eq, kappa).subs(theta, -delta_function())
-    return sympy.factor(sympy.simplify(vdot))
+    # Rational cancellation removes the curvature terms (an exact identity) in a few ms; the
+    # general simplify (0.5 s) is the fallback when a denominator survives it.
+    quick = sympy.factor(sympy.cancel(vdot))
+    if sympy.fraction(quick)[1].is_number:
+        return quick
+    return sympy.factor(sympy.simplify(vdot))  # pragma: no cover - cancel suffices today
 
 
 def manifold_lyapunov_derivative(delta_expr: Any, kappa: Any = 0) -> sympy.Expr:
@@ -130,11 +139,18 @@ def controlled_branch_lyapunov_derivatives() -> dict[str, sympy.Expr]:
     >>> sorted(controlled_branch_lyapunov_derivatives())
     ['sigma_L', 'sigma_R']
     """
+    return dict(_controlled_branch_lyapunov_derivatives())
+
+
+@functools.lru_cache(maxsize=1)
+def _controlled_branch_lyapunov_derivatives() -> tuple[tuple[str, sympy.Expr], ...]:
+    """The cached items of :func:`controlled_branch_lyapunov_derivatives` (independent of
+    delta; a tuple, so the cache cannot be mutated by a caller)."""
     l = l_symbol()
     out: dict[str, sympy.Expr] = {}
     for name, (u, _, _) in CONTROLLED_BRANCHES.items():
         out[name] = lyapunov_derivative(u).subs(l, _branch_l(name))
-    return out
+    return tuple(out.items())
 
 
 def _value(expr: sympy.Expr, point: dict[sympy.Symbol, Any]) -> sympy.Expr:
