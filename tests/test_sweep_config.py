@@ -290,3 +290,12 @@ def test_progress_counts_every_chunk_once_up_to_the_total(tmp_path) -> None:
     seen.clear()
     execute(loads_sweep(TINY), client=None, out=tmp_path, progress=lambda d, t: seen.append((d, t)))
     assert seen == [(12, 12)]  # all read back
+
+
+def test_figures_are_written_byte_for_byte_the_same(tmp_path) -> None:
+    from friwalk_verify.sweep.plot import write_figures
+
+    result = execute(loads_sweep(TINY), client=None)
+    png, pdf = write_figures(result, tmp_path / "a")
+    again = write_figures(result, tmp_path / "b")
+    assert png.read_bytes() == again[0].read_bytes() and pdf.read_bytes() == again[1].read_bytes()
