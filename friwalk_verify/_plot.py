@@ -7,7 +7,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["STYLE", "style", "new_axes", "save"]
+__all__ = ["STYLE", "style", "new_axes", "save", "math_label"]
 
 #: The rc parameters every figure is drawn with (independent of the user's matplotlibrc).
 STYLE: dict[str, Any] = {
@@ -33,6 +33,34 @@ def style() -> Iterator[None]:
 
     with plt.style.context("default"), matplotlib.rc_context(STYLE):  # type: ignore[arg-type]
         yield
+
+
+def math_label(expr: Any, *, limit: int = 200) -> str | None:
+    """``expr`` (a sympy expression in ``l``) as matplotlib mathtext, ``l`` drawn as l̃.
+
+    ``None`` when the LaTeX is longer than ``limit`` characters or mathtext cannot parse it
+    (the caller then falls back to plain text).
+
+    Examples
+    --------
+    >>> import sympy
+    >>> l = sympy.Symbol("l", real=True)
+    >>> print(math_label(sympy.pi / 2 * sympy.tanh(l)))
+    $\\frac{\\pi \\tanh{\\left(\\tilde{l} \\right)}}{2}$
+    """
+    import sympy
+    from matplotlib.mathtext import MathTextParser
+
+    names = {s: r"\tilde{l}" for s in expr.free_symbols if getattr(s, "name", "") == "l"}
+    tex = sympy.latex(expr, symbol_names=names)
+    tex = tex.replace(r"\operatorname{sign}", r"\mathrm{sign}")
+    if len(tex) > limit:
+        return None
+    try:
+        MathTextParser("path").parse(f"${tex}$")
+    except Exception:  # mathtext covers a subset of LaTeX: fall back to plain text
+        return None
+    return f"${tex}$"
 
 
 def new_axes(ax: Any = None, *, ncols: int = 1, size: tuple[float, float] = (4.5, 3.4)) -> Any:

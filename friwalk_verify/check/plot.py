@@ -24,16 +24,32 @@ def _axes(ax: Any) -> Any:
     return Figure(figsize=(6.0, 3.6)).subplots()
 
 
+def delta_title(report: Any) -> str:
+    """``δ(l̃) = …`` as mathtext (sympy's LaTeX), or the plain expression if mathtext cannot."""
+    from friwalk_verify._plot import math_label
+    from friwalk_verify.model.expression import parse_expression
+
+    label = math_label(parse_expression(report.expression))
+    if label is None:
+        return f"delta(l) = {report.expression}"
+    return r"$\delta(\tilde{l}) = " + label[1:]
+
+
 def plot_delta(report: Any, curves: Mapping[str, np.ndarray], ax: Any = None) -> Any:
     """δ(l̃) over the domain, with the bounds ±π of the hypothesis ``bounded``."""
     ax = _axes(ax)
     ax.plot(curves["l"], curves["delta"], color="C0", label=r"$\delta(\tilde l)$")
     for y in (np.pi, -np.pi):
-        ax.axhline(y, color="0.6", lw=0.8, ls="--")
+        ax.axhline(y, color="0.6", lw=0.8, ls="--",
+                   label=r"$\pm\pi$: bound of $|\delta|$ (hypothesis bounded)" if y > 0 else None)
+    lo, hi = report.domain
+    ax.text(hi, np.pi, r"$+\pi$", ha="right", va="bottom", fontsize="small", color="0.4")
+    ax.text(hi, -np.pi, r"$-\pi$", ha="right", va="top", fontsize="small", color="0.4")
+    ax.set_ylim(-1.15 * np.pi, 1.15 * np.pi)
     ax.set_xlabel(r"$\tilde l = l/R$")
     ax.set_ylabel(r"$\delta$ (rad)")
-    ax.set_title(f"approach function {report.expression}")
-    ax.legend(loc="best")
+    ax.set_title(delta_title(report), fontsize="medium")
+    ax.legend(loc="upper left", fontsize="small")
     return ax
 
 
@@ -48,6 +64,10 @@ def plot_turn_demand(report: Any, curves: Mapping[str, np.ndarray], ax: Any = No
     ax.axhline(-report.turn_demand_bound, color="C1", lw=0.8, ls=":")
     ax.set_xlabel(r"$\tilde l = l/R$")
     ax.set_ylabel(r"$u_{eq} = \omega R / v$")
+    title = "turn demand on the approach manifold"
+    if report.curvature:
+        title += f"\nworst case over the sign of the curvature, $|c| \\leq {report.curvature:g}$ 1/m"
+    ax.set_title(title, fontsize="medium")
     ax.legend(loc="best", fontsize="small")
     return ax
 
@@ -67,19 +87,46 @@ def plot_phase_portrait(
     ax.plot(
         curves["l"], -curves["delta"], color="C0", lw=2, label=r"$\tilde\theta=-\delta(\tilde l)$"
     )
-    for ys in trajectories or []:
+    from matplotlib.patches import Rectangle
+
+    boxes = (getattr(report, "closed_loop", None) or {}).get("undecided_boxes") or []
+    for i, box in enumerate(boxes):  # the closed-loop certificate's undecided boxes, if any
+        (l0, l1), (t0, t1) = box
+        ax.add_patch(Rectangle((l0, t0), l1 - l0, t1 - t0, facecolor="C1", alpha=0.35, lw=0,
+                               label="undecided boxes (certificate)" if i == 0 else None))
+    for k, ys in enumerate(trajectories or []):
         ys = np.asarray(ys, dtype=float)
         wraps = np.flatnonzero(np.abs(np.diff(ys[:, 1])) > np.pi) + 1  # break at heading wraps
-        ys = np.insert(ys, wraps, np.nan, axis=0)
-        ax.plot(ys[:, 0], ys[:, 1], color="C3", lw=0.7, alpha=0.8)
+        drawn = np.insert(ys, wraps, np.nan, axis=0)
+        ax.plot(drawn[:, 0], drawn[:, 1], color="C3", lw=0.7, alpha=0.8,
+                label="simulated trajectories (sampled evidence)" if k == 0 else None)
+        ax.plot(ys[0, 0], ys[0, 1], "o", color="C3", ms=3.5,
+                label="start points" if k == 0 else None)
+        _arrow(ax, ys)
     ax.set_xlim(*report.domain)
     ax.set_ylim(-np.pi, np.pi)
-    ax.set_xlabel(r"$\tilde l$")
+    ax.set_xlabel(r"$\tilde l = l/R$")
     ax.set_ylabel(r"$\tilde\theta$ (rad)")
-    title = "closed loop" if trajectories else "closed loop (no simulator: manifold only)"
-    ax.set_title(title)
-    ax.legend(loc="upper right", fontsize="small")
+    n = len(trajectories or [])
+    title = (f"closed-loop phase portrait: {n} simulated runs, arrows give the direction of "
+             "travel" if trajectories else "closed-loop phase portrait (no simulator: manifold "
+             "and branches only)")
+    ax.set_title(title, fontsize="small")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="x-small")
     return ax
+
+
+def _arrow(ax: Any, ys: np.ndarray) -> None:
+    """An arrow head a quarter of the way along a trajectory, pointing the way it travels."""
+    if len(ys) < 3:
+        return
+    i = max(1, len(ys) // 4)
+    a, b = ys[i - 1], ys[min(i + 1, len(ys) - 1)]
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))) or abs(b[1] - a[1]) > np.pi:
+        return
+    ax.annotate("", xy=(b[0], b[1]), xytext=(a[0], a[1]),
+                arrowprops={"arrowstyle": "-|>", "color": "C3", "lw": 0.8,
+                            "mutation_scale": 9})
 
 
 def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
@@ -108,7 +155,7 @@ def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
             lambda ax: plot_phase_portrait(report, curves, trajectories, ax),
         ),
     ):
-        fig = Figure(figsize=(6.0, 3.8))
+        fig = Figure(figsize=(7.6 if name == "phase_portrait" else 6.0, 3.8))
         draw(fig.subplots())
         fig.tight_layout()
         buffer = io.BytesIO()
