@@ -32,6 +32,7 @@ __all__ = [
     "EXIT_INCONCLUSIVE",
     "EXIT_INTERNAL_ERROR",
     "EXIT_INTERRUPTED",
+    "JSON_SCHEMA_VERSION",
 ]
 
 #: Exit status: success, verified, every required property holds.
@@ -46,6 +47,11 @@ EXIT_INCONCLUSIVE = 3
 EXIT_INTERNAL_ERROR = 70
 #: Exit status: interrupted by the user (Ctrl-C; 128 + SIGINT, as a shell reports it).
 EXIT_INTERRUPTED = 130
+
+#: Version of the JSON outputs of ``check``, ``simulate`` and ``ci`` (the ``schema_version``
+#: key; schemas in ``docs/schema/``).  A new optional key keeps it; a removed or renamed key, or
+#: a changed meaning, bumps it.
+JSON_SCHEMA_VERSION = "1"
 
 
 class Status(enum.Enum):
@@ -124,7 +130,7 @@ def _plain(value: Any) -> Any:
     if hasattr(value, "tolist"):
         return _plain(value.tolist())
     if isinstance(value, float) and not math.isfinite(value):
-        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
+        return None  # JSON has no infinity or NaN: null (each field documents what it means)
     if isinstance(value, enum.Enum):
         return value.value
     return value

@@ -204,5 +204,3 @@ def test_a_certified_bound_below_the_samples_is_reported_as_a_disagreement(monke
     assert "disagreement" in report.feasibility.detail and report.feasible is False
     assert report.feasibility.extra["sampled_max"] == pytest.approx(0.8355, abs=1e-4)
     assert 0.0 <= paper_maximum_by_scipy()[0] - report.feasibility.extra["sampled_max"] < 1e-6
-
-

@@ -339,7 +339,7 @@ def test_json_output_is_strict_json_with_infinite_ratios_as_text(
     capsys.readouterr()
     data = json.loads(out.read_text(), parse_constant=lambda c: pytest.fail(f"non-JSON {c}"))
     (prop,) = data["candidates"][0]["properties"]
-    assert data["ok"] is False and prop["measured"] == "inf" and prop["outcome"] == "failed"
+    assert data["ok"] is False and prop["measured"] is None and prop["outcome"] == "failed"
 
 
 def test_a_verifier_failure_is_an_error_of_each_verify_property_and_verify_runs_once(

@@ -69,3 +69,50 @@ def test_user_suite_gets_fixtures_and_the_chosen_profile(pytester: pytest.Pytest
     out = result.stdout.str()
     assert expected in out
     assert f"DRAW {np.random.default_rng(3).integers(0, 10**9)}" in out
+
+
+PARAMS_TEST = '''
+def test_params(friwalk_params):
+    print("PARAMS", friwalk_params.speed, friwalk_params.axle_length)
+'''
+
+
+@pytest.mark.parametrize("layout", ["friwalk.toml", "pyproject.toml", "none"])
+def test_friwalk_params_are_the_projects_walker_parameters(pytester: pytest.Pytester,
+                                                           layout: str) -> None:
+    walker = ("[walker]\nspeed = 0.8\naxle_length = 0.5\n\n[[candidate]]\nname = \"p\"\n"
+              "delta = \"pi/2*tanh(l)\"\nrequire.feasible = true\n")
+    if layout == "friwalk.toml":
+        pytester.makefile(".toml", friwalk=walker)
+    elif layout == "pyproject.toml":
+        pytester.makefile(".toml", pyproject='[project]\nname = "x"\nversion = "0"\n\n'
+                          + walker.replace("[walker]", "[tool.friwalk-verify.walker]")
+                          .replace("[[candidate]]", "[[tool.friwalk-verify.candidate]]"))
+    pytester.makepyfile(test_user=PARAMS_TEST)
+    result = pytester.runpytest_subprocess(*LOAD, "-s", "-q", "-p", "no:cacheprovider")
+    result.assert_outcomes(passed=1)
+    expected = "PARAMS 0.5 0.6" if layout == "none" else "PARAMS 0.8 0.5"
+    assert expected in result.stdout.str()
+
+
+def test_the_entry_point_is_named_after_the_module() -> None:
+    """pytest skips ``pytest_plugins = [module]`` when a plugin of that *name* is registered:
+    naming the entry point after the module is what makes both ways of loading it coexist."""
+    import tomllib
+    from pathlib import Path
+
+    meta = tomllib.loads((Path(__file__).resolve().parent.parent / "pyproject.toml").read_text())
+    assert meta["project"]["entry-points"]["pytest11"] == {PLUGIN: PLUGIN}
+
+
+def test_a_conftest_naming_the_plugin_is_tolerated_beside_the_entry_point(
+        pytester: pytest.Pytester) -> None:
+    names = [ep.name for ep in entry_points(group="pytest11") if ep.value == PLUGIN]
+    if names and names != [PLUGIN]:
+        pytest.skip(f"the installed metadata predates the entry point's name ({names}); "
+                    "reinstall the package (make test does)")
+    pytester.makeconftest(f"pytest_plugins = [{PLUGIN!r}]\n")
+    pytester.makepyfile(test_user=PARAMS_TEST)
+    result = pytester.runpytest_subprocess(*LOAD, "-s", "-q", "-p", "no:cacheprovider")
+    result.assert_outcomes(passed=1)
+    assert "already registered" not in result.stdout.str() + result.stderr.str()

@@ -2,6 +2,7 @@
 
 * :mod:`.verify` -- :func:`verify`: certificates in, one :class:`VerificationReport` out;
 * :mod:`.report` -- the report object, JSON (the machine truth) and Markdown rendered from it;
+* :mod:`.domain` -- a δ and a curvature bound checked against the domain, in the user's units;
 * :mod:`.plot` -- the figures of ``check --report`` (they take a report, compute nothing).
 
 Layer 5. May import: ground floor, ``model``, ``derivations``, ``certify``, ``hybrid``.
@@ -22,6 +23,8 @@ _EXPORTS = {
     "largest_feasible_gain": ".verify",
     "check_curves": ".verify",
     "check_phase_trajectories": ".verify",
+    "check_curvature_on_domain": ".domain",
+    "check_real_on_domain": ".domain",
     "STABILITY_OBLIGATIONS": ".verify",
 }
 

@@ -13,9 +13,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.outcomes import Outcome, Verdict, _plain
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Outcome, Verdict, _plain
 
-__all__ = ["VerificationReport", "render_outcome_table"]
+__all__ = ["VerificationReport", "counterexample_text", "render_outcome_table", "separated"]
 
 
 def _fmt(value: Any) -> str:
@@ -28,6 +28,55 @@ def _fmt(value: Any) -> str:
     if isinstance(value, list | tuple):
         return "[" + ", ".join(_fmt(v) for v in value) + "]"
     return str(value)
+
+
+def separated(a: float, b: float, *, digits: int = 7) -> tuple[str, str]:
+    """``a`` and ``b`` printed with the fewest digits (at least ``digits``) that tell them apart.
+
+    Examples
+    --------
+    >>> separated(1.1968222128131856, 1.196822452177652)
+    ('1.1968222', '1.1968225')
+    >>> separated(0.5, 0.75)
+    ('0.5', '0.75')
+    """
+    for d in range(digits, 18):
+        ta, tb = f"{a:.{d}g}", f"{b:.{d}g}"
+        if ta != tb:
+            return ta, tb
+    return repr(a), repr(b)
+
+
+def counterexample_text(counterexample: Mapping[str, Any], *, value: str = "value") -> str:
+    """A counterexample as ``l = -0.5, delta = 0.725892``: the point first, then the values.
+
+    ``point`` reads ``l``, and ``value`` reads as the ``value`` keyword says.
+
+    Examples
+    --------
+    >>> counterexample_text({"value": 0.3070166345661188, "point": -0.25}, value="dV/dtau")
+    'l = -0.25, dV/dtau = 0.307017'
+    """
+    parts = []
+    items = sorted(counterexample.items(), key=lambda kv: kv[0] not in ("l", "point"))
+    for key, number in items:
+        name = {"point": "l", "value": value}.get(key, key)
+        parts.append(f"{name} = {number:.6g}" if isinstance(number, float)
+                     else f"{name} = {number}")
+    return ", ".join(parts)
+
+
+def _verdict_reason(data: Mapping[str, Any]) -> str:
+    """Why the verdict is what it is, from the statuses of the stability obligations."""
+    rows = {f"{g}.{n}": r["status"] for g in ("hypotheses", "lyapunov")
+            for n, r in data[g].items()}
+    refuted = [k for k, v in rows.items() if v == "refuted"]
+    open_ = [k for k, v in rows.items() if v not in ("proved", "refuted")]
+    if data["verdict"] == "verified":
+        return "every stability obligation of th:StabProof proved"
+    if data["verdict"] == "refuted":
+        return "refuted: " + ", ".join(refuted) if refuted else "a stability obligation refuted"
+    return "not decided: " + ", ".join(open_) if open_ else "not every obligation decided"
 
 
 def render_outcome_table(rows: Mapping[str, Mapping[str, Any]]) -> str:
@@ -118,6 +167,7 @@ class VerificationReport:
         radius = float(self.parameters["turning_radius"])
         return _plain(
             {
+                "schema_version": JSON_SCHEMA_VERSION,
                 "expression": self.expression,
                 "verdict": self.verdict,
                 "feasible": self.feasible,
@@ -218,7 +268,7 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
     out = [
         f"# friwalk-verify check: `{data['expression']}`",
         "",
-        f"**Verdict: {data['verdict']}** (every stability obligation proved = verified).  "
+        f"**Verdict: {data['verdict']}** ({_verdict_reason(data)}).  "
         f"**Feasible: {'yes' if data['feasible'] else 'no'}** on l̃ ∈ [{lo:g}, {hi:g}]"
         + (f" with path curvature |c| ≤ {data['curvature']:g} 1/m" if data["curvature"] else "")
         + ".",
@@ -236,7 +286,7 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
             "* infeasible (|u_eq| > 1) on l̃ ∈ "
             + ", ".join(f"[{a:.7f}, {b:.7f}]" for a, b in data["infeasible_intervals"][:20])
             + (f" and {n - 20} more" if n > 20 else "")
-            + f" (endpoints ± {data['endpoint_tolerance']:.1e}); in metres: "
+            + f" (endpoints ± {_fmt(data['endpoint_tolerance'])}); in metres: "
             + ", ".join(f"[{a:.6f}, {b:.6f}] m" for a, b in data["infeasible_intervals_m"][:20])
         )
     elif data.get("infeasible_intervals_complete", True):
@@ -264,9 +314,10 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
             f"{gain.get('detail', '')})"
         )
     elif gain:
+        k_ok, k_bad = separated(gain["k_feasible"], gain["k_infeasible"])
         out.append(
-            f"* largest feasible gain k of δ(k·l̃): {_fmt(gain.get('k_feasible'))} "
-            f"(certified feasible; {_fmt(gain.get('k_infeasible'))} certified infeasible)"
+            f"* largest feasible gain k of δ(k·l̃): {k_ok} "
+            f"(certified feasible; {k_bad} certified infeasible)"
         )
     out += [
         "",

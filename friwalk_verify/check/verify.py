@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.check.domain import check_curvature_on_domain, check_real_on_domain
 from friwalk_verify.check.report import VerificationReport
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain
@@ -89,6 +90,7 @@ def _simulation_evidence(
         "initial_l": [lo, hi],
         "initial_theta": [-math.pi, math.pi],
         "converged_fraction": fraction,
+        "not_converged": int(len(counter)),
         "counterexamples": counter[:20].tolist(),
         "detail": f"{fraction:.1%} of {int(result.n)} seeded initial states converged"
         " (straight path)"
@@ -147,10 +149,25 @@ def largest_feasible_gain(
     af = as_approach_function(delta)
     domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
     params = params or WalkerParameters()
-    kappa = float(normalise_curvature(check_curvature(curvature) or 0.0, params))
+    kappa = check_curvature_on_domain(check_curvature(curvature), domain, params)
     return _gain_dict(af.expr, domain, kappa)
 
 
+def _quiet_numpy(func: Any) -> Any:
+    """Run ``func`` with numpy's floating-point warnings off: a non-finite value (``1/l`` at
+    0, ``log`` of a negative number) is data the certificates and the report handle, never a
+    RuntimeWarning spilled to stderr."""
+    import functools
+
+    @functools.wraps(func)
+    def quiet(*args: Any, **kwargs: Any) -> Any:
+        with np.errstate(all="ignore"):
+            return func(*args, **kwargs)
+
+    return quiet
+
+
+@_quiet_numpy
 def verify(
     delta: Any,
     *,
@@ -201,7 +218,8 @@ def verify(
         raise InvalidArgument("sample", sample, "an integer in [1, 100000]")
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
         raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
-    kappa = float(normalise_curvature(curvature or 0.0, params))
+    kappa = check_curvature_on_domain(curvature, domain, params)
+    check_real_on_domain(af, domain)
     elapsed: dict[str, float] = {}
 
     t0 = time.perf_counter()
@@ -262,6 +280,7 @@ def verify(
     )
 
 
+@_quiet_numpy
 def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.ndarray]:
     """Sampled curves for the figures of ``check --report`` (display only, not evidence).
 
@@ -277,6 +296,7 @@ def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.n
     return {"l": l, "delta": delta, "u_eq": worst_turn_demand(af, l, kappa)}
 
 
+@_quiet_numpy
 def check_phase_trajectories(report: VerificationReport) -> list[np.ndarray]:
     """Closed-loop trajectories ``ys (T, 2)`` for the phase portrait of ``check --report``.
 

@@ -118,7 +118,10 @@ class ProjectResult:
         return tuple(p for c in self.candidates for p in c.properties)
 
     def to_dict(self) -> dict[str, Any]:
+        from friwalk_verify.outcomes import JSON_SCHEMA_VERSION
+
         return {
+            "schema_version": JSON_SCHEMA_VERSION,
             "source": self.source,
             "ok": self.ok,
             "candidates": [c.to_dict() for c in self.candidates],
@@ -127,5 +130,5 @@ class ProjectResult:
 
 def _json_number(x: Any) -> Any:
     if isinstance(x, float) and not math.isfinite(x):
-        return None if math.isnan(x) else ("inf" if x > 0 else "-inf")
+        return None  # JSON has no infinity or NaN: null, as in every JSON output
     return x

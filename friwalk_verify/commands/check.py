@@ -11,13 +11,41 @@ import sys
 
 SHOWN = 6  # infeasible intervals printed in the table (all of them are in --json)
 
-HELP = "verify an approach function delta(l): theorem hypotheses, feasibility, Lyapunov"
+HELP = "verify an approach function delta(l~): theorem hypotheses, feasibility, Lyapunov"
+
+
+def _epilog() -> str:
+    from friwalk_verify.model.expression import FUNCTIONS
+
+    import textwrap
+
+    names = "\n            ".join(textwrap.wrap(", ".join(FUNCTIONS), 78))
+    return f"""\
+EXPR grammar (an allow-list; nothing is passed to eval or sympify):
+  variable  l  (the normalised distance l~ = l/R, left of the path > 0)
+  constants pi, E, decimal numbers (2, 0.9, 1e-3)
+  operators + - * / ** and parentheses; powers are ** (not ^), exponents constant
+  functions {names}
+            (Min and Max take 2 to 16 arguments)
+  e.g. 'pi/2*tanh(l)', '2*atan(l)', 'l/sqrt(1 + l**2)', 'pi/2*(2/(1 + exp(-2*l)) - 1)'
+  An EXPR starting with '-' goes after '--':  friwalk-verify check -- '-pi/2*tanh(l)'
+
+simulation evidence (sampled, never a proof): --sample initial states drawn with
+  numpy.random.default_rng(--seed), uniform on l~ in [max(LO, -5), min(HI, 5)] x theta~ in
+  [-pi, pi], simulated with simulate_batch(mode='exact') on a straight path.
+
+exit status: 0 verified, 1 refuted (or infeasible under --require-feasible),
+  2 input error, 3 inconclusive."""
+
+
+EPILOG = _epilog()
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``check``."""
     parser.add_argument(
-        "expression", metavar="EXPR", help="delta as an expression in l, e.g. 'pi/2*tanh(l)'"
+        "expression", metavar="EXPR",
+        help="delta as an expression in l (= l~), e.g. 'pi/2*tanh(l)'; grammar below"
     )
     parser.add_argument(
         "--domain",
@@ -25,24 +53,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=float,
         metavar=("LO", "HI"),
         default=(-10.0, 10.0),
-        help="interval of normalised distance l = l/R examined (default: -10 10)",
+        help="interval of l~ = l/R on which every claim is made (default: -10 10)",
     )
     parser.add_argument(
         "--curvature",
         type=float,
         metavar="K",
         default=None,
-        help="bound on the path curvature |c| in 1/m (adds the path term of u_eq)",
+        help="bound K on the path curvature |c| in 1/m; adds the worst case of the path term "
+        "of u_eq over |c| <= K (default: none, a straight path)",
     )
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--report", metavar="DIR", default=None, help="write Markdown and figures")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object instead of the table (default: off)")
+    parser.add_argument("--report", metavar="DIR", default=None,
+                        help="also write check.md, check.json and three figures into DIR "
+                        "(default: none)")
     parser.add_argument(
-        "--require-feasible", action="store_true", help="exit 1 unless the manifold is feasible"
+        "--require-feasible", action="store_true",
+        help="exit 1 unless the manifold is feasible (default: feasibility is reported only)"
     )
-    parser.add_argument("--no-simulation", action="store_true", help="skip simulation evidence")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the simulation sample")
+    parser.add_argument("--no-simulation", action="store_true",
+                        help="skip the simulation evidence (default: simulate)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="seed of the simulation sample (default: 0)")
     parser.add_argument(
-        "--sample", type=int, default=200, help="number of simulated initial states"
+        "--sample", type=int, default=200,
+        help="number of simulated initial states, 1 to 100000 (default: 200)"
     )
 
 
@@ -56,6 +92,8 @@ def _table(rows: list[tuple[str, ...]]) -> str:
 
 
 def _num(value: object, spec: str = ".9g") -> str:
+    if value is None:  # a non-finite number in the JSON
+        return "n/a"
     return format(value, spec) if isinstance(value, int | float) else str(value)
 
 
@@ -66,24 +104,39 @@ def _human(data: dict) -> str:
         + (f"   curvature |c| <= {data['curvature']:g} 1/m" if data["curvature"] else ""),
         "",
     ]
-    from friwalk_verify.check.report import scope_notes, summary_rows
+    from friwalk_verify.check.report import (
+        counterexample_text,
+        scope_notes,
+        separated,
+        summary_rows,
+    )
 
     out.append(_table(summary_rows(data)))
     out += [f"  sets marked \\ {{0}}: {note}" for note in scope_notes(data)]
-    notes = [
-        f"  {group}.{name}: {row['status']}: {row['detail']}"
-        for group in ("hypotheses", "lyapunov")
-        for name, row in data[group].items()
-        if row["status"] in ("refuted", "inconclusive")
-    ]
+    notes = []
+    for group in ("hypotheses", "lyapunov"):
+        for name, row in data[group].items():
+            if row["status"] not in ("refuted", "inconclusive"):
+                continue
+            if row.get("counterexample"):  # the concrete point and values, not the proof term
+                claim = row["detail"].split(": ")[0]
+                value = "dV/dtau" if group == "lyapunov" else "value"
+                if group == "lyapunov" and " on " in claim:
+                    claim = "dV/dtau < 0 on " + claim.split(" on ", 1)[1]
+                notes.append(f"  {group}.{name}: {row['status']}: {claim} fails at "
+                             f"{counterexample_text(row['counterexample'], value=value)}")
+            else:
+                notes.append(f"  {group}.{name}: {row['status']}: {row['detail']}")
     if notes:
         out += ["", "why not proved:", *notes]
     out.append("")
+    bound = data["turn_demand_bound"]
     out.append(
-        f"turn demand: max |u_eq| <= {_num(data['turn_demand_bound'])} (certified"
-        + (f" on {data['feasibility']['scope']}" if data["feasibility"].get("scope") else "")
-        + "); "
-        f"best estimate {_num(data['turn_demand_max'])} at l = "
+        ("turn demand: no finite bound on max |u_eq| certified; " if bound is None else
+         f"turn demand: max |u_eq| <= {_num(bound)} (certified"
+         + (f" on {data['feasibility']['scope']}" if data["feasibility"].get("scope") else "")
+         + "); ")
+        + f"best estimate {_num(data['turn_demand_max'])} at l = "
         f"{_num(data['turn_demand_argmax'], '.6g')}"
     )
     if data["infeasible_intervals"]:
@@ -103,15 +156,14 @@ def _human(data: dict) -> str:
         out.append(f"u_eq is undefined at l = {where}; the bound holds wherever it is defined")
     gain = data.get("largest_feasible_gain")
     if gain and gain.get("status") == "proved":
-        out.append(
-            f"largest feasible gain k of delta(k*l): {gain['k_feasible']:.7g} "
-            f"(k = {gain['k_infeasible']:.7g} is infeasible)"
-        )
+        k_ok, k_bad = separated(gain["k_feasible"], gain["k_infeasible"])
+        out.append(f"largest feasible gain k of delta(k*l): {k_ok} (k = {k_bad} is infeasible)")
     sim = data.get("simulation") or {}
     if sim.get("counterexamples"):
         first = ", ".join(f"({a:.4f}, {b:.4f})" for a, b in sim["counterexamples"][:3])
+        failed = sim.get("not_converged", len(sim["counterexamples"]))
         out.append(
-            f"warning: {len(sim['counterexamples'])} simulated start(s) did not converge, e.g. "
+            f"warning: {failed} of {sim['n']} simulated starts did not converge, e.g. "
             f"(l, theta) = {first}; the proved obligations do not cover the reaching phase"
         )
     out.append(f"verdict: {data['verdict']}   feasible: {'yes' if data['feasible'] else 'no'}")

@@ -16,6 +16,39 @@ from typing import IO, Any
 
 HELP = "check the delta candidates of a project file (friwalk.toml / pyproject.toml) for CI"
 
+
+def _epilog() -> str:
+    from dataclasses import fields
+
+    from friwalk_verify.conventions import WalkerParameters
+
+    walker = ", ".join(f.name for f in fields(WalkerParameters))
+    return f"""\
+project file keys (friwalk.toml at the top level, or [tool.friwalk-verify] in pyproject.toml):
+  seed = 0                  default seed of the sampled properties (default 0)
+  samples = 64              default sample size of the sampled properties (default 64)
+  [walker]                  any of: {walker}
+  [[candidate]]             one table per delta candidate:
+    name = "paper"          letters, digits, _ . + - (required)
+    delta = "pi/2*tanh(l)"  delta(l~), grammar of friwalk-verify check --help (required)
+    domain = [-10, 10]      l~ interval of the claims (default [-10, 10])
+    curvature = 0.2         path curvature bound |c| <= K in 1/m (default: none)
+    expect = "pass"         or "fail": must fail some property (strict xfail; default pass)
+    require.verified = true                 every obligation of th:StabProof proved
+    require.feasible = true                 |u_eq| <= 1 proved on the domain
+    require.turn_demand_margin = 0.1        or {{ min = 0.1 }}: 1 - max |u_eq| >= 0.1
+    require.converged_fraction = {{ min, samples, seed, l_range, theta_range }}
+    require.switching_rate = {{ max, sample_rate, samples, seed, l_range, theta_range }}
+                                            brake switches per second at sample_rate Hz
+    require.length_ratio = {{ max, samples, seed, l_range, theta_range }}
+  (l_range defaults to domain, theta_range to [-pi, pi], sample_rate to 50 Hz)
+
+exit status: 0 every required property holds (or an expected failure failed), 1 a property
+  failed, an expected failure passed or a property could not be evaluated, 2 input error."""
+
+
+EPILOG = _epilog()
+
 _MARK = {"passed": "PASS", "failed": "FAIL", "xfailed": "XFAIL", "xpassed": "XPASS",
          "error": "ERROR"}
 
@@ -24,10 +57,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", metavar="FILE", default=None,
                         help="project file (default: ./friwalk.toml, else ./pyproject.toml)")
     parser.add_argument("--junit", metavar="FILE", default=None,
-                        help="also write JUnit XML, one test case per candidate x property")
+                        help="also write JUnit XML, one test case per candidate x property "
+                        "(default: none)")
     parser.add_argument("--json", metavar="FILE", default=None,
-                        help="also write the results as JSON")
-    parser.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+                        help="also write the results as JSON (default: none)")
+    parser.add_argument("--no-progress", action="store_true", help="never show a progress bar (default: shown on a terminal unless CI is "
+                        "set)")
 
 
 def _in_ci() -> bool:

@@ -8,6 +8,10 @@ import math
 
 HELP = "hybrid approach length vs the optimum over seeded states, for a set of approach angles"
 
+EPILOG = """\
+units are normalised: l~ = l/R, theta~ in rad (uniform in [-pi, pi]), lengths in units of R.
+exit status: 0 sampled evidence, 1 refuted (a counterexample is printed), 2 input error."""
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the comparison."""
@@ -21,10 +25,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--l-range", type=float, nargs=2, default=(2.0, 6.0), metavar=("LO", "HI"),
                         help="|l~| range of the states (default 2 6; random side)")
     parser.add_argument("--hybrid", choices=("auto", "simulate", "closed-form"), default="auto",
-                        help="source of the hybrid length (default: simulator if available)")
-    parser.add_argument("--json", action="store_true", help="print JSON")
+                        help="source of the hybrid length (default auto: the simulator, checked "
+                        "against the closed form)")
+    parser.add_argument("--json", action="store_true", help="print JSON (default: a table)")
     parser.add_argument("--plot", metavar="DIR",
-                        help="write optimal-ratio.png and optimal-paths.png into DIR")
+                        help="write optimal-ratio.png and optimal-paths.png into DIR (default: none)")
     parser.add_argument("--example", type=float, nargs=2, default=(3.0, 0.8),
                         metavar=("L", "THETA"),
                         help="state of optimal-paths.png (default 3 0.8)")

@@ -19,7 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--check",
         action="store_true",
         help="do not write; exit 1 if DIR differs from a fresh regeneration or a status "
-        "differs from the recorded one",
+        "differs from the recorded one (default: regenerate DIR)",
     )
 
 

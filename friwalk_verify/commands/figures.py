@@ -8,12 +8,27 @@ import sys
 HELP = "regenerate the paper's figures (PNG and PDF, byte-identical on re-run)"
 
 
+def _epilog() -> str:
+    from friwalk_verify.figures import EXTRA_FIGURES, FIGURES
+
+    import textwrap
+
+    names = ("figure names: " + ", ".join(FIGURES) + " (the paper's); "
+             + ", ".join(EXTRA_FIGURES) + " (not in the paper)")
+    return ("\n".join(textwrap.wrap(names, 90, subsequent_indent="  "))
+            + "\nexit status: 0 written, 1 some figure pending on a module not built, "
+            "2 input error.")
+
+
+EPILOG = _epilog()
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """``--out DIR`` and an optional list of figure names."""
     parser.add_argument("--out", default="figures", metavar="DIR",
                         help="output directory (default: figures)")
     parser.add_argument("names", nargs="*", metavar="NAME",
-                        help="figures to draw (default: all); e.g. rf Boundaries")
+                        help="figures to draw (default: all; names below), e.g. rf Boundaries")
 
 
 def run(args: argparse.Namespace) -> int:

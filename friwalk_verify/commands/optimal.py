@@ -7,24 +7,32 @@ import json
 
 HELP = "minimum-length approach to a straight path: IPOPT solve checked against the closed form"
 
+EPILOG = """\
+give --l and --theta (one state), --sample N (a seeded batch) or --pose X Y THETA (curved path).
+units are normalised: l~ = l/R, theta~ in rad, lengths in units of R.
+exit status: 0 agrees with the closed form, 1 refuted, 2 input error, 3 solver failure or
+  disagreement (reported with IPOPT's status, never as an answer)."""
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options: one state (``--l``, ``--theta``) or a seeded batch (``--sample``, ``--seed``)."""
-    parser.add_argument("--l", type=float, help="initial normalised distance l~ (left > 0)")
-    parser.add_argument("--theta", type=float, help="initial heading error theta~ (rad)")
-    parser.add_argument("--sample", type=int, metavar="N", help="solve N seeded states instead")
+    parser.add_argument("--l", type=float, help="initial l~ = l/R, left of the path > 0 (no default)")
+    parser.add_argument("--theta", type=float, help="initial heading error theta~ in rad (no default)")
+    parser.add_argument("--sample", type=int, metavar="N", help="solve N seeded states instead (default: one state)")
     parser.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
     parser.add_argument("--l-range", type=float, nargs=2, default=(0.0, 4.0), metavar=("LO", "HI"),
                         help="|l~| range of --sample (default 0 4; random side)")
     parser.add_argument("--multistart", action="store_true",
                         help="with --sample: also start from other extremals, the hybrid "
-                        "pi/3 path and a cold guess, and report local optima")
+                        "pi/3 path and a cold guess, and report local optima (default: off)")
     parser.add_argument("--cold", action="store_true",
-                        help="single state: start from a straight-line guess, not the closed form")
+                        help="single state: start from a straight-line guess (default: warm start "
+                        "from the closed form)")
     parser.add_argument("--pose", type=float, nargs=3, metavar=("X", "Y", "THETA"),
                         help="curved path instead: start pose (m, m, rad) to the canned "
-                        "generic path of the paper's example (friwalk_verify.model.paths)")
-    parser.add_argument("--json", action="store_true", help="print JSON")
+                        "generic path of the paper's example (friwalk_verify.model.paths; "
+                        "default: a straight path)")
+    parser.add_argument("--json", action="store_true", help="print JSON (default: text)")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -23,20 +23,28 @@ import sys
 
 HELP = "simulate the hybrid controller (exact or sampled-data), one run or a batch"
 
+EPILOG = """\
+units are normalised: l~ = l/R, theta~ in rad, time tau = v t/R (= arc length, |v| = 1).
+exit status: 0 every run converged, 1 some run did not, 2 input error."""
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``simulate`` (normalised units: l = l/R, theta in rad, time = v t/R)."""
     parser.add_argument("--approach-angle", type=float, metavar="D",
-                        help="constant approach angle delta in (0, pi): the approach automaton")
+                        help="constant approach angle delta in (0, pi): the approach automaton "
+                        "(default: none; give this or --delta, or both with --handover)")
     parser.add_argument("--delta", metavar="EXPR",
-                        help="approach function delta(l), e.g. 'pi/2*tanh(l)': path following")
+                        help="approach function delta(l~), e.g. 'pi/2*tanh(l)': the path-following "
+                        "law (default: none; grammar: friwalk-verify check --help)")
     parser.add_argument("--approach-rule", choices=("paper", "shortest"), default="paper",
                         help="guard rule of the approach automaton: the paper's partition read "
                         "literally (default) or the shortest Turning-Straight-Controlled plan")
     parser.add_argument("--handover", type=float, metavar="DIST",
-                        help="with both controllers: hand over when |l| <= DIST")
-    parser.add_argument("--l", type=float, help="initial normalised distance l/R")
-    parser.add_argument("--theta", type=float, help="initial heading error (rad)")
+                        help="with both controllers: hand over when |l~| <= DIST (default: none)")
+    parser.add_argument("--l", type=float,
+                        help="initial l~ = l/R, left of the path > 0 (single run; no default)")
+    parser.add_argument("--theta", type=float,
+                        help="initial heading error theta~ in rad (single run; no default)")
     parser.add_argument("--mode", choices=("exact", "sampled"), default="exact",
                         help="semantics (default: exact)")
     parser.add_argument("--rate", type=float, default=50.0, metavar="HZ",
@@ -44,14 +52,52 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", type=float, default=0.5, metavar="V",
                         help="walking speed in m/s, negative = backwards (default 0.5)")
     parser.add_argument("--max-time", type=float, default=None, metavar="T",
-                        help="normalised time limit (default: 200 exact, 40 + 2 max|l| sampled)")
-    parser.add_argument("--sample", type=int, metavar="N", help="batch of N initial states")
+                        help="limit on tau, > 0 (default: 200 exact, plus the automaton's manoeuvre "
+                        "bound with --approach-angle; 40 + 2 max|l~| sampled)")
+    parser.add_argument("--sample", type=int, metavar="N",
+                        help="batch of N initial states instead of one (default: one run)")
     parser.add_argument("--seed", type=int, default=0, metavar="S",
                         help="seed of the quasi-random batch states (default 0)")
     parser.add_argument("--domain-l", type=float, nargs=2, default=(-10.0, 10.0),
-                        metavar=("LO", "HI"), help="batch range of l (default -10 10)")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--plot", metavar="DIR", help="single run: write PNG figures to DIR")
+                        metavar=("LO", "HI"), help="batch range of l~ (default -10 10)")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object (default: a text summary)")
+    parser.add_argument("--plot", metavar="DIR",
+                        help="single run: write three PNG figures to DIR (default: none)")
+
+
+def emit_json(out: dict) -> None:
+    """Print the ``simulate --json`` object (``docs/schema/simulate.json``) on one line."""
+    from friwalk_verify.outcomes import JSON_SCHEMA_VERSION
+
+    print(json.dumps({"schema_version": JSON_SCHEMA_VERSION, **out}, sort_keys=True))
+
+
+def _batch_text(out: dict, per_second: float) -> str:
+    """The human summary of a batch (the JSON has everything)."""
+    lines = [f"{out['converged']}/{out['n']} converged ({out['converged_fraction']:.4f}), "
+             f"mode {out['mode']}, {out['status']}"]
+    if out["time"]["mean"] is None:
+        lines.append("time = length: no run converged")
+    else:
+        lines.append(f"time = length over the converged runs: mean {out['time']['mean']:.6g}, "
+                     f"max {out['time']['max']:.6g}")
+    lines.append(f"switches (to convergence in exact mode, to the time limit in sampled mode): mean "
+                 f"{out['switches']['mean']:.6g}, max {out['switches']['max']}")
+    if "band" in out:
+        rate = out["switch_rate"]
+        lines.append(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}"
+                     f"; switch rate in the final window: mean {rate['mean']:.4g}, max "
+                     f"{rate['max']:.4g} per unit tau ({rate['mean'] * per_second:.4g}, "
+                     f"{rate['max'] * per_second:.4g} per s)")
+    bad = out["counterexamples"]
+    if bad:
+        shown = ", ".join(f"({a:.6g}, {b:.6g})" for a, b in bad[:5])
+        lines.append(f"did not converge from {len(bad)} initial state(s) (l, theta): {shown}"
+                     + (" ... (all in --json)" if len(bad) > 5 else ""))
+    else:
+        lines.append("did not converge from: no initial state")
+    return "\n".join(lines)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -76,12 +122,14 @@ def run(args: argparse.Namespace) -> int:
         out["domain_l"] = list(args.domain_l)
         out["counterexample_trajectories"] = [
             t.to_dict() for t in batch.counterexample_trajectories(limit=3)]
+        per_second = abs(params.speed) / params.turning_radius  # 1 per unit tau, in 1/s
+        if "switch_rate" in out:
+            out["switch_rate_per_second"] = {k: v * per_second
+                                             for k, v in out["switch_rate"].items()}
         if args.json:
-            print(json.dumps(out, sort_keys=True))
+            emit_json(out)
         else:
-            print(f"{out['converged']}/{out['n']} converged ({out['converged_fraction']:.4f}), "
-                  f"mode {out['mode']}; time mean {out['time']['mean']}, "
-                  f"max {out['time']['max']}; counterexamples: {len(out['counterexamples'])}")
+            print(_batch_text(out, per_second))
         return 0 if out["converged"] == out["n"] else 1
     if args.l is None or args.theta is None:
         raise InvalidArgument("--l/--theta", (args.l, args.theta),
@@ -97,15 +145,18 @@ def run(args: argparse.Namespace) -> int:
                                          delta=fn)
         out["plots"] = [str(f) for f in files]
     if args.json:
-        print(json.dumps(out, sort_keys=True))
+        emit_json(out)
     else:
         segs = " -> ".join(out["segments"][:12]) + (" ..." if len(out["segments"]) > 12 else "")
         print(f"converged: {out['converged']}  time = length = {out['time']}  "
               f"switches: {out['switches']}\nsegments: {segs}\n"
               f"final: l = {out['final']['l']:.3g}, theta = {out['final']['theta']:.3g}")
         if "band" in out:
+            per_second = abs(params.speed) / params.turning_radius
+            out["switch_rate_per_second"] = out["switch_rate"] * per_second
             print(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}; "
-                  f"switch rate {out['switch_rate']:.3g} per unit time")
+                  f"switch rate {out['switch_rate']:.3g} per unit tau "
+                  f"({out['switch_rate_per_second']:.3g} per s)")
         for f in out.get("plots", []):
             print(f"wrote {f}")
     sys.stdout.flush()

@@ -7,6 +7,10 @@ import json
 
 HELP = "synthesise a feasible, fastest approach function by an LP (cvxpy) and verify it"
 
+EPILOG = """\
+exit status: 0 synthesised and certified, 1 the LP (or its export) failed, 2 input error,
+  3 synthesised but not certified."""
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the synthesis."""
@@ -17,12 +21,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--curvature", type=float, default=0.0, metavar="K",
                         help="path curvature bound |c| <= K in 1/m, as for check (default 0)")
     parser.add_argument("--knots", type=int, default=31,
-                        help="LP knots on [0, max|l|] (default 31)")
+                        help="LP knots on [0, max|l~|] (default 31)")
     parser.add_argument("--no-verify", action="store_true",
-                        help="skip the certified check of the result (not recommended)")
+                        help="skip the certified check of the result (not recommended; default: check)")
     parser.add_argument("--out", metavar="DIR", required=True,
-                        help="write delta.txt, synthesis.json and verification.{json,md} here")
-    parser.add_argument("--json", action="store_true", help="print the synthesis as JSON")
+                        help="write delta.txt, synthesis.json and verification.{json,md} here "
+                        "(required)")
+    parser.add_argument("--json", action="store_true", help="print the synthesis as JSON (default: text)")
 
 
 def run(args: argparse.Namespace) -> int:

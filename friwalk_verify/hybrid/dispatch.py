@@ -119,6 +119,14 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
                                band_limit=band_limit, record=record), None
 
 
+def _check_max_time(max_time: Any) -> float:
+    """A positive, finite time limit (normalised τ; seconds for ``simulate_path``)."""
+    value = check_finite("max_time", max_time)
+    if value <= 0:
+        raise InvalidArgument("max_time", max_time, "a positive time limit")
+    return value
+
+
 def _default_max_time(mode: str, states: np.ndarray, angle: float | None = None) -> float:
     """Exact: 200; sampled: ``40 + 2 max |l0|`` (enough for the transient plus the window).
 

@@ -36,6 +36,7 @@ from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite, check_initial_states
 from friwalk_verify.hybrid.dispatch import (
     _controller,
+    _check_max_time,
     _default_max_time,
     _options,
     _rule,
@@ -102,8 +103,8 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     l0, th0 = check_finite("l", l), check_finite("theta", theta)
     backward = params.speed < 0
     state = np.array([[-l0 if backward else l0, th0]])
-    tmax = _default_max_time(mode, state, angle) if max_time is None else check_finite("max_time",
-                                                                              max_time)
+    tmax = _default_max_time(mode, state, angle) if max_time is None else _check_max_time(
+        max_time)
     res, hand = _run(state, angle, fn, d_h, mode, h, eps, tmax, max_events, window, band_limit,
                      True, rule or "paper")
     from friwalk_verify.hybrid.trace import trace_exact, trace_sampled
@@ -155,6 +156,31 @@ def simulate_batch(*, approach_angle: float | None = None,
     :func:`~friwalk_verify.model.sampling.sample_initial_states` (grid + Sobol' with ``seed``).
     ``approach_rule`` is the approach automaton's guard rule, as in :func:`simulate`.
 
+    Parameters
+    ----------
+    approach_angle : float, optional
+        Constant approach angle in ``(0, pi)``: the approach automaton.
+    delta : ApproachFunction or str, optional
+        ``delta(l)``: the path-following law (text goes through the allow-list parser).
+    initial_states : ndarray of shape (N, 2), optional
+        Initial ``(l_tilde, theta_tilde)``, one row per run; give this or ``sample``.
+    sample : int, optional
+        Number of deterministic states (a grid plus scrambled Sobol' points).
+    seed : int
+        Seed of the Sobol' scrambling of ``sample`` (default 0).
+    domain_l, domain_theta : (float, float)
+        Ranges of ``sample``'s states (default ``(-10, 10)`` and ``(-pi, pi)``).
+    mode, params, sample_rate, max_time, ball, handover, max_events, window, band_limit
+        As in :func:`simulate`; the default ``max_time`` uses the largest ``|l|`` of the batch.
+    approach_rule : {"paper", "shortest"}
+        As in :func:`simulate` (default ``"paper"``).
+
+    Returns
+    -------
+    BatchResult
+        Per-run arrays (``converged``, ``time``, ``length``, ``switches``, ...) and the
+        non-converging initial states as ``counterexamples`` (sampled evidence).
+
     Examples
     --------
     >>> b = simulate_batch(delta="pi/2*tanh(l)", sample=64, seed=0)
@@ -178,8 +204,8 @@ def simulate_batch(*, approach_angle: float | None = None,
     run_states = states.copy()
     if backward:
         run_states[:, 0] = -run_states[:, 0]
-    tmax = _default_max_time(mode, run_states, angle) if max_time is None else check_finite(
-        "max_time", max_time)
+    tmax = _default_max_time(mode, run_states, angle) if max_time is None else _check_max_time(
+        max_time)
     res, hand = _run(run_states, angle, fn, d_h, mode, h, eps, tmax, max_events, window,
                      band_limit, False, rule or "paper")
     time = res.time + (hand[0] if hand is not None and mode == "exact" else 0.0)
@@ -228,8 +254,8 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
         raise InvalidArgument("pose", pose, "(x, y, theta)")
     pose = (check_finite("pose", pose[0]), check_finite("pose", pose[1]),
             check_finite("pose", pose[2]))
-    tmax = path.length / params.speed + 20.0 if max_time is None else check_finite(
-        "max_time", max_time)
+    tmax = path.length / params.speed + 20.0 if max_time is None else _check_max_time(
+        max_time)
     run = curved_sampled(path, fn, np.array([pose], dtype=float), params=params,
                          sample_rate=float(sample_rate), max_time=tmax)
     return summarise(run, params, window=window, band_limit=band_limit)

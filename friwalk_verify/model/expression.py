@@ -117,6 +117,12 @@ def _error(token: str, column: int, expected: str) -> InvalidArgument:
     return exc
 
 
+def _bad(tok: _Token) -> InvalidArgument:
+    """The error for a character outside the grammar (``^`` gets the hint to write ``**``)."""
+    hint = "; powers are written ** (e.g. l**2), not ^" if tok.text == "^" else ""
+    return _error(tok.text, tok.column, "a number, a name, or one of + - * / ** ( ) ," + hint)
+
+
 def _tokenize(text: str) -> list[_Token]:
     tokens: list[_Token] = []
     pos = 0
@@ -136,7 +142,7 @@ def _tokenize(text: str) -> list[_Token]:
 
 def _refuse_bad(tok: _Token) -> None:
     if tok.kind == "bad":
-        raise _error(tok.text, tok.column, "a number, a name, or one of + - * / ** ( ) ,")
+        raise _bad(tok)
     if tok.kind == "non-ascii":
         import unicodedata
 

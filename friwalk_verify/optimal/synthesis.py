@@ -342,28 +342,39 @@ def synthesize_delta(
         raise InvalidArgument("margin", margin, "a number in [0, 1)")
     if not isinstance(curvature, int | float) or not math.isfinite(curvature) or curvature < 0:
         raise InvalidArgument("curvature", curvature, "a finite curvature bound >= 0 (1/m)")
-    kappa = float(normalise_curvature(curvature, params))
+    from friwalk_verify.check.domain import check_curvature_on_domain, floor3
+
+    kappa = check_curvature_on_domain(curvature, (lo, hi), params)
     big = max(abs(lo), abs(hi))
-    if kappa * big >= 1.0:
-        raise InvalidArgument("curvature", curvature, f"K R max|l| < 1 on {domain}")
     limit = (1.0 - float(margin)) - SLACK
     knots = big * np.linspace(0.0, 1.0, settings.knots) ** 2  # dense near the origin
     c_min = math.cos(settings.delta_max)
-    not_run = Outcome(status=Status.NOT_RUN, method="friwalk_verify.check.verify.verify",
-                      detail="not requested")
+    method = "friwalk_verify.check.verify.verify"
+    not_run = Outcome(status=Status.NOT_RUN, method=method, detail="not requested")
+
+    def failed(why: str) -> Outcome:  # the LP gave no delta: say so, never "not requested"
+        return Outcome(status=Status.NOT_RUN, method=method,
+                       detail=f"no delta to verify: the synthesis failed ({why})")
+
     nan = np.full(knots.size, np.nan)
     if kappa >= limit:
         return SynthesisResult(
             status="infeasible_at_origin", text=None, knots=knots, cos_delta=nan, tan_half=nan,
             margin=float(margin), kappa_max=kappa, domain=(lo, hi), objective=None,
-            exported_objective=None, max_sampled_turn_demand=None, verification=not_run,
+            exported_objective=None, max_sampled_turn_demand=None,
+            verification=failed(
+                f"the path term alone needs |u_eq| >= kappa = K R = {kappa:.6g} at l = 0, "
+                f"more than 1 - margin = {1.0 - float(margin):.6g}; lower --curvature "
+                f"below {floor3((1.0 - float(margin) - SLACK) / params.turning_radius):g} 1/m "
+                "or --margin"),
         )
     status, values, objective = _solve_lp(knots, c_min, limit, kappa, settings.solver)
     if values is None:
         return SynthesisResult(
             status=status, text=None, knots=knots, cos_delta=nan, tan_half=nan,
             margin=float(margin), kappa_max=kappa, domain=(lo, hi), objective=None,
-            exported_objective=None, max_sampled_turn_demand=None, verification=not_run,
+            exported_objective=None, max_sampled_turn_demand=None,
+            verification=failed(f"LP status {status}"),
         )
     # a slowly rising tail instead of a flat one: delta' > 0 strictly, so that monotonicity
     # (th:StabProof) is certifiable by intervals (a derivative that is exactly 0 is not)
@@ -378,7 +389,7 @@ def synthesize_delta(
             status="infeasible_after_repair", text=None, knots=knots, cos_delta=values,
             tan_half=t_values, margin=float(margin), kappa_max=kappa, domain=(lo, hi),
             objective=objective, exported_objective=None, max_sampled_turn_demand=None,
-            verification=not_run,
+            verification=failed("some piece cannot meet the bound after the export repair"),
         )
     text = delta_text(knots, t_values)
     t_values = exported_tan_half(knots, t_values)
@@ -389,7 +400,8 @@ def synthesize_delta(
             status="expression_too_long", text=None, knots=knots, cos_delta=values,
             tan_half=t_values, margin=float(margin), kappa_max=kappa, domain=(lo, hi),
             objective=objective, exported_objective=None, max_sampled_turn_demand=None,
-            verification=not_run,
+            verification=failed(f"the exported expression is longer than {MAX_LENGTH} "
+                                "characters; use fewer --knots"),
         )
     exported_c = (1.0 - t_values**2) / (1.0 + t_values**2)
     dx = np.diff(knots)

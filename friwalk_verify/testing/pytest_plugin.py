@@ -1,13 +1,18 @@
 """A pytest plugin: fixtures and Hypothesis settings profiles for friwalk-verify users.
 
-Enable it in a ``conftest.py`` with ``pytest_plugins = ["friwalk_verify.testing.pytest_plugin"]``
-or on the command line with ``-p friwalk_verify.testing.pytest_plugin``.  Importing it registers
-two Hypothesis profiles (it loads neither); choose one with Hypothesis' own option::
+Installing friwalk-verify registers it through a ``pytest11`` entry point named after this
+module, so it needs no ``conftest.py``.  With plugin autoloading off
+(``PYTEST_DISABLE_PLUGIN_AUTOLOAD=1``) load it with ``-p friwalk_verify.testing.pytest_plugin`` or
+``pytest_plugins = ["friwalk_verify.testing.pytest_plugin"]`` in a ``conftest.py``; both are
+tolerated when it is autoloaded as well (pytest sees one plugin under one name).  Importing it
+registers two Hypothesis profiles (it loads neither); choose one with Hypothesis' own option::
 
     pytest --hypothesis-profile=friwalk-dev     # quick local runs, random
     pytest --hypothesis-profile=friwalk-ci      # more examples, derandomised, reproducible
 
-Fixtures: ``friwalk_params`` (the documented default :class:`WalkerParameters`),
+Fixtures: ``friwalk_params`` (the ``[walker]`` parameters of the project file in pytest's
+rootdir -- ``friwalk.toml``, else ``[tool.friwalk-verify]`` of ``pyproject.toml`` -- or the
+documented default :class:`WalkerParameters` without one),
 ``friwalk_paper_delta`` (the paper's ``pi/2 tanh(l)``), ``friwalk_rng`` (a seeded
 ``numpy.random.Generator``; seed from ``--friwalk-seed``, default 0).
 """
@@ -49,9 +54,21 @@ def pytest_addoption(parser: Any) -> None:
 
 
 @pytest.fixture
-def friwalk_params() -> WalkerParameters:
-    """The documented default (assumed) rollator parameters."""
-    return WalkerParameters()
+def friwalk_params(request: Any) -> WalkerParameters:
+    """The project's ``[walker]`` parameters, or the documented default (assumed) rollator.
+
+    The project file is looked up in pytest's rootdir as ``friwalk-verify ci`` does
+    (``friwalk.toml``, else a ``pyproject.toml`` with ``[tool.friwalk-verify]``); an invalid
+    file fails the test with the ``ci`` command's one-line message.
+    """
+    from friwalk_verify.ci.config import find_project_file, load_project
+    from friwalk_verify.errors import InvalidArgument
+
+    try:
+        path = find_project_file(request.config.rootpath)
+    except InvalidArgument:  # no project file: the documented defaults
+        return WalkerParameters()
+    return load_project(path).params
 
 
 @pytest.fixture
