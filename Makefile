@@ -4,14 +4,14 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test test-fast proofs proofs-check bench figures ci-example lint clean
+.PHONY: demo test test-fast proofs proofs-check bench figures ci-example lint clean docs readme docs-figures
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
 
 $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m pip install --quiet -e '.[test,docs]'
 	touch $(STAMP)
 
 ## demo: create .venv, install, and verify the paper's approach function
@@ -45,10 +45,27 @@ ci-example: $(STAMP)
 figures: $(STAMP)
 	$(VENV)/bin/friwalk-verify figures --out figures
 
+## docs: build the documentation site strictly into site/ (a broken reference fails; make test builds it too)
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(PY) -m mkdocs build --strict --quiet
+
+## readme: rerun every console block of README.md and docs/*.md and rewrite their expected output
+readme: $(STAMP)
+	$(PY) -m tests.readme_blocks --update --long README.md docs/*.md docs/guide/*.md
+
+## docs-figures: regenerate the committed PNGs in docs/figures/ with the project's commands
+docs-figures: $(STAMP)
+	rm -rf build/docs-figures && mkdir -p build/docs-figures
+	$(VENV)/bin/friwalk-verify figures --out build/docs-figures
+	$(VENV)/bin/friwalk-verify simulate --approach-angle 1.0471975511965976 --l 4 --theta 2 --plot build/docs-figures
+	$(VENV)/bin/friwalk-verify compare --sample 200 --seed 0 --hybrid closed-form --plot build/docs-figures
+	cp build/docs-figures/*.png docs/figures/
+	rm -f docs/figures/simulate-plane.png docs/figures/simulate-errors.png
+
 lint: $(STAMP)
 	$(PY) -m pip install --quiet ruff mypy
 	$(PY) -m ruff check friwalk_verify tests
 	$(PY) -m mypy friwalk_verify
 
 clean:
-	rm -rf $(VENV) build *.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) build site *.egg-info .pytest_cache .hypothesis

@@ -1,0 +1,56 @@
+# The documentation site: `make docs` builds it strictly into site/ (a broken reference fails).
+site_name: friwalk-verify
+site_description: Machine-checked analysis of the FriWalk bang-bang path follower
+docs_dir: docs
+site_dir: site
+strict: true
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+nav:
+  - Getting started: index.md
+  - User guide:
+      - Verify a δ: guide/verify.md
+      - Regenerate the derivations: guide/derivations.md
+      - Property checks in CI: guide/ci.md
+  - Conventions: conventions.md
+  - Findings about the paper: findings.md
+  - Figure gallery: figures.md
+  - Notebooks: notebooks.md
+  - JSON outputs and their schema: schema.md
+  - Architecture: architecture.md
+  - API reference:
+      - verify and its report: api/check.md
+      - simulate and simulate_batch: api/simulation.md
+      - friwalk_verify.testing: api/testing.md
+      - Conventions, errors, outcomes: api/core.md
+markdown_extensions:
+  - admonition
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.arithmatex:
+      generic: true
+plugins:
+  - search
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            show_signature_annotations: true
+            separate_signature: true
+            merge_init_into_class: true
+            members_order: source
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn

@@ -1,0 +1,27 @@
+"""``make docs`` in the suite: the site builds with MkDocs in strict mode (a broken reference,
+a missing page or an unparsable docstring fails), into a temporary directory."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.slow
+def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
+    pytest.importorskip("mkdocs", reason="the docs extra is installed by make test")
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "NO_MKDOCS_2_WARNING": "1"}
+    proc = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "--site-dir",
+                           str(tmp_path / "site")], cwd=ROOT, env=env, capture_output=True,
+                          text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    api = (tmp_path / "site" / "api" / "simulation" / "index.html").read_text(encoding="utf-8")
+    assert "initial_states" in api and "domain_theta" in api  # simulate_batch's parameters
+    testing = (tmp_path / "site" / "api" / "testing" / "index.html").read_text(encoding="utf-8")
+    assert "assert_delta_verified" in testing and "assert_batch_converges" in testing
