@@ -24,19 +24,28 @@ import sys
 
 HELP = "run a sweep (delta family x controller settings x seeded states) on Dask"
 
+EPILOG = """\
+exit status: 0 complete, 1 the sweep failed, 2 input error, 3 stopped by --timeout (partial;
+  rerun with the same --out to resume)."""
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--config", metavar="FILE", required=True, help="the sweep file (TOML)")
+    parser.add_argument("--config", metavar="FILE", required=True, help="the sweep file (TOML; required)")
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="address of a running Dask scheduler, e.g. tcp://host:8786")
+                       help="address of a running Dask scheduler, e.g. tcp://host:8786 "
+                       "(default: a local cluster)")
     where.add_argument("--workers", type=int, metavar="N",
                        help="worker processes of the local cluster (default: the cores)")
-    parser.add_argument("--out", metavar="DIR", help="results directory (resumable)")
+    parser.add_argument("--out", metavar="DIR",
+                        help="results directory (resumable; default: none, nothing written)")
     parser.add_argument("--timeout", type=float, metavar="S",
-                        help="stop after S seconds, keeping the finished chunks")
-    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
-    parser.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+                        help="stop after S seconds, keeping the finished chunks (default: none)")
+    parser.add_argument("--json", action="store_true",
+                        help="print the summary as JSON (default: a table)")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="never show a progress bar (default: shown on a terminal unless "
+                        "CI is set)")
 
 
 def _show_progress(args: argparse.Namespace) -> bool:
