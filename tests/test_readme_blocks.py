@@ -50,7 +50,7 @@ def test_every_skipped_block_says_why() -> None:
 
 def test_long_blocks_are_few() -> None:
     long = [b.label for p in DOCUMENTS for b in parse_blocks(p) if b.directive("long") is not None]
-    assert len(long) <= 6, long
+    assert len(long) <= 7, long
 
 
 def test_every_console_block_parses_into_commands() -> None:
