@@ -271,8 +271,8 @@ def test_the_documented_sampling_set_is_the_one_used(monkeypatch: pytest.MonkeyP
     monkeypatch.setattr(simulation, "simulate_batch", fake)
     verify_module._simulation_evidence(ApproachFunction.parse("l"), (-10.0, 3.0),
                                        WalkerParameters(), 7, 50)
-    rng = np.random.default_rng(7)
-    expect = np.column_stack([rng.uniform(-5.0, 3.0, 50), rng.uniform(-math.pi, math.pi, 50)])
+    rng = np.random.default_rng(7)  # the documented draw, written out independently
+    expect = rng.uniform([-5.0, -math.pi], [3.0, math.pi], size=(50, 2))
     np.testing.assert_array_equal(seen["states"], expect)
 
 

@@ -31,8 +31,9 @@ EXPR grammar (an allow-list; nothing is passed to eval or sympify):
   An EXPR starting with '-' goes after '--':  friwalk-verify check -- '-pi/2*tanh(l)'
 
 simulation evidence (sampled, never a proof): --sample initial states drawn with
-  numpy.random.default_rng(--seed), uniform on l~ in [max(LO, -5), min(HI, 5)] x theta~ in
-  [-pi, pi], simulated with simulate_batch(mode='exact') on a straight path.
+  numpy.random.default_rng(--seed), uniform on l~ in [max(LO, -5), min(HI, 5)] (the domain
+  itself when that is empty) x theta~ in [-pi, pi], simulated with simulate_batch(mode='exact')
+  on a straight path.
 
 exit status: 0 verified, 1 refuted (or infeasible under --require-feasible),
   2 input error, 3 inconclusive."""
