@@ -41,6 +41,9 @@ project file keys (friwalk.toml at the top level, or [tool.friwalk-verify] in py
     require.switching_rate = {{ max, sample_rate, samples, seed, l_range, theta_range }}
                                             brake switches per second at sample_rate Hz
     require.length_ratio = {{ max, samples, seed, l_range, theta_range }}
+    require.band_within = {{ max, rate }}   certified ultimate band |l| <= max (m) at rate Hz
+    require.tolerates_delay = {{ min, rate, band_limit }}   largest certified input delay (s)
+    require.min_rate = {{ max, band_limit }}   lowest rate (Hz) with a certified band
   (l_range defaults to domain, theta_range to [-pi, pi], sample_rate to 50 Hz)
 
 exit status: 0 every required property holds (or an expected failure failed), 1 a property

@@ -14,7 +14,8 @@ HELP = ("certified band of the sampled controller under delay, noise, speed and 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``robustness``."""
     parser.add_argument("expression", metavar="EXPR",
-                        help="delta as an expression in l, e.g. 'pi/2*tanh(l)'")
+                        help="delta as an expression in l (= l~), e.g. 'pi/2*tanh(l)' (required; "
+                        "grammar: friwalk-verify check --help)")
     parser.add_argument("--rate", type=float, default=50.0, metavar="HZ",
                         help="controller rate in Hz (default 50)")
     parser.add_argument("--delay", type=float, default=0.0, metavar="S",
@@ -36,13 +37,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bisection-steps", type=int, default=4, metavar="K",
                         help="halvings of each margin bracket (default 4)")
     parser.add_argument("--no-curves", action="store_true",
-                        help="skip the band-vs-rate and band-vs-delay points")
+                        help="skip the band-vs-rate and band-vs-delay points (default: compute them)")
     parser.add_argument("--sample", type=int, default=200,
                         help="simulated starts per setting (default 200)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulations (default 0)")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--json", action="store_true", help="print one JSON object (default: text)")
     parser.add_argument("--report", metavar="DIR", default=None,
-                        help="write robustness.json, robustness.md and the figure to DIR")
+                        help="write robustness.json, robustness.md and the figure to DIR "
+                        "(default: none)")
 
 
 def run(args: argparse.Namespace) -> int:
