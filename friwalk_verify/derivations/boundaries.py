@@ -100,20 +100,20 @@ def derive() -> Obligation:
         sympy.simplify(lie_derivative(printed[k], TURN_DEMAND[a])) == 0
         for k, a in CONSERVED_BY.items()
     )
-    d1 = Result(
+    d1 = Result.from_identity(
         id="d.1",
         title="Each boundary function is constant along its manoeuvre",
         statement=r"$\sigma_R$, $\sigma_P$ are constant along Turn Right and $\sigma_L$, "
         r"$\sigma_N$ along Turn Left; built from the first integrals of c.1 and the anchor "
         r"points, they coincide with eq. `Boundary` as printed.",
-        status=Status.PROVED if ok_eq and ok_cons else Status.INCONCLUSIVE,
+        holds=ok_eq and ok_cons,
         method="sympy: first integrals shifted to their anchor points, simplify(derived - "
         "printed) == 0, Lie derivatives == 0",
         steps=tuple(
             rf"$\{k} = {tex(derived[k])}$, constant along {CONSERVED_BY[k].name}."
             for k in sorted(derived)
         ),
-        why="" if ok_eq and ok_cons else "an identity did not simplify",
+        why="an identity did not simplify",
     )
     origin = {l: 0, th: 0}
     ok_origin = all(printed[k].subs(origin) == 0 for k in ("sigma_R", "sigma_L"))
@@ -135,20 +135,20 @@ def derive() -> Obligation:
         for sign in (1, -1):
             checks.append(sympy.simplify(printed[k].subs({l: lc, th: sign * d})) == 0)
     ok_corner = all(checks) and is_identity(corners["right"][0], sympy.cos(d) - 1)
-    d3 = Result(
+    d3 = Result.from_identity(
         id="d.3",
         title=r"$\sigma_N$ and $\sigma_P$ pass through the corner points",
         statement=r"The approach line meets $\sigma_R = 0$ at $(\cos\delta - 1, \delta)$ and "
         r"$\sigma_L = 0$ at $(1 - \cos\delta, -\delta)$; $\sigma_N$ vanishes at "
         r"$(\cos\delta - 1, \pm\delta)$ and $\sigma_P$ at $(1 - \cos\delta, \pm\delta)$.",
-        status=Status.PROVED if ok_corner else Status.INCONCLUSIVE,
+        holds=ok_corner,
         method="sympy: solve sigma = 0 on the approach line, exact substitution",
         steps=(
             rf"right corner: $\tilde l = {tex(corners['right'][0])}$ at "
             rf"$\tilde\theta = \delta$; left corner: $\tilde l = {tex(corners['left'][0])}$ "
             r"at $\tilde\theta = -\delta$.",
         ),
-        why="" if ok_corner else "a corner identity did not simplify",
+        why="a corner identity did not simplify",
     )
     # numeric implementation against the derived functions (deterministic grid)
     grid_l = np.linspace(-3.0, 3.0, 7)

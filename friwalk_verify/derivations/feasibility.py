@@ -24,11 +24,10 @@ from friwalk_verify.derivations.symbols import (
     check_delta_expr,
     check_kappa,
     delta_function,
-    l_symbol,
     normalised_rhs,
-    theta_symbol,
 )
 from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.symbols import kappa_symbol, l_symbol, theta_symbol
 
 __all__ = ["turn_demand_expression", "generic_turn_demand"]
 
@@ -141,18 +140,18 @@ def derive() -> Any:
     from friwalk_verify.outcomes import Status
 
     l = l_symbol()
-    kappa = sympy.Symbol("kappa", real=True)
+    kappa = kappa_symbol()
     d = delta_function()
     dp = sympy.diff(d, l)
     u_eq = generic_turn_demand(kappa)
     ok_f1 = is_identity(u_eq, dp * sympy.sin(d) + kappa * sympy.cos(d) / (1 - kappa * l))
-    f1 = Result(
+    f1 = Result.from_identity(
         id="f.1",
         title="Equivalent control on the approach manifold",
         statement=r"Staying on $\tilde\theta = -\delta(\tilde l)$ requires "
         r"$u_{eq} = \delta'\sin\delta + \dfrac{\kappa\cos\delta}{1 - \kappa\tilde l}$; the "
         r"manifold is feasible where $|u_{eq}| \le 1$.",
-        status=Status.PROVED if ok_f1 else Status.INCONCLUSIVE,
+        holds=ok_f1,
         method="sympy: invariance condition d/dtau (theta + delta(l)) = 0, affine in u, solved",
         steps=(
             r"$\frac{d}{d\tau}(\tilde\theta + \delta) = u - "
@@ -160,7 +159,7 @@ def derive() -> Any:
             r"at $\tilde\theta = -\delta$:",
             rf"$$u_{{eq}} = {tex(u_eq)}$$",
         ),
-        why="" if ok_f1 else "simplify did not reach the closed form",
+        why="simplify did not reach the closed form",
     )
     # f.2: the paper's |delta_dot| <= v/R on a straight path
     t_, v, R = sympy.Symbol("t", real=True), sympy.Symbol("v", positive=True), sympy.Symbol(
@@ -172,20 +171,20 @@ def derive() -> Any:
     on_manifold = delta_dot.subs(theta, -d)
     ratio = sympy.simplify(on_manifold * R / v)
     ok_f2 = is_identity(ratio, -generic_turn_demand(0))
-    f2 = Result(
+    f2 = Result.from_identity(
         id="f.2",
         title=r"The paper's $|\dot\delta| \le v/R$ in terms of $\tilde l$ (straight path)",
         statement=r"On a straight path, on the manifold, $\tfrac{R}{v}\dot\delta = "
         r"-\delta'(\tilde l)\sin\delta(\tilde l) = -u_{eq}$: the paper's condition is "
         r"$|\delta'\sin\delta| \le 1$, i.e. exactly $|u_{eq}| \le 1$.",
-        status=Status.PROVED if ok_f2 else Status.INCONCLUSIVE,
+        holds=ok_f2,
         method="sympy: chain rule d delta/dt = delta'(l) (v/R) sin(theta) at theta = -delta",
         steps=(
             rf"$$\tfrac{{R}}{{v}}\dot\delta = {tex(ratio)}$$",
             r"The paper's gloss “instantaneous curvatures that are less than $R$” should read "
             r"radii of curvature not less than $R$ (curvature at most $1/R$).",
         ),
-        why="" if ok_f2 else "simplify did not reach the closed form",
+        why="simplify did not reach the closed form",
     )
     del t_
     # f.3: curvature: the paper's condition is not sufficient
@@ -234,12 +233,12 @@ def derive() -> Any:
         and is_identity(u_t, sympy.pi / 2 * (1 - tt**2) * sympy.sin(sympy.pi * tt / 2))
         and bool(bmax < 1)
     )
-    f4 = Result(
+    f4 = Result.from_identity(
         id="f.4",
         title=r"$\tfrac{\pi}{2}\tanh\tilde l$ is feasible on a straight path",
         statement=r"For $\delta = \tfrac{\pi}{2}\tanh\tilde l$, "
         r"$|u_{eq}| \le \pi^2/(6\sqrt 3) \approx 0.9497 < 1$ for all $\tilde l$.",
-        status=Status.PROVED if ok_f4 else Status.INCONCLUSIVE,
+        holds=ok_f4,
         method="sympy: t = tanh(l), oddness, sin(x) <= x, calculus on t(1 - t^2), exact "
         "comparison",
         steps=(
@@ -249,7 +248,7 @@ def derive() -> Any:
             rf"Its maximum on $[0, 1]$ (stationary point $t = {tex(crit[-1])}$) is "
             rf"${tex(bmax)} \approx {num(bmax)} < 1$.",
         ),
-        why="" if ok_f4 else "the bound could not be established",
+        why="the bound could not be established",
         paper_statement=True,
     )
     m = paper_maximum()

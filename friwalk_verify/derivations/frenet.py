@@ -122,14 +122,14 @@ def derive() -> Obligation:
     gamma_paper = v * sympy.cos(theta) / (1 - c * l)
     ok_s = is_identity(s_dot, gamma_paper)
     ok_l = is_identity(l_dot, v * sympy.sin(theta))
-    r1 = Result(
+    r1 = Result.from_identity(
         id="a.1",
         title="Frenet equations for s and l",
         statement=(
             r"$\dot s = \gamma = \dfrac{v\cos\tilde\theta}{1-c(s)\,l}$ and "
             r"$\dot l = v\sin\tilde\theta$, with $\tilde\theta = \theta - \theta_d(s)$."
         ),
-        status=Status.PROVED if ok_s and ok_l else Status.INCONCLUSIVE,
+        holds=ok_s and ok_l,
         method="sympy: chain rule on p(t) = P(s(t)) + l(t) n(s(t)), linear solve, "
         "simplify(lhs - rhs) == 0",
         steps=(
@@ -139,32 +139,32 @@ def derive() -> Obligation:
             "$$" + eq_tex(r"\dot s", s_dot) + r",\qquad " + eq_tex(r"\dot l", l_dot) + "$$",
             r"and $\dot s - \gamma$, $\dot l - v\sin\tilde\theta$ simplify to $0$.",
         ),
-        why="" if ok_s and ok_l else "simplify did not reach 0",
+        why="simplify did not reach 0",
         paper_statement=True,
     )
     ok_det = is_identity(det, 1 - c * l)
-    r2 = Result(
+    r2 = Result.from_identity(
         id="a.2",
         title="The change of coordinates is regular off the centres of curvature",
         statement=r"$\det \partial p/\partial(s, l) = 1 - c(s)\,l$: the map "
         r"$(s, l, \tilde\theta) \mapsto (x, y, \theta)$ is a local diffeomorphism iff "
         r"$c(s)\,l \neq 1$ (the “$\Leftrightarrow$” of `kin`).",
-        status=Status.PROVED if ok_det else Status.INCONCLUSIVE,
+        holds=ok_det,
         method="sympy: Jacobian determinant, simplify",
         steps=("$$" + eq_tex(r"\det\frac{\partial p}{\partial(s,l)}", det) + "$$",),
-        why="" if ok_det else "simplify did not reach 1 - c l",
+        why="simplify did not reach 1 - c l",
     )
     # heading error rate and the omega_tilde line
     rate, sym = omega_tilde_rate()
     derived = sym["N_over_J"] - sym["c"] * sym["s_ddot"] - sym["c_prime"] * sym["gamma"] ** 2
     paper = sym["N_over_J"] - sym["c"] * sym["s_ddot"] - sym["c_prime"] * sym["gamma"]
     ok_rate = is_identity(rate, derived)
-    r3 = Result(
+    r3 = Result.from_identity(
         id="a.3",
         title=r"Heading-error rate and its derivative",
         statement=r"$\dot{\tilde\theta} = \omega - c(s)\,\gamma = \tilde\omega$ and "
         r"$\dot{\tilde\omega} = \dfrac{N}{J} - c(s)\,\ddot s - c'(s)\,\gamma^2$.",
-        status=Status.PROVED if ok_rate else Status.INCONCLUSIVE,
+        holds=ok_rate,
         method="sympy: d/dt of omega(t) - c(s(t)) s'(t), chain rule, simplify",
         steps=(
             r"$\dot{\tilde\theta} = \dot\theta - \theta_d'(s)\,\dot s = \omega - c(s)\gamma$.",
@@ -172,7 +172,7 @@ def derive() -> Obligation:
             r"- c(s)\ddot s$ with $\dot\omega = N/J$, $\dot s = \gamma$:",
             "$$" + eq_tex(r"\dot{\tilde\omega}", rate) + "$$",
         ),
-        why="" if ok_rate else "simplify did not reach the closed form",
+        why="simplify did not reach the closed form",
     )
     point = OMEGA_COUNTEREXAMPLE
     gamma_val = point["v"] * math_cos(point["theta_tilde"]) / (1 - point["c"] * point["l"])
@@ -230,7 +230,7 @@ def derive() -> Obligation:
         and is_identity(dth_dtau, ref_th)
         and is_identity(ds_dtau, sympy.cos(theta) / (1 - kappa * l_n))
     )
-    r5 = Result(
+    r5 = Result.from_identity(
         id="a.5",
         title="Normalised model",
         statement=r"With $\tilde l = l/R$, $\tau = vt/R$, $\kappa = cR$, $u = \omega R/v$: "
@@ -238,14 +238,14 @@ def derive() -> Obligation:
         r"$\tilde\theta' = u - \dfrac{\kappa\cos\tilde\theta}{1-\kappa\tilde l}$, "
         r"$\tilde s' = \dfrac{\cos\tilde\theta}{1-\kappa\tilde l}$ "
         r"(the model of `conventions` and `kinematics.frenet_rhs`).",
-        status=Status.PROVED if ok_n else Status.INCONCLUSIVE,
+        holds=ok_n,
         method="sympy: substitution of the scalings into a.1 and a.3, simplify",
         steps=(
             "$$" + eq_tex(r"\frac{d\tilde l}{d\tau}", sympy.simplify(dl_dtau)) + "$$",
             "$$" + eq_tex(r"\frac{d\tilde\theta}{d\tau}", u + sympy.cancel(dth_dtau - u)) + "$$",
             "$$" + eq_tex(r"\frac{d\tilde s}{d\tau}", sympy.simplify(ds_dtau)) + "$$",
         ),
-        why="" if ok_n else "simplify did not reach the normalised model",
+        why="simplify did not reach the normalised model",
     )
     return Obligation(
         id="a-frenet-model",

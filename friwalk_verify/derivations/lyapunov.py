@@ -27,7 +27,7 @@ from friwalk_verify.derivations.symbols import (
     normalised_rhs,
 )
 from friwalk_verify.model.canned import paper_delta
-from friwalk_verify.model.symbols import delta_symbol, l_symbol, theta_symbol
+from friwalk_verify.model.symbols import delta_symbol, kappa_symbol, l_symbol, theta_symbol
 
 __all__ = [
     "lyapunov_function",
@@ -184,22 +184,22 @@ def derive() -> Any:
             rf"$\dot V = {tex(vp)} \approx {num(vp)} > 0$, at $({tex(neg[0])}, {tex(neg[1])})$ "
             rf"$\dot V \approx {num(vn)} < 0$."
         )
-    e1 = Result(
+    e1 = Result.from_identity(
         id="e.1",
         title="V along each manoeuvre: closed form, not sign-definite",
         statement=r"On a straight path $\dot V = \tilde l\sin\tilde\theta + u\,\tilde\theta$; "
         r"for each of $u = -1, +1, 0$ it takes both signs.",
-        status=Status.PROVED if ok_e1 else Status.INCONCLUSIVE,
+        holds=ok_e1,
         method="sympy: chain rule; exact values at witness points, signs by sympy comparison",
         steps=tuple(rows),
-        why="" if ok_e1 else "a witness did not have the expected sign",
+        why="a witness did not have the expected sign",
     )
     # e.2: Controlled branches
     branches = controlled_branch_lyapunov_derivatives()
     ok_e2 = branch_vdot_negative(branches["sigma_R"], th, +1) and branch_vdot_negative(
         branches["sigma_L"], th, -1
     )
-    e2 = Result(
+    e2 = Result.from_identity(
         id="e.2",
         title="V decreases on the Controlled branches",
         statement=r"On $\sigma_R = 0$ with Turn Right, $\dot V = (\cos\tilde\theta - 1)"
@@ -207,14 +207,14 @@ def derive() -> Any:
         r"$\sigma_L = 0$ with Turn Left, $\dot V = (1 - \cos\tilde\theta)\sin\tilde\theta + "
         r"\tilde\theta < 0$ for $\tilde\theta \in (-\pi, 0)$ (the paper's claim for the "
         r"Controlled state).",
-        status=Status.PROVED if ok_e2 else Status.INCONCLUSIVE,
+        holds=ok_e2,
         method="sympy: substitution of the branch; signs from cos <= 1, sin on the interval "
         "(solveset) and sympy's assumption system",
         steps=(
             rf"$\sigma_R$: $\dot V = {tex(branches['sigma_R'])}$.",
             rf"$\sigma_L$: $\dot V = {tex(branches['sigma_L'])}$.",
         ),
-        why="" if ok_e2 else "the sign could not be decided",
+        why="the sign could not be decided",
         paper_statement=True,
     )
     # e.3: Straight state on the approach line theta = -sign(l) delta
@@ -224,17 +224,17 @@ def derive() -> Any:
     right = sympy.simplify(vd_s.subs({l: lp, th: -d}))
     left = sympy.simplify(vd_s.subs({l: -lp, th: d}))
     ok_e3 = is_identity(right, -lp * sympy.sin(d)) and is_identity(left, -lp * sympy.sin(d))
-    e3 = Result(
+    e3 = Result.from_identity(
         id="e.3",
         title="V decreases in the Straight state",
         statement=r"On the approach line $\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta$ "
         r"with Go Straight, $\dot V = -|\tilde l|\sin\delta < 0$ for $\tilde l \neq 0$, "
         r"$\delta \in (0, \pi)$.",
-        status=Status.PROVED if ok_e3 else Status.INCONCLUSIVE,
+        holds=ok_e3,
         method="sympy: substitution, simplify; sin(delta) > 0 on (0, pi)",
         steps=(rf"$\tilde l > 0$: $\dot V = {tex(right)}$; $\tilde l < 0$: "
                rf"$\dot V = {tex(left)}$ with $|\tilde l| = l_p$.",),
-        why="" if ok_e3 else "simplify did not reach the closed form",
+        why="simplify did not reach the closed form",
     )
     # e.4: the Turning state: a point where V increases (paper's proof claims all cases)
     pt = {l: 2, th: half}
@@ -265,22 +265,22 @@ def derive() -> Any:
     )
     # e.5: on the manifold theta = -delta(l), generic delta, any curvature
     dgen = delta_function()
-    kappa = sympy.Symbol("kappa", real=True)
+    kappa = kappa_symbol()
     vm = manifold_lyapunov_derivative(dgen)
     target = -sympy.sin(dgen) * (l + dgen * sympy.diff(dgen, l))
     ok_e5 = is_identity(vm, target) and is_identity(
         manifold_lyapunov_derivative(dgen, kappa), target
     )
-    e5 = Result(
+    e5 = Result.from_identity(
         id="e.5",
         title="V on the approach manifold",
         statement=r"On $\tilde\theta = -\delta(\tilde l)$, held by the equivalent control "
         r"(f.1), $\dot V = -\sin\delta\,(\tilde l + \delta\,\delta')$, for any curvature "
         r"$\kappa$.",
-        status=Status.PROVED if ok_e5 else Status.INCONCLUSIVE,
+        holds=ok_e5,
         method="sympy: u_eq of f.1 substituted into V', theta = -delta(l), simplify",
         steps=(rf"$$\dot V = {tex(vm)}$$",),
-        why="" if ok_e5 else "simplify did not reach the closed form",
+        why="simplify did not reach the closed form",
     )
     # e.6: as printed, theta = +delta(l): V' for the paper's example
     l1 = sympy.Integer(1)

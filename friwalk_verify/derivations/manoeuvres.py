@@ -15,8 +15,7 @@ from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations.obligation import Obligation, Result
 from friwalk_verify.derivations.symbols import normalised_rhs
 from friwalk_verify.derivations.tools import eq_tex, is_identity, tex
-from friwalk_verify.model.symbols import l_symbol, theta_symbol
-from friwalk_verify.outcomes import Status
+from friwalk_verify.model.symbols import kappa_symbol, l_symbol, theta_symbol
 
 __all__ = ["derive", "first_integral", "lie_derivative", "MOVING_ACTIONS"]
 
@@ -75,15 +74,15 @@ def derive() -> Obligation:
             rf"{action.name} ($u = {_signed(TURN_DEMAND[action])}$): $H = {tex(h)}$, "
             rf"$\dot H = {tex(dh)}$."
         )
-    c1 = Result(
+    c1 = Result.from_identity(
         id="c.1",
         title="First integrals of the manoeuvres",
         statement=r"Along Turn Right $\tilde l - \cos\tilde\theta$, along Turn Left "
         r"$\tilde l + \cos\tilde\theta$ and along Go Straight $\tilde\theta$ are constant.",
-        status=Status.PROVED if ok else Status.INCONCLUSIVE,
+        holds=ok,
         method="sympy: dsolve of dl/dtheta = sin(theta)/u, Lie derivative simplified to 0",
         steps=tuple(steps),
-        why="" if ok else "a Lie derivative did not simplify to 0",
+        why="a Lie derivative did not simplify to 0",
     )
     # closed-form flow (kinematics.arc_flow)
     tau, l0, th0 = sympy.symbols("tau l_0 theta_0", real=True)
@@ -102,31 +101,29 @@ def derive() -> Obligation:
         ok_flow = ok_flow and good
         flow_steps.append(rf"$u = {_signed(u)}$: $\tilde l(\tau) = {tex(l_t)}$, "
                           rf"$\tilde\theta(\tau) = {tex(th_t)}$.")
-    c2 = Result(
+    c2 = Result.from_identity(
         id="c.2",
         title="Closed-form flow of each manoeuvre (`kinematics.arc_flow`)",
         statement=r"$\tilde\theta(\tau) = \tilde\theta_0 + u\tau$; "
         r"$\tilde l(\tau) = \tilde l_0 - (\cos\tilde\theta(\tau) - \cos\tilde\theta_0)/u$ "
         r"for $u = \pm 1$ and $\tilde l_0 + \tau\sin\tilde\theta_0$ for $u = 0$.",
-        status=Status.PROVED if ok_flow else Status.INCONCLUSIVE,
+        holds=ok_flow,
         method="sympy: substitution into the ODE and the initial condition, simplify",
         steps=tuple(flow_steps),
-        why="" if ok_flow else "the flow did not satisfy the ODE symbolically",
+        why="the flow did not satisfy the ODE symbolically",
     )
-    kappa = sympy.Symbol("kappa", real=True)
+    kappa = kappa_symbol()
     drift = sympy.simplify(lie_derivative(l - sympy.cos(th), -1, kappa))
-    c3 = Result(
+    c3 = Result.from_identity(
         id="c.3",
         title="The first integrals are a straight-path property",
         statement=r"On a path of curvature $\kappa \neq 0$, $\tilde l - \cos\tilde\theta$ is not "
         r"constant along Turn Right (its rate is non-zero wherever "
         r"$\sin\tilde\theta\cos\tilde\theta \neq 0$).",
-        status=Status.PROVED
-        if is_identity(drift, -kappa * sympy.sin(th) * sympy.cos(th) / (1 - kappa * l))
-        else Status.INCONCLUSIVE,
+        holds=is_identity(drift, -kappa * sympy.sin(th) * sympy.cos(th) / (1 - kappa * l)),
         method="sympy: Lie derivative along the curved-path model, simplify",
         steps=("$$" + eq_tex(r"\frac{d}{d\tau}(\tilde l - \cos\tilde\theta)", drift) + "$$",),
-        why="",
+        why="the Lie derivative did not simplify to the closed form",
     )
     return Obligation(
         id="c-manoeuvres",

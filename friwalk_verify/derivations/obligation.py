@@ -65,6 +65,28 @@ class Result:
     why: str = ""
     paper_statement: bool = False
 
+    @classmethod
+    def from_identity(cls, *, holds: Any, why: str, **fields: Any) -> Result:
+        """A result decided by a symbolic identity or sign check.
+
+        ``PROVED`` when the check ``holds`` (e.g. ``simplify(lhs - rhs) == 0``); otherwise
+        ``INCONCLUSIVE`` with ``why``: a check that did not succeed is undecided, never a
+        refutation (that needs a counterexample).  ``fields`` are the other attributes.
+
+        Examples
+        --------
+        >>> Result.from_identity(holds=True, why="did not simplify", id="x.1", title="t",
+        ...                      statement="s", method="sympy").status.value
+        'proved'
+        >>> r = Result.from_identity(holds=False, why="did not simplify", id="x.1", title="t",
+        ...                          statement="s", method="sympy")
+        >>> r.status.value, r.why
+        ('inconclusive', 'did not simplify')
+        """
+        holds = bool(holds)
+        return cls(status=Status.PROVED if holds else Status.INCONCLUSIVE,
+                   why="" if holds else why, **fields)
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary (``status`` is the enum's string value)."""
         return {

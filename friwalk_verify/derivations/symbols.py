@@ -13,7 +13,7 @@ from typing import Any
 import sympy
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.model.symbols import l_symbol, theta_symbol  # noqa: F401 (for importers)
+from friwalk_verify.model.symbols import l_symbol
 
 __all__ = [
     "delta_function",

@@ -130,12 +130,12 @@ def derive() -> Obligation:
     verdict = example_hypotheses(paper)
     neg = example_hypotheses(-paper)
     ok_g3 = all(verdict.values()) and neg["sign"] is False
-    g3 = Result(
+    g3 = Result.from_identity(
         id="g.3",
         title="The corrected hypotheses are consistent: the paper's example satisfies them",
         statement=r"$\tfrac{\pi}{2}\tanh\tilde l$ satisfies H1-H4 (`continuous`, `bounded`, "
         r"`monotone`, `sign`); its negation violates H4.",
-        status=Status.PROVED if ok_g3 else Status.INCONCLUSIVE,
+        holds=ok_g3,
         method="sympy: continuous_domain, sign of delta' = pi/(2 cosh^2), signs of tanh at "
         "positive/negative symbols, limits at +-oo",
         steps=(
@@ -144,7 +144,7 @@ def derive() -> Obligation:
             "decided: " + ", ".join(f"{k} = {v}" for k, v in verdict.items())
             + "; negation: " + ", ".join(f"{k} = {v}" for k, v in neg.items()) + ".",
         ),
-        why="" if ok_g3 else "a hypothesis could not be decided symbolically",
+        why="a hypothesis could not be decided symbolically",
     )
     # g.4: H2-H4 imply V' < 0 on the manifold
     d = delta_function()
@@ -152,13 +152,13 @@ def derive() -> Obligation:
     ok_g4, sides = manifold_vdot_negative_under_h2_h4(vdot)
     v_ex = manifold_lyapunov_derivative(paper).subs(l, 1)
     ok_g4 = ok_g4 and sin_sign_on(0, sympy.pi) == 1 and bool(v_ex < 0)
-    g4 = Result(
+    g4 = Result.from_identity(
         id="g.4",
         title=r"H2-H4 imply $\dot V < 0$ on the manifold",
         statement=r"If $|\delta| < \pi$, $\delta' \ge 0$ and $\tilde l\,\delta > 0$, then on "
         r"$\tilde\theta = -\delta(\tilde l)$: $\dot V = -\sin\delta\,(\tilde l + \delta\delta') "
         r"< 0$ for every $\tilde l \neq 0$ (any curvature, e.5).",
-        status=Status.PROVED if ok_g4 else Status.INCONCLUSIVE,
+        holds=ok_g4,
         method="sympy: e.5, then per side of l: sin(delta) signed by solveset on (0, pi) and "
         "sin(-x) = -sin(x), delta delta' signed by H3-H4, product by the assumption system",
         steps=(
@@ -168,21 +168,21 @@ def derive() -> Obligation:
             rf"${tex(sides[-1])} < 0$.",
             rf"Example at $\tilde l = 1$: $\dot V \approx {num(v_ex)} < 0$.",
         ),
-        why="" if ok_g4 else "a sign could not be decided",
+        why="a sign could not be decided",
     )
     # g.5: the negated example is destabilising on its manifold
     v_neg = manifold_lyapunov_derivative(-d)
     ok_g5, _ = manifold_vdot_negative_under_h2_h4(-v_neg)
-    g5 = Result(
+    g5 = Result.from_identity(
         id="g.5",
         title=r"The negation of an admissible $\delta$ is destabilising",
         statement=r"If $\delta$ satisfies H2-H4, then on the manifold of $-\delta$ "
         r"(i.e. $\tilde\theta = +\delta$) $\dot V > 0$ for $\tilde l \neq 0$; in particular "
         r"for $-\tfrac{\pi}{2}\tanh\tilde l$.",
-        status=Status.PROVED if ok_g5 else Status.INCONCLUSIVE,
+        holds=ok_g5,
         method="sympy: e.5 with delta -> -delta, sign decided as in g.4",
         steps=(rf"$$\dot V = {tex(v_neg)}$$",),
-        why="" if ok_g5 else "a sign could not be decided",
+        why="a sign could not be decided",
     )
     # g.6: on the manifold, convergence needs only H1, H2, H4.  The sign step is decided by
     # sympy from the model (l' = sin(theta) at theta = -delta); the convergence step is a

@@ -66,19 +66,19 @@ def derive() -> Obligation:
     ok_kin = is_identity(v_expr, r * (s["ar"] + s["al"]) / 2) and is_identity(
         w_expr, r * (s["ar"] - s["al"]) / d
     )
-    b1 = Result(
+    b1 = Result.from_identity(
         id="b.1",
         title="Speeds from wheel rates",
         statement=r"$v = r(\dot\alpha_r + \dot\alpha_l)/2$, $\omega = r(\dot\alpha_r - "
         r"\dot\alpha_l)/d$ (right wheel at body $y = -d/2$).",
-        status=Status.PROVED if ok_kin else Status.INCONCLUSIVE,
+        holds=ok_kin,
         method="sympy: rigid-body velocity of the contact points, linear solve, simplify",
         steps=(
             r"Contact point velocities $v \pm \omega d/2$ (right $+$, left $-$) equal "
             r"$r\dot\alpha_{r,l}$:",
             "$$" + eq_tex("v", v_expr) + r",\qquad " + eq_tex(r"\omega", w_expr) + "$$",
         ),
-        why="" if ok_kin else "simplify did not reach the closed form",
+        why="simplify did not reach the closed form",
     )
     # locked wheels
     rows = []
@@ -115,16 +115,16 @@ def derive() -> Obligation:
         )
     both_v = v_expr.subs({s["ar"]: 0, s["al"]: 0})
     both_w = w_expr.subs({s["ar"]: 0, s["al"]: 0})
-    b2 = Result(
+    b2 = Result.from_identity(
         id="b.2",
         title="A locked wheel: circle of radius d/2 about it",
         statement=r"Right wheel locked: $\omega = -v/R$ (clockwise for $v>0$); left wheel "
         r"locked: $\omega = +v/R$; both locked: $v = \omega = 0$ (Stop); $R = d/2$.",
-        status=Status.PROVED if ok_lock and both_v == 0 and both_w == 0 else Status.INCONCLUSIVE,
+        holds=ok_lock and both_v == 0 and both_w == 0,
         method="sympy: substitute the locked rate, zero-velocity point of the rigid body",
         steps=tuple(rows)
         + (rf"both locked: $v = {sympy.latex(both_v)}$, $\omega = {sympy.latex(both_w)}$.",),
-        why="" if ok_lock else "a locked-wheel identity did not simplify",
+        why="a locked-wheel identity did not simplify",
     )
     p = WalkerParameters()
     printed = v / (d / 2)
@@ -168,13 +168,13 @@ def derive() -> Obligation:
     jac = sympy.Matrix([[force.diff(s["tr"]), force.diff(s["tl"])],
                         [moment.diff(s["tr"]), moment.diff(s["tl"])]])
     det = sympy.simplify(jac.det())
-    b4 = Result(
+    b4 = Result.from_identity(
         id="b.4",
         title="Force and torque from the wheel torques (eq. `f2t`)",
         statement=r"$F = (\tau_r + \tau_l)/r$ and $N = (\tau_r - \tau_l)\,d/(2r)$ under the "
         r"conventions (right wheel at $y = -d/2$): the paper's signs are correct, and the "
         r"map is invertible.",
-        status=Status.PROVED if ok_f2t and ok_power and det != 0 else Status.INCONCLUSIVE,
+        holds=ok_f2t and ok_power and det != 0,
         method="sympy: sum of ground forces tau/r and their moments (cross products); second "
         "derivation by power balance F v + N omega = tau_r alpha_r_dot + tau_l alpha_l_dot",
         steps=(
@@ -186,7 +186,7 @@ def derive() -> Obligation:
             r"contact point (the wheel's own inertia $J_w$ enters the wheel equation "
             r"$J_w\ddot\alpha = \tau$ separately).",
         ),
-        why="" if ok_f2t and ok_power else "an f2t identity did not simplify",
+        why="an f2t identity did not simplify",
     )
     return Obligation(
         id="b-wheels-brakes",

@@ -1,5 +1,6 @@
 r"""The sympy symbols of the model, defined once: ``l`` (:math:`\tilde l`), ``theta``
-(:math:`\tilde\theta`) and the constant approach angle ``delta`` (:math:`\delta`).
+(:math:`\tilde\theta`), the constant approach angle ``delta`` (:math:`\delta`) and the
+normalised path curvature ``kappa`` (:math:`\kappa = cR`).
 
 Every derivation, certificate and parsed approach function uses these; sympy identifies symbols
 by name and assumptions, so a second ``Symbol("l", real=True)`` elsewhere would silently be the
@@ -16,7 +17,7 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["l_symbol", "theta_symbol", "delta_symbol"]
+__all__ = ["l_symbol", "theta_symbol", "delta_symbol", "kappa_symbol"]
 
 
 def l_symbol() -> Any:
@@ -38,3 +39,10 @@ def delta_symbol() -> Any:
     import sympy
 
     return sympy.Symbol("delta", positive=True)
+
+
+def kappa_symbol() -> Any:
+    r"""The normalised path curvature :math:`\kappa = cR` (real, either sign)."""
+    import sympy
+
+    return sympy.Symbol("kappa", real=True)
