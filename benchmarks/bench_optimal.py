@@ -20,8 +20,9 @@ import time
 import numpy as np
 
 from friwalk_verify.model.sampling import sample_initial_states
-from friwalk_verify.optimal.compare import compare_approach, ocp_cross_check
+from friwalk_verify.optimal.compare import compare_approach
 from friwalk_verify.optimal.ocp import solve_approach_ocp
+from friwalk_verify.optimal.ocp_check import ocp_cross_check
 
 DELTAS = [math.pi / 6, math.pi / 4, math.pi / 3, 5 * math.pi / 12, math.pi / 2,
           7 * math.pi / 12, 2 * math.pi / 3]
@@ -51,7 +52,8 @@ def main(argv: list[str] | None = None) -> dict:
     warm, warm_ok = _solve_times(states, "dubins")
     cold, cold_ok = _solve_times(states, "cold")
 
-    comp_states = sample_initial_states(args.states, seed=0, domain_l=(2.0, 6.0), design="two_sided")
+    comp_states = sample_initial_states(args.states, seed=0, domain_l=(2.0, 6.0),
+                                        design="two_sided")
     t0 = time.perf_counter()
     compare_approach(comp_states, DELTAS, hybrid="closed-form")
     base = time.perf_counter() - t0

@@ -21,9 +21,9 @@ import tracemalloc
 import numpy as np
 
 from benchmarks.baseline_solve_ivp import exact_time, sampled_run
-from friwalk_verify.model.sampling import sample_initial_states
 from friwalk_verify.hybrid.simulation import simulate_batch
 from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.sampling import sample_initial_states
 
 
 def _timed(fn):

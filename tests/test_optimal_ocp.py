@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.optimal.compare import OCP_TOLERANCE, ocp_cross_check
 from friwalk_verify.optimal.dubins_line import candidate_paths, dubins_to_line
 from friwalk_verify.optimal.ocp import OcpSettings, exact_rollout, solve_approach_ocp
+from friwalk_verify.optimal.ocp_check import OCP_TOLERANCE, ocp_cross_check
 
 
 def _states(n: int, seed: int) -> np.ndarray:

@@ -13,7 +13,7 @@ r"""The brake dynamics behind the kinematic model, and when the abstraction hold
 from __future__ import annotations
 
 from friwalk_verify.brakes.closed_loop import TrackingComparison, closed_loop_comparison
-from friwalk_verify.brakes.dynamics import BrakeModel, DynamicRecord, DynamicState, advance
+from friwalk_verify.brakes.dynamics import BrakeModel, advance
 from friwalk_verify.brakes.manoeuvre import (
     TurnResponse,
     required_friction_closed_form,
@@ -21,6 +21,7 @@ from friwalk_verify.brakes.manoeuvre import (
     turn_response,
 )
 from friwalk_verify.brakes.push import ConstantPush, NoisyPush, WalkingPush, walking_force
+from friwalk_verify.brakes.record import DynamicRecord, DynamicState
 from friwalk_verify.brakes.study import AbstractionStudy, abstraction_study, default_pushes
 
 __all__ = [

@@ -34,15 +34,15 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
-from friwalk_verify.brakes.rolling import body_velocity, mass_matrix
+from friwalk_verify.brakes.record import DynamicRecord, DynamicState, concatenate
+from friwalk_verify.brakes.rolling import mass_matrix
 from friwalk_verify.conventions import BrakeCommand, WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 
-__all__ = ["BrakeModel", "DynamicState", "DynamicRecord", "advance", "concatenate"]
+__all__ = ["BrakeModel", "advance",]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -83,69 +83,6 @@ class BrakeModel:
             return float(self.holding_capacity)
         p = self.params
         return p.max_brake_friction * abs(p.speed) / p.wheel_radius
-
-
-@dataclass(frozen=True, kw_only=True)
-class DynamicState:
-    """An instant of the dynamic model (SI units: s, m, rad, rad/s)."""
-
-    t: float
-    x: float
-    y: float
-    theta: float
-    wheel_speeds: tuple[float, float]
-    held: tuple[bool, bool] = (False, False)
-    distance: float = 0.0  #: travelled distance ``int |v| dt`` (m), exact per event-free piece
-
-
-@dataclass(frozen=True, kw_only=True)
-class DynamicRecord:
-    """A sampled run of the dynamic model.
-
-    Attributes
-    ----------
-    ts : ndarray, shape (T,)
-        Times in s.
-    poses : ndarray, shape (T, 3)
-        ``(x, y, theta)`` in m and rad.
-    wheel_speeds : ndarray, shape (T, 2)
-        ``(alpha_dot_r, alpha_dot_l)`` in rad/s.
-    held : ndarray of bool, shape (T, 2)
-        Whether each wheel is held.
-    """
-
-    ts: np.ndarray
-    poses: np.ndarray
-    wheel_speeds: np.ndarray
-    held: np.ndarray
-
-    def velocity(self, params: WalkerParameters) -> tuple[np.ndarray, np.ndarray]:
-        """``(v, omega)`` at every sample."""
-        return body_velocity(self.wheel_speeds, params)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready arrays."""
-        return {
-            "ts": self.ts.tolist(),
-            "poses": self.poses.tolist(),
-            "wheel_speeds": self.wheel_speeds.tolist(),
-            "held": self.held.tolist(),
-        }
-
-
-def concatenate(records: list[DynamicRecord]) -> DynamicRecord:
-    """Join consecutive records, dropping each repeated first sample."""
-    parts = [records[0]] + [
-        DynamicRecord(ts=r.ts[1:], poses=r.poses[1:], wheel_speeds=r.wheel_speeds[1:],
-                      held=r.held[1:])
-        for r in records[1:]
-    ]
-    return DynamicRecord(
-        ts=np.concatenate([p.ts for p in parts]),
-        poses=np.concatenate([p.poses for p in parts]),
-        wheel_speeds=np.concatenate([p.wheel_speeds for p in parts]),
-        held=np.concatenate([p.held for p in parts]),
-    )
 
 
 def _phi1(x: np.ndarray) -> np.ndarray:

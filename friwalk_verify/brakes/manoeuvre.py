@@ -26,8 +26,9 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.brakes.dynamics import BrakeModel, DynamicState, advance, concatenate
+from friwalk_verify.brakes.dynamics import BrakeModel, advance
 from friwalk_verify.brakes.push import ConstantPush, NoisyPush, WalkingPush
+from friwalk_verify.brakes.record import DynamicState, concatenate
 from friwalk_verify.brakes.rolling import body_velocity, hub_torques
 from friwalk_verify.conventions import Action, WalkerParameters, brake_command
 from friwalk_verify.errors import InvalidArgument

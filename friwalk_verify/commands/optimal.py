@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
         if args.l is not None or args.theta is not None:
             raise InvalidArgument("--sample", args.sample, "either --sample or --l/--theta")
         from friwalk_verify.model.sampling import sample_initial_states
-        from friwalk_verify.optimal.compare import ocp_cross_check
+        from friwalk_verify.optimal.ocp_check import ocp_cross_check
 
         states = sample_initial_states(args.sample, seed=args.seed,
                                    domain_l=tuple(args.l_range), design="two_sided")
@@ -81,9 +81,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.l is None or args.theta is None:
         raise InvalidArgument("--l/--theta", (args.l, args.theta), "both, or --sample N")
-    from friwalk_verify.optimal.compare import OCP_TOLERANCE
     from friwalk_verify.optimal.dubins_line import dubins_to_line
     from friwalk_verify.optimal.ocp import solve_approach_ocp
+    from friwalk_verify.optimal.ocp_check import OCP_TOLERANCE
 
     closed = dubins_to_line(args.l, args.theta)
     res = solve_approach_ocp(args.l, args.theta, warm_start="cold" if args.cold else "dubins")

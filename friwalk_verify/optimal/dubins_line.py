@@ -25,8 +25,8 @@ words in closed form:
 * ``CSC`` with the straight at ``theta = +-pi/2`` (Balluchi et al.'s perpendicular approach).
 
 :func:`dubins_to_line` returns the shortest candidate; every candidate's end point is recomputed
-by the exact flow (:func:`friwalk_verify.model.kinematics.arc_flow`) and discarded unless it lands on
-the origin.  The candidate set is complete only if no other extremal is shorter; the tests check
+by the exact flow (:func:`friwalk_verify.model.kinematics.arc_flow`) and discarded unless it lands
+on the origin.  The candidate set is complete only if no other extremal is shorter; the tests check
 this by a second route (point-to-point Dubins words minimised over the end point).
 """
 

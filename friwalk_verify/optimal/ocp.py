@@ -25,7 +25,7 @@ import functools
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -33,149 +33,12 @@ import numpy as np
 from friwalk_verify.conventions import TURN_DEMAND, wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.optimal.dubins_line import DubinsLinePath, check_state, dubins_to_line
+from friwalk_verify.optimal.ocp_result import OcpSettings, OptimalApproach, exact_rollout
 
 __all__ = [
-    "OcpSettings",
-    "OptimalApproach",
     "solve_approach_ocp",
     "warm_start_pieces",
-    "exact_rollout",
 ]
-
-
-@dataclass(frozen=True, kw_only=True)
-class OcpSettings:
-    """Discretisation and solver options of the straight-path OCP.
-
-    Attributes
-    ----------
-    phases : int
-        Number of control phases, each of free duration (one per piece of the warm start).
-    per_phase : int
-        Shooting intervals per phase (uniform within a phase); ``N = phases * per_phase``.
-    substeps : int
-        RK4 steps ``M`` per interval.
-    max_length : float
-        Upper bound on each phase's normalised duration (raised to twice the warm start's
-        length when that is larger).
-    max_iter : int
-        IPOPT iteration limit.
-    tol : float
-        IPOPT convergence tolerance.
-    defect_tolerance : float
-        Largest accepted terminal error of the exact re-integration (normalised units).
-    """
-
-    phases: int = 4
-    per_phase: int = 12
-    substeps: int = 2
-    max_length: float = 20.0
-    max_iter: int = 300
-    tol: float = 1e-10
-    defect_tolerance: float = 1e-5
-
-    def __post_init__(self) -> None:
-        for name in ("phases", "per_phase", "substeps", "max_iter"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise InvalidArgument(name, value, "a positive integer")
-        for name in ("max_length", "tol", "defect_tolerance"):
-            value = getattr(self, name)
-            if not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
-                raise InvalidArgument(name, value, "a positive finite number")
-
-
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class OptimalApproach:
-    """Result of one OCP solve.
-
-    Attributes
-    ----------
-    l, theta : float
-        Initial state (``theta`` wrapped to ``[-pi, pi)``).
-    success : bool
-        ``True`` iff IPOPT returned ``Solve_Succeeded`` and the exact re-integration of the
-        controls ends on the path within ``defect_tolerance``.
-    status : str
-        ``"optimal"`` on success, else IPOPT's return status (or ``"Defect_Check_Failed"``).
-    return_status : str
-        IPOPT's return status, verbatim (``solver.stats()["return_status"]``).
-    iterations : int
-        IPOPT iterations (``solver.stats()["iter_count"]``).
-    length : float or None
-        Optimal normalised length; ``None`` unless ``success``.
-    ts : ndarray, shape (N + 1,)
-        Normalised times of the shooting nodes.
-    ys : ndarray, shape (N + 1, 2)
-        Node states ``(l_tilde, theta_tilde)`` (heading not wrapped).
-    controls, durations : ndarray, shape (N,)
-        Turn demand and duration of each interval.
-    defect : float
-        Terminal error of the exact re-integration of ``controls`` over ``durations``.
-    warm_start : str
-        Where the initial guess came from (``"dubins"``, ``"hybrid"``, ``"pieces"``, ``"cold"``).
-    solve_seconds : float
-        Wall time of the IPOPT call (not part of :meth:`to_dict`, which is deterministic).
-    """
-
-    l: float
-    theta: float
-    success: bool
-    status: str
-    return_status: str
-    iterations: int
-    length: float | None
-    ts: np.ndarray
-    ys: np.ndarray
-    controls: np.ndarray
-    durations: np.ndarray
-    defect: float
-    warm_start: str
-    solve_seconds: float = field(default=0.0, compare=False)
-
-    def to_dict(self, *, trajectory: bool = False) -> dict[str, Any]:
-        """JSON-ready dictionary; the trajectory arrays only if ``trajectory``."""
-        out: dict[str, Any] = {
-            "l": self.l,
-            "theta": self.theta,
-            "status": self.status,
-            "length": self.length,
-            "solver": {
-                "name": "ipopt",
-                "return_status": self.return_status,
-                "iterations": self.iterations,
-                "success": self.success,
-            },
-            "defect": self.defect,
-            "warm_start": self.warm_start,
-        }
-        if trajectory:
-            out["ts"] = self.ts.tolist()
-            out["ys"] = self.ys.tolist()
-            out["controls"] = self.controls.tolist()
-        return out
-
-
-def exact_rollout(
-    l: float, theta: float, controls: np.ndarray, durations: np.ndarray
-) -> np.ndarray:
-    """States at the interval ends under piecewise-constant ``u``, by the exact flow.
-
-    For ``u != 0`` the motion is an arc of radius ``1/|u|``:
-    ``l(h) = l_0 - (cos(theta_0 + u h) - cos(theta_0))/u``; for ``u = 0`` a straight line.
-    Returns shape ``(N + 1, 2)``.
-    """
-    out = np.empty((len(controls) + 1, 2))
-    out[0] = l, theta
-    for k, (u, h) in enumerate(zip(controls, durations, strict=False)):
-        th1 = theta + u * h
-        if abs(u * h) > 1e-9:
-            l = l - (math.cos(th1) - math.cos(theta)) / u
-        else:  # second-order expansion of the arc, exact as u h -> 0
-            l = l + h * math.sin(theta + u * h / 2.0)
-        theta = th1
-        out[k + 1] = l, theta
-    return out
 
 
 def _rk4_flow(rhs: Callable[[Any], Any], x: Any, u: Any, h: Any, substeps: int) -> Any:

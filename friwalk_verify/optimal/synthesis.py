@@ -42,7 +42,6 @@ the LP's objective and the exported function's is reported.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from decimal import Decimal
 from typing import Any
 
@@ -52,115 +51,16 @@ from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.turn_demand import max_turn_demand
+from friwalk_verify.optimal.synthesis_result import SynthesisResult, SynthesisSettings
 from friwalk_verify.outcomes import Outcome, Status
 
-__all__ = ["SynthesisSettings", "SynthesisResult", "synthesize_delta", "delta_text"]
+__all__ = [ "synthesize_delta", "delta_text"]
 
 #: Safety gap below ``1 - margin`` used by the LP, so that float rounding of the exported
 #: coefficients and the certification tolerance cannot push the certified bound over.
 SLACK = 1e-6
 #: Grid of the sampled max |u_eq| of the exported text (evidence beside the certified bound).
 _SAMPLED_POINTS = 20001
-
-
-@dataclass(frozen=True, kw_only=True)
-class SynthesisSettings:
-    """Grid and objective of the synthesis.
-
-    Attributes
-    ----------
-    knots : int
-        Number of knots on ``[0, L]``, spaced quadratically (``x_j = L (j/n)^2``): dense near
-        the origin, where ``delta`` rises fastest.
-    delta_max : float
-        Upper bound on ``delta`` (rad), in ``(0, pi/2]``: ``pi/2`` (perpendicular) is the
-        fastest approach rate ``|l'| = sin(delta)``.
-    tail_gap : float
-        Where the LP saturates at ``delta_max``, the export rises linearly from
-        ``delta_max - tail_gap`` to ``delta_max`` over ``[0, L]`` instead (rad), so that
-        ``delta' > 0`` strictly.
-    solver : str
-        cvxpy solver name; the default HiGHS (simplex) returns a vertex, so few slope changes.
-    """
-
-    knots: int = 31
-    tail_gap: float = 0.02
-    delta_max: float = math.pi / 2
-    solver: str = "HIGHS"
-
-    def __post_init__(self) -> None:
-        if isinstance(self.knots, bool) or not isinstance(self.knots, int) or self.knots < 2:
-            raise InvalidArgument("knots", self.knots, "an integer >= 2")
-        if not 0.0 < self.delta_max <= math.pi / 2:
-            raise InvalidArgument("delta_max", self.delta_max, "an angle in (0, pi/2] rad")
-
-
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class SynthesisResult:
-    """Result of :func:`synthesize_delta`.
-
-    Attributes
-    ----------
-    status : str
-        ``"optimal"``, or a failure (then ``text`` is ``None``): the cvxpy problem status,
-        ``"infeasible_at_origin"``, ``"infeasible_after_repair"`` (a piece of the exported
-        function cannot meet the bound) or ``"expression_too_long"``.
-    text : str or None
-        The synthesised ``delta`` as an expression accepted by ``friwalk-verify check``.
-    knots, cos_delta : ndarray
-        The LP's knots ``x_j`` and optimal values ``c_j`` of ``cos(delta(x_j))``.
-    tan_half : ndarray
-        Knot values ``T_j = tan(delta_j/2)`` of the exported function (after the repair sweep).
-    objective, exported_objective : float or None
-        ``sum_j w_j c_j`` of the LP optimum and of the exported function at the knots (the
-        repair can only raise it).
-    margin, kappa_max : float
-        Required margin and normalised curvature bound.
-    max_sampled_turn_demand : float
-        ``max |u_eq|`` of the exported expression on a dense grid (a check, not a proof).
-    verification : Outcome
-        The certified feasibility verdict from :func:`friwalk_verify.check.verify.verify`
-        (``NOT_RUN`` if not requested or unavailable).
-    report : Any
-        The ``VerificationReport`` itself, if run.
-    """
-
-    status: str
-    text: str | None
-    knots: np.ndarray
-    cos_delta: np.ndarray
-    tan_half: np.ndarray
-    margin: float
-    kappa_max: float
-    domain: tuple[float, float]
-    objective: float | None
-    exported_objective: float | None
-    max_sampled_turn_demand: float | None
-    verification: Outcome
-    report: Any = field(default=None, repr=False, compare=False)
-
-    @property
-    def success(self) -> bool:
-        """LP optimal and (if run) the certified turn demand bound within ``1 - margin``."""
-        return self.status == "optimal" and self.verification.status in (
-            Status.PROVED, Status.NOT_RUN)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary."""
-        return {
-            "status": self.status,
-            "delta": self.text,
-            "knots": self.knots.tolist(),
-            "cos_delta": self.cos_delta.tolist(),
-            "tan_half": self.tan_half.tolist(),
-            "margin": self.margin,
-            "kappa_max": self.kappa_max,
-            "domain": list(self.domain),
-            "objective": self.objective,
-            "exported_objective": self.exported_objective,
-            "max_sampled_turn_demand": self.max_sampled_turn_demand,
-            "verification": self.verification.to_dict(),
-        }
 
 
 def _num(x: float) -> str:
