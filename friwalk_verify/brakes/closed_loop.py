@@ -6,8 +6,8 @@ paper's Turning / Go Straight alternation on the manifold, designed for the nomi
 ``h = v T_s / R``; the plain zero-order hold chatters between the two turns and keeps one
 brake locked at every sample): every ``T_s = 1/sample_rate`` s it reads
 ``(l_tilde, theta_tilde)`` of the walker with respect to a straight path (the ``X_w`` axis:
-``l = y``, ``theta_tilde = theta``) and commands an action, which eq. ``BangBangBrake`` turns into brake coefficients
-(:func:`~friwalk_verify.conventions.brake_command`) for the dynamic model of
+``l = y``, ``theta_tilde = theta``) and commands an action, which eq. ``BangBangBrake`` turns
+into brake coefficients (:func:`~friwalk_verify.conventions.brake_command`) for the dynamic model of
 :mod:`~friwalk_verify.brakes.dynamics`.  The user pushes (:mod:`~friwalk_verify.brakes.push`).
 
 The reference is the same law on the kinematic model

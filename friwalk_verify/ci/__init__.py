@@ -1,7 +1,9 @@
 """The ci wing: the project file, its property checks and their JUnit output.
 
 * :mod:`.toml_lines` -- key -> line numbers of a TOML file (for ``file:line`` errors);
-* :mod:`.config` -- the project file (``friwalk.toml`` or ``[tool.friwalk-verify]``);
+* :mod:`.project` -- the data model (candidates and their required properties);
+* :mod:`.config` -- the project file (``friwalk.toml`` or ``[tool.friwalk-verify]``) parsed and
+  validated into it;
 * :mod:`.results` -- the result records (property, candidate, project);
 * :mod:`.evaluators` -- one evaluator per property;
 * :mod:`.properties` -- each candidate's properties evaluated, with expected failures;
@@ -17,10 +19,10 @@ from friwalk_verify._lazy import lazy_exports
 
 _EXPORTS = {
     "ConfigError": ".config",
-    "Requirement": ".config",
-    "Candidate": ".config",
-    "ProjectConfig": ".config",
-    "PROPERTIES": ".config",
+    "Requirement": ".project",
+    "Candidate": ".project",
+    "ProjectConfig": ".project",
+    "PROPERTIES": ".project",
     "find_project_file": ".config",
     "load_project": ".config",
     "loads_project": ".config",

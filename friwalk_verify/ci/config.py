@@ -39,12 +39,20 @@ import math
 import re
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import fields
 from pathlib import Path
 from typing import Any, Final
 
-import numpy as np
-
+from friwalk_verify.ci.project import (  # noqa: F401 (Candidate, ProjectConfig: re-exported)
+    BAND_KEYS,
+    BOOLEAN_PROPERTIES,
+    LOWER_BOUNDED,
+    PROPERTIES,
+    SAMPLED_PROPERTIES,
+    Candidate,
+    ProjectConfig,
+    Requirement,
+)
 from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
@@ -52,36 +60,11 @@ from friwalk_verify.model.approach_function import ApproachFunction
 
 __all__ = [
     "ConfigError",
-    "Requirement",
-    "Candidate",
-    "ProjectConfig",
-    "PROPERTIES",
     "find_project_file",
     "load_project",
     "loads_project",
 ]
 
-#: The properties a candidate may require, in the order they are evaluated and reported.
-PROPERTIES: Final[tuple[str, ...]] = (
-    "verified",
-    "feasible",
-    "turn_demand_margin",
-    "converged_fraction",
-    "switching_rate",
-    "length_ratio",
-    "band_within",
-    "tolerates_delay",
-    "min_rate",
-)
-_BOOLEAN: Final = ("verified", "feasible")
-_LOWER: Final = ("turn_demand_margin", "converged_fraction", "tolerates_delay")  # a minimum
-#: Band properties (certified, friwalk_verify.certify.band): extra keys they accept.
-_BAND_KEYS: Final[dict[str, tuple[str, ...]]] = {
-    "band_within": ("rate",),
-    "tolerates_delay": ("rate", "band_limit"),
-    "min_rate": ("band_limit",),
-}
-_SAMPLED: Final = ("converged_fraction", "switching_rate", "length_ratio")
 _PYPROJECT_TABLE: Final = ("tool", "friwalk-verify")
 _DEFAULT_SAMPLES: Final = 64
 _MAX_SAMPLES: Final = 100_000
@@ -104,115 +87,6 @@ class ConfigError(InvalidArgument):
         self.line = line
         where = f"{file}:{line}" if line is not None else f"{file}"
         self.args = (f"{where}: {self.args[0]}",)
-
-
-# --------------------------------------------------------------------------------------------
-# The data model
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True, kw_only=True)
-class Requirement:
-    """One required property of a candidate.
-
-    Attributes
-    ----------
-    name : str
-        One of :data:`PROPERTIES`.
-    bound : float or None
-        ``None`` for ``verified`` / ``feasible``; a minimum for ``turn_demand_margin`` and
-        ``converged_fraction``; a maximum for ``switching_rate`` (steady-state switches per
-        second in sampled-data mode, at most ``sample_rate``) and ``length_ratio`` (path length
-        to convergence over the minimum length, ``optimal.dubins_line``); ``band_within``: a
-        maximum certified lateral band in m at ``sample_rate``; ``tolerates_delay``: a delay in
-        s at which the band must be certified; ``min_rate``: a rate in Hz at which the band
-        must be certified (both within ``band_limit`` m).
-    samples, seed : int
-        Sample size and seed of the sampled properties (``0`` / unused otherwise).
-    sample_rate : float or None
-        Controller sample rate in Hz, for ``switching_rate``.
-    l_range, theta_range : tuple of float or None
-        Box the initial states ``(l_tilde, theta_tilde)`` are drawn from (sampled properties);
-        default: the candidate's domain and ``[-pi, pi)``.
-    line : int or None
-        Where the requirement is written, for messages.
-    """
-
-    name: str
-    bound: float | None = None
-    samples: int = 0
-    seed: int = 0
-    sample_rate: float | None = None
-    l_range: tuple[float, float] | None = None
-    theta_range: tuple[float, float] | None = None
-    band_limit: float | None = None
-    line: int | None = None
-
-    @property
-    def lower(self) -> bool:
-        """Whether the bound is a minimum (else a maximum, or none)."""
-        return self.name in _LOWER
-
-    def bound_text(self) -> str:
-        """``"verified"``, ``">= 0.1"``, ``"<= 2"``: the requirement as a table cell."""
-        if self.name == "verified":
-            return "verified"
-        if self.name == "feasible":
-            return "feasible"
-        return f"{'>=' if self.lower else '<='} {self.bound:g}"
-
-    def initial_states(self) -> np.ndarray:
-        """Initial states ``(samples, 2)``, uniform in the box ``l_range x theta_range``.
-
-        Deterministic: :func:`friwalk_verify.model.sampling.sample_initial_states` with
-        ``design="uniform"`` (``numpy.random.default_rng(seed)``).
-        """
-        from friwalk_verify.model.sampling import sample_initial_states
-
-        assert self.l_range is not None and self.theta_range is not None
-        return sample_initial_states(self.samples, seed=self.seed, domain_l=self.l_range,
-                                     domain_theta=self.theta_range, design="uniform")
-
-
-@dataclass(frozen=True, kw_only=True)
-class Candidate:
-    """A named approach function and what CI requires of it.
-
-    Attributes
-    ----------
-    name : str
-        Unique within the project.
-    delta : ApproachFunction
-        ``delta(l_tilde)``; the walker is steered to ``theta_tilde = -delta`` (conventions).
-    domain : tuple of float
-        ``(low, high)``, the ``l_tilde`` interval of the claims.
-    curvature : float or None
-        Bound ``|c| <= curvature`` (1/m) on the path curvature (normalised ``kappa = c R``);
-        ``None`` is a straight path.
-    expect : str
-        ``"pass"``, or ``"fail"`` when at least one requirement is expected to fail.
-    requirements : tuple of Requirement
-        In the order of :data:`PROPERTIES`.
-    """
-
-    name: str
-    delta: ApproachFunction
-    domain: tuple[float, float]
-    curvature: float | None
-    expect: str
-    requirements: tuple[Requirement, ...]
-    line: int | None = None
-
-
-@dataclass(frozen=True, kw_only=True)
-class ProjectConfig:
-    """A whole project file, validated."""
-
-    source: str
-    params: WalkerParameters
-    seed: int
-    samples: int
-    candidates: tuple[Candidate, ...]
 
 
 # --------------------------------------------------------------------------------------------
@@ -283,27 +157,27 @@ class _Checker:
     def requirement(self, path: tuple[Any, ...], name: str, value: Any, *, domain: tuple,
                     seed: int, samples: int) -> Requirement | None:
         line = self.lines.line(self.root + path)
-        if name in _BOOLEAN:
+        if name in BOOLEAN_PROPERTIES:
             if not isinstance(value, bool):
                 raise self.fail(path, value, "true or false")
             return Requirement(name=name, line=line) if value else None
-        word = "min" if name in _LOWER else "max"
-        allowed = (word,) + (("samples", "seed", "l_range", "theta_range") if name in _SAMPLED
-                             else ())
+        word = "min" if name in LOWER_BOUNDED else "max"
+        sampled = name in SAMPLED_PROPERTIES
+        allowed = (word,) + (("samples", "seed", "l_range", "theta_range") if sampled else ())
         if name == "switching_rate":
             allowed += ("sample_rate",)
-        allowed += _BAND_KEYS.get(name, ())
+        allowed += BAND_KEYS.get(name, ())
         spec: Mapping[str, Any] = value if isinstance(value, Mapping) else {word: value}
         if isinstance(value, Mapping):
             self.table(path, value, allowed)
             if word not in value:
                 raise self.fail(path, dict(value), f"a table with the bound '{word}'")
         at = path + (word,) if isinstance(value, Mapping) else path
-        if name in _LOWER:  # a margin, a fraction or a delay in s, all in [0, 1]
+        if name in LOWER_BOUNDED:  # a margin, a fraction or a delay in s, all in [0, 1]
             bound = self.number(at, spec[word], low=0.0, high=1.0)
         else:
             bound = self.number(at, spec[word], low=0.0, strict_low=True)
-        if name in _BAND_KEYS:
+        if name in BAND_KEYS:
             rate = self.number(path + ("rate",), spec.get("rate", 50.0), low=0.0,
                                strict_low=True, high=1000.0)
             limit = self.number(path + ("band_limit",), spec.get("band_limit", 0.02), low=0.0,
@@ -316,7 +190,7 @@ class _Checker:
                 raise self.fail(at, bound, f"a delay below 7 samples = {7 / rate:g} s")
             return Requirement(name=name, bound=bound, sample_rate=rate, band_limit=limit,
                                line=line)
-        if name not in _SAMPLED:
+        if name not in SAMPLED_PROPERTIES:
             return Requirement(name=name, bound=bound, line=line)
         n = self.integer(path + ("samples",), spec.get("samples", samples), low=1,
                          high=_MAX_SAMPLES)
