@@ -160,3 +160,15 @@ def test_every_proved_claim_names_its_set() -> None:
     markdown = report.to_markdown()
     assert "whole domain" not in markdown + report.to_json()
     assert "| l in [-10, 10] \\ {0} (next to 0 by the Taylor argument" in markdown
+
+
+def test_continuity_needs_every_subexpression_defined_not_only_the_whole() -> None:
+    """Min(2, 1/(l - 1)) encloses finitely on [1, 3] although 1/(l - 1) has a pole at 1."""
+    from friwalk_verify.certify.hypotheses import check_continuous
+
+    expr = parse_expression("1 + Min(1/(l-1), 2)")
+    assert evaluate_at(expr, L, 1.0).defined is False  # second route: exact substitution
+    out = check_continuous(expr, L, 1.0, 3.0)
+    assert out.status is Status.REFUTED  # was PROVED
+    assert out.counterexample["l"] == 1.0
+    assert check_continuous(expr, L, 1.5, 3.0).status is Status.PROVED

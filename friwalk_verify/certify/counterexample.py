@@ -106,7 +106,12 @@ def evaluate_at(expr: Any, var: Any, x: float) -> PointValue:
 
     if not math.isfinite(x):
         return PointValue(x=x, value=None, text=f"no point ({x})", defined=None)
-    at = expr.subs(var, exact_number(x))
+    try:
+        at = expr.subs(var, exact_number(x))
+    except (ValueError, TypeError) as exc:  # e.g. Min(2, zoo): "zoo is not comparable"
+        pole = any(word in str(exc) for word in ("zoo", "nan", "oo"))
+        text = f"undefined ({exc})" if pole else f"not evaluated ({exc})"
+        return PointValue(x=x, value=None, text=text, defined=False if pole else None)
     why = _undefined_text(at)
     if why is not None:
         return PointValue(x=x, value=None, text=why, defined=False)

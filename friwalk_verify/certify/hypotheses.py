@@ -115,14 +115,25 @@ def _continuous_on(
 ) -> Outcome:
     """Continuity on ``[lo, hi]``: every subexpression defined, every jump node switched off.
 
+    "Defined" is read off a finite enclosure of *every* subexpression, not of the whole: an
+    enclosure holds where the function is defined, and a pole can vanish from the whole one
+    (``Min(2, 1/(l - 1))`` on ``[1, 3]`` encloses to ``[0.5, 2]``, yet ``1/(l - 1)`` encloses
+    to ``[0.5, +inf]`` and is undefined at 1).
+
     ``to_l`` maps the variable of ``expr`` to ``l`` in the reported counterexamples.
     """
     try:
+        parts = {n for n in sympy.preorder_traversal(expr) if not n.is_Atom and n.has(l)}
+        enclosures = [compile_enclosure(n, l) for n in sorted(parts, key=sympy.default_sort_key)]
         whole = compile_enclosure(expr, l)
         jumps = [n for n in sympy.preorder_traversal(expr) if isinstance(n, _JUMPS)]
         jump_args = [compile_enclosure(n.args[0], l) for n in jumps]
     except Unsupported as exc:
         return _inconclusive(str(exc))
+
+    def every_part_finite(X: Interval) -> bool:
+        return all(f(X).is_finite() for f in enclosures)
+
     stack = [(lo, hi)]
     boxes = 0
     while stack:
@@ -137,7 +148,7 @@ def _continuous_on(
             for n, g in zip(jumps, jump_args, strict=True)
             if not (g(X).is_finite() and (g(X) > 0 or g(X) < 0))
         ]
-        if value.is_finite() and not switching:
+        if value.is_finite() and not switching and every_part_finite(X):
             continue
         mid = 0.5 * (a + b)
         if b - a > 1e-9 and a < mid < b:
@@ -166,15 +177,17 @@ def _continuous_on(
                     detail=f"delta jumps where {sympy.sstr(node)} switches, near l = "
                     f"{to_l(mid):.9g}",
                 )
-        exact = sympy.Rational(*mid.as_integer_ratio())
-        at = expr.subs(l, exact)
-        if at.has(sympy.zoo, sympy.nan, sympy.oo, -sympy.oo) or at.is_real is False:
-            return Outcome(
-                status=Status.REFUTED,
-                method="symbolic (sympy) evaluation",
-                counterexample={"l": to_l(mid), "value": sympy.sstr(at)},
-                detail=f"delta is not defined (as a real number) at l = {to_l(mid):.17g}",
-            )
+        for x in (mid, a, b):  # a point where delta is undefined refutes continuity
+            if x == 0.0:
+                continue  # on a side, t = 0 is the one-sided limit; l = 0 is checked apart
+            at = evaluate_at(expr, l, x)
+            if at.defined is False:
+                return Outcome(
+                    status=Status.REFUTED,
+                    method="symbolic (sympy) evaluation",
+                    counterexample={"l": to_l(x), "value": at.text},
+                    detail=f"delta is not defined (as a real number) at l = {to_l(x):.17g}",
+                )
         what = (
             f"{sympy.sstr(switching[0])} switches" if switching else "the enclosure is not finite"
         )
@@ -294,7 +307,7 @@ def check_bounded(expr: Any, l: Any, lo: float, hi: float) -> Outcome:
     upper, lower, arg = -math.inf, -math.inf, 0.0
     for side in sides_of(lo, hi):
         fn = RealFunction.build(side.regular_expression(expr, l), side.t)
-        best = maximise(abs_max([fn]), side.t_lo, side.t_hi, tol=1e-9)
+        best = maximise(abs_max([fn]), side.t_lo, side.t_hi, tol=1e-9, open_lo=side.touches_origin)
         upper = max(upper, best.upper)
         if best.lower > lower:
             lower, arg = best.lower, side.to_l(best.argmax)
