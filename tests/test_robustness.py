@@ -45,7 +45,7 @@ def test_report_json_and_markdown_agree(tmp_path):
     assert f"{d['certificate']['band']['l']:.4g}" in md
     assert "noise_theta" in md and "sampled evidence" not in md.split("##")[0]
     paths = write_robustness_report(rep, tmp_path)
-    assert paths["png"].stat().st_size > 0
+    assert paths["figure"].stat().st_size > 0
     assert json.loads(paths["json"].read_text())["delta"] == d["delta"]
 
 

@@ -147,7 +147,7 @@ def band_curve(delta: ApproachFunction, base: BandSettings, name: str,
 def robustness(delta: ApproachFunction | str, settings: BandSettings | None = None, *,
                domain: tuple[float, float] = DEFAULT_DOMAIN,
                band_limit: float = 0.02,
-               margins: tuple[str, ...] = MARGINS, bisection_steps: int = 4,
+               margins: tuple[str, ...] = MARGINS, bisection_steps: int = 3,
                curves: bool = True, sample: int = 200, seed: int = 0) -> RobustnessReport:
     r"""The robustness study of ``delta`` at ``settings`` (see the module docstring).
 

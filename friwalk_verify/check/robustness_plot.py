@@ -38,15 +38,32 @@ def plot_band_curves(report: Any, axes: Any = None) -> Any:
 
 
 def write_robustness_report(report: Any, out_dir: Path) -> dict[str, Path]:
-    """Write ``robustness.json``, ``robustness.md`` and ``robustness_band.png``/``.pdf``."""
-    from friwalk_verify._plot import save
+    """Write ``robustness.md``, ``robustness_band.png`` and ``robustness.json`` as a unit.
+
+    Rendered in memory, then committed by :func:`friwalk_verify._atomic.write_directory` with
+    ``robustness.json`` as the manifest (written last).
+    """
+    import io
+
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    from friwalk_verify._atomic import write_directory
+    from friwalk_verify._plot import STYLE
 
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {"json": out / "robustness.json", "markdown": out / "robustness.md"}
-    paths["json"].write_text(report.to_json() + "\n")
-    paths["markdown"].write_text(report.to_markdown())
+    files: dict[str, bytes] = {}
     if report.curves:
-        png, pdf = save(lambda: plot_band_curves(report), out, "robustness_band")
-        paths["png"], paths["pdf"] = png, pdf
+        with matplotlib.rc_context(STYLE):  # type: ignore[arg-type]
+            fig = Figure(figsize=(9.0, 3.4))
+            plot_band_curves(report, tuple(fig.subplots(1, 2)))
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format="png", metadata={"Software": None})
+        files["robustness_band.png"] = buffer.getvalue()
+    files["robustness.md"] = report.to_markdown().encode("utf-8")
+    files["robustness.json"] = (report.to_json() + "\n").encode("utf-8")
+    write_directory(out, files, manifest="robustness.json")
+    paths = {"json": out / "robustness.json", "markdown": out / "robustness.md"}
+    if "robustness_band.png" in files:
+        paths["figure"] = out / "robustness_band.png"
     return paths

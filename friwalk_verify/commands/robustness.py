@@ -34,8 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--margins", default="delay,noise_l,noise_theta,rate",
                         help="margins to search, comma separated, or 'none' "
                         "(default delay,noise_l,noise_theta,rate)")
-    parser.add_argument("--bisection-steps", type=int, default=4, metavar="K",
-                        help="halvings of each margin bracket (default 4)")
+    parser.add_argument("--bisection-steps", type=int, default=3, metavar="K",
+                        help="halvings of each margin bracket (default 3)")
     parser.add_argument("--no-curves", action="store_true",
                         help="skip the band-vs-rate and band-vs-delay points (default: compute them)")
     parser.add_argument("--sample", type=int, default=200,
@@ -54,6 +54,10 @@ def run(args: argparse.Namespace) -> int:
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK
 
+    if args.report:  # checked before the work, not after it
+        from friwalk_verify._atomic import check_directory_target
+
+        check_directory_target("--report", args.report)
     speed = tuple(args.speed_range) if args.speed_range else (0.5, 0.5)
     settings = BandSettings(rate=args.rate, speed=speed, delay=args.delay,  # type: ignore[arg-type]
                             noise_l=args.noise_l, noise_theta=args.noise_theta,
