@@ -8,7 +8,7 @@ import pytest
 
 from friwalk_verify.cli import main
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.figures import EXTRA_FIGURES, FIGURES, make_figures, pending_figures
+from friwalk_verify.figures import EXTRA_FIGURES, FIGURES, make_figures
 
 PAPER_FIGURES = ["rf", "PhasePortBicchi", "PhasePortTurning", "Boundaries", "VarDelta",
                  "ExampleStab", "PathVehicle", "Errors"]
@@ -22,16 +22,12 @@ def test_every_paper_figure_is_registered() -> None:
 @pytest.mark.slow
 def test_figures_command_is_byte_identical_twice(tmp_path: Path,
                                                  capsys: pytest.CaptureFixture[str]) -> None:
-    pending = pending_figures()
     first, second = tmp_path / "a", tmp_path / "b"
     status = main(["figures", "--out", str(first)])
     assert main(["figures", "--out", str(second)]) == status
-    assert status == (1 if pending else 0)
-    out = capsys.readouterr()
+    assert status == 0
+    capsys.readouterr()
     for name in [*PAPER_FIGURES, *EXTRA_FIGURES]:
-        if name in pending:
-            assert f"{name}: pending (needs {pending[name]})" in out.err
-            continue
         for ext in ("png", "pdf"):
             a, b = first / f"{name}.{ext}", second / f"{name}.{ext}"
             assert a.stat().st_size > 1000
@@ -63,14 +59,3 @@ def test_plot_functions_accept_an_axes() -> None:
     plt.close(fig)
 
 
-def test_pending_figures_are_reported_not_faked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
-                                                capsys: pytest.CaptureFixture[str]) -> None:
-    import friwalk_verify.figures as figures
-
-    monkeypatch.setattr(figures, "pending_figures", lambda: {"rf": "friwalk_verify.missing"})
-    with pytest.raises(RuntimeError, match="rf"):
-        make_figures(tmp_path, ["rf"])
-    assert make_figures(tmp_path, ["rf"], skip_pending=True) == {}
-    assert main(["figures", "--out", str(tmp_path), "rf"]) == 1
-    assert "rf: pending (needs friwalk_verify.missing)" in capsys.readouterr().err
-    assert not (tmp_path / "rf.png").exists()

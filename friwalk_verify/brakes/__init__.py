@@ -8,6 +8,8 @@ r"""The brake dynamics behind the kinematic model, and when the abstraction hold
 * :mod:`.manoeuvre` -- one Turn Right versus the ideal circle, with its closed-form steady state;
 * :mod:`.study` -- the ``b_max`` study (``friwalk-verify brakes``);
 * :mod:`.closed_loop` -- the bang-bang controller on the dynamic model versus the kinematic one.
+
+Layer 5. May import: the ground floor, ``model``, ``derivations``, ``certify`` and ``hybrid``.
 """
 
 from __future__ import annotations

@@ -5,7 +5,8 @@
 * :mod:`.domain` -- a δ and a curvature bound checked against the domain, in the user's units;
 * :mod:`.plot` -- the figures of ``check --report`` (they take a report, compute nothing).
 
-Layer 5. May import: ground floor, ``model``, ``derivations``, ``certify``, ``hybrid``.
+Layer 6. May import: the ground floor, ``model``, ``derivations``, ``certify``, ``hybrid`` and
+``brakes``.
 """
 
 from __future__ import annotations

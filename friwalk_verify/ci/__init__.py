@@ -9,8 +9,8 @@
 * :mod:`.properties` -- each candidate's properties evaluated, with expected failures;
 * :mod:`.junit` -- the JUnit XML of a run.
 
-Layer 7. May import: everything below it (ground floor up to ``optimal``); not ``figures``,
-``testing`` or ``commands``.
+Layer 8, beside ``figures`` and ``sweep``. May import: everything below it (ground floor up to
+``optimal``); not ``figures``, ``sweep``, ``testing`` or ``commands``.
 """
 
 from __future__ import annotations

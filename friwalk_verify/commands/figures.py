@@ -3,21 +3,19 @@
 from __future__ import annotations
 
 import argparse
-import sys
 
 HELP = "regenerate the paper's figures (PNG and PDF, byte-identical on re-run)"
 
 
 def _epilog() -> str:
-    from friwalk_verify.figures import EXTRA_FIGURES, FIGURES
-
     import textwrap
+
+    from friwalk_verify.figures import EXTRA_FIGURES, FIGURES
 
     names = ("figure names: " + ", ".join(FIGURES) + " (the paper's); "
              + ", ".join(EXTRA_FIGURES) + " (not in the paper)")
     return ("\n".join(textwrap.wrap(names, 90, subsequent_indent="  "))
-            + "\nexit status: 0 written, 1 some figure pending on a module not built, "
-            "2 input error.")
+            + "\nexit status: 0 written, 2 input error.")
 
 
 EPILOG = _epilog()
@@ -32,13 +30,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Write the figures; exit 1 if any is pending on a module not built yet."""
-    from friwalk_verify.figures import make_figures, pending_figures
+    """Write the figures; returns the exit status (0)."""
+    from friwalk_verify.figures import make_figures
 
-    written = make_figures(args.out, args.names or None, skip_pending=True)
+    written = make_figures(args.out, args.names or None)
     for name, (png, pdf) in written.items():
         print(f"{name}: {png} {pdf}")
-    pending = {k: v for k, v in pending_figures().items() if not args.names or k in args.names}
-    for name, module in pending.items():
-        print(f"{name}: pending (needs {module})", file=sys.stderr)
-    return 1 if pending else 0
+    return 0

@@ -18,6 +18,8 @@ Small reusable results (used by the certification code):
 * :func:`friwalk_verify.derivations.feasibility.turn_demand_expression`
 * :func:`friwalk_verify.derivations.lyapunov.manifold_lyapunov_derivative`
 * :func:`friwalk_verify.derivations.lyapunov.controlled_branch_lyapunov_derivatives`
+
+Layer 2. May import: the ground floor and ``model``; sympy (this is the symbolic wing).
 """
 
 from __future__ import annotations

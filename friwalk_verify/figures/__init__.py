@@ -2,7 +2,7 @@
 
 Each figure has a pure function computing its data (a frozen result object the tests check)
 and a plot function taking that result and an optional ``ax``.  :func:`make_figures` writes
-every figure as PNG and PDF with byte-identical output (:mod:`._output`).
+every figure as PNG and PDF with byte-identical output (:mod:`friwalk_verify._plot`).
 
 ===================  ==========================================  ===========================
 name                 data                                        module
@@ -19,6 +19,9 @@ name                 data                                        module
 
 Not in the paper: ``BrakeAuthority`` (:mod:`.brake_authority`), the turning radius and time
 to lock against ``b_max`` on the dynamic model (:mod:`friwalk_verify.brakes`).
+
+Layer 8, beside ``ci`` and ``sweep`` (which it does not import). May import: everything
+below it (ground floor up to ``optimal``); matplotlib inside the plot functions.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["FIGURES", "EXTRA_FIGURES", "FigureSpec", "pending_figures", "make_figures"]
+__all__ = ["FIGURES", "EXTRA_FIGURES", "FigureSpec", "make_figures"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -41,7 +44,6 @@ class FigureSpec:
     module: str
     compute: str
     plot: str
-    requires: tuple[str, ...] = ()
 
     def functions(self) -> tuple[Callable[[], Any], Callable[..., Any]]:
         """The compute and plot functions."""
@@ -49,28 +51,24 @@ class FigureSpec:
         return getattr(mod, self.compute), getattr(mod, self.plot)
 
 
-_SIM = ("friwalk_verify.hybrid.simulation",)
-_CURVED = _SIM + ("friwalk_verify.model.paths", "friwalk_verify.hybrid.curved")
-
 #: Every figure of the paper, in the paper's order.
 FIGURES: dict[str, FigureSpec] = {
     s.name: s
     for s in (
         FigureSpec(name="rf", module="rf", compute="frames_figure", plot="plot_frames"),
         FigureSpec(name="PhasePortBicchi", module="approach", compute="approach_portrait",
-                   plot="plot_approach_portrait", requires=_SIM),
+                   plot="plot_approach_portrait"),
         FigureSpec(name="PhasePortTurning", module="turning", compute="turning_portrait",
                    plot="plot_turning_portrait"),
         FigureSpec(name="Boundaries", module="partition", compute="boundary_partition",
                    plot="plot_boundary_partition"),
         FigureSpec(name="VarDelta", module="following", compute="var_delta_portrait",
-                   plot="plot_var_delta", requires=_SIM),
+                   plot="plot_var_delta"),
         FigureSpec(name="ExampleStab", module="following", compute="example_stab",
-                   plot="plot_example_stab", requires=_SIM),
+                   plot="plot_example_stab"),
         FigureSpec(name="PathVehicle", module="path_run", compute="path_run",
-                   plot="plot_path_vehicle", requires=_CURVED),
-        FigureSpec(name="Errors", module="path_run", compute="path_run", plot="plot_errors",
-                   requires=_CURVED),
+                   plot="plot_path_vehicle"),
+        FigureSpec(name="Errors", module="path_run", compute="path_run", plot="plot_errors"),
     )
 }
 
@@ -86,23 +84,8 @@ def _specs() -> dict[str, FigureSpec]:
     return {**FIGURES, **EXTRA_FIGURES}
 
 
-def pending_figures() -> dict[str, str]:
-    """Figures that cannot be drawn yet: name -> the missing module."""
-    out = {}
-    for spec in _specs().values():
-        for module in spec.requires + (f"friwalk_verify.figures.{spec.module}",):
-            try:
-                importlib.import_module(module)
-            except ModuleNotFoundError as exc:
-                if exc.name is None or not module.startswith(exc.name):
-                    raise
-                out[spec.name] = module
-                break
-    return out
-
-
 def make_figures(
-    out_dir: str | Path, names: Iterable[str] | None = None, *, skip_pending: bool = False
+    out_dir: str | Path, names: Iterable[str] | None = None
 ) -> dict[str, tuple[Path, Path]]:
     """Write the figures ``names`` (default: all) into ``out_dir`` as PNG and PDF.
 
@@ -115,29 +98,18 @@ def make_figures(
     ------
     InvalidArgument
         For an unknown figure name.
-    RuntimeError
-        If a requested figure's dependency is missing and ``skip_pending`` is false.
     """
-    from friwalk_verify.errors import InvalidArgument
     from friwalk_verify._plot import save
+    from friwalk_verify.errors import InvalidArgument
 
     specs = _specs()
     wanted = list(specs) if names is None else list(names)
     for name in wanted:
         if name not in specs:
             raise InvalidArgument("figure", name, "one of " + ", ".join(specs))
-    pending = pending_figures()
-    blocked = [n for n in wanted if n in pending]
-    if blocked and not skip_pending:
-        raise RuntimeError(
-            "figures pending on missing modules: "
-            + ", ".join(f"{n} ({pending[n]})" for n in blocked)
-        )
     cache: dict[tuple[str, str], Any] = {}
     out: dict[str, tuple[Path, Path]] = {}
     for name in wanted:
-        if name in pending:
-            continue
         spec = specs[name]
         compute, plot = spec.functions()
         key = (spec.module, spec.compute)

@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.conventions import approach_heading
+from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 from friwalk_verify.model.canned import PAPER_DELTA_TEXT
 
 __all__ = [
@@ -132,8 +132,8 @@ def example_stab(
 ) -> StabExample:
     """Simulate the infeasible example and its Cartesian trajectory."""
     from friwalk_verify.conventions import WalkerParameters
-    from friwalk_verify.model.turn_demand import worst_turn_demand
     from friwalk_verify.hybrid.simulation import simulate
+    from friwalk_verify.model.turn_demand import worst_turn_demand
 
     fn = as_approach_function(delta)
     run = simulate(delta=fn, l=start[0], theta=start[1], points_per_segment=400)

@@ -31,7 +31,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
+from friwalk_verify.model.boundary_functions import (
+    sigma_left,
+    sigma_negative,
+    sigma_positive,
+    sigma_right,
+)
 
 __all__ = [
     "BoundaryPartition",

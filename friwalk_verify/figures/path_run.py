@@ -1,9 +1,10 @@
 r"""Figures ``PathVehicle`` and ``Errors``: the controlled walker on a generic path.
 
-One run of :func:`friwalk_verify.hybrid.simulation.simulate_path` (the Cartesian unicycle on the canned
-:func:`~friwalk_verify.model.paths.generic_path`, sampled data at 50 Hz, ``delta = pi/2 tanh(l)``)
-from the paper's start pose ``(x, y, theta) = (1, 5, 0)`` (Sec. "Simulations Results").  The
-generic path is the toolkit's assumption: the paper does not give it.
+One run of :func:`friwalk_verify.hybrid.simulation.simulate_path` (the Cartesian unicycle on the
+canned :func:`~friwalk_verify.model.paths.generic_path`, sampled data at 50 Hz,
+``delta = pi/2 tanh(l)``) from the paper's start pose ``(x, y, theta) = (1, 5, 0)`` (Sec.
+"Simulations Results").  The generic path is the toolkit's assumption: the paper does not give
+it.
 
 * ``PathVehicle``: the path, the walker's trajectory and its final pose, circled (dashed);
 * ``Errors``: ``l(t)`` (m) and ``theta_tilde(t)`` (rad) until the walker stops at the path's
@@ -76,10 +77,10 @@ def path_run(
     max_time: float | None = None, sample_rate: float = 50.0,
 ) -> PathRun:
     """Simulate the walker on the generic path (see the module docstring)."""
+    from friwalk_verify.hybrid.simulation import simulate_path
     from friwalk_verify.model.approach_function import as_approach_function
     from friwalk_verify.model.canned import PAPER_START_POSE
     from friwalk_verify.model.paths import generic_path
-    from friwalk_verify.hybrid.simulation import simulate_path
 
     fn = as_approach_function(delta)
     start = PAPER_START_POSE if pose is None else pose

@@ -1,6 +1,7 @@
 r"""Figure ``PhasePortTurning``: the Turning-state curves and the Straight-state line.
 
-Each Turning curve is computed by the closed-form flow :func:`~friwalk_verify.model.kinematics.arc_flow`
+Each Turning curve is computed by the closed-form flow
+:func:`~friwalk_verify.model.kinematics.arc_flow`
 through ``(l_0, 0)``, a full turn long, so that its first integral holds:
 
 .. math::

@@ -42,8 +42,6 @@ acos(Max(1/5, 1 - 9*Abs(l)/10))*sign(l)
 from __future__ import annotations
 
 import math
-import re
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
 
 from friwalk_verify.errors import InvalidArgument
@@ -55,6 +53,7 @@ from friwalk_verify.model.expression_tree import (
     constant_value,
 )
 from friwalk_verify.model.symbols import l_symbol
+from friwalk_verify.model.tokens import Token, refuse_bad, token_error, tokenize
 
 if TYPE_CHECKING:
     import sympy
@@ -94,70 +93,11 @@ FUNCTIONS: Final[dict[str, tuple[str, int, int]]] = {
 
 _CONSTANTS: Final[tuple[str, ...]] = ("l", "pi", "E")
 
-# ASCII only: ``\d`` and ``\s`` would admit look-alike digits such as "３" or "٣" (re.ASCII).
-_TOKEN = re.compile(
-    r"(?P<space>[ \t\r\n]+)"
-    r"|(?P<number>(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)"
-    r"|(?P<name>[A-Za-z_][A-Za-z_0-9]*)"
-    r"|(?P<op>\*\*|[-+*/(),])",
-    re.ASCII,
-)
-
-
-@dataclass(frozen=True)
-class _Token:
-    kind: str  # "number", "name", "op", "end"
-    text: str
-    column: int  # 1-based
-
-
-def _error(token: str, column: int, expected: str) -> InvalidArgument:
-    exc = InvalidArgument("expression", token, f"{expected} (at column {column})")
-    exc.column = column  # type: ignore[attr-defined]
-    return exc
-
-
-def _bad(tok: _Token) -> InvalidArgument:
-    """The error for a character outside the grammar (``^`` gets the hint to write ``**``)."""
-    hint = "; powers are written ** (e.g. l**2), not ^" if tok.text == "^" else ""
-    return _error(tok.text, tok.column, "a number, a name, or one of + - * / ** ( ) ," + hint)
-
-
-def _tokenize(text: str) -> list[_Token]:
-    tokens: list[_Token] = []
-    pos = 0
-    while pos < len(text):
-        match = _TOKEN.match(text, pos)
-        if match is None:  # reported by the parser when reached, so errors come in order
-            kind = "bad" if text[pos].isascii() else "non-ascii"
-            tokens.append(_Token(kind, text[pos], pos + 1))
-            break
-        kind = match.lastgroup or ""
-        if kind != "space":
-            tokens.append(_Token(kind, match.group(), pos + 1))
-        pos = match.end()
-    tokens.append(_Token("end", "", len(text) + 1))
-    return tokens
-
-
-def _refuse_bad(tok: _Token) -> None:
-    if tok.kind == "bad":
-        raise _bad(tok)
-    if tok.kind == "non-ascii":
-        import unicodedata
-
-        what = unicodedata.name(tok.text, "unnamed character")
-        raise _error(
-            tok.text,
-            tok.column,
-            f"ASCII characters only (found U+{ord(tok.text):04X} {what}; write digits as 0-9)",
-        )
-
 
 class _Parser:
     """Recursive descent over the token list; ``depth`` bounds the recursion explicitly."""
 
-    def __init__(self, tokens: list[_Token]) -> None:
+    def __init__(self, tokens: list[Token]) -> None:
         import sympy
 
         self.sp = sympy
@@ -167,28 +107,28 @@ class _Parser:
         self.depth = 0
 
     # -- helpers ---------------------------------------------------------------------------
-    def peek(self) -> _Token:
+    def peek(self) -> Token:
         tok = self.tokens[self.i]
-        _refuse_bad(tok)
+        refuse_bad(tok)
         return tok
 
-    def take(self) -> _Token:
+    def take(self) -> Token:
         tok = self.tokens[self.i]
-        _refuse_bad(tok)
+        refuse_bad(tok)
         self.i += 1
         return tok
 
-    def expect(self, text: str) -> _Token:
+    def expect(self, text: str) -> Token:
         tok = self.peek()
         if tok.text != text or tok.kind != "op":
             shown = tok.text or "end of input"
-            raise _error(shown, tok.column, f"{text!r}")
+            raise token_error(shown, tok.column, f"{text!r}")
         return self.take()
 
-    def enter(self, tok: _Token) -> None:
+    def enter(self, tok: Token) -> None:
         self.depth += 1
         if self.depth > MAX_DEPTH:
-            raise _error(tok.text, tok.column, f"at most {MAX_DEPTH} levels of nesting")
+            raise token_error(tok.text, tok.column, f"at most {MAX_DEPTH} levels of nesting")
 
     # -- grammar ---------------------------------------------------------------------------
     def expr(self) -> Any:
@@ -208,7 +148,7 @@ class _Parser:
                 value = self.sp.Mul(value, rhs)
             else:
                 if rhs == 0:
-                    raise _error("/", op.column, "a divisor that is not identically zero")
+                    raise token_error("/", op.column, "a divisor that is not identically zero")
                 value = self.sp.Mul(value, self.sp.Pow(rhs, -1))
         return value
 
@@ -233,25 +173,26 @@ class _Parser:
             return self.make_power(base, exponent, tok)
         return base
 
-    def make_power(self, base: Any, exponent: Any, tok: _Token) -> Any:
+    def make_power(self, base: Any, exponent: Any, tok: Token) -> Any:
         sp = self.sp
         if exponent.free_symbols:
-            raise _error("**", tok.column, "a constant exponent (use exp(...) for powers in l)")
+            raise token_error("**", tok.column,
+                              "a constant exponent (use exp(...) for powers in l)")
         value = _magnitude(exponent)
         if value is None or value > MAX_EXPONENT:
-            raise _error("**", tok.column, f"an exponent of magnitude at most {MAX_EXPONENT}")
+            raise token_error("**", tok.column, f"an exponent of magnitude at most {MAX_EXPONENT}")
         if not base.free_symbols:
             log_base = _log10_magnitude(base)
             exp_value = _real_value(exponent)
             if log_base is None or exp_value is None:
-                raise _error("**", tok.column, "a power of a finite real constant")
+                raise token_error("**", tok.column, "a power of a finite real constant")
             if abs(log_base * exp_value) > MAX_CONSTANT_DIGITS:
-                raise _error(
+                raise token_error(
                     "**", tok.column, f"a constant power within 10**±{MAX_CONSTANT_DIGITS}"
                 )
             value = sp.Pow(base, exponent)
             if _real_value(value) is None:
-                raise _error(
+                raise token_error(
                     "**", tok.column, f"a real power (δ must be a finite real expression; {value} "
                     "is not finite and real)"
                 )
@@ -273,7 +214,7 @@ class _Parser:
             if tok.text == "E":
                 return sp.E
             allowed = ", ".join(_CONSTANTS + tuple(FUNCTIONS))
-            raise _error(tok.text, tok.column, f"one of the names {allowed}")
+            raise token_error(tok.text, tok.column, f"one of the names {allowed}")
         if tok.kind == "op" and tok.text == "(":
             self.enter(tok)
             inner = self.expr()
@@ -281,9 +222,9 @@ class _Parser:
             self.depth -= 1
             return inner
         shown = tok.text or "end of input"
-        raise _error(shown, tok.column, "a number, l, pi, E, a function call or '('")
+        raise token_error(shown, tok.column, "a number, l, pi, E, a function call or '('")
 
-    def call(self, name: _Token) -> Any:
+    def call(self, name: Token) -> Any:
         attr, low, high = FUNCTIONS[name.text]
         self.enter(name)
         self.expect("(")
@@ -296,26 +237,26 @@ class _Parser:
         self.depth -= 1
         if not low <= len(args) <= high:
             arity = f"{low}" if low == high else f"{low} to {high}"
-            raise _error(name.text, name.column, f"{arity} argument(s) to {name.text}")
+            raise token_error(name.text, name.column, f"{arity} argument(s) to {name.text}")
         del close
         if attr in ("sin", "cos", "tan"):
             big = [a for a in args[0].atoms(self.sp.Number) if a != 0 and abs(a) > MAX_PERIODIC_COEFFICIENT]
             if big:
-                raise _error(
+                raise token_error(
                     name.text, name.column, f"coefficients of magnitude at most {MAX_PERIODIC_COEFFICIENT:g} inside "
                     f"{name.text}(...) (its enclosure cannot be computed at working precision)"
                 )
         try:
             value = getattr(self.sp, attr)(*args)
         except Exception as exc:  # noqa: BLE001 - sympy's own failures on extreme constants
-            raise _error(
+            raise token_error(
                 name.text, name.column, f"arguments sympy can evaluate ({type(exc).__name__}: "
                 f"{_first_line(exc)})"
             ) from None
         if not value.free_symbols:
             magnitude = _log10_magnitude(value)
             if magnitude is None or abs(magnitude) > MAX_CONSTANT_DIGITS:
-                raise _error(
+                raise token_error(
                     name.text,
                     name.column,
                     f"a finite real constant within 10**±{MAX_CONSTANT_DIGITS}",
@@ -323,7 +264,7 @@ class _Parser:
         return value
 
 
-def _number(tok: _Token) -> Any:
+def _number(tok: Token) -> Any:
     import sympy
 
     text = tok.text
@@ -333,7 +274,7 @@ def _number(tok: _Token) -> Any:
     if abs(exp10) > MAX_CONSTANT_DIGITS + len(mantissa) or whole_digits + exp10 > (
         MAX_CONSTANT_DIGITS + 1
     ):
-        raise _error(text, tok.column, f"a number within 10**±{MAX_CONSTANT_DIGITS}")
+        raise token_error(text, tok.column, f"a number within 10**±{MAX_CONSTANT_DIGITS}")
     if "." not in mantissa and not exp_text:
         return sympy.Integer(int(mantissa))
     # Decimals are taken exactly: "0.9" is 9/10 (no binary rounding before certification).
@@ -387,17 +328,17 @@ def parse_expression(text: str) -> sympy.Expr:
     if not isinstance(text, str):
         raise InvalidArgument("expression", text, "a string")
     if len(text) > MAX_LENGTH:
-        raise _error(
+        raise token_error(
             text[:12] + "...", MAX_LENGTH + 1, f"at most {MAX_LENGTH} characters (got {len(text)})"
         )
-    tokens = _tokenize(text)
+    tokens = tokenize(text)
     if len(tokens) == 1:
-        raise _error("", 1, "a non-empty expression")
+        raise token_error("", 1, "a non-empty expression")
     parser = _Parser(tokens)
     try:
         expr = parser.expr()
     except RecursionError:  # pragma: no cover - MAX_DEPTH keeps us far from the limit
-        raise _error(text[:12], 1, f"at most {MAX_DEPTH} levels of nesting") from None
+        raise token_error(text[:12], 1, f"at most {MAX_DEPTH} levels of nesting") from None
     except (TypeError, ValueError, ArithmeticError) as exc:
         if isinstance(exc, InvalidArgument):
             raise
@@ -408,5 +349,5 @@ def parse_expression(text: str) -> sympy.Expr:
         ) from None
     end = parser.peek()
     if end.kind != "end":
-        raise _error(end.text, end.column, "an operator or the end of the expression")
+        raise token_error(end.text, end.column, "an operator or the end of the expression")
     return check_expression_tree(expr, name="expression", text=text)

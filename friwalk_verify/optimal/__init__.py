@@ -11,4 +11,41 @@
 * :mod:`~friwalk_verify.optimal.synthesis` -- delta synthesis by a linear program (cvxpy).
 
 casadi and cvxpy are imported only inside the modules that need them.
+
+Layer 7. May import: everything below it (ground floor up to ``check``); not ``figures``,
+``ci``, ``sweep``, ``testing`` or ``commands``.
 """
+
+from __future__ import annotations
+
+from friwalk_verify._lazy import lazy_exports
+
+_EXPORTS = {
+    "hybrid_approach_path": ".approach_length",
+    "DeltaRow": ".compare",
+    "Comparison": ".compare",
+    "compare_approach": ".compare",
+    "DubinsLinePath": ".dubins_line",
+    "dubins_to_line": ".dubins_line",
+    "candidate_paths": ".dubins_line",
+    "check_state": ".dubins_line",
+    "solve_approach_ocp": ".ocp",
+    "warm_start_pieces": ".ocp",
+    "OCP_TOLERANCE": ".ocp_check",
+    "OcpCrossCheck": ".ocp_check",
+    "ocp_cross_check": ".ocp_check",
+    "CurvedOptimalApproach": ".ocp_curved",
+    "solve_curved_approach_ocp": ".ocp_curved",
+    "OcpSettings": ".ocp_result",
+    "OptimalApproach": ".ocp_result",
+    "exact_rollout": ".ocp_result",
+    "plot_ratio_vs_delta": ".plot",
+    "plot_approach_paths": ".plot",
+    "synthesize_delta": ".synthesis",
+    "delta_text": ".synthesis",
+    "SynthesisSettings": ".synthesis_result",
+    "SynthesisResult": ".synthesis_result",
+}
+
+__all__ = sorted(_EXPORTS)
+__getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -12,9 +12,9 @@
 The package object is itself callable, ``friwalk_verify.sweep(config, ...)`` being
 :func:`.run.sweep`, so that the verb and the wing may share the name ``sweep``.
 
-Layer 7, beside ``ci``.  May import: ground floor, ``model``, ``hybrid`` and ``check`` (through
-the public :func:`friwalk_verify.simulate_batch` and :func:`friwalk_verify.verify`), ``ci``'s
-TOML helpers; ``dask``/``distributed``, ``pyarrow`` and matplotlib only inside functions.  Not
+Layer 8, beside ``ci`` and ``figures``.  May import: ground floor, ``model``, ``hybrid`` and
+``check`` (through the public :func:`friwalk_verify.simulate_batch` and
+:func:`friwalk_verify.verify`), ``ci``'s TOML helpers; ``dask``/``distributed``, ``pyarrow`` and matplotlib only inside functions.  Not
 ``figures``, ``testing`` or ``commands``.
 """
 

@@ -7,6 +7,8 @@
   ``friwalk-dev`` and ``friwalk-ci``.
 
 Hypothesis is needed only for :mod:`~friwalk_verify.testing.strategies` (and the plugin).
+
+Layer 9. May import: everything below it (ground floor up to ``ci``); not ``commands``.
 """
 
 from friwalk_verify.testing.assertions import (

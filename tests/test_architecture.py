@@ -1,0 +1,177 @@
+"""The layout is the architecture: checked, not only described (docs/architecture.md).
+
+* every wing's ``__all__`` resolves, and every function or class in it has a docstring (module
+  constants are documented by ``#:`` comments, which are not introspectable: they must exist);
+* every wing's docstring says what it may import;
+* no module imports from a wing above its own layer (an AST walk over every import, including
+  those inside functions), and wings of one layer do not import each other, except the
+  explicit sideways edges in :data:`SIDEWAYS`;
+* no module is over 400 lines, and ``import friwalk_verify.cli`` loads none of sympy, scipy,
+  matplotlib, casadi, cvxpy, dask.
+"""
+
+from __future__ import annotations
+
+import ast
+import importlib
+import inspect
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import friwalk_verify
+
+PACKAGE = Path(friwalk_verify.__file__).resolve().parent
+
+#: The unit of each top-level module or wing: the ground floor and the front are one unit each.
+UNIT = {
+    **dict.fromkeys(("conventions", "errors", "outcomes", "_plot", "_lazy", "_atomic", "budget"),
+                    "ground"),
+    **{wing: wing for wing in ("model", "derivations", "certify", "hybrid", "brakes", "check",
+                               "optimal", "figures", "ci", "sweep", "testing")},
+    **dict.fromkeys(("commands", "cli", "__main__", "__init__"), "front"),
+}
+
+#: Layer of each unit, bottom to top (HELPERS.md, docs/architecture.md).
+LAYER = {
+    "ground": 0,
+    "model": 1,
+    "derivations": 2,
+    "certify": 3,
+    "hybrid": 4,
+    "brakes": 5,
+    "check": 6,
+    "optimal": 7,
+    "figures": 8,
+    "ci": 8,
+    "sweep": 8,
+    "testing": 9,
+    "front": 10,
+}
+
+#: The only imports between different wings of one layer: ``sweep`` reads its TOML file with
+#: ``ci``'s key-line scanner.
+SIDEWAYS = {("sweep", "ci")}
+
+WINGS = sorted(p.parent.name for p in PACKAGE.glob("*/__init__.py"))
+MODULES = sorted(PACKAGE.rglob("*.py"))
+
+
+def _unit(path: Path) -> str:
+    first = path.relative_to(PACKAGE).parts[0]
+    return UNIT[first.removesuffix(".py")]
+
+
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _root_exports() -> dict[str, str]:
+    tree = ast.parse((PACKAGE / "__init__.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "") == "_EXPORTS":
+            return ast.literal_eval(node.value)
+    return {}
+
+
+def _targets(path: Path) -> list[tuple[int, str]]:
+    """``(line, unit)`` of every import of ours in ``path``, at any depth."""
+    name = _module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    return _targets_in(path.read_text(), package)
+
+
+def _targets_in(source: str, package: str) -> list[tuple[int, str]]:
+    tree = ast.parse(source)
+    exports = _root_exports()
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [(a.name, None) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join(base + ([node.module] if node.module else []))
+            else:
+                module = node.module or ""
+            names = [(module, a.name) for a in node.names]
+        else:
+            continue
+        for module, name in names:
+            parts = module.split(".")
+            if parts[0] != "friwalk_verify":
+                continue
+            if len(parts) > 1:
+                first = parts[1]
+            elif name in exports:
+                first = exports[name].lstrip(".").split(".")[0]
+            elif name == "__version__":
+                continue
+            else:
+                first = name
+            out.append((node.lineno, UNIT[first]))
+    return out
+
+
+def test_every_module_belongs_to_a_layer() -> None:
+    for path in MODULES:
+        first = path.relative_to(PACKAGE).parts[0].removesuffix(".py")
+        assert first in UNIT, f"{path}: place {first!r} in a layer (UNIT, LAYER, docs)"
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_imports_run_downward(path: Path) -> None:
+    own = _unit(path)
+    for line, target in _targets(path):
+        if target == own:
+            continue
+        where = f"{path.relative_to(PACKAGE)}:{line} imports {target}"
+        assert LAYER[target] <= LAYER[own], f"{where}, a layer above {own}"
+        if LAYER[target] == LAYER[own]:
+            assert (own, target) in SIDEWAYS, f"{where}, beside {own} (not in SIDEWAYS)"
+
+
+def test_the_import_walk_sees_every_spelling() -> None:
+    # the walker must not miss an import hidden in a function, a relative one, or a lazy
+    # re-export of the package root; otherwise the layer test above would pass vacuously
+    source = ("import numpy\n"
+              "def f():\n    from friwalk_verify.check.verify import verify\n"
+              "from ..hybrid import simulation\n"
+              "from . import sampling\n"
+              "from friwalk_verify import simulate_batch, __version__\n"
+              "import friwalk_verify.errors\n")
+    assert sorted(_targets_in(source, "friwalk_verify.model")) == [
+        (3, "check"), (4, "hybrid"), (5, "model"), (6, "hybrid"), (7, "ground")]
+
+
+@pytest.mark.parametrize("wing", WINGS)
+def test_wing_all_resolves_and_is_documented(wing: str) -> None:
+    module = importlib.import_module(f"friwalk_verify.{wing}")
+    assert module.__doc__ and "May import" in module.__doc__, (
+        f"friwalk_verify.{wing}: the docstring must say what the wing may import")
+    names = getattr(module, "__all__", None)
+    assert names is not None, f"friwalk_verify.{wing} declares no __all__"
+    assert names or wing == "commands", f"friwalk_verify.{wing}: an empty __all__"
+    assert len(set(names)) == len(names)
+    for name in names:
+        obj = getattr(module, name)  # raises if a lazy export is broken
+        if inspect.isfunction(obj) or inspect.isclass(obj):
+            doc = inspect.getdoc(obj)
+            assert doc and doc.strip().splitlines()[0], f"{wing}.{name} has no docstring"
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_module_over_400_lines(path: Path) -> None:
+    n = len(path.read_text().splitlines())
+    assert n <= 400, f"{path.relative_to(PACKAGE)} has {n} lines: two concepts, split it"
+
+
+def test_the_cli_imports_no_heavy_library() -> None:
+    code = ("import sys, friwalk_verify.cli; print(sorted(m for m in ('sympy', 'scipy', "
+            "'matplotlib', 'casadi', 'cvxpy', 'dask') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.strip() == "[]"
