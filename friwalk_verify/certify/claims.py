@@ -225,7 +225,7 @@ def strict_sign_claim(
     return Outcome(
         status=Status.PROVED,
         method=ORIGIN_METHOD if used_origin else METHOD,
-        margin=margin if margin != float("inf") else None,
+        margin=margin + 0.0 if margin != float("inf") else None,
         detail=f"{what}: certified on {scope} ({'; '.join(notes)}); "
         "margin = smallest certified |value| outside the origin ball",
         scope=scope,
@@ -283,7 +283,7 @@ def weak_sign_claim(
     return Outcome(
         status=Status.PROVED,
         method=METHOD,
-        margin=margin if margin != float("inf") else None,
+        margin=margin + 0.0 if margin != float("inf") else None,
         detail=f"{what}: certified on {scope} ({'; '.join(notes)})",
         scope=scope,
     )
