@@ -346,6 +346,7 @@ def _clip_nonnegative(x: Interval) -> Interval:
 _UNARY: dict[type, Callable[[Interval], Interval]] = {
     sympy.tanh: _monotone(lambda t: t.tanh()),
     sympy.atan: _monotone(lambda t: t.atan()),
+    sympy.erf: _monotone(lambda t: t.erf()),
     sympy.sinh: _monotone(lambda t: t.sinh()),
     sympy.asinh: _monotone(lambda t: t.asinh()),
     sympy.exp: _monotone(lambda t: t.exp()),

@@ -82,6 +82,7 @@ FUNCTIONS: Final[dict[str, tuple[str, int, int]]] = {
     "sinh": ("sinh", 1, 1),
     "cosh": ("cosh", 1, 1),
     "atanh": ("atanh", 1, 1),
+    "erf": ("erf", 1, 1),
     "exp": ("exp", 1, 1),
     "log": ("log", 1, 1),
     "sqrt": ("sqrt", 1, 1),

@@ -53,8 +53,8 @@ MAX_PERIODIC_COEFFICIENT: Final[float] = 1e6
 
 #: Names of the sympy function classes a δ may contain (``sqrt`` is a ``Pow``).
 ALLOWED_FUNCTIONS: Final[tuple[str, ...]] = (
-    "tanh", "atan", "sin", "cos", "tan", "asin", "acos", "sinh", "cosh", "atanh", "exp", "log",
-    "Abs", "sign", "Min", "Max",
+    "tanh", "atan", "sin", "cos", "tan", "asin", "acos", "sinh", "cosh", "atanh", "erf", "exp",
+    "log", "Abs", "sign", "Min", "Max",
 )
 
 _PERIODIC: Final[tuple[str, ...]] = ("sin", "cos", "tan")

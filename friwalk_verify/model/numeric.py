@@ -34,6 +34,13 @@ __all__ = ["value_and_slope"]
 Pair = tuple[np.ndarray, np.ndarray]
 
 
+def _erf(u: np.ndarray) -> Pair:
+    """``(erf(u), 2/sqrt(pi) exp(-u^2))`` (scipy's erf, imported here: scipy is heavy)."""
+    from scipy.special import erf
+
+    return erf(u), 2.0 / np.sqrt(np.pi) * np.exp(-u * u)
+
+
 def _unary(name: str) -> Callable[[np.ndarray], Pair] | None:
     """``u -> (f(u), f'(u))`` of an admitted one-argument function."""
     table: dict[str, Callable[[np.ndarray], Pair]] = {
@@ -47,6 +54,7 @@ def _unary(name: str) -> Callable[[np.ndarray], Pair] | None:
         "sinh": lambda u: (np.sinh(u), np.cosh(u)),
         "cosh": lambda u: (np.cosh(u), np.sinh(u)),
         "atanh": lambda u: (np.arctanh(u), 1.0 / (1.0 - u * u)),
+        "erf": _erf,
         "exp": lambda u: (np.exp(u), np.exp(u)),
         "log": lambda u: (np.log(u), 1.0 / u),
         "Abs": lambda u: (np.abs(u), np.sign(u)),

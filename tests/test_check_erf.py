@@ -1,0 +1,61 @@
+"""erf joins the grammar because the certifier encloses it (python-flint arb); checked by mpmath."""
+
+from __future__ import annotations
+
+import math
+
+import mpmath
+import numpy as np
+import pytest
+import sympy
+from hypothesis import given
+from hypothesis import strategies as st
+
+from friwalk_verify.certify.interval import RealFunction
+from friwalk_verify.model.expression import parse_expression
+
+L = sympy.Symbol("l", real=True)
+
+
+@given(st.floats(-6, 6), st.floats(0, 3))
+def test_the_erf_enclosure_contains_mpmaths_values(a: float, width: float) -> None:
+    b = a + width
+    f = RealFunction.build(sympy.erf(2 * L) + L, L)
+    box = f.enclose(a, b)
+    for x in np.linspace(a, b, 7):
+        value = float(mpmath.erf(2 * mpmath.mpf(float(x))) + mpmath.mpf(float(x)))
+        assert float(box.lo) <= value + 1e-15 and value - 1e-15 <= float(box.hi)
+    if width < 1e-3:  # and it is tight on a small box: the slope of erf(2l) + l is <= 1 + 4/sqrt(pi)
+        assert float(box.hi) - float(box.lo) <= 4 * width + 1e-12
+
+
+def test_erf_parses_and_its_numerics_match_mpmath() -> None:
+    from friwalk_verify.model.approach_function import ApproachFunction
+
+    expr = parse_expression("pi/2*erf(l)")
+    assert expr == sympy.pi / 2 * sympy.erf(L)
+    f = ApproachFunction.parse("pi/2*erf(l)")
+    xs = np.array([-2.0, -0.3, 0.0, 0.7, 3.0])
+    ref = [float(mpmath.pi / 2 * mpmath.erf(x)) for x in xs]
+    np.testing.assert_allclose(f.value(xs), ref, rtol=1e-14, atol=1e-15)
+    dref = [float(mpmath.sqrt(mpmath.pi) * mpmath.exp(-mpmath.mpf(x) ** 2)) for x in xs]
+    np.testing.assert_allclose(f.slope(xs), dref, rtol=1e-13)
+
+
+def test_pi_half_erf_is_verified_and_its_certified_turn_demand_matches_mpmath() -> None:
+    from friwalk_verify.check.verify import verify
+
+    report = verify("pi/2*erf(l)", simulation=False)
+    assert str(report.verdict) == "verified"
+    # second route: u_eq = sqrt(pi) exp(-l^2) sin(pi/2 erf(l)), maximised with mpmath
+    u = lambda x: mpmath.sqrt(mpmath.pi) * mpmath.exp(-x * x) * mpmath.sin(mpmath.pi / 2 * mpmath.erf(x))  # noqa: E731
+    grid = np.linspace(0.0, 3.0, 3001)
+    start = float(grid[int(np.argmax([float(u(mpmath.mpf(float(x)))) for x in grid]))])
+    x_star = mpmath.findroot(lambda x: mpmath.diff(u, x), start)
+    best = float(u(x_star))
+    assert best == pytest.approx(1.0136183816, abs=1e-9)  # infeasible: erf is steeper than tanh
+    assert report.turn_demand_bound >= best - 1e-12 and report.turn_demand_bound - best < 1e-6
+    assert not report.feasible and abs(abs(report.turn_demand_argmax) - float(x_star)) < 1e-3
+    gain = report.largest_feasible_gain
+    # the gain bracket holds independently: k* = the k with max_l |u_eq(k l)| = 1, i.e. k * best = 1
+    assert gain["k_feasible"] <= 1.0 / best <= gain["k_infeasible"]
