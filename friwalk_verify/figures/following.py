@@ -167,7 +167,9 @@ def plot_example_stab(result: StabExample, ax: Any = None) -> tuple[Any, Any]:
     _plot_wrapped(ax_ph, np.asarray(result.run.ys), color="k", label="trajectory")
     ax_ph.set_xlabel(r"$\tilde l$")
     ax_ph.set_ylabel(r"$\tilde\theta$ (rad)")
-    ax_ph.set_title(rf"(b) phase portrait, $\delta = {result.delta}$, "
+    from friwalk_verify._plot import delta_math
+
+    ax_ph.set_title(rf"(b) phase portrait, $\delta = {delta_math(result.delta)}$, "
                     rf"max$|u_{{eq}}| = {result.max_turn_demand:.2f}$", fontsize=8)
     ax_ph.legend(loc="upper right", fontsize=7)
     return ax_xy, ax_ph

@@ -138,10 +138,18 @@ def plot_boundary_partition(result: BoundaryPartition, ax: Any = None) -> Any:
         ax.plot(result.zero_sets[key], result.theta, color=color, label=label)
     for k, seg in enumerate(result.approach_lines):
         ax.plot(seg[:, 0], seg[:, 1], "k--", label="approach line" if k == 0 else None)
+
     ax.set_xlim(-4.0, 4.0)
     ax.set_ylim(-math.pi, math.pi)
     ax.set_xlabel(r"$\tilde l$")
     ax.set_ylabel(r"$\tilde\theta$ (rad)")
-    ax.set_title(rf"Boundary functions and partition, $\delta = {result.delta:.3f}$")
-    ax.legend(loc="upper right", fontsize=7)
+    ax.set_title(rf"Boundary functions and partition, $\delta = {result.delta:.3f}$ rad")
+    from matplotlib.patches import Patch
+
+    handles, _ = ax.get_legend_handles_labels()
+    handles += [  # the two shaded regions, with the manoeuvre the automaton plans in each
+        Patch(color="0.85", label=r"light: $\sigma_R>0,\ \sigma_P<0$ (Right, then Left)"),
+        Patch(color="0.55", label=r"dark: $\sigma_L<0,\ \sigma_N>0$ (Left, then Right)"),
+    ]
+    ax.legend(handles=handles, loc="upper right", fontsize=6)
     return ax

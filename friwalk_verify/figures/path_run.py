@@ -112,7 +112,9 @@ def plot_path_vehicle(result: PathRun, ax: Any = None) -> Any:
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(rf"Controlled trajectory from $(1, 5, 0)$, $\delta = {result.delta}$",
+    from friwalk_verify._plot import delta_math
+
+    ax.set_title(rf"Controlled trajectory from $(1, 5, 0)$, $\delta = {delta_math(result.delta)}$",
                  fontsize=8)
     ax.legend(loc="lower right", fontsize=7)
     return ax
