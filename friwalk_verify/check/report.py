@@ -50,20 +50,25 @@ def separated(a: float, b: float, *, digits: int = 7) -> tuple[str, str]:
 def counterexample_text(counterexample: Mapping[str, Any], *, value: str = "value") -> str:
     """A counterexample as ``l = -0.5, delta = 0.725892``: the point first, then the values.
 
-    ``point`` reads ``l``, and ``value`` reads as the ``value`` keyword says.
+    ``point`` reads ``l``, and ``value`` reads as the ``value`` keyword says; a ``confirmed``
+    entry (the independent high-precision re-evaluation) is summarised, not printed.
 
     Examples
     --------
     >>> counterexample_text({"value": 0.3070166345661188, "point": -0.25}, value="dV/dtau")
     'l = -0.25, dV/dtau = 0.307017'
+    >>> counterexample_text({"l": -0.5, "delta": 0.7258919, "confirmed": "0.72589193317292292"})
+    'l = -0.5, delta = 0.725892 (confirmed independently)'
     """
     parts = []
-    items = sorted(counterexample.items(), key=lambda kv: kv[0] not in ("l", "point"))
+    confirmed = "confirmed" in counterexample
+    items = sorted(((k, v) for k, v in counterexample.items() if k != "confirmed"),
+                   key=lambda kv: kv[0] not in ("l", "point"))
     for key, number in items:
         name = {"point": "l", "value": value}.get(key, key)
         parts.append(f"{name} = {number:.6g}" if isinstance(number, float)
                      else f"{name} = {number}")
-    return ", ".join(parts)
+    return ", ".join(parts) + (" (confirmed independently)" if confirmed else "")
 
 
 def _verdict_reason(data: Mapping[str, Any]) -> str:
