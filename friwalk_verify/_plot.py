@@ -7,7 +7,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["STYLE", "style", "new_axes", "save", "math_label", "delta_math"]
+__all__ = ["STYLE", "style", "new_axes", "save", "math_label"]
 
 #: The rc parameters every figure is drawn with (independent of the user's matplotlibrc).
 STYLE: dict[str, Any] = {
@@ -61,15 +61,6 @@ def math_label(expr: Any, *, limit: int = 200) -> str | None:
     except Exception:  # mathtext covers a subset of LaTeX: fall back to plain text
         return None
     return f"${tex}$"
-
-
-def delta_math(text: str) -> str:
-    """The approach function given as text (``"pi*tanh(2*l)/2"``) as mathtext for a title,
-    without the ``$`` delimiters; the plain text when mathtext cannot draw it."""
-    from friwalk_verify.model.expression import parse_expression
-
-    label = math_label(parse_expression(text))
-    return label[1:-1] if label is not None else r"\mathrm{" + text.replace("_", r"\_") + "}"
 
 
 def new_axes(ax: Any = None, *, ncols: int = 1, size: tuple[float, float] = (4.5, 3.4)) -> Any:

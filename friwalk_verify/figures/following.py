@@ -167,9 +167,12 @@ def plot_example_stab(result: StabExample, ax: Any = None) -> tuple[Any, Any]:
     _plot_wrapped(ax_ph, np.asarray(result.run.ys), color="k", label="trajectory")
     ax_ph.set_xlabel(r"$\tilde l$")
     ax_ph.set_ylabel(r"$\tilde\theta$ (rad)")
-    from friwalk_verify._plot import delta_math
+    from friwalk_verify._plot import math_label
+    from friwalk_verify.model.expression import parse_expression
 
-    ax_ph.set_title(rf"(b) phase portrait, $\delta = {delta_math(result.delta)}$, "
+    delta_tex = (math_label(parse_expression(result.delta)) or f"${result.delta}$")[1:-1]
+
+    ax_ph.set_title(rf"(b) phase portrait, $\delta = {delta_tex}$, "
                     rf"max$|u_{{eq}}| = {result.max_turn_demand:.2f}$", fontsize=8)
     ax_ph.legend(loc="upper right", fontsize=7)
     return ax_xy, ax_ph

@@ -112,9 +112,12 @@ def plot_path_vehicle(result: PathRun, ax: Any = None) -> Any:
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    from friwalk_verify._plot import delta_math
+    from friwalk_verify._plot import math_label
+    from friwalk_verify.model.expression import parse_expression
 
-    ax.set_title(rf"Controlled trajectory from $(1, 5, 0)$, $\delta = {delta_math(result.delta)}$",
+    delta_tex = (math_label(parse_expression(result.delta)) or f"${result.delta}$")[1:-1]
+
+    ax.set_title(rf"Controlled trajectory from $(1, 5, 0)$, $\delta = {delta_tex}$",
                  fontsize=8)
     ax.legend(loc="lower right", fontsize=7)
     return ax
