@@ -1,104 +1,125 @@
-"""Batch simulation against the per-trajectory ``solve_ivp`` baseline, measured in the same run.
+"""Batch simulation against the careful per-trajectory ``solve_ivp`` baseline (issue #14).
 
-* exact mode: ``simulate_batch(delta=pi/2 tanh(l), mode="exact")`` at ``N = 100,000`` vs
-  :func:`benchmarks.baseline_solve_ivp.exact_time` on a small subset (per-trajectory rate);
-* sampled mode (50 Hz, ``h = 1/30``, 60 normalised time units): batch at ``N = 100,000`` vs
-  :func:`benchmarks.baseline_solve_ivp.sampled_run` (one ``solve_ivp`` per hold interval);
-* peak memory of each batch run by ``tracemalloc`` (numpy reports its buffers to it), and
-  the whole process's peak resident set (``resource.getrusage``) as a second route.
+The careful baseline (:mod:`benchmarks.baseline_solve_ivp`), ``RK45``, ``rtol = 1e-8``,
+``atol = 1e-10``, no step limit:
 
-Targets (issue #4): exact >= 1000x, sampled >= 50x the baseline's trajectories per second,
-peak memory < 1 GiB.  Run: ``python -m benchmarks.bench_simulate [--n N]``.
+* exact: one ``solve_ivp`` per mode segment (:func:`~benchmarks.baseline_solve_ivp.exact_run`):
+  an arc with terminal events on the switching surfaces ``M`` and ``A`` and on the convergence
+  box, then the sliding motion with terminal events on the box and on ``|u_eq| = 1``;
+* ``delta``, ``delta'`` as scalar ``math`` functions (``baseline_solve_ivp.ScalarDelta``);
+* sampled (50 Hz, ``h = 1/30``, 60 normalised time units): one ``solve_ivp`` per mode segment
+  (:func:`~benchmarks.baseline_solve_ivp.sampled_segments`), and, as a second baseline, one per
+  hold interval (:func:`~benchmarks.baseline_solve_ivp.sampled_run`).  Under the zero-order
+  hold the law chatters on the manifold, so a segment is mostly one sample long and the
+  per-interval baseline is the faster one: the headline ratio uses the **faster** baseline.
+
+The baseline runs on an evenly spaced subsample of the ``N`` states (``--baseline-exact``,
+``--baseline-sampled``) and its rate (trajectories per second) is scaled to ``N``: a ratio is
+``batch rate / baseline rate``.  Three repeats are interleaved in one run (baseline exact,
+batch exact, baseline sampled, batch sampled, ...) and the **median** ratio is reported.
+Targets: exact >= 3000x, sampled >= 150x (issue #14).
+
+Run: ``python -m benchmarks.bench_simulate [--n N] [--repeats R]``.
 """
 
 from __future__ import annotations
 
 import argparse
-import resource
+import statistics
 import time
-import tracemalloc
 
 import numpy as np
 
-from benchmarks.baseline_solve_ivp import exact_time, sampled_run
+from benchmarks.baseline_solve_ivp import ScalarDelta, exact_run, sampled_run, sampled_segments
 from friwalk_verify.hybrid.simulation import simulate_batch
 from friwalk_verify.model.canned import paper_delta
 from friwalk_verify.model.sampling import sample_initial_states
 
+CAREFUL = {"rtol": 1e-8, "atol": 1e-10}
+H, T_MAX = 0.5 / 50 / 0.3, 60.0
 
-def _timed(fn):
-    tracemalloc.start()
+
+def _rate(count: int, fn) -> tuple[float, object]:
     t0 = time.perf_counter()
     out = fn()
-    dt = time.perf_counter() - t0
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
-    return out, dt, peak
+    return count / (time.perf_counter() - t0), out
 
 
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(prog="bench_simulate")
     parser.add_argument("--n", type=int, default=100_000)
-    parser.add_argument("--baseline-exact", type=int, default=40)
-    parser.add_argument("--baseline-sampled", type=int, default=2)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--baseline-exact", type=int, default=200)
+    parser.add_argument("--baseline-sampled", type=int, default=3)
     args = parser.parse_args(argv)
     delta = paper_delta()
+    scalar = ScalarDelta(delta)  # the baseline's delta: plain math functions
     states = sample_initial_states(args.n, seed=0, domain_l=(-10, 10))
-    sub = states[np.linspace(0, args.n - 1, args.baseline_exact).astype(int)]
-
-    t0 = time.perf_counter()
-    ref = np.array([exact_time(delta, *s) for s in sub])
-    base_exact = len(sub) / (time.perf_counter() - t0)
-    batch, dt, peak_exact = _timed(lambda: simulate_batch(delta=delta, initial_states=states))
-    rate_exact = args.n / dt
-    # the two implementations agree on the subset (same states, same definition of converged)
-    idx = np.linspace(0, args.n - 1, args.baseline_exact).astype(int)
-    finite = np.isfinite(batch.time[idx]), np.isfinite(ref)
-    # a run converged by one implementation only is a disagreement, not a NaN difference
-    converged_mismatch = int(np.count_nonzero(finite[0] != finite[1]))
-    both = finite[0] & finite[1]
-    agree = float(np.max(np.abs(batch.time[idx][both] - ref[both]), initial=0.0))
-
-    h, tmax = 0.5 / 50 / 0.3, 60.0
-    steps = int(np.ceil(tmax / h))
-    t0 = time.perf_counter()
-    for s in sub[: args.baseline_sampled]:
-        sampled_run(delta, *s, h=h, steps=steps)
-    base_sampled = args.baseline_sampled / (time.perf_counter() - t0)
-    sbatch, dts, peak_sampled = _timed(lambda: simulate_batch(
-        delta=delta, initial_states=states, mode="sampled", max_time=tmax))
-    rate_sampled = args.n / dts
-
+    idx_e = np.linspace(0, args.n - 1, args.baseline_exact).astype(int)
+    idx_s = np.linspace(0, args.n - 1, args.baseline_sampled + 2).astype(int)[1:-1]
+    steps = int(np.ceil(T_MAX / H))
+    simulate_batch(delta=delta, initial_states=states[:64])  # warm caches, not timed
+    rows: dict[str, list[float]] = {k: [] for k in (
+        "base_exact", "batch_exact", "base_sampled_segment", "base_sampled_interval",
+        "batch_sampled")}
+    batch = sbatch = None
+    ref = None
+    for _ in range(args.repeats):
+        r, ref = _rate(len(idx_e), lambda: [exact_run(scalar, *states[i], max_step=np.inf,
+                                                      **CAREFUL) for i in idx_e])
+        rows["base_exact"].append(r)
+        r, batch = _rate(args.n, lambda: simulate_batch(delta=delta, initial_states=states))
+        rows["batch_exact"].append(r)
+        r, _ = _rate(len(idx_s), lambda: [sampled_segments(scalar, *states[i], h=H, steps=steps,
+                                                           **CAREFUL) for i in idx_s])
+        rows["base_sampled_segment"].append(r)
+        r, _ = _rate(len(idx_s), lambda: [sampled_run(scalar, *states[i], h=H, steps=steps)
+                                          for i in idx_s])
+        rows["base_sampled_interval"].append(r)
+        r, sbatch = _rate(args.n, lambda: simulate_batch(
+            delta=delta, initial_states=states, mode="sampled", max_time=T_MAX))
+        rows["batch_sampled"].append(r)
+    ratios_exact = [b / a for a, b in zip(rows["base_exact"], rows["batch_exact"], strict=True)]
+    faster = [max(a, b) for a, b in zip(rows["base_sampled_segment"],
+                                       rows["base_sampled_interval"], strict=True)]
+    ratios_sampled = [b / a for a, b in zip(faster, rows["batch_sampled"], strict=True)]
+    ratios_segment = [b / a for a, b in zip(rows["base_sampled_segment"],
+                                            rows["batch_sampled"], strict=True)]
+    # agreement on the exact subsample: converged flags, switches, times
+    ref_t = np.array([x[0] for x in ref])
+    ref_s = np.array([x[1] for x in ref])
+    both = np.isfinite(ref_t) & np.isfinite(batch.time[idx_e])
     result = {
-        "n": args.n,
-        "exact": {"baseline_traj_per_s": base_exact, "batch_traj_per_s": rate_exact,
-                  "ratio": rate_exact / base_exact, "seconds": dt,
-                  "peak_memory_mib": peak_exact / 2**20,
-                  "converged_fraction": batch.converged_fraction,
-                  "max_abs_time_difference_vs_baseline": agree,
-                  "converged_mismatch_vs_baseline": converged_mismatch},
-        "sampled": {"baseline_traj_per_s": base_sampled, "batch_traj_per_s": rate_sampled,
-                    "ratio": rate_sampled / base_sampled, "seconds": dts,
-                    "peak_memory_mib": peak_sampled / 2**20,
-                    "converged_fraction": sampled_fraction(sbatch)},
+        "n": args.n, "repeats": args.repeats,
+        "baseline": "solve_ivp RK45 rtol=1e-8 atol=1e-10, one call per mode segment; "
+                    f"measured on {len(idx_e)} (exact) and {len(idx_s)} (sampled) states of "
+                    "the N, rate scaled to N",
+        "rates_traj_per_s": {k: [round(x, 3) for x in v] for k, v in rows.items()},
+        "exact_ratio_median": statistics.median(ratios_exact),
+        "sampled_ratio_median": statistics.median(ratios_sampled),
+        "sampled_ratio_vs_segment_baseline_median": statistics.median(ratios_segment),
+        "exact_converged_fraction": batch.converged_fraction,
+        "sampled_converged_fraction": sbatch.converged_fraction,
+        "exact_vs_baseline": {
+            "converged_mismatch": int(np.count_nonzero(np.isfinite(ref_t)
+                                                       != batch.converged[idx_e])),
+            "switch_mismatch": int(np.count_nonzero(ref_s != batch.switches[idx_e])),
+            "max_abs_time_difference": float(np.max(np.abs(ref_t[both]
+                                                           - batch.time[idx_e][both]),
+                                                    initial=0.0))},
+        "targets": {"exact": 3000, "sampled": 150},
     }
-    # second route for memory: the process's peak resident set (Linux: KiB)
-    result["max_rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"{'mode':8} {'baseline/s':>12} {'batch/s':>12} {'ratio':>9} {'peak MiB':>9}")
-    for mode in ("exact", "sampled"):
-        r = result[mode]
-        print(f"{mode:8} {r['baseline_traj_per_s']:12.2f} {r['batch_traj_per_s']:12.0f} "
-              f"{r['ratio']:9.0f} {r['peak_memory_mib']:9.1f}")
-    print(f"exact: N = {args.n}, converged {batch.converged_fraction:.6f}, "
-          f"max |time - baseline| on {len(sub)} states = {agree:.2e} "
-          f"({converged_mismatch} converged by one only); "
-          f"process peak RSS {result['max_rss_mib']:.0f} MiB")
+    print(f"N = {args.n}, {args.repeats} interleaved repeats (median ratio)")
+    print(f"exact:   batch {statistics.median(rows['batch_exact']):10.0f} traj/s, careful "
+          f"baseline {statistics.median(rows['base_exact']):8.1f} traj/s, ratio "
+          f"{result['exact_ratio_median']:7.0f}x (target 3000x)")
+    print(f"sampled: batch {statistics.median(rows['batch_sampled']):10.0f} traj/s, baseline "
+          f"per segment {statistics.median(rows['base_sampled_segment']):6.3f} / per interval "
+          f"{statistics.median(rows['base_sampled_interval']):6.3f} traj/s, ratio vs the faster "
+          f"{result['sampled_ratio_median']:7.0f}x (target 150x; vs per segment "
+          f"{result['sampled_ratio_vs_segment_baseline_median']:.0f}x)")
+    print(f"exact vs baseline on {len(idx_e)} states: {result['exact_vs_baseline']}")
     return result
-
-
-def sampled_fraction(batch) -> float:
-    """Converged fraction of a sampled batch (band within 8 h)."""
-    return float(batch.converged_fraction)
 
 
 if __name__ == "__main__":

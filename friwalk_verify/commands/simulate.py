@@ -9,7 +9,10 @@ Single run::
 Batch::
 
     friwalk-verify simulate (--approach-angle D | --delta EXPR) --sample N [--seed S]
-                            [--domain-l LO HI] [--mode exact|sampled] [--json]
+                            [--domain-l LO HI] [--mode exact|sampled] [--json] [--out FILE]
+
+The JSON lists at most 100 non-converging starts (``counterexample_count`` gives them all);
+``--out FILE`` writes every one of them as CSV (``l,theta``).
 
 Both controllers at once need ``--handover DIST`` (approach automaton until ``|l| <= DIST``).
 Exit status: 0 if the run (every run of the batch) converged, 1 otherwise, 2 on bad input.
@@ -64,6 +67,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="print one JSON object (default: a text summary)")
     parser.add_argument("--plot", metavar="DIR",
                         help="single run: write three PNG figures to DIR (default: none)")
+    parser.add_argument("--out", metavar="FILE",
+                        help="batch: write every non-converging start to FILE (CSV l,theta); "
+                        "the JSON lists at most 100")
 
 
 def emit_json(out: dict) -> None:
@@ -92,9 +98,13 @@ def _batch_text(out: dict, per_second: float) -> str:
                      f"{rate['max'] * per_second:.4g} per s)")
     bad = out["counterexamples"]
     if bad:
+        count = out["counterexample_count"]
         shown = ", ".join(f"({a:.6g}, {b:.6g})" for a, b in bad[:5])
-        lines.append(f"did not converge from {len(bad)} initial state(s) (l, theta): {shown}"
-                     + (" ... (all in --json)" if len(bad) > 5 else ""))
+        where = (f"all in {out['counterexamples_file']}" if "counterexamples_file" in out
+                 else "all with --out FILE" if out["counterexamples_truncated"]
+                 else "all in --json")
+        lines.append(f"did not converge from {count} initial state(s) (l, theta): {shown}"
+                     + (f" ... ({where})" if count > 5 else ""))
     else:
         lines.append("did not converge from: no initial state")
     return "\n".join(lines)
@@ -115,6 +125,11 @@ def run(args: argparse.Namespace) -> int:
             raise InvalidArgument("--sample", args.sample, "either --sample or --l/--theta")
         if args.plot:
             raise InvalidArgument("--plot", args.plot, "a single run (no --sample)")
+        out_file = None
+        if args.out:
+            from friwalk_verify._atomic import check_file_target
+
+            out_file = check_file_target("--out", args.out)  # checked before the work
         batch = simulate_batch(sample=args.sample, seed=args.seed,
                                domain_l=tuple(args.domain_l), **common)
         out = batch.to_dict()
@@ -126,11 +141,20 @@ def run(args: argparse.Namespace) -> int:
         if "switch_rate" in out:
             out["switch_rate_per_second"] = {k: v * per_second
                                              for k, v in out["switch_rate"].items()}
+        if args.out:
+            _write_counterexamples(out_file, batch.counterexamples)
+            out["counterexamples_file"] = args.out
+        elif out["counterexamples_truncated"]:
+            out["counterexamples_note"] = (
+                f"first {len(out['counterexamples'])} of {out['counterexample_count']}; "
+                "--out FILE writes them all")
         if args.json:
             emit_json(out)
         else:
             print(_batch_text(out, per_second))
         return 0 if out["converged"] == out["n"] else 1
+    if args.out:
+        raise InvalidArgument("--out", args.out, "a batch (--sample N)")
     if args.l is None or args.theta is None:
         raise InvalidArgument("--l/--theta", (args.l, args.theta),
                               "both --l and --theta (or --sample N)")
@@ -161,3 +185,11 @@ def run(args: argparse.Namespace) -> int:
             print(f"wrote {f}")
     sys.stdout.flush()
     return 0 if out["converged"] else 1
+
+
+def _write_counterexamples(path, states) -> None:
+    """Every non-converging start, one ``l,theta`` line each (full float precision)."""
+    from friwalk_verify._atomic import write_text
+
+    lines = ["l,theta"] + [f"{float(a)!r},{float(b)!r}" for a, b in states]
+    write_text(path, "\n".join(lines) + "\n")

@@ -36,6 +36,7 @@ import numpy as np
 
 from friwalk_verify.conventions import ACTION_FROM_TURN_DEMAND, Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
+from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.law import (
     crossing_demand,
     equivalent_control,
@@ -51,9 +52,13 @@ __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GR
 
 #: Bracketing grid points per revolution for the manifold crossing on an arc.
 ARC_GRID = 128
+#: Rows per chunk of :func:`following_exact` (bounded working memory).
+ROWS = 1 << 17
 #: Grid columns evaluated per pass (the lazy bracket stops at the first block with a crossing).
 _BLOCK = 16
 _CHUNK = 4096
+#: Iteration cap of the safeguarded Newton polish (it stops earlier at rounding).
+_NEWTON = 40
 _TWO_PI = 2.0 * math.pi
 
 
@@ -138,26 +143,33 @@ def _ball_entry(l0: np.ndarray, th0: np.ndarray, u: np.ndarray, eps: float) -> n
     """
     w0 = 1.0 - np.cos(th0)
     c = l0 - u * w0
-    cands = [np.full(l0.shape, eps), np.full(l0.shape, -eps)]
+    best = np.full(l0.shape, np.inf)
+    # in the ball |theta| <= eps, so 1 - cos(theta) <= eps^2/2 and |c| <= eps + eps^2/2: only
+    # those rows (few) can enter it
+    rows = np.flatnonzero(np.abs(c) <= eps * (1.0 + eps) + 1e-15)
+    if rows.size == 0:
+        return best
+    c, u, th0 = c[rows], u[rows], th0[rows]
+    cands = [np.full(c.shape, eps), np.full(c.shape, -eps)]
     for sign in (1.0, -1.0):
         w = u * (sign * eps - c)
         ok = (w >= 0) & (w <= 1.0 - math.cos(min(eps, math.pi)))
         a = np.arccos(np.clip(1.0 - w, -1.0, 1.0))
         cands += [np.where(ok, a, np.nan), np.where(ok, -a, np.nan)]
-    best = np.full(l0.shape, np.inf)
+    sub = np.full(c.shape, np.inf)
     for th in cands:
         l = c + u * (1.0 - np.cos(th))
         valid = np.isfinite(th) & (np.abs(th) <= eps * (1 + 1e-12)) & (
             np.abs(l) <= eps * (1 + 1e-12) + 1e-15)
         tau = np.mod(u * (th - th0), _TWO_PI)
-        best = np.where(valid, np.minimum(best, tau), best)
+        sub = np.where(valid, np.minimum(sub, tau), sub)
+    best[rows] = sub
     return best
 
 
 def _value(delta: ApproachFunction, x: np.ndarray) -> np.ndarray:
-    """``delta(x)`` without the defensive copy of :meth:`ApproachFunction.value` (hot path)."""
-    out = np.asarray(delta._value(x), dtype=float)
-    return out if out.shape == x.shape else delta.value(x)
+    """``delta(x)`` by the compiled closures of :mod:`~.hybrid.fast_delta` (hot path)."""
+    return compiled(delta).value(x)
 
 
 def _arc_event(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.ndarray,
@@ -206,26 +218,28 @@ def _arc_event(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.n
     sgn = np.where(anti, -1.0, 1.0)
     target = np.where(anti, -math.pi, 0.0)
 
-    def g(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        th = th0 + u * tau
-        l = l0 - u * (np.cos(th) - c0)
-        return sgn * (base + tau + u * _value(delta, l) - target), l, th
-
-    for _ in range(14):
-        mid = 0.5 * (lo + hi)
-        pos = g(mid)[0] >= 0
-        hi = np.where(pos, mid, hi)
-        lo = np.where(pos, lo, mid)
+    both = compiled(delta).value_and_slope
+    # safeguarded Newton inside the bracket (bisection where a step leaves it), per row until
+    # the step is below rounding; only unfinished rows are evaluated
     tau = 0.5 * (lo + hi)
-    for _ in range(4):
-        val, l, th = g(tau)
-        slope = sgn * (1.0 + u * delta.slope(l) * np.sin(th))
+    act = np.arange(n)
+    for _ in range(_NEWTON):
+        t_a, u_a, sg_a = tau[act], u[act], sgn[act]
+        th = th0[act] + u_a * t_a
+        value, slope = both(l0[act] - u_a * (np.cos(th) - c0[act]))
+        val = sg_a * (base[act] + t_a + u_a * value - target[act])
+        der = sg_a * (1.0 + u_a * slope * np.sin(th))
+        lo_a = np.where(val < 0, t_a, lo[act])
+        hi_a = np.where(val >= 0, t_a, hi[act])
         with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(slope > 0, tau - val / slope, 0.5 * (lo + hi))
-        inside = (step >= lo) & (step <= hi)
-        lo = np.where(val < 0, tau, lo)
-        hi = np.where(val >= 0, tau, hi)
-        tau = np.where(inside, step, 0.5 * (lo + hi))
+            step = t_a - val / der
+        ok = (der > 0) & (step >= lo_a) & (step <= hi_a)
+        new = np.where(val == 0, t_a, np.where(ok, step, 0.5 * (lo_a + hi_a)))
+        lo[act], hi[act], tau[act] = lo_a, hi_a, new
+        going = (np.abs(new - t_a) > 4e-16 * np.maximum(t_a, 1.0)) & (val != 0)
+        act = act[going]
+        if act.size == 0:
+            break
     return tau, anti
 
 
@@ -235,14 +249,24 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
     """The path-following law from each state ``(N, 2)``, exactly (see the module docstring).
 
     ``max_time`` is one time limit for all runs or one per run (shape ``(N,)``, clipped at 0).
+    Batches above ``ROWS`` states run in chunks of ``ROWS`` (bounded memory; each state's
+    result does not depend on the chunking).
     """
     n = len(states)
     budget = np.maximum(np.broadcast_to(np.asarray(max_time, dtype=float), (n,)), 0.0)
+    if table is None:
+        extent = float(np.max(np.abs(states[:, 0]), initial=0.0)) + 4.0
+        table = ManifoldTable.build(delta, ball=ball, extent=extent)
+    if n > ROWS:
+        parts = [following_exact(states[a:a + ROWS], delta, ball=ball,
+                                 max_time=budget[a:a + ROWS], max_events=max_events,
+                                 record=record, table=table) for a in range(0, n, ROWS)]
+        segs = None if not record else [s for p in parts for s in (p.segments or [])]
+        return ExactBatch(**{k: np.concatenate([getattr(p, k) for p in parts]) for k in
+                             ("converged", "time", "switches", "final", "zeno")},
+                          segments=segs)
     l = states[:, 0].astype(float).copy()
     th = wrap_angle(states[:, 1])
-    if table is None:
-        extent = float(np.max(np.abs(l), initial=0.0)) + 4.0
-        table = ManifoldTable.build(delta, ball=ball, extent=extent)
     t = np.zeros(n)
     switches = np.full(n, -1)
     events = np.zeros(n, int)
@@ -333,7 +357,7 @@ def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budge
     m = idx[hit & ~anti]
     if m.size:
         # put the state exactly on M and decide: slide (|u_eq| < 1) or cross (turn at limit)
-        th[m] = -delta.value(l[m])
+        th[m] = -_value(delta, l[m])
         ueq = equivalent_control(delta, l[m])
         feasible = np.abs(ueq) < 1
         sliding[m[feasible]] = True
@@ -343,7 +367,7 @@ def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budge
     x = idx[hit & anti]
     if x.size:
         # a transversal crossing of A: the wrapped error jumps by 2 pi, the law switches
-        th[x] = wrap_angle(math.pi - delta.value(l[x]))
+        th[x] = wrap_angle(math.pi - _value(delta, l[x]))
         u[x] = -u[x]
         a0[x] = -math.pi
 
@@ -353,14 +377,14 @@ def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, bu
     l_end, dur, reason = table.slide(l0)
     tau_t = budget[idx] - t[idx]
     timeout = dur > tau_t
-    _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0, -delta.value(l0))
+    _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0, -_value(delta, l0))
     if timeout.any():  # the point on M reached at max_time (bisection on the sliding time)
         k = np.flatnonzero(timeout)
         l_end = l_end.copy()
         l_end[k] = table.position(l0[k], l_end[k], tau_t[k])
         dur = np.where(timeout, tau_t, dur)
     l[idx] = l_end
-    th[idx] = -delta.value(l_end)
+    th[idx] = -_value(delta, l_end)
     t[idx] = t[idx] + dur
     conv = (reason == 0) & ~timeout
     converged[idx[conv]] = True

@@ -46,6 +46,7 @@ import numpy as np
 import numpy.typing as npt
 
 from friwalk_verify.conventions import wrap_angle
+from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import turn_demand_on_manifold
 
@@ -70,13 +71,13 @@ def heading_error(delta: ApproachFunction, l: npt.ArrayLike, theta: npt.ArrayLik
     -3.141592653589793
     """
     l = np.asarray(l, dtype=float)
-    return wrap_angle(np.asarray(theta, dtype=float) + delta.value(l))
+    return wrap_angle(np.asarray(theta, dtype=float) + compiled(delta).value(l))
 
 
 def equivalent_control(delta: ApproachFunction, l: npt.ArrayLike) -> np.ndarray:
     """``u_eq(l) = delta'(l) sin(delta(l))`` on a straight path (``kinematics``)."""
-    l = np.asarray(l, dtype=float)
-    return turn_demand_on_manifold(delta.value(l), delta.slope(l))
+    value, slope = compiled(delta).value_and_slope(np.asarray(l, dtype=float))
+    return turn_demand_on_manifold(value, slope)
 
 
 def held_demand(error: npt.ArrayLike, ueq: npt.ArrayLike | None = None) -> np.ndarray:

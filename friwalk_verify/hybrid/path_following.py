@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.law import equivalent_control, heading_error
 from friwalk_verify.model.approach_function import ApproachFunction
 
@@ -78,7 +79,8 @@ class ManifoldTable:
         pos = np.concatenate([np.geomspace(1e-9, 1.0, 1200), np.linspace(1.0, extent, 40 * int(
             math.ceil(extent)) + 1)[1:]])
         base = np.unique(np.concatenate([-pos[::-1], [0.0], pos]))
-        sin_d = lambda x: np.sin(delta.value(x))  # noqa: E731
+        value = compiled(delta).value
+        sin_d = lambda x: np.sin(value(x))  # noqa: E731
         excess = lambda x: np.abs(equivalent_control(delta, x)) - 1.0  # noqa: E731
         equilibria = _roots(sin_d, base)
         leaves = _roots(excess, base)
@@ -109,7 +111,8 @@ class ManifoldTable:
 
     def _partial(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """``int_a^b dl / |sin delta(l)|`` by Gauss-Legendre (a, b in one cell), signed."""
-        return _gl(lambda x: np.sin(self.delta.value(x)), a, b)
+        value = compiled(self.delta).value
+        return _gl(lambda x: np.sin(value(x)), a, b)
 
     def _cell(self, l: np.ndarray) -> np.ndarray:
         return np.clip(np.searchsorted(self.nodes, l, side="right") - 1, 0, len(self.nodes) - 2)
@@ -117,9 +120,13 @@ class ManifoldTable:
     def _value(self, l: np.ndarray, cell: np.ndarray) -> np.ndarray:
         """The stretch's cumulative integral at ``l`` (in ``cell``), from its non-singular end."""
         left = self.anchor_side[cell]
-        right_ref = self.cumulative[cell, 1] - self._partial(l, self.nodes[cell + 1])
-        left_ref = self.cumulative[cell, 0] + self._partial(self.nodes[cell], l)
-        return np.where(left, right_ref, left_ref)
+        ref = np.where(left, self.nodes[cell + 1], self.nodes[cell])
+        base = np.where(left, self.cumulative[cell, 1], self.cumulative[cell, 0])
+        out = base.copy()
+        part = l != ref  # a point on a node needs no quadrature
+        if np.any(part):
+            out[part] += self._partial(ref[part], l[part])
+        return out
 
     def slide(self, l0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Slide from each ``l0`` (on ``M``, feasible) until the ball or a stop point.
@@ -132,8 +139,9 @@ class ManifoldTable:
             ``l_end`` the equilibrium) or the table's edge (never converges).
         """
         l0 = np.asarray(l0, dtype=float)
-        up = -np.sin(self.delta.value(l0)) > 0
-        still = np.sin(self.delta.value(l0)) == 0
+        s0 = np.sin(compiled(self.delta).value(l0))
+        up = -s0 > 0
+        still = s0 == 0
         j = np.searchsorted(self.stops, l0, side="right")
         i = np.searchsorted(self.stops, l0, side="left") - 1
         k = np.clip(np.where(up, j, i), 0, len(self.stops) - 1)
@@ -152,13 +160,14 @@ class ManifoldTable:
         l0, l1 = np.asarray(l0, dtype=float), np.asarray(l1, dtype=float)
         c0, c1 = self._cell(l0), self._cell(l1)
         same = c0 == c1
-        direct = np.abs(self._partial(l0, l1))
         # the end at an equilibrium node belongs to the stretch of the start
         c1 = np.where((self.nodes[np.minimum(c1, len(self.nodes) - 1)] == l1) & (l1 > l0)
                       & (c1 > 0), c1 - 1, c1)
         with np.errstate(invalid="ignore"):
-            far = np.abs(self._value(l1, c1) - self._value(l0, c0))
-        return np.where(same, direct, far)
+            out = np.abs(self._value(l1, c1) - self._value(l0, c0))
+        if np.any(same):
+            out[same] = np.abs(self._partial(l0[same], l1[same]))
+        return out
 
     def position(self, l0: np.ndarray, l_end: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """The point reached after sliding ``tau`` from ``l0`` towards ``l_end``.
@@ -225,7 +234,8 @@ def _ball_edges(delta: ApproachFunction, ball: float) -> tuple[float, float]:
     Empty (``(inf, -inf)``) when ``|delta(0)| > ball``: then ``M`` does not pass through the
     ball at the origin and no sliding motion converges.
     """
-    g = lambda v: max(abs(v), abs(float(delta.value(v)))) - ball  # noqa: E731
+    value = compiled(delta).value
+    g = lambda v: max(abs(v), abs(float(value(np.array([v]))[0]))) - ball  # noqa: E731
     if g(0.0) > 0:
         return math.inf, -math.inf
     edges = []

@@ -106,6 +106,7 @@ def following_policy(delta: ApproachFunction, h: float, *, realisation: str = "z
         ueq[on] = equivalent_control(delta, l[on])
         return held_demand(e, ueq)
 
+    policy.zoh_delta = delta  # type: ignore[attr-defined]  # sampled_run's fused kernel
     return policy
 
 
@@ -132,6 +133,14 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
     window_steps = max(1, min(steps, int(round(window / h))))
     limit = BAND_LIMIT_FACTOR * h if band_limit is None else float(band_limit)
     n = len(states)
+    fused = getattr(policy, "zoh_delta", None)
+    if fused is not None and not record:
+        from friwalk_verify.hybrid.zoh_kernel import zoh_following
+
+        out = zoh_following(states, fused, h=h, steps=steps, window_steps=window_steps,
+                            limit=limit)
+        return _summary(h, out["band"], out["last_out"], out["switches"],
+                        out["late_switches"], window_steps, limit, out["final"])
     l = states[:, 0].astype(float).copy()
     th = wrap_angle(states[:, 1])
     prev = np.full(n, np.nan)
@@ -164,12 +173,22 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
             np.maximum(band[:, 1], np.abs(th), out=band[:, 1])
         outside = np.maximum(np.abs(l), np.abs(th)) > limit
         last_out = np.where(outside, k + 1, last_out)
+    res = _summary(h, band, last_out, switches, late_switches, window_steps, limit,
+                   np.column_stack([l, th]))
+    if record:
+        from dataclasses import replace
+
+        res = replace(res, ts=np.arange(steps + 1) * h, ys=ys, us=us)
+    return res
+
+
+def _summary(h: float, band: np.ndarray, last_out: np.ndarray, switches: np.ndarray,
+             late_switches: np.ndarray, window_steps: int, limit: float,
+             final: np.ndarray) -> SampledBatch:
+    """Converged flags, times and switch rates from a run's counters (module docstring)."""
     converged = band.max(axis=1) <= limit
     time = np.where(converged, (last_out + 1) * h, np.inf)
     time = np.where(last_out < 0, 0.0, time)
     rate = late_switches / (window_steps * h)
-    return SampledBatch(
-        h=h, converged=converged, time=time, switches=switches,
-        final=np.column_stack([l, th]), band=band, switch_rate=rate,
-        chattering=late_switches > window_steps / 4,
-        ts=np.arange(steps + 1) * h if record else None, ys=ys, us=us)
+    return SampledBatch(h=h, converged=converged, time=time, switches=switches, final=final,
+                        band=band, switch_rate=rate, chattering=late_switches > window_steps / 4)

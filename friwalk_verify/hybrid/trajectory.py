@@ -16,10 +16,12 @@ from friwalk_verify.conventions import Action
 from friwalk_verify.hybrid.modes import Mode
 from friwalk_verify.outcomes import Status, _plain
 
-__all__ = ["Trajectory", "BatchResult", "DEFAULT_BALL"]
+__all__ = ["Trajectory", "BatchResult", "DEFAULT_BALL", "MAX_COUNTEREXAMPLES"]
 
 #: Radius of the convergence ball ``max(|l|, |theta|) <= ball`` (exact mode).
 DEFAULT_BALL = 1e-3
+#: Non-converging starts listed in a batch's JSON summary (the count is always given).
+MAX_COUNTEREXAMPLES = 100
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -137,8 +139,15 @@ class BatchResult:
         idx = np.flatnonzero(~self.converged)[:limit]
         return [self.trajectory(int(i)) for i in idx]
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary (the ``simulate --sample --json`` object)."""
+    def to_dict(self, *, max_counterexamples: int | None = MAX_COUNTEREXAMPLES
+                ) -> dict[str, Any]:
+        """JSON-ready summary (the ``simulate --sample --json`` object).
+
+        ``counterexamples`` lists at most ``max_counterexamples`` non-converging starts (all
+        with ``None``); ``counterexample_count`` is their number and
+        ``counterexamples_truncated`` says whether the list was cut (``simulate --out FILE``
+        writes the full set).
+        """
 
         def stats(x: np.ndarray) -> dict[str, Any]:
             ok = x[self.converged]
@@ -154,7 +163,12 @@ class BatchResult:
             "length": stats(self.length),
             "switches": {"mean": float(np.mean(self.switches)),
                          "max": int(np.max(self.switches))},
-            "counterexamples": [[float(a), float(b)] for a, b in self.counterexamples],
+            "counterexamples": [[float(a), float(b)] for a, b in
+                                self.counterexamples[:max_counterexamples]],
+            "counterexample_count": int(len(self.counterexamples)),
+            "counterexamples_truncated": bool(max_counterexamples is not None
+                                              and len(self.counterexamples)
+                                              > max_counterexamples),
             "mode": self.semantics,
             "status": self.status.value,
             "approach_rule": self.approach_rule,

@@ -8,14 +8,16 @@ point:
 * ``"grid_sobol"`` (default; ``simulate_batch(sample=n)``): a ``g x g`` grid with
   ``g = floor(sqrt(n/2))`` (cell centres, so the grid avoids the measure-zero boundaries
   ``theta = +-pi``), then ``n - g^2`` scrambled Sobol' points
-  (``scipy.stats.qmc.Sobol(d=2, seed=seed)``, drawn as a power-of-two block and truncated);
+  (the points of ``scipy.stats.qmc.Sobol(d=2, seed=seed)``, drawn as a power-of-two block and
+  truncated, computed by :func:`~friwalk_verify.model.sobol.scrambled_sobol` without importing
+  ``scipy.stats``);
 * ``"uniform"`` (``ci`` properties, the simulation evidence of ``check``): i.i.d. uniform in the
   box, ``numpy.random.default_rng(seed).uniform(low, high, size=(n, 2))``;
 * ``"two_sided"`` (``compare``, ``optimal``): ``|l_tilde|`` uniform in ``domain_l`` (which must
   satisfy ``0 <= lo``) on a random side, heading uniform in ``domain_theta`` (draws: side, then
   ``|l|``, then heading, from ``default_rng(seed)``).
 
-Layer 1 (model): imports the ground floor only; scipy lazily.
+Layer 1 (model): imports the ground floor and :mod:`.sobol` only.
 """
 
 from __future__ import annotations
@@ -102,10 +104,10 @@ def sample_initial_states(n: int, *, seed: int | np.random.SeedSequence = 0,
         parts.append(np.column_stack([L.ravel(), T.ravel()]))
     rest = n - g * g
     if rest > 0:
-        from scipy.stats import qmc
+        from friwalk_verify.model.sobol import scrambled_sobol
 
         m = int(math.ceil(math.log2(rest)))
-        pts = qmc.Sobol(d=2, scramble=True, seed=seed).random_base2(m)[:rest]
+        pts = scrambled_sobol(m, seed)[:rest]  # = scipy.stats.qmc.Sobol, without scipy.stats
         parts.append(np.column_stack([llo + (lhi - llo) * pts[:, 0],
                                       tlo + (thi - tlo) * pts[:, 1]]))
     return np.vstack(parts)

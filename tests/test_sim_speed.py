@@ -1,0 +1,97 @@
+"""The fast paths do not change results (issue 14): each against a straightforward route.
+
+* exact batch vs the independent ``solve_ivp`` integration of the same law
+  (:func:`benchmarks.baseline_solve_ivp.exact_run`): converged flags and switch counts equal,
+  times within 1e-6 (the reference at ``rtol = 1e-11``);
+* the fused zero-order-hold kernel vs the generic per-step loop of ``sampled_run``:
+  converged flags, switch counts and times equal, band and final state within 1e-9;
+* chunked exact batches equal unchunked ones; the compiled ``delta`` equals the tree walk.
+"""
+
+from __future__ import annotations
+
+import math
+import resource
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from benchmarks.baseline_solve_ivp import exact_run
+from friwalk_verify.hybrid import exact
+from friwalk_verify.hybrid.fast_delta import compiled
+from friwalk_verify.hybrid.sampled import following_policy, sampled_run
+from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.model.numeric import value_and_slope
+
+FIXED = ("pi/2*tanh(l)", "1.2*atan(2*l)", "pi/2*tanh(3*l)", "pi/2*tanh(l - 0.5) + 0.3")
+
+
+def _states(n: int, seed: int, reach: float = 6.0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.uniform(-reach, reach, n), rng.uniform(-math.pi, math.pi, n)])
+
+
+@pytest.mark.parametrize("text", FIXED)
+def test_exact_batch_matches_the_solve_ivp_reference(text):
+    fn = ApproachFunction.parse(text)
+    s = _states(12, 1)
+    res = exact.following_exact(s, fn, max_time=60.0)
+    ref = [exact_run(fn, *x, max_time=60.0, rtol=1e-11, atol=1e-13, scan_ball=True) for x in s]
+    ref_t = np.array([r[0] for r in ref])
+    np.testing.assert_array_equal(res.converged, np.isfinite(ref_t))
+    np.testing.assert_array_equal(res.switches[res.converged],
+                                  np.array([r[1] for r in ref])[res.converged])
+    np.testing.assert_allclose(res.time[res.converged], ref_t[res.converged], rtol=0,
+                               atol=1e-6)
+
+
+@pytest.mark.parametrize("text", FIXED)
+def test_fused_zoh_kernel_equals_the_generic_loop(text):
+    fn = ApproachFunction.parse(text)
+    h = 1 / 30
+    s = _states(400, 2, reach=10.0)
+    policy = following_policy(fn, h)
+    fast = sampled_run(s, policy, h=h, max_time=30.0)
+    slow = sampled_run(s, lambda l, th: policy(l, th), h=h, max_time=30.0)  # generic loop
+    np.testing.assert_array_equal(fast.converged, slow.converged)
+    np.testing.assert_array_equal(fast.switches, slow.switches)
+    np.testing.assert_array_equal(fast.time, slow.time)
+    np.testing.assert_allclose(fast.band, slow.band, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(fast.final, slow.final, rtol=0, atol=1e-9)
+
+
+def test_chunked_exact_batches_equal_one_batch(monkeypatch):
+    fn = ApproachFunction.parse("pi/2*tanh(3*l)")
+    s = _states(300, 3)
+    whole = exact.following_exact(s, fn)
+    monkeypatch.setattr(exact, "ROWS", 64)
+    parts = exact.following_exact(s, fn)
+    for key in ("converged", "time", "switches", "final", "zeno"):
+        np.testing.assert_array_equal(getattr(whole, key), getattr(parts, key))
+
+
+@pytest.mark.parametrize("text", ["pi/2*tanh(l)", "pi/2*tanh(l)**3", "1.2*atan(2*l)",
+                                  "pi/2*tanh(l - 0.5) + 0.3", "0.8*sin(l)/(1 + l**2)",
+                                  "Min(l, 2*l)", "exp(-l**2)*atan(3*l)"])
+def test_compiled_delta_equals_the_tree_walk(text):
+    fn = ApproachFunction.parse(text)
+    x = np.linspace(-8, 8, 1001)
+    v, s = compiled(fn).value_and_slope(x)
+    rv, rs = value_and_slope(fn.expr, x)
+    np.testing.assert_allclose(v, rv, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(s, rs, rtol=1e-13, atol=1e-14)
+    np.testing.assert_array_equal(compiled(fn).value(x), v)
+
+
+@pytest.mark.slow
+def test_a_million_exact_runs_stay_under_400_mb():
+    code = ("from friwalk_verify.hybrid.simulation import simulate_batch; "
+            "b = simulate_batch(delta='pi/2*tanh(l)', sample=1_000_000, seed=0); "
+            "print(b.converged_fraction)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    assert float(out.stdout) == 1.0
+    assert peak_mib < 400, peak_mib
