@@ -69,7 +69,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="single run: write three PNG figures to DIR (default: none)")
     parser.add_argument("--out", metavar="FILE",
                         help="batch: write every non-converging start to FILE (CSV l,theta); "
-                        "the JSON lists at most 100")
+                        "the JSON lists at most 100 (default: none)")
 
 
 def emit_json(out: dict) -> None:
