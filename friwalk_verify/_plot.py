@@ -7,7 +7,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["STYLE", "style", "new_axes", "save", "math_label"]
+__all__ = ["STYLE", "style", "new_axes", "figure_axes", "save", "png_bytes", "write_png",
+           "math_label"]
 
 #: The rc parameters every figure is drawn with (independent of the user's matplotlibrc).
 STYLE: dict[str, Any] = {
@@ -73,6 +74,31 @@ def new_axes(ax: Any = None, *, ncols: int = 1, size: tuple[float, float] = (4.5
     return tuple(axes) if ncols > 1 else axes
 
 
+def figure_axes(ax: Any = None, *, size: tuple[float, float] = (6.0, 3.6)) -> Any:
+    """``ax`` if given, else axes on a new :class:`matplotlib.figure.Figure` (no pyplot state)."""
+    if ax is not None:
+        return ax
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=size).subplots()
+
+
+def png_bytes(fig: Any, *, dpi: float | None = None) -> bytes:
+    """The PNG of ``fig`` with no ``Software`` metadata (the same bytes on every run)."""
+    import io
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None})
+    return buffer.getvalue()
+
+
+def write_png(fig: Any, path: str | Path, *, dpi: float | None = None) -> Path:
+    """Write ``fig`` to ``path`` as a deterministic PNG (:func:`png_bytes`); returns the path."""
+    path = Path(path)
+    path.write_bytes(png_bytes(fig, dpi=dpi))
+    return path
+
+
 def save(plot: Callable[[], Any], out_dir: Path, name: str) -> tuple[Path, Path]:
     """Draw with ``plot()`` (returning any artist or axes) and write ``name.png``/``name.pdf``.
 
@@ -88,7 +114,7 @@ def save(plot: Callable[[], Any], out_dir: Path, name: str) -> tuple[Path, Path]
         first = handles[0] if isinstance(handles, tuple | list) else handles
         fig = first.figure if hasattr(first, "figure") else plt.gcf()
         png, pdf = out_dir / f"{name}.png", out_dir / f"{name}.pdf"
-        fig.savefig(png, format="png", metadata={"Software": None})
+        write_png(fig, png)
         fig.savefig(
             pdf, format="pdf",
             metadata={"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},

@@ -2,7 +2,7 @@
 
 Each ``plot_*`` takes the report (and sampled curves from
 :func:`friwalk_verify.check.verify.check_curves`), draws on an optional ``ax`` and returns it.
-PNG output is deterministic (``metadata={"Software": None}``).
+PNG output is deterministic (:func:`friwalk_verify._plot.png_bytes`).
 """
 
 from __future__ import annotations
@@ -13,15 +13,9 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify._plot import figure_axes, png_bytes
+
 __all__ = ["plot_delta", "plot_turn_demand", "plot_phase_portrait", "write_report"]
-
-
-def _axes(ax: Any) -> Any:
-    if ax is not None:
-        return ax
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=(6.0, 3.6)).subplots()
 
 
 def delta_title(report: Any) -> str:
@@ -37,7 +31,7 @@ def delta_title(report: Any) -> str:
 
 def plot_delta(report: Any, curves: Mapping[str, np.ndarray], ax: Any = None) -> Any:
     """δ(l̃) over the domain, with the bounds ±π of the hypothesis ``bounded``."""
-    ax = _axes(ax)
+    ax = figure_axes(ax)
     ax.plot(curves["l"], curves["delta"], color="C0", label=r"$\delta(\tilde l)$")
     for y in (np.pi, -np.pi):
         ax.axhline(y, color="0.6", lw=0.8, ls="--",
@@ -55,7 +49,7 @@ def plot_delta(report: Any, curves: Mapping[str, np.ndarray], ax: Any = None) ->
 
 def plot_turn_demand(report: Any, curves: Mapping[str, np.ndarray], ax: Any = None) -> Any:
     """u_eq(l̃) with the feasible band ±1 and the certified infeasible intervals shaded."""
-    ax = _axes(ax)
+    ax = figure_axes(ax)
     ax.axhspan(-1.0, 1.0, color="C2", alpha=0.12, label="feasible band $|u| \\leq 1$")
     for i, (a, b) in enumerate(report.infeasible_intervals):
         ax.axvspan(a, b, color="C3", alpha=0.25, label="infeasible (certified)" if i == 0 else None)
@@ -79,7 +73,7 @@ def plot_phase_portrait(
     ax: Any = None,
 ) -> Any:
     """The manifold θ̃ = −δ(l̃), the Controlled branches σ_R = 0, σ_L = 0 and trajectories."""
-    ax = _axes(ax)
+    ax = figure_axes(ax)
     theta = np.linspace(-np.pi, np.pi, 721)
     right = theta > 0
     ax.plot(np.cos(theta[right]) - 1, theta[right], color="0.5", lw=0.8, label=r"$\sigma_R=0$")
@@ -136,7 +130,6 @@ def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
     :func:`friwalk_verify._atomic.write_directory` with ``check.json`` as the manifest (removed
     first, written last): an interrupted run never leaves new figures beside an old report.
     """
-    import io
 
     from matplotlib.figure import Figure
 
@@ -158,9 +151,7 @@ def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
         fig = Figure(figsize=(7.6 if name == "phase_portrait" else 6.0, 3.8))
         draw(fig.subplots())
         fig.tight_layout()
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=120, metadata={"Software": None})
-        files[f"{name}.png"] = buffer.getvalue()
+        files[f"{name}.png"] = png_bytes(fig, dpi=120)
     figures = {name[: -len(".png")]: out_dir / name for name in files}
     md = report.to_markdown(figures={k: v.name for k, v in figures.items()})
     files["check.md"] = (md + "\n").encode("utf-8")

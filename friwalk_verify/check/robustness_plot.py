@@ -43,13 +43,12 @@ def write_robustness_report(report: Any, out_dir: Path) -> dict[str, Path]:
     Rendered in memory, then committed by :func:`friwalk_verify._atomic.write_directory` with
     ``robustness.json`` as the manifest (written last).
     """
-    import io
 
     import matplotlib
     from matplotlib.figure import Figure
 
     from friwalk_verify._atomic import write_directory
-    from friwalk_verify._plot import STYLE
+    from friwalk_verify._plot import STYLE, png_bytes
 
     out = Path(out_dir)
     files: dict[str, bytes] = {}
@@ -57,9 +56,8 @@ def write_robustness_report(report: Any, out_dir: Path) -> dict[str, Path]:
         with matplotlib.rc_context(STYLE):  # type: ignore[arg-type]
             fig = Figure(figsize=(9.0, 3.4))
             plot_band_curves(report, tuple(fig.subplots(1, 2)))
-            buffer = io.BytesIO()
-            fig.savefig(buffer, format="png", metadata={"Software": None})
-        files["robustness_band.png"] = buffer.getvalue()
+            png = png_bytes(fig)
+        files["robustness_band.png"] = png
     files["robustness.md"] = report.to_markdown().encode("utf-8")
     files["robustness.json"] = (report.to_json() + "\n").encode("utf-8")
     write_directory(out, files, manifest="robustness.json")

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
 HELP = "hybrid approach length vs the optimum over seeded states, for a set of approach angles"
 
@@ -47,8 +46,6 @@ def _angle(text: str) -> float:
 
 def run(args: argparse.Namespace) -> int:
     """Compare, print the table (or JSON), optionally plot; exit 1 if a check is refuted."""
-    from pathlib import Path
-
     from friwalk_verify.model.sampling import sample_initial_states
     from friwalk_verify.optimal.compare import compare_approach
     from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
@@ -68,33 +65,11 @@ def run(args: argparse.Namespace) -> int:
             if o.counterexample:
                 print(f"  counterexample: {dict(o.counterexample)}")
     if args.plot:
-        import matplotlib
+        from friwalk_verify.optimal.compare import example_paths
+        from friwalk_verify.optimal.plot import write_comparison_figures
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        from friwalk_verify.optimal.approach_length import hybrid_approach_path
-        from friwalk_verify.optimal.dubins_line import dubins_to_line
-        from friwalk_verify.optimal.plot import plot_approach_paths, plot_ratio_vs_delta
-
-        out = Path(args.plot)
-        out.mkdir(parents=True, exist_ok=True)
-        handles = plot_ratio_vs_delta(result)
-        fig = handles["ax"].figure
-        fig.tight_layout()
-        fig.savefig(out / "optimal-ratio.png", dpi=120, metadata={"Software": None})
-        plt.close(fig)
         l0, th0 = args.example
-        paths = {"optimal": dubins_to_line(l0, th0)}
-        for d in deltas:
-            hyb = hybrid_approach_path(l0, th0, d)
-            if hyb is not None:
-                paths[f"hybrid {math.degrees(d):.0f} deg"] = hyb
-        handles = plot_approach_paths(paths)
-        handles["ax"].set_title(f"from (l~, theta~) = ({l0:g}, {th0:g}); lengths in legend")
-        fig = handles["ax"].figure
-        fig.tight_layout()
-        fig.savefig(out / "optimal-paths.png", dpi=120, metadata={"Software": None})
-        plt.close(fig)
+        write_comparison_figures(result, example_paths(l0, th0, deltas), args.plot,
+                                 example=(l0, th0))
     refuted = any(getattr(result, n).status.value == "refuted" for n in ("balluchi", "routes"))
     return EXIT_REFUTED if refuted else EXIT_OK

@@ -2,7 +2,7 @@
 
 Each ``plot_*`` takes a :class:`~friwalk_verify.hybrid.simulation.Trajectory`, draws on an optional
 ``ax`` and returns it; :func:`write_simulation_figures` writes deterministic PNGs
-(``metadata={"Software": None}``).  Straight path along the ``x`` axis, normalised units.
+(:func:`friwalk_verify._plot.write_png`).  Straight path along the ``x`` axis, normalised units.
 """
 
 from __future__ import annotations
@@ -12,6 +12,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from friwalk_verify._plot import figure_axes, write_png
 
 __all__ = ["plot_plane", "plot_phase_portrait", "plot_errors", "plot_path_trajectory",
            "write_simulation_figures"]
@@ -25,17 +27,9 @@ def _unwrapped_breaks(ts: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, n
             np.insert(np.asarray(values, dtype=float), jumps, np.nan))
 
 
-def _axes(ax: Any, size: tuple[float, float] = (6.0, 3.6)) -> Any:
-    if ax is not None:
-        return ax
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=size).subplots()
-
-
 def plot_plane(traj: Any, ax: Any = None) -> Any:
     """The walker's path in the plane (``x`` along the path, ``y = l``), normalised units."""
-    ax = _axes(ax)
+    ax = figure_axes(ax)
     xy = traj.positions()
     ax.axhline(0.0, color="0.3", lw=1.0, label="path")
     ax.plot(xy[:, 0], xy[:, 1], color="C0", lw=1.4, label="walker")
@@ -58,7 +52,7 @@ def plot_phase_portrait(traj: Any, ax: Any = None, *, approach_angle: float | No
         sigma_right,
     )
 
-    ax = _axes(ax)
+    ax = figure_axes(ax)
     l_min, l_max = float(np.min(traj.ys[:, 0])), float(np.max(traj.ys[:, 0]))
     if traj.semantics == "sampled":  # zoom on the manoeuvre: the band is tiny next to +-3
         pad = max(0.15 * (l_max - l_min), 0.1)
@@ -131,7 +125,7 @@ def plot_errors(traj: Any, axes: Any = None) -> Any:
 
 def plot_path_trajectory(run: Any, path: Any, ax: Any = None) -> Any:
     """A :class:`~friwalk_verify.hybrid.curved.PathTrajectory` on its :class:`Path` (m)."""
-    ax = _axes(ax, (6.0, 4.6))
+    ax = figure_axes(ax, size=(6.0, 4.6))
     x, y, _ = path.pose(np.linspace(0.0, path.length, 1500))
     ax.plot(x, y, color="0.3", lw=1.0, label="path")
     ax.plot(run.poses[:, 0], run.poses[:, 1], color="C0", lw=1.2, label="walker")
@@ -159,6 +153,6 @@ def write_simulation_figures(traj: Any, out_dir: str | Path, *, approach_angle: 
         fig = (handle[0] if isinstance(handle, np.ndarray) else handle).figure
         fig.tight_layout()
         path = out / f"{prefix}-{name}.png"
-        fig.savefig(path, dpi=110, metadata={"Software": None})
+        write_png(fig, path, dpi=110)
         files.append(path)
     return files

@@ -36,6 +36,7 @@ __all__ = [
     "DeltaRow",
     "Comparison",
     "compare_approach",
+    "example_paths",
 ]
 
 #: Ratios within this of 1 count as "at the optimum" (floating-point noise of closed forms).
@@ -311,3 +312,17 @@ def compare_approach(
     )
 
 
+def example_paths(l: float, theta: float, deltas: Sequence[float]) -> dict[str, Any]:
+    """The optimal path and the hybrid approach for each ``delta`` from one state ``(l, theta)``.
+
+    Keys: ``"optimal"`` (:func:`~friwalk_verify.optimal.dubins_line.dubins_to_line`) and
+    ``"hybrid <delta in degrees> deg"``
+    (:func:`~friwalk_verify.optimal.approach_length.hybrid_approach_path`; left out where the
+    closed form gives no manoeuvre), in the order of ``deltas``.
+    """
+    paths: dict[str, Any] = {"optimal": dubins_to_line(l, theta)}
+    for d in deltas:
+        hybrid = hybrid_approach_path(l, theta, d)
+        if hybrid is not None:
+            paths[f"hybrid {math.degrees(d):.0f} deg"] = hybrid
+    return paths

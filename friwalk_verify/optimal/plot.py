@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["plot_ratio_vs_delta", "plot_approach_paths"]
+__all__ = ["plot_ratio_vs_delta", "plot_approach_paths", "write_comparison_figures"]
 
 
 def plot_ratio_vs_delta(comparison: Any, *, ax: Any = None) -> dict[str, Any]:
@@ -68,3 +69,34 @@ def plot_approach_paths(paths: Mapping[str, Any], *, ax: Any = None,
     ax.set_ylabel(r"$\tilde l$")
     ax.legend(frameon=False, fontsize=8)
     return {"ax": ax, "lines": lines}
+
+
+def write_comparison_figures(comparison: Any, paths: Mapping[str, Any], out_dir: str | Path, *,
+                             example: tuple[float, float]) -> tuple[Path, Path]:
+    """Write ``optimal-ratio.png`` and ``optimal-paths.png`` (``compare --plot``); their paths.
+
+    ``paths`` are the approach paths from the state ``example``
+    (:func:`friwalk_verify.optimal.compare.example_paths`); PNGs are deterministic
+    (:func:`friwalk_verify._plot.write_png`, 120 dpi).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from friwalk_verify._plot import write_png
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    fig = plot_ratio_vs_delta(comparison)["ax"].figure
+    fig.tight_layout()
+    ratio = write_png(fig, out / "optimal-ratio.png", dpi=120)
+    plt.close(fig)
+    handles = plot_approach_paths(paths)
+    l0, th0 = example
+    handles["ax"].set_title(f"from (l~, theta~) = ({l0:g}, {th0:g}); lengths in legend")
+    fig = handles["ax"].figure
+    fig.tight_layout()
+    approach = write_png(fig, out / "optimal-paths.png", dpi=120)
+    plt.close(fig)
+    return ratio, approach

@@ -47,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.conventions import WalkerParameters, normalise_curvature
+from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.turn_demand import max_turn_demand
