@@ -12,7 +12,9 @@
 * :mod:`.hypotheses`: the hypotheses of ``th:StabProof`` (corrected and printed readings);
 * :mod:`.feasibility`: the turn demand against the turning limit;
 * :mod:`.gain`: the largest feasible gain of the family ``delta(k l)``;
-* :mod:`.lyapunov`: ``dV/dtau < 0`` on the manifold and the Controlled branches.
+* :mod:`.lyapunov`: ``dV/dtau < 0`` on the manifold and the Controlled branches;
+* :mod:`.approach_endpoints`, :mod:`.approach_cells`, :mod:`.approach_plans`: the approach
+  automaton's partition gives every state a plan of <= 3 segments ending at the origin.
 
 Layer 3. May import: the ground floor, ``model`` and ``derivations``; python-flint and sympy
 inside the modules that use them.
@@ -23,6 +25,10 @@ from __future__ import annotations
 from friwalk_verify._lazy import lazy_exports
 
 _EXPORTS = {
+    "ApproachPlanCertificate": ".approach_plans",
+    "certify_approach_plans": ".approach_plans",
+    "point_plans": ".approach_cells",
+    "endpoint_identities": ".approach_endpoints",
     "BandCertificate": ".band",
     "closure": ".band",
     "attraction": ".band",
