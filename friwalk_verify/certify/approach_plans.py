@@ -15,10 +15,11 @@ light grey is ``R and P``, dark grey ``L and N``, and outside both (region E) th
 (:mod:`.approach_endpoints` lists the plans and proves they end at the origin).
 
 :func:`certify_approach_plans` covers ``D = [l_lo, l_hi] x [-pi, pi]`` by boxes (``l = 0``
-and ``theta = +-d``, where the E plans' first turn jumps by ``2 pi``, are edges).  On a box each predicate is certain (true or false) or unknown from arb
-enclosures of the four sigmas; every *sign cell* (one choice per unknown predicate) is a set
-of states with one set of applicable plans (:func:`~.approach_cells.sign_cells`).  A box is **decided** when every cell has an
-applicable plan; inside a cell the sigmas are clipped to the cell's signs and to the gap
+and ``theta = +-d``, where the E plans' first turn jumps by ``2 pi``, are edges).  On a box
+each predicate is certain (true or false) or unknown from arb enclosures of the four sigmas;
+every *sign cell* (one choice per unknown predicate) is a set of states with one set of
+applicable plans (:func:`~.approach_cells.sign_cells`).  A box is **decided** when every cell
+has an applicable plan; inside a cell the sigmas are clipped to the cell's signs and to the gap
 identities ``sigma_R - sigma_P = sigma_N - sigma_L = 2 (1 - cos d)`` (so the grey arcs'
 ``arccos`` arguments lie in ``[-1, 1]`` and Straight lengths are ``>= 0``), and the flown length
 is bounded by the smallest upper bound of the cell's plans (the flown plan is the shortest
