@@ -43,7 +43,8 @@ Normalisation (applied to the expected and the actual text alike)
 ----------------------------------------------------------------
 * trailing whitespace of each line and trailing blank lines are dropped;
 * the scratch directory's path is replaced by ``.``;
-* pytest's duration ``in 17.74s`` (and ``in 286.1s (0:04:46)``) reads ``in <T>s``.
+* a duration ``in 17.74s`` (pytest's, also ``in 286.1s (0:04:46)``) or ``in 54.7 s`` reads
+  ``in <T>s``.
 
 A line ``...`` alone in the expected output matches any number of lines (zero included);
 ``...`` inside a line matches any text within that line.
@@ -71,7 +72,7 @@ ROOT = Path(__file__).resolve().parent.parent
 FENCE = re.compile(r"^(?P<indent>\s*)```(?P<info>[\w-]*)\s*$")
 DIRECTIVE = re.compile(r"^\s*<!--\s*readme-test:\s*(?P<verb>\w+)\s*(?P<arg>.*?)\s*-->\s*$")
 ELLIPSIS = "..."
-TIMING = re.compile(r" in \d+(?:\.\d+)?s\b(?: \(\d+:\d\d:\d\d\))?")
+TIMING = re.compile(r" in \d+(?:\.\d+)? ?s\b(?: \(\d+:\d\d:\d\d\))?")
 COMMAND_TIMEOUT = 900.0  # seconds per command; on timeout the whole process group is killed
 
 

@@ -70,6 +70,7 @@ def test_ellipsis_and_normalisation(tmp_path: Path) -> None:
     assert matches(["x = ... + 1"], ["x = 2*y + 1"]) and not matches(["x = ... + 1"], ["x = 2"])
     assert normalise("3 passed in 17.74s  \n\n") == ["3 passed in <T>s"]
     assert normalise("3 passed in 286.10s (0:04:46)") == ["3 passed in <T>s"]
+    assert normalise("28 certificates in 54.7 s.") == ["28 certificates in <T>s."]
     assert normalise(f"wrote {tmp_path}/a.png", tmp_path) == ["wrote ./a.png"]
     assert not matches(normalise("1.0703"), normalise("1.0772"))  # numbers are never normalised
 
