@@ -12,8 +12,8 @@ import math
 import numpy as np
 import pytest
 
-from friwalk_verify.certify.approach_cells import point_plans
-from friwalk_verify.certify.approach_endpoints import PLANS, endpoint_identities
+from friwalk_verify.certify.approach_cells import SHORTEST_PLANS, point_plans
+from friwalk_verify.certify.approach_endpoints import EXTRA_PLANS, PLANS, endpoint_identities
 from friwalk_verify.certify.approach_plans import certify_approach_plans
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
@@ -25,6 +25,11 @@ ANGLES = (math.pi / 3, math.pi / 2, 0.4, 2.5)
 @pytest.fixture(scope="module")
 def certificates():
     return {d: certify_approach_plans(d, (-10.0, 10.0)) for d in ANGLES}
+
+
+@pytest.fixture(scope="module")
+def shortest():
+    return {d: certify_approach_plans(d, (-10.0, 10.0), rule="shortest") for d in ANGLES[:2]}
 
 
 def _fly(l, th, segments):
@@ -60,11 +65,13 @@ def test_pi_over_three_is_fast_and_bounded(certificates):
     assert abs(abs(cert.worst_state[0]) - 10.0) < 0.01
 
 
-@pytest.mark.parametrize("delta", ANGLES)
-def test_float_automaton_agrees_in_every_box(certificates, delta):
+@pytest.mark.parametrize(("delta", "rule"), [*((d, "paper") for d in ANGLES),
+                                             *((d, "shortest") for d in ANGLES[:2])])
+def test_float_automaton_agrees_in_every_box(certificates, shortest, delta, rule):
     """Second route: seeded states in each decided box; float plan <= 3 segments, ends within
     1e-9 of the origin, length <= the box's certified bound and inside the point enclosure."""
-    cert = certificates[delta]
+    cert = (certificates if rule == "paper" else shortest)[delta]
+    assert cert.status is Status.PROVED and cert.rule == rule
     rng = np.random.default_rng(11)
     boxes = np.array([b for b, _ in cert.leaves])
     bounds = np.array([u for _, u in cert.leaves])
@@ -73,18 +80,38 @@ def test_float_automaton_agrees_in_every_box(certificates, delta):
     th = rng.uniform(boxes[:, 2, None], boxes[:, 3, None], (len(boxes), per_box)).ravel()
     box_bound = np.repeat(bounds, per_box)
     far = np.hypot(l, th) > 1e-4          # the float rule switches to "shortest" at the origin
-    plan = plan_approach(l, th, delta)
+    plan = plan_approach(l, th, delta, rule=rule)
     assert np.all(plan.length <= box_bound + 1e-9)
     for i in np.flatnonzero(far)[::7]:
         segs = plan_segments(plan, int(i))
         assert len(segs) <= 3
         le, te = _fly(float(l[i]), float(th[i]), segs)
         assert abs(le) < 1e-9 and abs(math.remainder(te, 2 * math.pi)) < 1e-9
-        cells = point_plans(float(l[i]), float(th[i]), delta)
+        cells = point_plans(float(l[i]), float(th[i]), delta, rule=rule)
         assert len(cells) == 1
         lo = min(v[0] for v in cells[0].values())
         hi = min(v[1] for v in cells[0].values())
         assert lo - 1e-9 <= float(plan.length[i]) <= hi + 1e-9
+
+
+def test_shortest_rule_proved_and_never_longer(certificates, shortest):
+    """The "shortest" extension is proved too, uses every one of its plans, and is never
+    longer than the paper's rule at a box centre (its candidates include the paper's plans'
+    targets)."""
+    for d, cert in shortest.items():
+        assert cert.status is Status.PROVED and cert.boxes_undecided == 0
+        assert all(cert.plans_used[p] > 0 for p in SHORTEST_PLANS)
+        assert cert.max_length_bound <= certificates[d].max_length_bound + 1e-9
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        l, th = float(rng.uniform(-10, 10)), float(rng.uniform(-math.pi, math.pi))
+        short = point_plans(l, th, math.pi / 3, rule="shortest")
+        paper = point_plans(l, th, math.pi / 3)
+        assert min(v[0] for v in short[0].values()) <= min(v[1] for v in paper[0].values())
+    # the docstring's steep example: shortest 3.241 (R-L) where the paper flies 3.456 (R-S-L)
+    s = min(v[1] for v in point_plans(2.5819, -0.9176, math.pi / 3, rule="shortest")[0].values())
+    p = min(v[1] for v in point_plans(2.5819, -0.9176, math.pi / 3)[0].values())
+    assert abs(s - 3.241) < 1e-3 and abs(p - 3.456) < 1e-3
 
 
 def test_grey_band_anomaly_is_consistent(certificates):
@@ -109,7 +136,7 @@ def test_grey_band_anomaly_is_consistent(certificates):
 
 def test_endpoint_identities_symbolic_and_numeric():
     ids = endpoint_identities()
-    assert [e.plan for e in ids] == [*PLANS, "gap"]
+    assert [e.plan for e in ids] == [*PLANS, *EXTRA_PLANS, "gap"]
     assert all(e.symbolic for e in ids)
     assert all(e.residual < 1e-9 for e in ids)
     assert max(e.segments for e in ids) == 3
@@ -121,7 +148,7 @@ def test_bad_input_is_one_error_type():
     with pytest.raises(InvalidArgument, match="domain"):
         certify_approach_plans(1.0, (1.0, 1.0))
     with pytest.raises(InvalidArgument, match="rule"):
-        certify_approach_plans(1.0, rule="shortest")
+        certify_approach_plans(1.0, rule="fastest")
     with pytest.raises(InvalidArgument, match="grid"):
         certify_approach_plans(1.0, grid=(0, 3))
     with pytest.raises(InvalidArgument, match="theta"):

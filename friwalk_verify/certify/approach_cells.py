@@ -24,7 +24,7 @@ from flint import arb
 from friwalk_verify.certify.approach_endpoints import PLANS
 from friwalk_verify.errors import InvalidArgument, check_approach_angle
 
-__all__ = ["Angle", "Box", "sign_cells", "point_plans"]
+__all__ = ["Angle", "Box", "SHORTEST_PLANS", "sign_cells", "point_plans"]
 
 #: ``(l_lo, l_hi, theta_lo, theta_hi)``.
 Box = tuple[float, float, float, float]
@@ -98,6 +98,23 @@ def _lengths(plan: str, s: dict[str, arb], th: tuple[arb, arb], c: Angle
             return None
         star = _acos(1 + lv / 2)
         turn = (star.lower() - th[1], star.upper() - th[0])
+    elif plan in ("C_L+", "C_L-", "C_R+", "C_R-"):
+        # rule "shortest": onto the whole Controlled circle, either crossing (+ / -)
+        t_lo, t_hi = th
+        if plan[2] == "L":
+            x = _clip(s["R"], 0, 4)
+            star = _acos(1 - x / 2) if x is not None else None
+        else:
+            x = _clip(s["L"], -4, 0)
+            star = _acos(1 + x / 2) if x is not None else None
+        if star is None:
+            return None
+        a, b = star.lower(), star.upper()
+        turn = {"C_L+": (t_lo + a, t_hi + b), "C_L-": (t_lo - b, t_hi - a),
+                "C_R+": (a - t_hi, b - t_lo), "C_R-": (-b - t_hi, -a - t_lo)}[plan]
+        ctrl = (a, b) if plan[3] == "+" else _turn_bounds(-b, -a, c)
+        low, high = _turn_bounds(*turn, c)
+        return low + ctrl[0], high + ctrl[1]
     else:
         t_lo, t_hi = th
         key, sign, turn = {"E+R": ("P", 1, (t_lo + c.d, t_hi + c.d)),
@@ -126,9 +143,49 @@ def _linked(cs: dict[str, arb], c: Angle) -> bool:
     return True
 
 
-def sign_cells(box: Box, c: Angle
+#: Rule "shortest": its predicates ``(sigma, ">=" or "<=", threshold)`` and each plan's guard
+#: (indices of the predicates that must hold); no side restriction.
+_SHORTEST_PREDICATES = (("P", ">=", 0), ("R", "<=", 0), ("R", ">=", 0), ("R", "<=", 4),
+                        ("L", ">=", 0), ("N", "<=", 0), ("L", "<=", 0), ("L", ">=", -4))
+_SHORTEST_GUARDS = {"E+R": (0,), "E-R": (1,), "C_L+": (2, 3), "C_L-": (2, 3),
+                    "E+L": (4,), "E-L": (5,), "C_R+": (6, 7), "C_R-": (6, 7)}
+#: The plans of rule "shortest" (Turn Right first, then Turn Left first).
+SHORTEST_PLANS = tuple(_SHORTEST_GUARDS)
+
+
+def _shortest_cells(s: dict[str, arb], ends: tuple[arb, arb], c: Angle
+                    ) -> Iterator[tuple[list[str], dict[str, tuple[arb, arb]]]]:
+    choices = []
+    for key, op, thr in _SHORTEST_PREDICATES:
+        x = s[key] - thr
+        choices.append(_tri(x >= 0, x < 0) if op == ">=" else _tri(x <= 0, x > 0))
+    for flags in itertools.product(*choices):
+        if not (flags[1] or flags[2]) or not (flags[4] or flags[6]):
+            continue            # sigma_R (sigma_L) is <= 0 or >= 0
+        cs = dict(s)
+        for (key, op, thr), flag in zip(_SHORTEST_PREDICATES, flags, strict=True):
+            lo_hi = (thr, None) if (op == ">=") == flag else (None, thr)
+            clipped = _clip(cs[key], *lo_hi)
+            if clipped is None:
+                break
+            cs[key] = clipped
+        else:
+            if not _linked(cs, c):
+                continue
+            applicable = [n for n, g in _SHORTEST_GUARDS.items() if all(flags[i] for i in g)]
+            bounds = {n: b for n in applicable if (b := _lengths(n, cs, ends, c))}
+            if applicable and not bounds:
+                continue
+            yield applicable, bounds
+
+
+def sign_cells(box: Box, c: Angle, rule: str = "paper"
                ) -> Iterator[tuple[list[str], dict[str, tuple[arb, arb]]]]:
-    """Each possible sign cell of the box: its applicable plans and their length bounds."""
+    """Each possible sign cell of the box: its applicable plans and their length bounds.
+
+    ``rule="shortest"``: the cells of the eight predicates of the "shortest" extension
+    (targets ``S+``, ``S-`` and the whole circles ``C_L``, ``C_R`` along either turn).
+    """
     l_lo, l_hi, t_lo, t_hi = box
     lv, th = _ball(l_lo, l_hi), _ball(t_lo, t_hi)
     ct = th.cos()
@@ -138,6 +195,9 @@ def sign_cells(box: Box, c: Angle
                _tri(s["L"] < 0, s["L"] >= 0), _tri(s["N"] > 0, s["N"] <= 0))
     plus, minus = l_lo >= 0, l_hi <= 0
     ends = (arb(t_lo), arb(t_hi))
+    if rule == "shortest":
+        yield from _shortest_cells(s, ends, c)
+        return
     for r, p, lt, n in itertools.product(*choices):
         # the cell's signs, imposed on the sigmas, then the gap identities
         cs = dict(s)
@@ -160,7 +220,7 @@ def sign_cells(box: Box, c: Angle
             yield applicable, bounds
 
 
-def point_plans(l: float, theta: float, approach_angle: float
+def point_plans(l: float, theta: float, approach_angle: float, *, rule: str = "paper"
                 ) -> tuple[dict[str, tuple[float, float]], ...]:
     """The plans the partition offers at one state, with certified length enclosures.
 
@@ -174,10 +234,13 @@ def point_plans(l: float, theta: float, approach_angle: float
     [('light', 5.73)]
     """
     delta = check_approach_angle(approach_angle)
+    if rule not in ("paper", "shortest"):
+        raise InvalidArgument("rule", rule, "'paper' or 'shortest'")
     for name, value in (("l", l), ("theta", theta)):
         if not (isinstance(value, int | float) and math.isfinite(value)):
             raise InvalidArgument(name, value, "a finite number")
     th = math.remainder(float(theta), 2 * math.pi)
     box = (float(l), float(l), th, th)
+    cells = sign_cells(box, Angle(delta), rule)
     return tuple({k: (math.nextafter(float(a), -math.inf), math.nextafter(float(b), math.inf))
-                  for k, (a, b) in bounds.items()} for _, bounds in sign_cells(box, Angle(delta)))
+                  for k, (a, b) in bounds.items()} for _, bounds in cells)

@@ -19,14 +19,17 @@ boundary functions of eq. ``Boundary``, ``d`` the approach angle):
 * ``E-R`` (``l <= 0``, ``sigma_R <= 0``): R by ``theta - d - 2 pi k``, S by
   ``-sigma_R/sin d``, R by ``d``;
 * ``E-L`` (``l <= 0``, ``sigma_N <= 0``): L by ``d - theta - 2 pi k``, S by
-  ``-sigma_N/sin d``, R by ``d``.
+  ``-sigma_N/sin d``, R by ``d``;
+* rule "shortest" also flies ``C_L-`` (R by ``theta - t* - 2 pi k``, L by ``2 pi - t*``,
+  ``t* = arccos(1 - sigma_R/2)``) and ``C_R-`` (L by ``-t* - theta - 2 pi k``, R by
+  ``2 pi - t*``, ``t* = arccos(1 + sigma_L/2)``).
 
-:func:`endpoint_identities` proves with sympy that each plan's end state is ``(0, +-2 pi k)``
-(``simplify(end) == 0``), and checks it by a second route at seeded random states: the
-Straight and turning displacements integrated by composite Simpson quadrature of
-``sin(theta(t))`` (not the antiderivative used symbolically).  It also proves the two gap
-identities ``sigma_R - sigma_P = sigma_N - sigma_L = 2 (1 - cos d)`` used by
-:mod:`.approach_plans`.  sympy is imported inside the functions.
+:func:`endpoint_identities` proves with sympy that each plan's end state is
+``(0, +-2 pi k + 2 pi j)`` (``simplify(end) == 0``), and checks it by a second route at
+seeded random states: the Straight and turning displacements integrated by composite Simpson
+quadrature of ``sin(theta(t))`` (not the antiderivative used symbolically).  It also proves
+the two gap identities ``sigma_R - sigma_P = sigma_N - sigma_L = 2 (1 - cos d)`` used by
+:mod:`.approach_cells`.  sympy is imported inside the functions.
 """
 
 from __future__ import annotations
@@ -38,10 +41,13 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["PLANS", "EndpointIdentity", "endpoint_identities", "plan_segments_of"]
+__all__ = ["PLANS", "EXTRA_PLANS", "EndpointIdentity", "endpoint_identities", "plan_segments_of"]
 
 #: The six plans of the paper's partition, in the order of :mod:`.approach_plans`.
 PLANS = ("light", "dark", "E+R", "E+L", "E-R", "E-L")
+#: The far-crossing circle plans of rule "shortest" (its other plans are ``light``, ``dark``
+#: and the E plans' segments without their guards).
+EXTRA_PLANS = ("C_L-", "C_R-")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -55,7 +61,8 @@ class EndpointIdentity:
     segments : int
         Number of segments of the plan (at most three).
     symbolic : bool
-        ``simplify(l_end) == 0`` and ``simplify(theta_end -+ 2 pi k) == 0`` (sympy).
+        ``simplify(l_end) == 0`` and ``simplify(theta_end -+ 2 pi k - 2 pi j) == 0``, ``j`` in
+        ``{0, +-1}`` (sympy).
     residual : float
         Largest distance to the origin (``|l_end| + |theta_end mod 2 pi|``) of the quadrature
         route over the sampled states (sampled evidence, not a proof).
@@ -92,6 +99,13 @@ def plan_segments_of(plan: str, l: Any, th: Any, d: Any, k: Any, lib: Any
     if plan == "dark":
         t = lib.acos(1 + s["L"] / 2)
         return [("L", t - th - two_pi_k), ("R", t)]
+    if plan in ("C_L-", "C_R-"):
+        # rule "shortest": onto the circle at the far crossing, then a turn of 2 pi - t
+        if plan == "C_L-":
+            t = lib.acos(1 - s["R"] / 2)
+            return [("R", th - t - two_pi_k), ("L", 2 * lib.pi - t)]
+        t = lib.acos(1 + s["L"] / 2)
+        return [("L", -t - th - two_pi_k), ("R", 2 * lib.pi - t)]
     sd = lib.sin(d)
     return {
         "E+R": [("R", th + d - two_pi_k), ("S", s["P"] / sd), ("L", d)],
@@ -130,7 +144,8 @@ def _fly_quadrature(segments: list[tuple[str, float]], l: float, th: float,
 def _applies(plan: str, l: float, s: dict[str, float]) -> bool:
     return {"light": s["R"] > 0 > s["P"], "dark": s["L"] < 0 < s["N"],
             "E+R": l >= 0 and s["P"] >= 0, "E+L": l >= 0 and s["L"] >= 0,
-            "E-R": l <= 0 and s["R"] <= 0, "E-L": l <= 0 and s["N"] <= 0}[plan]
+            "E-R": l <= 0 and s["R"] <= 0, "E-L": l <= 0 and s["N"] <= 0,
+            "C_L-": 0 <= s["R"] <= 4, "C_R-": -4 <= s["L"] <= 0}[plan]
 
 
 @lru_cache(maxsize=1)
@@ -151,12 +166,13 @@ def endpoint_identities(samples: int = 40, seed: int = 7) -> tuple[EndpointIdent
     k = sympy.Symbol("k", integer=True)
     rng = np.random.default_rng(seed)
     out = []
-    for plan in PLANS:
+    for plan in (*PLANS, *EXTRA_PLANS):
         segs = plan_segments_of(plan, l, th, d, k, sympy)
         l_end, th_end = _fly_exact(segs, l, th, sympy)
-        # the end heading is 2 pi k (Turn Right first) or -2 pi k (Turn Left first)
+        # the end heading is +-2 pi k (Turn Right / Left first), plus 2 pi j, j in {0, +-1}
         symbolic = sympy.simplify(l_end) == 0 and any(
-            sympy.simplify(th_end - sign * 2 * sympy.pi * k) == 0 for sign in (1, -1))
+            sympy.simplify(th_end - sign * 2 * sympy.pi * k - 2 * sympy.pi * j) == 0
+            for sign in (1, -1) for j in (0, 1, -1))
         residual, found = 0.0, 0
         while found < samples:
             dd = float(rng.uniform(0.05, math.pi - 0.05))

@@ -29,6 +29,10 @@ Undecided boxes are split down to ``min_width`` and then reported with their loc
 refutation is a box centre whose cell is certain and has no plan.  The largest bound is
 refined by branch and bound against the exact length at box centres (a lower bound).
 
+``rule="shortest"`` certifies the minimum-length extension the same way: its eight
+predicates (targets ``S+``, ``S-`` and the whole circles ``C_L``, ``C_R`` along either turn,
+see :func:`~.approach_cells.sign_cells`) replace the four.
+
 Every plan has at most three segments (Turning, Straight, Controlled; the grey ones two), so
 a decided box has a plan of at most three segments ending at the origin.
 """
@@ -42,7 +46,13 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from friwalk_verify.certify.approach_cells import Angle, Box, point_plans, sign_cells
+from friwalk_verify.certify.approach_cells import (
+    SHORTEST_PLANS,
+    Angle,
+    Box,
+    point_plans,
+    sign_cells,
+)
 from friwalk_verify.certify.approach_endpoints import PLANS, endpoint_identities
 from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_domain
 from friwalk_verify.outcomes import Outcome, Status
@@ -64,7 +74,7 @@ class ApproachPlanCertificate:
     domain : tuple of float
         ``(l_lo, l_hi)``; ``theta`` ranges over ``[-pi, pi]``.
     rule : str
-        ``"paper"`` (the only rule certified).
+        ``"paper"`` or ``"shortest"``.
     outcome : Outcome
         ``PROVED``: every box decided and every plan's end point proved; ``REFUTED``: a state
         without a plan (``counterexample``); ``INCONCLUSIVE``: undecided boxes remain.
@@ -136,9 +146,9 @@ class _Assessed:
     empty_cell: bool      # a possible cell without a plan
 
 
-def _assess(box: Box, c: Angle) -> _Assessed:
+def _assess(box: Box, c: Angle, rule: str) -> _Assessed:
     worst, best_low, cells, used, empty = -math.inf, -math.inf, 0, set(), False
-    for applicable, bounds in sign_cells(box, c):
+    for applicable, bounds in sign_cells(box, c, rule):
         if not applicable:
             empty = True
             continue
@@ -191,8 +201,9 @@ def certify_approach_plans(approach_angle: float, domain: tuple[float, float] = 
         Constant ``d in (0, pi)``.
     domain : (float, float)
         ``(l_lo, l_hi)``; ``D = [l_lo, l_hi] x [-pi, pi]``.
-    rule : {"paper"}
-        The paper's partition (the "shortest" extension is not certified here).
+    rule : {"paper", "shortest"}
+        The paper's partition (default), or the minimum-length extension (every target
+        ``S+``, ``S-``, ``C_L``, ``C_R`` along either turn, the shortest flown).
     grid : (int, int)
         Initial boxes along ``l`` and ``theta``.
     tol : float
@@ -216,8 +227,8 @@ def certify_approach_plans(approach_angle: float, domain: tuple[float, float] = 
     t0 = time.perf_counter()
     delta = check_approach_angle(approach_angle)
     lo, hi = check_domain("domain", domain)
-    if rule != "paper":
-        raise InvalidArgument("rule", rule, "'paper' (the only rule certified)")
+    if rule not in ("paper", "shortest"):
+        raise InvalidArgument("rule", rule, "'paper' or 'shortest'")
     if not (isinstance(grid, tuple) and len(grid) == 2 and all(
             isinstance(g, int) and not isinstance(g, bool) and 1 <= g <= 10_000 for g in grid)):
         raise InvalidArgument("grid", grid, "a pair of integers in [1, 10000]")
@@ -233,21 +244,21 @@ def certify_approach_plans(approach_angle: float, domain: tuple[float, float] = 
     def centre(box: Box) -> None:
         nonlocal best_low, worst_state
         lm, tm = 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3])
-        pt = _assess((lm, lm, tm, tm), c)
+        pt = _assess((lm, lm, tm, tm), c, rule)
         if pt.lower > best_low:
             best_low, worst_state = pt.lower, (lm, tm)
 
     while pending and evaluated < max_boxes:
         box = pending.pop()
         evaluated += 1
-        res = _assess(box, c)
+        res = _assess(box, c, rule)
         if res.decided:
             heapq.heappush(heap, (-res.upper, box))
             split_cells[box] = (res.cells, res.plans, res.upper)
             centre(box)
         elif min(box[1] - box[0], box[3] - box[2]) <= min_width:
             lm, tm = 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3])
-            pt = _assess((lm, lm, tm, tm), c)
+            pt = _assess((lm, lm, tm, tm), c, rule)
             if pt.empty_cell and pt.cells == 0 and refutation is None:
                 refutation = {"l": lm, "theta": tm}
             undecided.append(box)
@@ -262,7 +273,7 @@ def certify_approach_plans(approach_angle: float, domain: tuple[float, float] = 
         del split_cells[box]
         for child in _split(box):
             evaluated += 1
-            res = _assess(child, c)
+            res = _assess(child, c, rule)
             if not res.decided:     # cannot happen for a child of a decided box
                 pending.append(child)
                 continue
@@ -272,7 +283,8 @@ def certify_approach_plans(approach_angle: float, domain: tuple[float, float] = 
     undecided += pending
     identities = endpoint_identities()
     bound = -heap[0][0] if heap and not undecided else math.inf
-    used = {p: sum(p in v[1] for v in split_cells.values()) for p in PLANS}
+    used = {p: sum(p in v[1] for v in split_cells.values())
+            for p in (PLANS if rule == "paper" else SHORTEST_PLANS)}
     n_dec = len(split_cells)
     scope = f"[{lo:g}, {hi:g}] x [-pi, pi], delta = {delta:.12g}"
     ids_ok = all(e.symbolic for e in identities)
