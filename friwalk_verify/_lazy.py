@@ -11,7 +11,24 @@ import importlib
 from collections.abc import Callable, Mapping
 from typing import Any
 
-__all__ = ["lazy_exports"]
+__all__ = ["lazy_exports", "by_module"]
+
+
+def by_module(table: Mapping[str, tuple[str, ...]]) -> dict[str, str]:
+    """Invert ``{submodule: (name, ...)}`` into the ``{name: submodule}`` of :func:`lazy_exports`.
+
+    Examples
+    --------
+    >>> by_module({".verify": ("verify", "STABILITY_OBLIGATIONS"), ".report": ("render",)})
+    {'verify': '.verify', 'STABILITY_OBLIGATIONS': '.verify', 'render': '.report'}
+    """
+    out: dict[str, str] = {}
+    for module, names in table.items():
+        for name in names:
+            if name in out:
+                raise ValueError(f"{name!r} exported from {out[name]} and {module}")
+            out[name] = module
+    return out
 
 
 def lazy_exports(package: str, exports: Mapping[str, str]) -> Callable[[str], Any]:

@@ -5,9 +5,9 @@ Each subcommand lives in :mod:`friwalk_verify.commands` as a module exposing ``H
 library function and writes its report; heavy imports happen inside ``run``.
 
 Exit status (the codes live in :mod:`friwalk_verify.outcomes`): ``0`` success / verified, ``1``
-refuted or a required property failed, ``2`` input error (argparse's own code too), ``3`` inconclusive (also: the time budget ran out), ``70``
-internal error (a bug: an unexpected exception; never ``1``, which means "refuted"), ``130``
-interrupted (SIGINT).  Every failure prints one line on stderr, no traceback (set
+refuted or a required property failed, ``2`` input error (argparse's own code too), ``3``
+inconclusive (also: the time budget ran out), ``70`` internal error (a bug: an unexpected
+exception; never ``1``, which means "refuted"), ``130`` interrupted (SIGINT).  Every failure prints one line on stderr, no traceback (set
 ``FRIWALK_VERIFY_TRACEBACK=1`` to see the traceback of an internal error).
 
 Values that look like negative numbers or expressions (``--domain -1e3 1``, ``--domain -inf inf``,
@@ -43,20 +43,9 @@ from friwalk_verify.outcomes import (
     EXIT_INPUT_ERROR,
     EXIT_INTERNAL_ERROR,
     EXIT_INTERRUPTED,
-    EXIT_OK,
-    EXIT_REFUTED,
 )
 
-__all__ = [
-    "main",
-    "COMMANDS",
-    "EXIT_OK",
-    "EXIT_REFUTED",
-    "EXIT_INPUT_ERROR",
-    "EXIT_INCONCLUSIVE",
-    "EXIT_INTERNAL_ERROR",
-    "EXIT_INTERRUPTED",
-]
+__all__ = ["main", "build_parser", "COMMANDS"]
 
 #: An argument starting with "-" that is a value, not an option: a number (``-1e3``, ``-.5``,
 #: ``-inf``, ``-nan``), or an expression (``-pi/2*tanh(l)``, ``-l``, ``-(l)``).

@@ -11,23 +11,17 @@ Layer 6. May import: the ground floor, ``model``, ``derivations``, ``certify``, 
 
 from __future__ import annotations
 
-from friwalk_verify._lazy import lazy_exports
+from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = {
-    "plot_delta": ".plot",
-    "plot_turn_demand": ".plot",
-    "plot_phase_portrait": ".plot",
-    "write_report": ".plot",
-    "VerificationReport": ".report",
-    "render_outcome_table": ".report",
-    "verify": ".verify",
-    "largest_feasible_gain": ".verify",
-    "check_curves": ".verify",
-    "check_phase_trajectories": ".verify",
-    "check_curvature_on_domain": ".domain",
-    "check_real_on_domain": ".domain",
-    "STABILITY_OBLIGATIONS": ".verify",
-}
+_EXPORTS = by_module({
+    ".plot": ("plot_delta", "plot_turn_demand", "plot_phase_portrait", "write_report"),
+    ".report": ("VerificationReport", "render_outcome_table"),
+    ".verify": (
+        "verify", "largest_feasible_gain", "check_curves", "check_phase_trajectories",
+        "STABILITY_OBLIGATIONS",
+    ),
+    ".domain": ("check_curvature_on_domain", "check_real_on_domain"),
+})
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -15,27 +15,16 @@ Layer 8, beside ``figures`` and ``sweep``. May import: everything below it (grou
 
 from __future__ import annotations
 
-from friwalk_verify._lazy import lazy_exports
+from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = {
-    "ConfigError": ".config",
-    "Requirement": ".project",
-    "Candidate": ".project",
-    "ProjectConfig": ".project",
-    "PROPERTIES": ".project",
-    "find_project_file": ".config",
-    "load_project": ".config",
-    "loads_project": ".config",
-    "to_junit_xml": ".junit",
-    "write_junit": ".junit",
-    "PropertyResult": ".results",
-    "CandidateResult": ".results",
-    "ProjectResult": ".results",
-    "evaluate_candidate": ".properties",
-    "evaluate_project": ".properties",
-    "KeyLines": ".toml_lines",
-    "dotted_key": ".toml_lines",
-}
+_EXPORTS = by_module({
+    ".config": ("ConfigError", "find_project_file", "load_project", "loads_project"),
+    ".project": ("Requirement", "Candidate", "ProjectConfig", "PROPERTIES"),
+    ".junit": ("to_junit_xml", "write_junit"),
+    ".results": ("PropertyResult", "CandidateResult", "ProjectResult"),
+    ".properties": ("evaluate_candidate", "evaluate_project"),
+    ".toml_lines": ("KeyLines", "dotted_key"),
+})
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)

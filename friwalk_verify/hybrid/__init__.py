@@ -18,65 +18,40 @@ lazily.
 
 from __future__ import annotations
 
-from friwalk_verify._lazy import lazy_exports
+from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = {
-    "ApproachPlan": ".approach_automaton",
-    "RULES": ".approach_automaton",
-    "check_rule": ".approach_automaton",
-    "plan_approach": ".approach_automaton",
-    "plan_segments": ".approach_automaton",
-    "CurvedRun": ".curved",
-    "PathTrajectory": ".curved",
-    "curved_sampled": ".curved",
-    "summarise": ".curved",
-    "Disturbances": ".disturbed",
-    "DisturbedRun": ".disturbed",
-    "simulate_disturbed": ".disturbed",
-    "ExactBatch": ".exact",
-    "Segment": ".exact",
-    "approach_exact": ".exact",
-    "following_exact": ".exact",
-    "ARC_GRID": ".exact",
-    "handover_point": ".handover",
-    "LAW_NAME": ".law",
-    "heading_error": ".law",
-    "equivalent_control": ".law",
-    "held_demand": ".law",
-    "crossing_demand": ".law",
-    "arc_guard_value": ".law",
-    "ARC_REGION": ".law",
-    "Mode": ".modes",
-    "PAPER_ORDER": ".modes",
-    "is_paper_subsequence": ".modes",
-    "ManifoldTable": ".path_following",
-    "plot_plane": ".plot",
-    "plot_phase_portrait": ".plot",
-    "plot_errors": ".plot",
-    "plot_path_trajectory": ".plot",
-    "write_simulation_figures": ".plot",
-    "mirror_states": ".reversal",
-    "mirror_action": ".reversal",
-    "SampledBatch": ".sampled",
-    "following_policy": ".sampled",
-    "approach_policy": ".sampled",
-    "sampled_run": ".sampled",
-    "BAND_LIMIT_FACTOR": ".sampled",
-    "REALISATIONS": ".sampled",
-    "Trajectory": ".simulation",
-    "BatchResult": ".simulation",
-    "simulate": ".simulation",
-    "simulate_batch": ".simulation",
-    "simulate_path": ".simulation",
-    "DEFAULT_BALL": ".simulation",
-    "trace_exact": ".trace",
-    "trace_sampled": ".trace",
-    "UncooperativeRow": ".uncooperative",
-    "UncooperativeStudy": ".uncooperative",
-    "uncooperative_policy": ".uncooperative",
-    "uncooperative_study": ".uncooperative",
-    "BEHAVIOURS": ".uncooperative",
-}
+_EXPORTS = by_module({
+    ".approach_automaton": (
+        "ApproachPlan", "RULES", "check_rule", "plan_approach", "plan_segments",
+    ),
+    ".curved": ("CurvedRun", "PathTrajectory", "curved_sampled", "summarise"),
+    ".disturbed": ("Disturbances", "DisturbedRun", "simulate_disturbed"),
+    ".exact": ("ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GRID"),
+    ".handover": ("handover_point",),
+    ".law": (
+        "LAW_NAME", "heading_error", "equivalent_control", "held_demand", "crossing_demand",
+        "arc_guard_value", "ARC_REGION",
+    ),
+    ".modes": ("Mode", "PAPER_ORDER", "is_paper_subsequence"),
+    ".path_following": ("ManifoldTable",),
+    ".plot": (
+        "plot_plane", "plot_phase_portrait", "plot_errors", "plot_path_trajectory",
+        "write_simulation_figures",
+    ),
+    ".reversal": ("mirror_states", "mirror_action"),
+    ".sampled": (
+        "SampledBatch", "following_policy", "approach_policy", "sampled_run", "BAND_LIMIT_FACTOR",
+        "REALISATIONS",
+    ),
+    ".simulation": (
+        "Trajectory", "BatchResult", "simulate", "simulate_batch", "simulate_path", "DEFAULT_BALL",
+    ),
+    ".trace": ("trace_exact", "trace_sampled"),
+    ".uncooperative": (
+        "UncooperativeRow", "UncooperativeStudy", "uncooperative_policy", "uncooperative_study",
+        "BEHAVIOURS",
+    ),
+})
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -13,34 +13,21 @@ Layer 1. May import: the ground floor (``conventions``, ``errors``, ``outcomes``
 
 from __future__ import annotations
 
-from friwalk_verify._lazy import lazy_exports
+from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = {
-    "ApproachFunction": ".approach_function",
-    "l_symbol": ".symbols",
-    "theta_symbol": ".symbols",
-    "delta_symbol": ".symbols",
-    "sample_initial_states": ".sampling",
-    "DESIGNS": ".sampling",
-    "worst_turn_demand": ".turn_demand",
-    "max_turn_demand": ".turn_demand",
-    "sigma_right": ".boundary_functions",
-    "sigma_left": ".boundary_functions",
-    "sigma_negative": ".boundary_functions",
-    "sigma_positive": ".boundary_functions",
-    "PAPER_DELTA_TEXT": ".canned",
-    "paper_delta": ".canned",
-    "PAPER_START_POSE": ".canned",
-    "parse_expression": ".expression",
-    "FUNCTIONS": ".expression",
-    "MAX_LENGTH": ".expression",
-    "MAX_DEPTH": ".expression",
-    "MAX_EXPONENT": ".expression",
-    "MAX_CONSTANT_DIGITS": ".expression",
-    "frenet_rhs": ".kinematics",
-    "arc_flow": ".kinematics",
-    "turn_demand_on_manifold": ".kinematics",
-}
+_EXPORTS = by_module({
+    ".approach_function": ("ApproachFunction",),
+    ".symbols": ("l_symbol", "theta_symbol", "delta_symbol"),
+    ".sampling": ("sample_initial_states", "DESIGNS"),
+    ".turn_demand": ("worst_turn_demand", "max_turn_demand"),
+    ".boundary_functions": ("sigma_right", "sigma_left", "sigma_negative", "sigma_positive"),
+    ".canned": ("PAPER_DELTA_TEXT", "paper_delta", "PAPER_START_POSE"),
+    ".expression": (
+        "parse_expression", "FUNCTIONS", "MAX_LENGTH", "MAX_DEPTH", "MAX_EXPONENT",
+        "MAX_CONSTANT_DIGITS",
+    ),
+    ".kinematics": ("frenet_rhs", "arc_flow", "turn_demand_on_manifold"),
+})
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)

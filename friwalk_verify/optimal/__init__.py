@@ -18,34 +18,20 @@ Layer 7. May import: everything below it (ground floor up to ``check``); not ``f
 
 from __future__ import annotations
 
-from friwalk_verify._lazy import lazy_exports
+from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = {
-    "hybrid_approach_path": ".approach_length",
-    "DeltaRow": ".compare",
-    "Comparison": ".compare",
-    "compare_approach": ".compare",
-    "DubinsLinePath": ".dubins_line",
-    "dubins_to_line": ".dubins_line",
-    "candidate_paths": ".dubins_line",
-    "check_state": ".dubins_line",
-    "solve_approach_ocp": ".ocp",
-    "warm_start_pieces": ".ocp",
-    "OCP_TOLERANCE": ".ocp_check",
-    "OcpCrossCheck": ".ocp_check",
-    "ocp_cross_check": ".ocp_check",
-    "CurvedOptimalApproach": ".ocp_curved",
-    "solve_curved_approach_ocp": ".ocp_curved",
-    "OcpSettings": ".ocp_result",
-    "OptimalApproach": ".ocp_result",
-    "exact_rollout": ".ocp_result",
-    "plot_ratio_vs_delta": ".plot",
-    "plot_approach_paths": ".plot",
-    "synthesize_delta": ".synthesis",
-    "delta_text": ".synthesis",
-    "SynthesisSettings": ".synthesis_result",
-    "SynthesisResult": ".synthesis_result",
-}
+_EXPORTS = by_module({
+    ".approach_length": ("hybrid_approach_path",),
+    ".compare": ("DeltaRow", "Comparison", "compare_approach"),
+    ".dubins_line": ("DubinsLinePath", "dubins_to_line", "candidate_paths", "check_state"),
+    ".ocp": ("solve_approach_ocp", "warm_start_pieces"),
+    ".ocp_check": ("OCP_TOLERANCE", "OcpCrossCheck", "ocp_cross_check"),
+    ".ocp_curved": ("CurvedOptimalApproach", "solve_curved_approach_ocp"),
+    ".ocp_result": ("OcpSettings", "OptimalApproach", "exact_rollout"),
+    ".plot": ("plot_ratio_vs_delta", "plot_approach_paths"),
+    ".synthesis": ("synthesize_delta", "delta_text"),
+    ".synthesis_result": ("SynthesisSettings", "SynthesisResult"),
+})
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -14,8 +14,8 @@ The package object is itself callable, ``friwalk_verify.sweep(config, ...)`` bei
 
 Layer 8, beside ``ci`` and ``figures``.  May import: ground floor, ``model``, ``hybrid`` and
 ``check`` (through the public :func:`friwalk_verify.simulate_batch` and
-:func:`friwalk_verify.verify`), ``ci``'s TOML helpers; ``dask``/``distributed``, ``pyarrow`` and matplotlib only inside functions.  Not
-``figures``, ``testing`` or ``commands``.
+:func:`friwalk_verify.verify`), ``ci``'s TOML helpers; ``dask``/``distributed``, ``pyarrow``
+and matplotlib only inside functions.  Not ``figures``, ``testing`` or ``commands``.
 """
 
 from __future__ import annotations
@@ -24,31 +24,18 @@ import sys
 import types
 from typing import Any
 
-from friwalk_verify._lazy import lazy_exports
+from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = {
-    "SweepConfig": ".config",
-    "load_sweep": ".config",
-    "loads_sweep": ".config",
-    "substitute": ".config",
-    "Cell": ".plan",
-    "ChunkTask": ".plan",
-    "cells": ".plan",
-    "tasks": ".plan",
-    "block_states": ".plan",
-    "ChunkResult": ".chunk",
-    "run_chunk": ".chunk",
-    "run_check": ".chunk",
-    "ChunkStore": ".store",
-    "open_client": ".engine",
-    "SweepFailed": ".engine",
-    "execute": ".engine",
-    "SweepResult": ".result",
-    "plot_sweep": ".plot",
-    "write_figures": ".plot",
-    "sweep": ".run",
-    "write_outputs": ".run",
-}
+_EXPORTS = by_module({
+    ".config": ("SweepConfig", "load_sweep", "loads_sweep", "substitute"),
+    ".plan": ("Cell", "ChunkTask", "cells", "tasks", "block_states"),
+    ".chunk": ("ChunkResult", "run_chunk", "run_check"),
+    ".store": ("ChunkStore",),
+    ".engine": ("open_client", "SweepFailed", "execute"),
+    ".result": ("SweepResult",),
+    ".plot": ("plot_sweep", "write_figures"),
+    ".run": ("sweep", "write_outputs"),
+})
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
