@@ -15,7 +15,7 @@ import warnings
 import pytest
 import sympy
 
-from friwalk_verify import cli
+from friwalk_verify import cli, outcomes
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
 from friwalk_verify.model.expression import parse_expression
@@ -74,13 +74,13 @@ def test_leading_minus_values_need_no_double_dash(
     status = cli.main(argv)
     out = capsys.readouterr().out
     assert fragment in out
-    assert status in (cli.EXIT_OK, cli.EXIT_REFUTED, cli.EXIT_INCONCLUSIVE)
+    assert status in (outcomes.EXIT_OK, outcomes.EXIT_REFUTED, outcomes.EXIT_INCONCLUSIVE)
 
 
 def test_the_paper_destabilising_example_is_refuted_from_the_command_line(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    assert cli.main(["check", "-pi/2*tanh(l)", *FAST]) == cli.EXIT_REFUTED
+    assert cli.main(["check", "-pi/2*tanh(l)", *FAST]) == outcomes.EXIT_REFUTED
     assert "refuted" in capsys.readouterr().out
 
 
@@ -94,7 +94,7 @@ def test_unexpected_exception_is_internal_error_exit_70_never_1(
 
     monkeypatch.setattr(verify_module, "verify", boom)
     monkeypatch.delenv("FRIWALK_VERIFY_TRACEBACK", raising=False)
-    assert cli.main(["check", "l"]) == cli.EXIT_INTERNAL_ERROR == 70
+    assert cli.main(["check", "l"]) == outcomes.EXIT_INTERNAL_ERROR == 70
     err = capsys.readouterr().err
     assert err.startswith("friwalk-verify check: internal error: ZeroDivisionError: simulated bug")
     assert len(err.strip().splitlines()) == 1
@@ -109,7 +109,7 @@ def test_keyboard_interrupt_is_exit_130_and_one_line(
         raise KeyboardInterrupt
 
     monkeypatch.setattr(verify_module, "verify", interrupted)
-    assert cli.main(["check", "l"]) == cli.EXIT_INTERRUPTED == 130
+    assert cli.main(["check", "l"]) == outcomes.EXIT_INTERRUPTED == 130
     err = capsys.readouterr().err
     assert "interrupted" in err and len(err.strip().splitlines()) == 1
 
