@@ -84,11 +84,15 @@ def test_an_uncertified_gain_is_not_rendered_as_certified(paper_report) -> None:
     assert "certified feasible" not in md
 
 
-def test_negation_refuted_and_gain_125_verified_but_infeasible() -> None:
+def test_negation_refuted_and_gain_125_infeasible_and_not_refuted() -> None:
     neg = verify("-pi/2*tanh(l)", simulation=False, gain=False)
     assert neg.verdict == "refuted"
-    fast = verify("pi/2*tanh(1.25*l)", simulation=False, gain=False)
-    assert fast.verdict == "verified" and fast.feasible is False
+    assert neg.closed_loop["counterexample"]["kind"] == "leaves region"
+    # infeasible stretches: the lemma does not apply; the box cover decides what it can and
+    # never refutes a design whose trajectories converge
+    fast = verify("pi/2*tanh(1.25*l)", simulation=False, gain=False, closed_loop_timeout=10)
+    assert fast.verdict != "refuted" and fast.feasible is False
+    assert fast.closed_loop["status"] in ("proved", "inconclusive")
     ivs = fast.to_dict()["infeasible_intervals"]
     assert len(ivs) == 2 and ivs[0][1] < -0.36 and ivs[1][0] > 0.36
     assert ivs[0][0] < -0.5 < ivs[0][1] and ivs[1][0] < 0.5 < ivs[1][1]
@@ -144,7 +148,7 @@ def test_simulation_evidence_is_wired_to_simulate_batch(monkeypatch) -> None:
     [
         (["pi/2*tanh(l)"], 0),
         (["--", "-pi/2*tanh(l)"], 1),
-        (["pi/2*tanh(1.25*l)"], 0),
+        (["pi/2*tanh(1.25*l)"], 3),  # infeasible stretches: not proved by the closed loop
         (["pi/2*tanh(1.25*l)", "--require-feasible"], 1),
         (["pi*tanh(l)", "--domain", "-400", "400"], 3),  # 1 - tanh(l) needs > 424 bits
         (["l.real"], 2),
@@ -152,7 +156,7 @@ def test_simulation_evidence_is_wired_to_simulate_batch(monkeypatch) -> None:
     ],
 )
 def test_exit_codes(args: list[str], code: int, capsys) -> None:
-    assert main(["check", "--no-simulation", *args]) == code
+    assert main(["check", "--no-simulation", "--closed-loop-timeout", "5", *args]) == code
     captured = capsys.readouterr()
     if code == 2:
         assert "Traceback" not in captured.err and len(captured.err.strip().splitlines()) == 1

@@ -82,7 +82,10 @@ def test_singular_delta_cli_reports_undefined_not_a_bound(capsys) -> None:
     # delta itself is undefined at l = 0: continuity is refuted there, a true counterexample
     assert data["hypotheses"]["continuous"]["status"] == "refuted"
     assert data["hypotheses"]["continuous"]["counterexample"]["l"] == 0.0
-    assert code == 1
+    # the verdict rests on the closed loop, which needs a continuous delta: not decided
+    assert data["closed_loop"]["status"] == "inconclusive"
+    assert "continuous" in data["closed_loop"]["detail"]
+    assert code == 3
 
 
 def test_a_refutation_needs_the_independent_evaluation(monkeypatch) -> None:

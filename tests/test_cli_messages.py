@@ -150,10 +150,11 @@ def test_the_markdown_verdict_line_does_not_contradict_itself() -> None:
     data = verify("-pi/2*tanh(l)", simulation=False, gain=False).to_dict()
     md = render_markdown(data)
     (line,) = [ln for ln in md.splitlines() if ln.startswith("**Verdict")]
-    assert line.startswith("**Verdict: refuted** (refuted: hypotheses.monotone, hypotheses.sign")
+    assert line.startswith("**Verdict: refuted** (certified counterexample to closed-loop "
+                           "convergence: leaves region)")
     assert "= verified" not in md and "proved" not in line
     ok = render_markdown(verify("pi/2*tanh(l)", simulation=False, gain=False).to_dict())
-    assert "**Verdict: verified** (every stability obligation of th:StabProof proved)" in ok
+    assert "**Verdict: verified** (closed-loop convergence proved on the domain)" in ok
 
 
 def test_the_gain_bracket_prints_two_different_numbers() -> None:

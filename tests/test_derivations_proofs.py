@@ -27,12 +27,15 @@ OBLIGATION_STATUS = {
     "e-lyapunov": Status.REFUTED,  # e.4, e.6: the Lyapunov argument as printed
     "f-feasibility": Status.REFUTED,  # f.3: the condition on a curved path
     "g-theorem-1": Status.REFUTED,  # g.1, g.2: the printed hypotheses
+    "h-closed-loop": Status.REFUTED,  # h.1: H1-H4 do not give stability (a periodic orbit)
 }
 
 
 @pytest.fixture(scope="module")
 def obligations():
-    return registry.derive_all()
+    from friwalk_verify.certify.closed_loop_obligation import all_obligations
+
+    return all_obligations()
 
 
 def test_each_obligation_present_with_its_status(obligations) -> None:
@@ -60,8 +63,10 @@ def test_check_from_project_directory_uses_default_out() -> None:
 
 
 def test_regeneration_is_byte_for_byte_deterministic(tmp_path: Path) -> None:
-    write_proofs(tmp_path / "one")  # two independent derivations
-    write_proofs(tmp_path / "two")
+    from friwalk_verify.certify.closed_loop_obligation import all_obligations
+
+    write_proofs(tmp_path / "one", all_obligations())  # two independent derivations
+    write_proofs(tmp_path / "two", all_obligations())
     names = sorted(p.name for p in (tmp_path / "one").iterdir())
     assert names == sorted(p.name for p in (tmp_path / "two").iterdir())
     assert names == sorted([f"{i}.md" for i in OBLIGATION_STATUS] + ["README.md"])
@@ -97,7 +102,7 @@ def test_missing_directory_is_a_difference(tmp_path: Path, obligations) -> None:
 
 def test_write_then_check_round_trip(tmp_path: Path, capsys, obligations) -> None:
     assert main(["derive", "--out", str(tmp_path / "p")]) == 0
-    assert "wrote 8 files" in capsys.readouterr().out
+    assert "wrote 9 files" in capsys.readouterr().out
     assert check_proofs(tmp_path / "p", obligations) == []
 
 
@@ -106,7 +111,7 @@ def test_argued_results_are_counted_apart_and_never_as_proved(obligations) -> No
     from friwalk_verify.derivations.obligation import Result, summarise
 
     argued = {f"{ob.id}/{r.id}" for ob in obligations for r in ob.argued}
-    assert argued == {"g-theorem-1/g.1", "g-theorem-1/g.6"}
+    assert argued == {"g-theorem-1/g.1", "g-theorem-1/g.6", "h-closed-loop/h.3"}
     for ob in obligations:
         for r in ob.argued:
             assert r.steps and r.why and "machine" in r.why + r.method

@@ -14,7 +14,13 @@
 * :mod:`.gain`: the largest feasible gain of the family ``delta(k l)``;
 * :mod:`.lyapunov`: ``dV/dtau < 0`` on the manifold and the Controlled branches;
 * :mod:`.approach_endpoints`, :mod:`.approach_cells`, :mod:`.approach_plans`: the approach
-  automaton's partition gives every state a plan of <= 3 segments ending at the origin.
+  automaton's partition gives every state a plan of <= 3 segments ending at the origin;
+* :mod:`.manifold`: certified cells of the approach manifold (sliding in / out, crossing) and
+  the sliding basin of the origin;
+* :mod:`.arcs`: closed-form arcs enclosed up to their first switching surface;
+* :mod:`.closed_loop` (with :mod:`.closed_loop_cover`, :mod:`.closed_loop_events`,
+  :mod:`.closed_loop_refute`): the closed-loop certificate behind ``check``'s verdict;
+* :mod:`.closed_loop_obligation`: the obligation ``h-closed-loop`` of ``proofs/``.
 
 Layer 3. May import: the ground floor, ``model`` and ``derivations``; python-flint and sympy
 inside the modules that use them.
@@ -28,6 +34,10 @@ _EXPORTS = by_module({
     ".approach_plans": ("ApproachPlanCertificate", "certify_approach_plans"),
     ".approach_cells": ("point_plans",),
     ".approach_endpoints": ("endpoint_identities",),
+    ".arcs": ("first_landing",),
+    ".closed_loop": ("ClosedLoopCertificate", "certify_closed_loop"),
+    ".closed_loop_obligation": ("closed_loop_obligation",),
+    ".manifold": ("ManifoldPartition", "partition_manifold"),
     ".band": ("BandCertificate", "closure", "attraction", "RangeTable", "decide"),
     ".band_map": ("BandSettings", "StepTables", "build_tables", "down", "up", "CODE", "MAX_QUEUE"),
     ".band_search": ("certify_band", "DEFAULT_DOMAIN", "DEFAULT_LIMIT"),

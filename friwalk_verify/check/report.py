@@ -71,19 +71,6 @@ def counterexample_text(counterexample: Mapping[str, Any], *, value: str = "valu
     return ", ".join(parts) + (" (confirmed independently)" if confirmed else "")
 
 
-def _verdict_reason(data: Mapping[str, Any]) -> str:
-    """Why the verdict is what it is, from the statuses of the stability obligations."""
-    rows = {f"{g}.{n}": r["status"] for g in ("hypotheses", "lyapunov")
-            for n, r in data[g].items()}
-    refuted = [k for k, v in rows.items() if v == "refuted"]
-    open_ = [k for k, v in rows.items() if v not in ("proved", "refuted")]
-    if data["verdict"] == "verified":
-        return "every stability obligation of th:StabProof proved"
-    if data["verdict"] == "refuted":
-        return "refuted: " + ", ".join(refuted) if refuted else "a stability obligation refuted"
-    return "not decided: " + ", ".join(open_) if open_ else "not every obligation decided"
-
-
 def render_outcome_table(rows: Mapping[str, Mapping[str, Any]]) -> str:
     """A Markdown table of outcome dictionaries (name → ``Outcome.to_dict()``)."""
     lines = [
@@ -109,8 +96,8 @@ class VerificationReport:
     expression : str
         The approach function δ(l̃) (canonical text).
     verdict : Verdict
-        ``"verified"`` (every stability obligation proved), ``"refuted"`` (one refuted) or
-        ``"inconclusive"``.
+        ``"verified"`` (closed-loop convergence proved on the domain), ``"refuted"`` (a
+        certified counterexample to it) or ``"inconclusive"``; see ``closed_loop``.
     feasible : bool
         ``max |u_eq| <= 1`` on the domain is *proved* (curvature term included if given).
     domain : (float, float)
@@ -143,6 +130,9 @@ class VerificationReport:
         Simulation evidence (status ``"not run"`` with why when unavailable).
     parameters : mapping
         The walker's parameters (``WalkerParameters.to_dict()``).
+    closed_loop : mapping or None
+        The closed-loop certificate
+        (:meth:`friwalk_verify.certify.closed_loop.ClosedLoopCertificate.to_dict`).
     """
 
     expression: str
@@ -165,6 +155,7 @@ class VerificationReport:
     infeasible_intervals_complete: bool = True
     undecided_intervals: tuple[tuple[float, float], ...] = ()
     undefined_at: tuple[float, ...] = ()
+    closed_loop: Mapping[str, Any] | None = None
     elapsed: Mapping[str, float] = field(default_factory=dict, compare=False)
 
     def to_dict(self) -> dict[str, Any]:
@@ -196,6 +187,7 @@ class VerificationReport:
                 "largest_feasible_gain": self.largest_feasible_gain,
                 "simulation": self.simulation,
                 "parameters": dict(self.parameters),
+                "closed_loop": self.closed_loop,
             }
         )
 
@@ -267,13 +259,51 @@ def summary_rows(data: Mapping[str, Any]) -> list[tuple[str, str, str, str, str]
     return rows
 
 
+def verdict_reason(data: Mapping[str, Any]) -> str:
+    """Why the verdict is what it is, in words (the verdict rests on the closed loop)."""
+    closed = data.get("closed_loop") or {}
+    status = closed.get("status")
+    if status == "proved":
+        return "closed-loop convergence proved on the domain"
+    if status == "refuted":
+        kind = (closed.get("counterexample") or {}).get("kind", "")
+        return "certified counterexample to closed-loop convergence" + (f": {kind}" if kind else "")
+    return "closed-loop convergence neither proved nor refuted"
+
+
+def closed_loop_lines(closed: Mapping[str, Any] | None) -> list[str]:
+    """Bullet lines describing the closed-loop certificate (Markdown and text)."""
+    if not closed:
+        return ["* not run"]
+    lo, hi = closed["domain"]
+    lines = [
+        f"* status: **{closed['status']}**: {closed['detail']}",
+        f"* claim: every start in l̃ ∈ [{lo:g}, {hi:g}], θ̃ ∈ [-π, π) stays in l̃ ∈ "
+        f"[{closed['region'][0]:g}, {closed['region'][1]:g}] and converges to the origin "
+        "(exact semantics, straight path)",
+        f"* start boxes decided / undecided: {closed['boxes_decided']} / "
+        f"{closed['boxes_undecided']}; manifold cells: {closed['manifold_cells']}",
+    ]
+    if closed.get("reaching_time_bound") is not None:
+        lines.append(
+            f"* reaching the manifold: τ ≤ {_fmt(closed['reaching_time_bound'])}; the ball "
+            f"|l̃| ≤ {closed['ball']:g} on it: τ ≤ {_fmt(closed['ball_time_bound'])}; "
+            f"switches ≤ {closed['switch_bound']}"
+        )
+    counter = closed.get("counterexample")
+    if counter:
+        lines.append(f"* counterexample ({counter['kind']}): l̃ = {_fmt(counter['l'])}, "
+                     f"θ̃ = {_fmt(counter['theta'])}")
+    return lines
+
+
 def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | None = None) -> str:
     """The Markdown report of ``check`` from its JSON dictionary."""
     lo, hi = data["domain"]
     out = [
         f"# friwalk-verify check: `{data['expression']}`",
         "",
-        f"**Verdict: {data['verdict']}** ({_verdict_reason(data)}).  "
+        f"**Verdict: {data['verdict']}** ({verdict_reason(data)}).  "
         f"**Feasible: {'yes' if data['feasible'] else 'no'}** on l̃ ∈ [{lo:g}, {hi:g}]"
         + (f" with path curvature |c| ≤ {data['curvature']:g} 1/m" if data["curvature"] else "")
         + ".",
@@ -324,6 +354,7 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
             f"* largest feasible gain k of δ(k·l̃): {k_ok} "
             f"(certified feasible; {k_bad} certified infeasible)"
         )
+    out += ["", "## Closed loop", "", *closed_loop_lines(data.get("closed_loop"))]
     out += [
         "",
         "## Theorem th:StabProof, corrected reading",

@@ -1,17 +1,22 @@
 r"""``verify``: one approach function δ(l̃) in, one ``VerificationReport`` out.
 
+The verdict answers the user's question -- *from every start of the domain, does the walker
+reach the path and stay on it?* -- by the closed-loop certificate
+(:func:`friwalk_verify.certify.closed_loop.certify_closed_loop`, exact semantics, straight path,
+starts :math:`[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)`):
+
+* ``"verified"`` when closed-loop convergence is *proved* on the domain;
+* ``"refuted"`` when a certified counterexample exists (an equilibrium off the path, a start
+  that slides out of the reach region, a periodic orbit);
+* ``"inconclusive"`` otherwise (the undecided start boxes are listed).
+
 The stability obligations of Theorem ``th:StabProof`` (corrected reading; the walker is steered
-to :math:`\tilde\theta = -\delta(\tilde l)`) are the four hypotheses of
+to :math:`\tilde\theta = -\delta(\tilde l)`: the four hypotheses of
 :mod:`friwalk_verify.certify.hypotheses` and the three Lyapunov certificates of
-:mod:`friwalk_verify.certify.lyapunov`.  The verdict is
-
-* ``"verified"`` when every one of them is *proved*;
-* ``"refuted"`` when one of them is refuted (with its counterexample);
-* ``"inconclusive"`` otherwise.
-
-Feasibility against the turning limit (:mod:`friwalk_verify.certify.feasibility`) is reported
-beside the verdict: the paper's argument covers infeasible stretches too.  Simulation evidence
-(:func:`friwalk_verify.hybrid.simulation.simulate_batch`) is attached unless ``simulation=False``.
+:mod:`friwalk_verify.certify.lyapunov`) and feasibility against the turning limit
+(:mod:`friwalk_verify.certify.feasibility`) stay on the report as the evidence they are.
+Simulation evidence (:func:`friwalk_verify.hybrid.simulation.simulate_batch`) is attached
+unless ``simulation=False``.
 
 Examples
 --------
@@ -178,6 +183,7 @@ def verify(
     seed: int = 0,
     sample: int = 200,
     gain: bool = True,
+    closed_loop_timeout: float = 60.0,
 ) -> VerificationReport:
     """Verify an approach function δ(l̃) against Theorem ``th:StabProof`` and the turning limit.
 
@@ -198,6 +204,9 @@ def verify(
         Seed and size of the simulation sample.
     gain : bool
         Also bracket the largest feasible gain k of δ(k·l̃).
+    closed_loop_timeout : float
+        Seconds given to the box cover of the closed-loop certificate (the lemma and the
+        refutations take a few seconds; undecided boxes are reported when it runs out).
 
     Returns
     -------
@@ -220,6 +229,10 @@ def verify(
         raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
     kappa = check_curvature_on_domain(curvature, domain, params)
     check_real_on_domain(af, domain)
+    if (isinstance(closed_loop_timeout, bool) or not isinstance(closed_loop_timeout, int | float)
+            or not 0.0 < closed_loop_timeout <= 86_400.0):
+        raise InvalidArgument("closed_loop_timeout", closed_loop_timeout,
+                              "a number of seconds in (0, 86400]")
     elapsed: dict[str, float] = {}
 
     t0 = time.perf_counter()
@@ -248,13 +261,11 @@ def verify(
         sim = _simulation_evidence(af, domain, params, seed, sample)
         elapsed["simulation"] = time.perf_counter() - t0
 
-    obligations: list[Outcome] = list(hypotheses.values()) + list(lyapunov.values())
-    if any(o.status is Status.REFUTED for o in obligations):
-        verdict = Verdict.REFUTED
-    elif all(o.status is Status.PROVED for o in obligations):
-        verdict = Verdict.VERIFIED
-    else:
-        verdict = Verdict.INCONCLUSIVE
+    t0 = time.perf_counter()
+    closed = _closed_loop(af, domain, kappa, closed_loop_timeout)
+    elapsed["closed_loop"] = time.perf_counter() - t0
+    verdict = {Status.PROVED: Verdict.VERIFIED, Status.REFUTED: Verdict.REFUTED}.get(
+        closed.status, Verdict.INCONCLUSIVE)
     return VerificationReport(
         expression=af.text,
         verdict=verdict,
@@ -276,8 +287,18 @@ def verify(
         curvature=curvature,
         simulation=sim,
         parameters=params.to_dict(),
+        closed_loop=closed.to_dict(),
         elapsed=elapsed,
     )
+
+
+def _closed_loop(
+    af: ApproachFunction, domain: tuple[float, float], kappa: float, timeout: float
+) -> Any:
+    """The closed-loop certificate (for every path within the normalised curvature bound)."""
+    from friwalk_verify.certify.closed_loop import certify_closed_loop
+
+    return certify_closed_loop(af.expr, domain, timeout=timeout, kappa_max=kappa)
 
 
 @_quiet_numpy

@@ -15,9 +15,9 @@ HELP = "verify an approach function delta(l~): theorem hypotheses, feasibility, 
 
 
 def _epilog() -> str:
-    from friwalk_verify.model.expression import FUNCTIONS
-
     import textwrap
+
+    from friwalk_verify.model.expression import FUNCTIONS
 
     names = "\n            ".join(textwrap.wrap(", ".join(FUNCTIONS), 78))
     return f"""\
@@ -80,6 +80,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--sample", type=int, default=200,
         help="number of simulated initial states, 1 to 100000 (default: 200)"
+    )
+    parser.add_argument(
+        "--closed-loop-timeout", type=float, default=60.0, metavar="S",
+        help="seconds for the box cover of the closed-loop certificate when the one-revolution "
+        "lemma does not apply; undecided boxes are reported when it runs out (default: 60)"
     )
 
 
@@ -165,17 +170,23 @@ def _human(data: dict) -> str:
         failed = sim.get("not_converged", len(sim["counterexamples"]))
         out.append(
             f"warning: {failed} of {sim['n']} simulated starts did not converge, e.g. "
-            f"(l, theta) = {first}; the proved obligations do not cover the reaching phase"
+            f"(l, theta) = {first} (sampled evidence)"
         )
-    out.append(f"verdict: {data['verdict']}   feasible: {'yes' if data['feasible'] else 'no'}")
+    from friwalk_verify.check.report import closed_loop_lines, verdict_reason
+
+    out.append("closed loop:")
+    out += ["  " + line.removeprefix("* ").replace("**", "") for line in
+            closed_loop_lines(data.get("closed_loop"))]
+    out.append(f"verdict: {data['verdict']} ({verdict_reason(data)})   feasible: "
+               f"{'yes' if data['feasible'] else 'no'}")
     return "\n".join(out)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``check``; returns the exit status."""
-    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
     from friwalk_verify._atomic import check_directory_target
     from friwalk_verify.check.verify import verify
+    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
 
     if args.report:  # checked before the work, not after minutes of it
         check_directory_target("--report", args.report)
@@ -186,6 +197,7 @@ def run(args: argparse.Namespace) -> int:
         simulation=not args.no_simulation,
         seed=args.seed,
         sample=args.sample,
+        closed_loop_timeout=args.closed_loop_timeout,
     )
     data = report.to_dict()
     if args.report:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-HELP = "regenerate proofs/ from the symbolic derivations (or --check it) and print the table"
+HELP = ("regenerate proofs/ from the symbolic derivations and the closed-loop certificate "
+        "(or --check it) and print the table")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -25,15 +26,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Derive every obligation, print the table, then write or check ``args.out``."""
+    from friwalk_verify.certify.closed_loop_obligation import all_obligations
     from friwalk_verify.derivations.proofs_io import check_proofs, write_proofs
-    from friwalk_verify.derivations.registry import derive_all
     from friwalk_verify.derivations.render import render_table
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
 
     if not isinstance(args.out, str) or not args.out.strip():
         raise InvalidArgument("--out", args.out, "a directory path")
-    obligations = derive_all()
+    obligations = all_obligations()  # the derivations and the closed-loop certificate
     print(render_table(obligations))
     findings = sum(len(ob.findings) for ob in obligations)
     print(

@@ -229,17 +229,21 @@ def derive() -> Obligation:
         statement=r"As printed: the origin of $(\tilde l, \tilde\theta)$ is asymptotically "
         r"stable for the hybrid controller.",
         status=Status.INCONCLUSIVE,
-        method="not decided by the derivations",
+        method="not decided by the derivations; decided by the closed-loop certificate in "
+        "h-closed-loop",
         steps=(
             r"Covered here: the Controlled branches (e.2), the Straight state (e.3), the "
             r"manifold (g.4, g.6) and its feasibility (f).",
-            r"Not covered: reaching the manifold from the Turning state, where $V$ can "
-            r"increase (e.4); departures from infeasible parts of the manifold (the proof's "
-            r"third paragraph, which also uses smoothness and oddness of $\delta$ that are "
-            r"not hypotheses); the switching (chattering) realisation of the sliding motion.",
+            r"Not covered by symbolic identities: reaching the manifold from the Turning state, "
+            r"where $V$ can increase (e.4); departures from infeasible parts of the manifold "
+            r"(the proof's third paragraph, which also uses smoothness and oddness of $\delta$ "
+            r"that are not hypotheses).",
+            r"Decided by certificate in `h-closed-loop.md` (certify/closed_loop.py): h.1 "
+            r"refutes the statement over H1-H4 ($2.5\tanh(5\tilde l)$ satisfies them and its "
+            r"closed loop has a periodic orbit); h.2 proves convergence for the paper's "
+            r"$\delta$ on $[-10, 10] \times [-\pi, \pi)$; h.3 states the corrected theorem.",
         ),
-        why="the approach phase and the switching realisation need the hybrid simulation and "
-        "certification of later issues; the printed proof does not close them",
+        why="the derivations alone cannot decide the reaching phase; see h-closed-loop",
         paper_statement=True,
     )
     return Obligation(

@@ -1,0 +1,173 @@
+"""The closed-loop certificate (issue 11 §2): proofs, refutations, and their second routes.
+
+Every certified claim here is checked by an independent route: closed forms (the equilibrium of
+an offset δ), floating-point integration of the sliding motion, dense sampling of the arcs, and
+the hybrid simulator (sampled evidence only).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import sympy
+
+from friwalk_verify.certify.arcs import ArcFunctions, first_landing
+from friwalk_verify.certify.closed_loop import certify_closed_loop
+from friwalk_verify.certify.closed_loop_refute import retrace_periodic
+from friwalk_verify.certify.manifold import partition_manifold, sliding_time_bound
+from friwalk_verify.model.approach_function import l_symbol
+from friwalk_verify.model.expression import parse_expression
+from friwalk_verify.outcomes import Status
+
+L = l_symbol()
+
+
+def _numeric(text: str):
+    expr = parse_expression(text)
+    delta = sympy.lambdify(L, expr, "numpy")
+    slope = sympy.lambdify(L, sympy.diff(expr, L), "numpy")
+    return expr, delta, slope
+
+
+@pytest.mark.slow
+def test_paper_delta_is_proved_by_the_lemma_and_its_bounds_hold_in_simulation() -> None:
+    expr, delta, slope = _numeric("pi/2*tanh(l)")
+    cert = certify_closed_loop(expr, (-10.0, 10.0))
+    assert cert.status is Status.PROVED
+    assert cert.basin == cert.region == (-12.0, 12.0)
+    assert cert.reaching_time_bound == pytest.approx(2 * math.pi)
+    assert cert.switch_bound == 1
+    assert math.isfinite(cert.ball_time_bound) and cert.ball_time_bound > cert.reaching_time_bound
+    # second route (sampled evidence): exact-mode runs reach the ball within the bound
+    from friwalk_verify import simulate_batch
+
+    rng = np.random.default_rng(7)
+    states = np.column_stack([rng.uniform(-10, 10, 40), rng.uniform(-math.pi, math.pi, 40)])
+    batch = simulate_batch(delta="pi/2*tanh(l)", initial_states=states, mode="exact",
+                           max_time=cert.ball_time_bound + 5.0)
+    assert bool(np.all(batch.converged))
+    assert float(np.max(batch.time)) <= cert.ball_time_bound
+
+
+def test_sliding_time_bound_is_an_upper_bound_of_the_quadrature() -> None:
+    from scipy.integrate import quad
+
+    expr, delta, _ = _numeric("pi/2*tanh(l)")
+    bound = sliding_time_bound(expr, L, 1e-3, 5.0)
+    exact, _ = quad(lambda x: 1.0 / math.sin(delta(x)), 1e-3, 5.0, limit=200)
+    assert exact <= bound <= 1.05 * exact
+
+
+def test_offset_delta_is_refuted_at_the_closed_form_equilibrium() -> None:
+    expr, _, _ = _numeric("pi/2*tanh(l - 0.5) + 0.3")
+    cert = certify_closed_loop(expr, (-10.0, 10.0))
+    assert cert.status is Status.REFUTED
+    counter = cert.counterexample
+    assert counter["kind"] == "equilibrium"
+    a, b = counter["l"]
+    root = 0.5 + math.atanh(-0.6 / math.pi)  # delta(l*) = 0 in closed form
+    assert a <= root <= b and b - a < 1e-12
+    assert abs(counter["theta"]) < 1e-12
+
+
+def test_destabilising_delta_is_refuted_by_a_start_that_slides_out() -> None:
+    from scipy.integrate import solve_ivp
+
+    expr, delta, _ = _numeric("-pi/2*tanh(l)")
+    cert = certify_closed_loop(expr, (-10.0, 10.0))
+    assert cert.status is Status.REFUTED
+    counter = cert.counterexample
+    assert counter["kind"] == "leaves region"
+    edge = counter["edge"]
+    # second route: integrate the sliding motion l' = -sin(delta(l)) in floating point
+    hit = lambda t, y: y[0] - edge  # noqa: E731
+    hit.terminal = True
+    sol = solve_ivp(lambda t, y: [-math.sin(delta(y[0]))], (0.0, 2 * counter["time_bound"]),
+                    [counter["l"]], events=hit, rtol=1e-10, atol=1e-12)
+    assert sol.t_events[0].size == 1 and sol.t_events[0][0] <= counter["time_bound"]
+
+
+@pytest.mark.slow
+def test_periodic_orbit_is_refuted_and_replayed() -> None:
+    expr, delta, slope = _numeric("2.5*tanh(5*l)")
+    cert = certify_closed_loop(expr, (-10.0, 10.0), timeout=60)
+    assert cert.status is Status.REFUTED
+    counter = cert.counterexample
+    assert counter["kind"] == "periodic orbit"
+    x = counter["l"]
+    # the exit point: |u_eq| = delta' sin(delta) = 1 there (closed form in floating point)
+    assert abs(abs(slope(x) * math.sin(delta(x))) - 1.0) < 1e-4
+    assert retrace_periodic(expr, L, tuple(counter["exit_set"]))
+
+
+@pytest.mark.slow
+def test_a_branching_over_approximation_is_never_reported_as_a_periodic_orbit() -> None:
+    # regression: a loop through one of several possible landings is not a periodic orbit;
+    # the floating-point replay of pi/2*tanh(5*l) from its exit point converges
+    expr, _, _ = _numeric("pi/2*tanh(5*l)")
+    cert = certify_closed_loop(expr, (-10.0, 10.0), timeout=20)
+    assert cert.status is not Status.REFUTED
+
+
+def test_designs_that_do_not_converge_are_never_proved() -> None:
+    for text in ("2.5*tanh(50*l)", "0.999*pi*tanh(50*l)"):
+        expr, _, _ = _numeric(text)
+        cert = certify_closed_loop(expr, (-10.0, 10.0), timeout=3)
+        assert cert.status is not Status.PROVED, text
+
+
+@pytest.mark.parametrize("text", ["pi/2*tanh(l)", "1.2*atan(2*l)", "pi/2*tanh(2*l)"])
+def test_manifold_cells_hold_at_sampled_points(text: str) -> None:
+    expr, delta, slope = _numeric(text)
+    part = partition_manifold(expr, L, (-6.0, 6.0))
+    for cell in part.cells:
+        x = np.linspace(cell.lo, cell.hi, 9)
+        u_eq = slope(x) * np.sin(delta(x))
+        if cell.kind == "in":
+            assert np.all(np.abs(u_eq) < 1) and np.all(x * np.sin(delta(x)) >= 0)
+        elif cell.kind == "cross":
+            assert np.all(np.abs(u_eq) > 1) and np.all(np.sign(u_eq) == cell.sign)
+    if part.basin is not None:
+        assert part.basin[0] < 0 < part.basin[1]
+
+
+def _true_first_hit(delta, l0: float, th0: float, u: int) -> tuple[float, float]:
+    """First zero of c(tau) = theta + delta(l) along the arc, on a dense grid then bisection."""
+    tau = np.linspace(0.0, 2 * math.pi + 0.5, 200_001)
+    th = th0 + u * tau
+    l = l0 + 2 * u * np.sin(th0 + u * tau / 2) * np.sin(u * tau / 2)
+    c = th + delta(l)
+    k = int(np.flatnonzero(np.sign(c[1:]) != np.sign(c[:-1]))[0])
+    a, b = tau[k], tau[k + 1]
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        cm = th0 + u * m + delta(l0 + 2 * u * math.sin(th0 + u * m / 2) * math.sin(u * m / 2))
+        a, b = (m, b) if np.sign(cm) == np.sign(c[k]) else (a, m)
+    return l0 + 2 * u * math.sin(th0 + u * b / 2) * math.sin(u * b / 2), b
+
+
+@pytest.mark.parametrize("text", ["pi/2*tanh(l)", "1.2*atan(2*l)"])
+def test_arc_enclosures_contain_the_true_first_hit(text: str) -> None:
+    expr, delta, _ = _numeric(text)
+    fns = ArcFunctions.build(expr, L)
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(12):
+        l_a = float(rng.uniform(-4, 4))
+        th_a = float(rng.uniform(0.2, 2.5))
+        l_box, th_box = (l_a, l_a + 0.2), (th_a, th_a + 0.15)
+        # shift to c in (0, pi]: a u = -1 box, as the certifier hands it over
+        c_lo = th_box[0] + min(delta(l_box[0]), delta(l_box[1]))
+        c_hi = th_box[1] + max(delta(l_box[0]), delta(l_box[1]))
+        if not (0 < c_lo and c_hi < math.pi):
+            continue
+        hit = first_landing(fns, l_box, th_box, -1, region=(-20, 20))
+        assert hit is not None
+        for l0, th0 in zip(rng.uniform(*l_box, 20), rng.uniform(*th_box, 20), strict=True):
+            l_hit, t_hit = _true_first_hit(delta, float(l0), float(th0), -1)
+            assert hit.l_lo <= l_hit <= hit.l_hi
+            assert t_hit <= hit.time
+        checked += 1
+    assert checked >= 4
