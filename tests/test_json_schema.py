@@ -52,16 +52,16 @@ def test_the_schema_rejects_the_old_inf_strings_and_a_missing_version() -> None:
         validate("check", {**data, "turn_demand_bound": math.inf})
 
 
-def test_a_closed_loop_certificate_is_allowed_as_an_optional_object() -> None:
+def test_the_closed_loop_certificate_is_required_and_validated() -> None:
     from friwalk_verify.check.verify import verify
 
     data = verify("pi/2*tanh(l)", simulation=False, gain=False).to_dict()
-    closed = {"status": "inconclusive", "method": "interval boxes", "domain": {"l": [-5, 5]},
-              "boxes_decided": 120, "boxes_undecided": 3, "reaching_time_bound": None,
-              "switch_bound": 2, "counterexample": None}
-    validate("check", {**data, "closed_loop": closed})
+    validate("check", data)
+    assert data["closed_loop"]["status"] == "proved"
     with pytest.raises(jsonschema.ValidationError):
-        validate("check", {**data, "closed_loop": {**closed, "status": "maybe"}})
+        validate("check", {**data, "closed_loop": {**data["closed_loop"], "status": "maybe"}})
+    with pytest.raises(jsonschema.ValidationError):  # the verdict rests on it: not optional
+        validate("check", {k: v for k, v in data.items() if k != "closed_loop"})
 
 
 @pytest.mark.parametrize("args", [
