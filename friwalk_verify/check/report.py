@@ -280,7 +280,9 @@ def closed_loop_lines(closed: Mapping[str, Any] | None) -> list[str]:
         f"* status: **{closed['status']}**: {closed['detail']}",
         f"* claim: every start in l̃ ∈ [{lo:g}, {hi:g}], θ̃ ∈ [-π, π) stays in l̃ ∈ "
         f"[{closed['region'][0]:g}, {closed['region'][1]:g}] and converges to the origin "
-        "(exact semantics, straight path)",
+        + ("(exact semantics; every path with |κ| ≤ "
+           f"{closed['kappa_max']:g}, normalised)" if closed.get("kappa_max") else
+           "(exact semantics, straight path)"),
         f"* start boxes decided / undecided: {closed['boxes_decided']} / "
         f"{closed['boxes_undecided']}; manifold cells: {closed['manifold_cells']}",
     ]
