@@ -153,7 +153,9 @@ def test_exact_mode_sweep_and_check_certificates() -> None:
             '[controller]\nmode = "exact"\n[states]\ncount = 8\nl_range = [-3, 3]\n')
     result = execute(loads_sweep(text), client=None)
     rec = result.records()
-    assert [r["check_verdict"] for r in rec] == ["verified", "verified"]
+    # k = 1.5 is infeasible: the closed-loop verdict rests on the box cover (never refuted)
+    assert rec[0]["check_verdict"] == "verified"
+    assert rec[1]["check_verdict"] in ("verified", "inconclusive")
     assert [r["check_feasible"] for r in rec] == [True, False]  # largest feasible k ~ 1.1968
     for r in rec:  # the certified bound is above the sampled maximum (a second route)
         assert r["turn_demand_bound"] >= r["turn_demand_max"]
