@@ -11,7 +11,6 @@
 from __future__ import annotations
 
 import math
-import resource
 import subprocess
 import sys
 
@@ -87,11 +86,14 @@ def test_compiled_delta_equals_the_tree_walk(text):
 
 @pytest.mark.slow
 def test_a_million_exact_runs_stay_under_400_mb():
-    code = ("from friwalk_verify.hybrid.simulation import simulate_batch; "
+    # the child reports its own peak (RUSAGE_CHILDREN would be the largest of every child the
+    # suite has run so far)
+    code = ("import resource; from friwalk_verify.hybrid.simulation import simulate_batch; "
             "b = simulate_batch(delta='pi/2*tanh(l)', sample=1_000_000, seed=0); "
-            "print(b.converged_fraction)")
+            "print(b.converged_fraction, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
-    peak_mib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-    assert float(out.stdout) == 1.0
+    fraction, peak_kib = out.stdout.split()
+    peak_mib = int(peak_kib) / 1024
+    assert float(fraction) == 1.0
     assert peak_mib < 400, peak_mib
