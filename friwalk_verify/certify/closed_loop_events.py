@@ -14,7 +14,7 @@ import math
 from typing import Any
 
 from friwalk_verify.certify.branch_and_bound import _down, _up
-from friwalk_verify.certify.manifold import ManifoldPartition
+from friwalk_verify.certify.manifold import ManifoldPartition, sliding_time_over
 
 __all__ = [
     "landing_groups", "excursion_returns", "near_basin", "split_excursions", "possible_arrivals",
@@ -107,12 +107,8 @@ def landing_groups(part: ManifoldPartition, lo: float, hi: float):
 
 
 def slide_time(cover: Any, cells) -> float:
-    total = 0.0
-    for c in cells:
-        s = cover.sin_delta.enclose(c.lo, c.hi)
-        low = min(abs(_down(s)), abs(_up(s))) if _down(s) * _up(s) > 0 else 0.0
-        total += (c.hi - c.lo) / low if low > 0 else math.inf
-    return total
+    """Certified bound of the sliding time across ``cells`` (see ``sliding_time_over``)."""
+    return sliding_time_over(cover.sin_delta, cells)
 
 
 def excursion_returns(cover: Any, a: float, b: float) -> bool:

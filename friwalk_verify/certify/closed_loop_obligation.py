@@ -1,4 +1,4 @@
-r"""Obligation ``h-closed-loop``: the closed loop of Theorem ``th:StabProof``, decided by certificate.
+r"""Obligation ``h-closed-loop``: the hybrid closed loop of ``th:StabProof``, by certificate.
 
 The derivations (layer below) leave g.7, *asymptotic stability of the hybrid closed loop*,
 undecided: it needs the reaching phase, which no symbolic identity covers.  This obligation

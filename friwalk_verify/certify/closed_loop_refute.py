@@ -26,7 +26,7 @@ import sympy
 
 from friwalk_verify.certify.branch_and_bound import _down, _up
 from friwalk_verify.certify.interval import RealFunction
-from friwalk_verify.certify.manifold import ManifoldPartition, SidedFunction
+from friwalk_verify.certify.manifold import ManifoldPartition, SidedFunction, sliding_time_over
 
 __all__ = ["find_counterexample"]
 
@@ -96,11 +96,7 @@ def _leaves(expr, var, part, domain, sin_delta) -> dict[str, Any] | None:
             continue
         if _mp_sign(expr, var, start) != -side or _sign(sin_delta, start) != -side:
             continue
-        total = 0.0
-        for c in run[k:]:
-            s = sin_delta.enclose(c.lo, c.hi)
-            low = min(abs(_down(s)), abs(_up(s)))
-            total += (c.hi - c.lo) / low if low > 0 else math.inf
+        total = sliding_time_over(sin_delta, run[k:])
         edge = part.region[1] if side > 0 else part.region[0]
         theta = -float(sympy.N(expr.subs(var, sympy.Float(start, 30)), 17))
         return {

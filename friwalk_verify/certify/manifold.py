@@ -36,7 +36,7 @@ from friwalk_verify.certify.interval import Interval, RealFunction, Unsupported
 
 __all__ = [
     "ManifoldCell", "ManifoldPartition", "SidedFunction", "partition_manifold",
-    "sliding_time_bound",
+    "sliding_time_bound", "sliding_time_over",
 ]
 
 #: Cells narrower than this are left undecided rather than split again.
@@ -260,6 +260,17 @@ def partition_manifold(
     return ManifoldPartition(
         region=(lo, hi), cells=tuple(cells), basin=basin, origin=(-radius, radius)
     )
+
+
+def sliding_time_over(sin_delta: SidedFunction, cells) -> float:
+    """Certified upper bound of the sliding time across ``cells``: the sum of
+    ``width / min |sin δ|`` over them (``inf`` where ``sin δ`` is not certified away from 0)."""
+    total = 0.0
+    for c in cells:
+        s = sin_delta.enclose(c.lo, c.hi)
+        low = min(abs(_down(s)), abs(_up(s))) if _down(s) * _up(s) > 0 else 0.0
+        total += (c.hi - c.lo) / low if low > 0 else math.inf
+    return total
 
 
 def sliding_time_bound(expr: Any, var: Any, ball: float, edge: float) -> float:
