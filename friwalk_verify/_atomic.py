@@ -36,8 +36,9 @@ import shutil
 import signal
 import tempfile
 import threading
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
+from typing import Any
 
 from friwalk_verify.errors import InvalidArgument
 
@@ -47,6 +48,7 @@ __all__ = [
     "write_text",
     "write_bytes",
     "write_directory",
+    "write_figure",
     "deferred_interrupts",
 ]
 
@@ -151,8 +153,23 @@ def write_text(path: str | os.PathLike[str], text: str) -> Path:
     return write_bytes(path, text.encode("utf-8"))
 
 
+def write_figure(fig: Any, path: str | os.PathLike[str], **savefig: Any) -> Path:
+    """Render a matplotlib figure in memory (format from the suffix) and :func:`write_bytes` it."""
+    import io
+
+    target = Path(path)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=savefig.pop("format", target.suffix.lstrip(".") or "png"),
+                **savefig)
+    return write_bytes(target, buffer.getvalue())
+
+
 def write_directory(
-    path: str | os.PathLike[str], files: Mapping[str, bytes], *, manifest: str
+    path: str | os.PathLike[str],
+    files: Mapping[str, bytes],
+    *,
+    manifest: str,
+    stale: Iterable[str] = (),
 ) -> Path:
     """Commit a report directory as a unit (see the module docstring); returns the directory.
 
@@ -164,6 +181,9 @@ def write_directory(
         File name (no directory part) -> content; must include ``manifest``.
     manifest : str
         The file written last (and removed first when updating an existing directory).
+    stale : iterable of str
+        Names of files of an earlier run that this run does not produce: removed with the
+        manifest, so that they cannot be mistaken for this run's output.
     """
     if manifest not in files:
         raise ValueError(f"manifest {manifest!r} is not among the files")
@@ -182,6 +202,9 @@ def write_directory(
                 os.rename(staging, target)
                 return target
             (target / manifest).unlink(missing_ok=True)
+            for name in stale:
+                if name not in files and Path(name).name == name:
+                    (target / name).unlink(missing_ok=True)
             for name in files:
                 if name != manifest:
                     os.replace(staging / name, target / name)

@@ -121,7 +121,8 @@ def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
     """Raise :class:`BudgetExhausted` in the main thread at ``deadline + grace`` (``SIGALRM``).
 
     A no-op for an unlimited budget, outside the main thread or where ``setitimer`` is missing.
-    The previous handler and timer are restored on exit.
+    Backstops nest: an inner one never extends an outer deadline, and on exit the outer timer
+    and handler are restored.
     """
     usable = (
         math.isfinite(budget.deadline)
@@ -135,10 +136,19 @@ def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
     def _expire(signum: int, frame: Any) -> None:
         raise BudgetExhausted("a computation that does not check the budget", budget.seconds)
 
+    started = time.monotonic()
+    outer, _ = signal.getitimer(signal.ITIMER_REAL)  # 0.0: no timer running
+    mine = max(budget.remaining() + grace, 1e-3)
     previous = signal.signal(signal.SIGALRM, _expire)
-    signal.setitimer(signal.ITIMER_REAL, max(budget.remaining() + grace, 1e-3))
+    if outer and outer < mine:  # the outer deadline comes first: let the outer handler fire
+        signal.signal(signal.SIGALRM, previous)
+    else:
+        signal.setitimer(signal.ITIMER_REAL, mine)
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
+        if outer:
+            left = outer - (time.monotonic() - started)
+            signal.setitimer(signal.ITIMER_REAL, max(left, 1e-3))

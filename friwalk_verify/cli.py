@@ -116,14 +116,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     budget exits 3 (inconclusive); SIGINT exits 130; any other exception is a bug of this tool
     and exits 70 with one line.  Never a traceback, never exit 1 for a crash.
     """
-    from friwalk_verify.budget import BudgetExhausted
+    from friwalk_verify.budget import Budget, BudgetExhausted, backstop, check_timeout
 
     prog = "friwalk-verify"
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
         prog = f"friwalk-verify {args.command}"
-        return int(args._run(args))
+        # the backstop of a subcommand with --timeout: whatever runs past the deadline (plus a
+        # grace period) ends as "inconclusive", exit 3; the verbs check the budget themselves
+        budget = Budget.start(check_timeout("--timeout", getattr(args, "timeout", None)))
+        with backstop(budget):
+            return int(args._run(args))
     except InvalidArgument as exc:
         print(f"{prog}: error: {_one_line(str(exc))}", file=sys.stderr)
         return EXIT_INPUT_ERROR

@@ -250,10 +250,16 @@ def abstraction_study(
         Initial ``(l_tilde, theta_tilde)`` and normalised distance of the closed loop.
     """
     params = params or WalkerParameters()
-    if not brake_frictions or any(
-        not isinstance(b, int | float) or not b > 0.0 for b in brake_frictions
+    if not brake_frictions or len(brake_frictions) > 100 or any(
+        isinstance(b, bool) or not isinstance(b, int | float) or not 0.0 < b <= 1e4
+        for b in brake_frictions
     ):
-        raise InvalidArgument("brake_frictions", brake_frictions, "positive numbers")
+        raise InvalidArgument("brake_frictions", brake_frictions,
+                              "1 to 100 numbers in (0, 1e4] N·m·s/rad")
+    if isinstance(bisection_steps, bool) or not isinstance(bisection_steps, int) or not (
+        1 <= bisection_steps <= 60
+    ):
+        raise InvalidArgument("bisection_steps", bisection_steps, "an integer in [1, 60]")
     if not (isinstance(tolerance, int | float) and 0.0 < tolerance < 1.0):
         raise InvalidArgument("tolerance", tolerance, "a number in (0, 1)")
     if not (isinstance(max_lock_time, int | float) and 0.0 < max_lock_time < duration):

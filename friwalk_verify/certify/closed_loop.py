@@ -53,7 +53,7 @@ from friwalk_verify.certify.manifold import (
 )
 from friwalk_verify.outcomes import Outcome, Status, _plain
 
-__all__ = ["ClosedLoopCertificate", "certify_closed_loop", "METHOD"]
+__all__ = ["ClosedLoopCertificate", "certify_closed_loop", "not_decided", "reach_region", "METHOD"]
 
 METHOD = (
     "interval arithmetic (python-flint arb): certified manifold cells, closed-form arc "
@@ -176,6 +176,26 @@ def _periodic_counterexample(expr: Any, var: Any, cycle: Cycle, domain) -> dict[
     }
 
 
+def reach_region(domain: tuple[float, float]) -> tuple[float, float]:
+    """The reach region :math:`R = [\\min(\\tilde l_{lo}, 0) - 2, \\max(\\tilde l_{hi}, 0) + 2]`.
+
+    A turning arc is a circle of normalised radius 1, so no start of the domain leaves
+    :math:`R` before it reaches the manifold under the one-revolution lemma (h.3).
+    """
+    return (min(float(domain[0]), 0.0) - 2.0, max(float(domain[1]), 0.0) + 2.0)
+
+
+def not_decided(
+    domain: tuple[float, float], *, kappa_max: float = 0.0, detail: str, ball: float = 1e-3
+) -> ClosedLoopCertificate:
+    """The inconclusive certificate of a closed loop that was not attempted (``detail``: why)."""
+    lo, hi = float(domain[0]), float(domain[1])
+    return ClosedLoopCertificate(
+        status=Status.INCONCLUSIVE, method=METHOD, domain=(lo, hi),
+        region=reach_region((lo, hi)), ball=ball, kappa_max=kappa_max, detail=detail,
+    )
+
+
 def certify_closed_loop(
     expr: Any,
     domain: tuple[float, float],
@@ -227,7 +247,7 @@ def certify_closed_loop(
 
     start = time.monotonic()
     lo, hi = float(domain[0]), float(domain[1])
-    region = (min(lo, 0.0) - 2.0, max(hi, 0.0) + 2.0)
+    region = reach_region((lo, hi))
     common = {"method": METHOD, "domain": (lo, hi), "region": region, "ball": ball,
               "kappa_max": kappa_max}
     var = l_symbol()

@@ -133,6 +133,10 @@ class VerificationReport:
     closed_loop : mapping or None
         The closed-loop certificate
         (:meth:`friwalk_verify.certify.closed_loop.ClosedLoopCertificate.to_dict`).
+    budget : mapping or None
+        Set when the time budget ran out: ``timeout`` (s), ``exhausted_during`` (the stage)
+        and ``decided`` (the stages finished before); the undecided obligations are
+        inconclusive.
     """
 
     expression: str
@@ -157,6 +161,7 @@ class VerificationReport:
     undefined_at: tuple[float, ...] = ()
     closed_loop: Mapping[str, Any] | None = None
     elapsed: Mapping[str, float] = field(default_factory=dict, compare=False)
+    budget: Mapping[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``friwalk-verify check --json``."""
@@ -188,6 +193,7 @@ class VerificationReport:
                 "simulation": self.simulation,
                 "parameters": dict(self.parameters),
                 "closed_loop": self.closed_loop,
+                **({"budget": dict(self.budget)} if self.budget else {}),
             }
         )
 

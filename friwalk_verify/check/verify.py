@@ -28,16 +28,19 @@ Examples
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import numpy as np
 
+from friwalk_verify.budget import Budget, BudgetExhausted, check_timeout
 from friwalk_verify.check.domain import check_curvature_on_domain, check_real_on_domain
 from friwalk_verify.check.report import VerificationReport
+from friwalk_verify.check.stages import run_stages, undecided
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
 from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.expression_tree import check_derivative_cost
+from friwalk_verify.model.numeric import check_working_precision
 from friwalk_verify.model.turn_demand import max_turn_demand, worst_turn_demand
 from friwalk_verify.outcomes import Outcome, Status, Verdict
 
@@ -184,6 +187,7 @@ def verify(
     sample: int = 200,
     gain: bool = True,
     closed_loop_timeout: float = 60.0,
+    timeout: float | None = None,
 ) -> VerificationReport:
     """Verify an approach function δ(l̃) against Theorem ``th:StabProof`` and the turning limit.
 
@@ -207,6 +211,11 @@ def verify(
     closed_loop_timeout : float
         Seconds given to the box cover of the closed-loop certificate (the lemma and the
         refutations take a few seconds; undecided boxes are reported when it runs out).
+    timeout : float or None
+        Time budget in seconds (``None``: none).  When it runs out, the obligations not yet
+        decided are *inconclusive* (``budget`` in the report says where it ran out); those
+        decided before are kept.  In the main thread a timer interrupts a long stage; elsewhere
+        the budget is checked between stages.
 
     Returns
     -------
@@ -229,41 +238,56 @@ def verify(
         raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
     kappa = check_curvature_on_domain(curvature, domain, params)
     check_real_on_domain(af, domain)
-    if (isinstance(closed_loop_timeout, bool) or not isinstance(closed_loop_timeout, int | float)
-            or not 0.0 < closed_loop_timeout <= 86_400.0):
-        raise InvalidArgument("closed_loop_timeout", closed_loop_timeout,
-                              "a number of seconds in (0, 86400]")
-    elapsed: dict[str, float] = {}
+    closed_loop_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
+    if closed_loop_timeout is None:
+        raise InvalidArgument("closed_loop_timeout", None, "a number of seconds in (0, 86400]")
+    budget = Budget.start(check_timeout("timeout", timeout))
+    # structural bounds first, so that the budget is rarely what ends a run
+    check_derivative_cost(af.expr, text=af.text)
+    check_working_precision(af.expr, domain, text=af.text)
 
-    t0 = time.perf_counter()
-    feas = _cross_checked(certify_feasibility(af.expr, domain, kappa_max=kappa), af, domain, kappa)
-    elapsed["feasibility"] = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    found = check_hypotheses(af.expr, domain)
-    elapsed["hypotheses"] = time.perf_counter() - t0
+    done: dict[str, Any] = {}
+    stages: list[tuple[str, Any]] = [
+        ("feasibility", lambda: _cross_checked(
+            certify_feasibility(af.expr, domain, kappa_max=kappa), af, domain, kappa)),
+        ("hypotheses", lambda: check_hypotheses(af.expr, domain)),
+        ("lyapunov", lambda: lyapunov_outcomes(
+            af.expr, domain, {name: done["hypotheses"][name] for name in HYPOTHESES})),
+        # the verdict rests on this stage: it runs before the evidence stages, with the box
+        # cover's own timeout capped by what is left of the budget
+        ("closed_loop", lambda: _closed_loop(
+            af, domain, kappa, min(closed_loop_timeout, budget.remaining()))),
+    ]
+    if gain:
+        stages.append(("gain", lambda: _gain_dict(af.expr, domain, kappa)))
+    if simulation:
+        stages.append(("simulation",
+                       lambda: _simulation_evidence(af, domain, params, seed, sample)))
+    done, elapsed, exhausted = run_stages(stages, budget, done)
+    feas = done.get("feasibility") or _undecided_feasibility(exhausted, domain)
+    if "hypotheses" in done:
+        found = done["hypotheses"]
+    else:
+        found = {name: undecided(exhausted) for name in (*HYPOTHESES, *PRINTED_HYPOTHESES)}
     hypotheses = {name: found[name] for name in HYPOTHESES}
     printed = {name: found[name] for name in PRINTED_HYPOTHESES}
+    lyapunov = done.get("lyapunov") or {name.split(".")[1]: undecided(exhausted)
+                                         for name in STABILITY_OBLIGATIONS
+                                         if name.startswith("lyapunov.")}
+    gain_cert = done.get("gain") if gain else None
+    if gain and gain_cert is None:
+        gain_cert = {**undecided(exhausted).to_dict(), "k_feasible": None, "k_infeasible": None}
+    sim = done.get("simulation") if simulation else None
+    if simulation and sim is None:
+        sim = {"status": Status.NOT_RUN.value, "method": "simulate_batch",
+               "detail": undecided(exhausted).detail}
+    budget_note = None if exhausted is None else {
+        "timeout": exhausted.seconds, "exhausted_during": exhausted.stage,
+        "decided": sorted(done)}
+    from friwalk_verify.certify.closed_loop import not_decided
 
-    t0 = time.perf_counter()
-    lyapunov = lyapunov_outcomes(af.expr, domain, hypotheses)
-    elapsed["lyapunov"] = time.perf_counter() - t0
-
-    gain_cert = None
-    if gain:
-        t0 = time.perf_counter()
-        gain_cert = _gain_dict(af.expr, domain, kappa)
-        elapsed["gain"] = time.perf_counter() - t0
-
-    sim = None
-    if simulation:
-        t0 = time.perf_counter()
-        sim = _simulation_evidence(af, domain, params, seed, sample)
-        elapsed["simulation"] = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    closed = _closed_loop(af, domain, kappa, closed_loop_timeout)
-    elapsed["closed_loop"] = time.perf_counter() - t0
+    closed = done.get("closed_loop") or not_decided(
+        domain, kappa_max=kappa, detail=undecided(exhausted).detail)
     verdict = {Status.PROVED: Verdict.VERIFIED, Status.REFUTED: Verdict.REFUTED}.get(
         closed.status, Verdict.INCONCLUSIVE)
     return VerificationReport(
@@ -289,6 +313,19 @@ def verify(
         parameters=params.to_dict(),
         closed_loop=closed.to_dict(),
         elapsed=elapsed,
+        budget=budget_note,
+    )
+
+
+def _undecided_feasibility(exhausted: BudgetExhausted | None, domain: tuple[float, float]) -> Any:
+    """A feasibility certificate that decides nothing (the budget ran out before it)."""
+    from friwalk_verify.certify.feasibility import FeasibilityCertificate
+
+    assert exhausted is not None
+    return FeasibilityCertificate(
+        outcome=undecided(exhausted), bound=math.inf, maximum=math.nan, argmax=math.nan,
+        infeasible_intervals=(), endpoint_tolerance=0.0, intervals_decided=False,
+        undecided_intervals=(domain,), undefined_at=(), scope="", kappa_max=0.0,
     )
 
 

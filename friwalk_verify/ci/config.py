@@ -21,10 +21,11 @@ A project keeps its configuration either in ``friwalk.toml`` (top level) or in t
     require.turn_demand_margin = 0.1                         # 1 - max |u_eq| >= 0.1
     require.converged_fraction = { min = 0.99, samples = 64, seed = 1 }
     require.switching_rate = { max = 40.0, sample_rate = 50.0, samples = 8 }
-    require.length_ratio = { max = 2.0, samples = 16 }
+    require.length_ratio = { max = 2.0, samples = 16, timeout = 60 }
     require.band_within = { max = 0.005, rate = 50.0 }       # certified band |l| <= 5 mm
     require.tolerates_delay = { min = 0.04, rate = 50.0, band_limit = 0.02 }  # s
     require.min_rate = { max = 20.0, band_limit = 0.02 }     # band certified at 20 Hz
+    timeout = 120                  # optional: seconds per property (a table's own wins)
 
 The file is read with :mod:`tomllib`; every unknown key and every bad value raises a
 :class:`ConfigError` (an :class:`~friwalk_verify.errors.InvalidArgument`) whose message names
@@ -39,10 +40,15 @@ import math
 import re
 import tomllib
 from collections.abc import Mapping
-from dataclasses import fields
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any, Final
 
+from friwalk_verify.ci.config_file import (  # noqa: F401 (find_project_file: re-exported)
+    ConfigError,
+    find_project_file,
+    read_project_text,
+)
 from friwalk_verify.ci.project import (  # noqa: F401 (Candidate, ProjectConfig: re-exported)
     BAND_KEYS,
     BOOLEAN_PROPERTIES,
@@ -68,30 +74,10 @@ __all__ = [
 _PYPROJECT_TABLE: Final = ("tool", "friwalk-verify")
 _DEFAULT_SAMPLES: Final = 64
 _MAX_SAMPLES: Final = 100_000
-
-
-class ConfigError(InvalidArgument):
-    """A bad project file: names the file, the line, the key and the value.
-
-    Examples
-    --------
-    >>> str(ConfigError("walker.speed", 0.0, "a non-zero speed", file="friwalk.toml", line=4))
-    'friwalk.toml:4: walker.speed=0.0: expected a non-zero speed'
-    """
-
-    def __init__(
-        self, name: str, value: Any, expected: str, *, file: str, line: int | None
-    ) -> None:
-        super().__init__(name, value, expected)
-        self.file = file
-        self.line = line
-        where = f"{file}:{line}" if line is not None else f"{file}"
-        self.args = (f"{where}: {self.args[0]}",)
-
-
-# --------------------------------------------------------------------------------------------
-# Validation
-# --------------------------------------------------------------------------------------------
+_MAX_ABS_DOMAIN: Final = 1e6  # as verify (check.verify)
+_MAX_SAMPLE_RATE: Final = 1e3  # Hz, as the simulator (hybrid.dispatch.MAX_SAMPLE_RATE)
+_MAX_SIM_L: Final = 1e3  # as the simulator (hybrid.dispatch.MAX_ABS_L)
+_MAX_TIMEOUT: Final = 86_400.0  # s, as friwalk_verify.budget.MAX_TIMEOUT
 
 
 class _Checker:
@@ -163,7 +149,8 @@ class _Checker:
             return Requirement(name=name, line=line) if value else None
         word = "min" if name in LOWER_BOUNDED else "max"
         sampled = name in SAMPLED_PROPERTIES
-        allowed = (word,) + (("samples", "seed", "l_range", "theta_range") if sampled else ())
+        allowed = (word, "timeout") + (("samples", "seed", "l_range", "theta_range") if sampled
+                                       else ())
         if name == "switching_rate":
             allowed += ("sample_rate",)
         allowed += BAND_KEYS.get(name, ())
@@ -177,6 +164,8 @@ class _Checker:
             bound = self.number(at, spec[word], low=0.0, high=1.0)
         else:
             bound = self.number(at, spec[word], low=0.0, strict_low=True)
+        timeout = (self.seconds(path + ("timeout",), spec["timeout"]) if "timeout" in spec
+                   else None)
         if name in BAND_KEYS:
             rate = self.number(path + ("rate",), spec.get("rate", 50.0), low=0.0,
                                strict_low=True, high=1000.0)
@@ -189,27 +178,37 @@ class _Checker:
             if name == "tolerates_delay" and bound * rate >= 7:
                 raise self.fail(at, bound, f"a delay below 7 samples = {7 / rate:g} s")
             return Requirement(name=name, bound=bound, sample_rate=rate, band_limit=limit,
-                               line=line)
+                               line=line, timeout=timeout)
         if name not in SAMPLED_PROPERTIES:
-            return Requirement(name=name, bound=bound, line=line)
+            return Requirement(name=name, bound=bound, line=line, timeout=timeout)
         n = self.integer(path + ("samples",), spec.get("samples", samples), low=1,
                          high=_MAX_SAMPLES)
         s = self.integer(path + ("seed",), spec.get("seed", seed), low=0)
         rate = None
         if name == "switching_rate":
             rate = self.number(path + ("sample_rate",), spec.get("sample_rate", 50.0), low=0.0,
-                               strict_low=True)
+                               strict_low=True, high=_MAX_SAMPLE_RATE)
         l_range = (self.interval(path + ("l_range",), spec["l_range"]) if "l_range" in spec
                    else domain)
+        if max(abs(l_range[0]), abs(l_range[1])) > _MAX_SIM_L:  # the simulator's limit
+            at_l = path + ("l_range",) if "l_range" in spec else path
+            raise self.fail(at_l, list(l_range), f"initial |l| <= {_MAX_SIM_L:g} for a simulated "
+                            "property (give l_range, or a smaller domain)")
         theta_range = (self.interval(path + ("theta_range",), spec["theta_range"])
                        if "theta_range" in spec else (-math.pi, math.pi))
         return Requirement(name=name, bound=bound, samples=n, seed=s, sample_rate=rate,
-                           l_range=l_range, theta_range=theta_range, line=line)
+                           l_range=l_range, theta_range=theta_range, line=line,
+                           timeout=timeout)
 
-    def candidate(self, index: int, value: Any, *, seed: int, samples: int) -> Candidate:
+    def seconds(self, path: tuple[Any, ...], value: Any) -> float:
+        """A time budget: a number of seconds in (0, 86400]."""
+        return self.number(path, value, low=0.0, strict_low=True, high=_MAX_TIMEOUT)
+
+    def candidate(self, index: int, value: Any, *, seed: int, samples: int,
+                  params: WalkerParameters) -> Candidate:
         path: tuple[Any, ...] = ("candidate", index)
         table = self.table(path, value, ("name", "delta", "domain", "curvature", "expect",
-                                         "require"))
+                                         "require", "timeout"))
         for key in ("name", "delta", "require"):
             if key not in table:
                 raise self.fail(path, table.get("name", f"<candidate {index}>"),
@@ -226,9 +225,17 @@ class _Checker:
             raise self.fail(path + ("delta",), text, f"a valid expression in l ({exc})") from None
         domain = (self.interval(path + ("domain",), table["domain"]) if "domain" in table
                   else (-10.0, 10.0))
+        reach = max(abs(domain[0]), abs(domain[1]))
+        if reach > _MAX_ABS_DOMAIN:  # what verify accepts: reported here, with the line
+            raise self.fail(path + ("domain",), list(domain),
+                            f"|low|, |high| <= {_MAX_ABS_DOMAIN:g} (normalised l)")
         curvature = None
         if "curvature" in table:
             curvature = self.number(path + ("curvature",), table["curvature"], low=0.0)
+            if curvature * params.turning_radius * reach >= 1.0:  # 1 - kappa l = 0 inside
+                raise self.fail(path + ("curvature",), curvature,
+                                f"a curvature with curvature*R*max|l| < 1 on the domain "
+                                f"[{domain[0]:g}, {domain[1]:g}] (R = {params.turning_radius:g} m)")
         expect = table.get("expect", "pass")
         if expect not in ("pass", "fail"):
             raise self.fail(path + ("expect",), expect, "'pass' or 'fail'")
@@ -239,6 +246,9 @@ class _Checker:
                 req = self.requirement(path + ("require", prop), prop, require[prop],
                                        domain=domain, seed=seed, samples=samples)
                 if req is not None:
+                    if req.timeout is None and "timeout" in table:  # the candidate's budget
+                        req = replace(req, timeout=self.seconds(path + ("timeout",),
+                                                                table["timeout"]))
                     reqs.append(req)
         if not reqs:
             raise self.fail(path + ("require",), dict(require), "at least one required property")
@@ -255,7 +265,7 @@ class _Checker:
         raw = table.get("candidate")
         if not isinstance(raw, list) or not raw:
             raise self.fail(("candidate",), raw, "one or more [[candidate]] tables")
-        candidates = tuple(self.candidate(i, c, seed=seed, samples=samples)
+        candidates = tuple(self.candidate(i, c, seed=seed, samples=samples, params=params)
                            for i, c in enumerate(raw))
         seen: dict[str, int] = {}
         for i, c in enumerate(candidates):
@@ -304,30 +314,9 @@ def loads_project(text: str, *, source: str = "<string>", pyproject: bool = Fals
 
 
 def load_project(path: str | Path) -> ProjectConfig:
-    """Read and validate ``friwalk.toml``, or the ``[tool.friwalk-verify]`` table of a
+    """Read (bounded, strict UTF-8: :func:`~friwalk_verify.ci.config_file.read_project_text`)
+    and validate ``friwalk.toml``, or the ``[tool.friwalk-verify]`` table of a
     ``pyproject.toml`` (chosen by the file name)."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InvalidArgument("--config", str(p), f"a readable file ({exc.strerror})") from None
+    text = read_project_text(p)
     return loads_project(text, source=str(p), pyproject=p.name == "pyproject.toml")
-
-
-def find_project_file(directory: str | Path = ".") -> Path:
-    """``friwalk.toml`` if present, else a ``pyproject.toml`` with ``[tool.friwalk-verify]``."""
-    d = Path(directory)
-    if (d / "friwalk.toml").is_file():
-        return d / "friwalk.toml"
-    pyproject = d / "pyproject.toml"
-    if pyproject.is_file():
-        try:
-            data = tomllib.loads(pyproject.read_text(encoding="utf-8"))
-        except (OSError, tomllib.TOMLDecodeError):
-            return pyproject  # load_project reports what is wrong with it
-        if "friwalk-verify" in data.get("tool", {}):
-            return pyproject
-    raise InvalidArgument(
-        "--config", None,
-        f"a friwalk.toml or a pyproject.toml with [tool.friwalk-verify] in {d.resolve()}",
-    )

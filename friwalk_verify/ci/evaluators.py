@@ -64,6 +64,12 @@ class PropertyContext:
                     seed=self.seed,
                     gain=False,
                 )
+                budget = getattr(self._report, "budget", None)
+                if budget and self._report.verdict != "refuted":  # a refutation stands
+                    from friwalk_verify.budget import BudgetExhausted
+
+                    raise BudgetExhausted(str(budget["exhausted_during"]),
+                                          float(budget["timeout"]))
             except Exception as exc:
                 self._failure = exc
                 raise

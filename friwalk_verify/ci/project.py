@@ -75,6 +75,9 @@ class Requirement:
         default: the candidate's domain and ``[-pi, pi)``.
     line : int or None
         Where the requirement is written, for messages.
+    timeout : float or None
+        Time budget (s) of this property (its table's ``timeout``, else the candidate's);
+        undecided in time means inconclusive.
     """
 
     name: str
@@ -86,6 +89,7 @@ class Requirement:
     theta_range: tuple[float, float] | None = None
     band_limit: float | None = None
     line: int | None = None
+    timeout: float | None = None
 
     @property
     def lower(self) -> bool:

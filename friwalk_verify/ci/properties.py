@@ -29,6 +29,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import replace
 
+from friwalk_verify.budget import Budget, BudgetExhausted, backstop, check_timeout
 from friwalk_verify.ci.config import Candidate, ProjectConfig, Requirement
 from friwalk_verify.ci.evaluators import (
     EVALUATORS,
@@ -47,14 +48,23 @@ __all__ = [
 ]
 
 
-def _evaluate(ctx: PropertyContext, req: Requirement) -> PropertyResult:
+def _evaluate(ctx: PropertyContext, req: Requirement, budget: Budget) -> PropertyResult:
+    status = Status.NOT_RUN
+    own = budget if req.timeout is None else Budget.start(min(req.timeout, budget.remaining()))
     try:
-        return EVALUATORS[req.name](ctx, req)
+        own.check(f"{ctx.candidate.name}.{req.name}")
+        with backstop(own, grace=0.0):
+            return EVALUATORS[req.name](ctx, req)
+    except BudgetExhausted as exc:  # inconclusive, never a pass and never a failure
+        seconds = exc.seconds
+        detail, method = (f"not decided: the time budget of {seconds:g} s ran out "
+                          f"({exc.stage})", "n/a")
+        status = Status.INCONCLUSIVE
     except Exception as exc:  # a dependency's failure is this property's error, never a pass
         detail, method = f"evaluation failed: {type(exc).__name__}: {exc}", "n/a"
     return PropertyResult(candidate=ctx.candidate.name, name=req.name, bound=req.bound_text(),
                           line=req.line, measured=None, measured_text="error", passed=False,
-                          error=True, status=Status.NOT_RUN, method=method, detail=detail)
+                          error=True, status=status, method=method, detail=detail)
 
 
 def _with_outcome(p: PropertyResult, expect: str, any_failed: bool) -> PropertyResult:
@@ -75,6 +85,7 @@ def evaluate_candidate(
     params: WalkerParameters,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
+    budget: Budget | None = None,
 ) -> CandidateResult:
     """Evaluate every requirement of one candidate (in the order of the project file).
 
@@ -86,11 +97,15 @@ def evaluate_candidate(
         Seed handed to ``verify`` (sampled properties carry their own).
     progress : callable, optional
         Called with ``"<candidate>.<property>"`` after each property.
+    budget : Budget, optional
+        Time budget of the whole run; a property's own ``timeout`` narrows it.  A property not
+        decided in time is an ``error`` with status *inconclusive*.
     """
+    budget = budget or Budget.unlimited()
     ctx = PropertyContext(candidate=candidate, params=params, seed=seed)
     raw = []
     for req in candidate.requirements:
-        raw.append(_evaluate(ctx, req))
+        raw.append(_evaluate(ctx, req, budget))
         if progress is not None:
             progress(f"{candidate.name}.{req.name}")
     any_failed = any(not p.passed and not p.error for p in raw)
@@ -100,11 +115,17 @@ def evaluate_candidate(
 
 
 def evaluate_project(
-    config: ProjectConfig, *, progress: Callable[[str], None] | None = None
+    config: ProjectConfig, *, progress: Callable[[str], None] | None = None,
+    timeout: float | None = None,
 ) -> ProjectResult:
-    """Evaluate every candidate of a project file; deterministic for the file's seeds."""
+    """Evaluate every candidate of a project file; deterministic for the file's seeds.
+
+    ``timeout`` (s) bounds the whole run; properties not decided by then are inconclusive.
+    """
+    budget = Budget.start(check_timeout("timeout", timeout))
     results = tuple(
-        evaluate_candidate(c, params=config.params, seed=config.seed, progress=progress)
+        evaluate_candidate(c, params=config.params, seed=config.seed, progress=progress,
+                           budget=budget)
         for c in config.candidates
     )
     return ProjectResult(source=config.source, candidates=results)

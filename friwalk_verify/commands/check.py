@@ -10,6 +10,7 @@ import argparse
 import sys
 
 SHOWN = 6  # infeasible intervals printed in the table (all of them are in --json)
+DEFAULT_TIMEOUT = 120.0  # seconds
 
 HELP = "verify an approach function delta(l~): theorem hypotheses, feasibility, Lyapunov"
 
@@ -85,6 +86,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--closed-loop-timeout", type=float, default=60.0, metavar="S",
         help="seconds for the box cover of the closed-loop certificate when the one-revolution "
         "lemma does not apply; undecided boxes are reported when it runs out (default: 60)"
+    )
+    parser.add_argument(
+        "--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
+        help=f"time budget in seconds (default {DEFAULT_TIMEOUT:g}); obligations not decided "
+        "by then are inconclusive (exit 3)",
     )
 
 
@@ -172,6 +178,11 @@ def _human(data: dict) -> str:
             f"warning: {failed} of {sim['n']} simulated starts did not converge, e.g. "
             f"(l, theta) = {first} (sampled evidence)"
         )
+    budget = data.get("budget")
+    if budget:
+        decided = ", ".join(budget["decided"]) or "nothing"
+        out.append(f"time budget of {budget['timeout']:g} s ran out during "
+                   f"{budget['exhausted_during']}; decided before: {decided} (see --timeout)")
     from friwalk_verify.check.report import closed_loop_lines, verdict_reason
 
     out.append("closed loop:")
@@ -198,6 +209,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         sample=args.sample,
         closed_loop_timeout=args.closed_loop_timeout,
+        timeout=args.timeout,
     )
     data = report.to_dict()
     if args.report:

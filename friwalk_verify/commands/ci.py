@@ -14,6 +14,8 @@ import sys
 import time
 from typing import IO, Any
 
+DEFAULT_TIMEOUT = 600.0  # seconds, the whole run
+
 HELP = "check the delta candidates of a project file (friwalk.toml / pyproject.toml) for CI"
 
 
@@ -66,6 +68,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also write the results as JSON (default: none)")
     parser.add_argument("--no-progress", action="store_true", help="never show a progress bar (default: shown on a terminal unless CI is "
                         "set)")
+    parser.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
+                        help=f"time budget of the whole run in seconds (default "
+                        f"{DEFAULT_TIMEOUT:g}); a property's own 'timeout' in the project file "
+                        "narrows it; undecided properties are inconclusive (exit 3 if nothing "
+                        "failed)")
 
 
 def _in_ci() -> bool:
@@ -133,12 +140,11 @@ def run(args: argparse.Namespace) -> int:
     import json
     from pathlib import Path
 
-    from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
-    from friwalk_verify.ci.junit import write_junit
-    from friwalk_verify.ci.config import find_project_file, load_project
-    from friwalk_verify.ci.properties import evaluate_project
-
     from friwalk_verify._atomic import check_file_target, write_text
+    from friwalk_verify.ci.config import find_project_file, load_project
+    from friwalk_verify.ci.junit import write_junit
+    from friwalk_verify.ci.properties import evaluate_project
+    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED, Status
 
     for flag, target in (("--junit", args.junit), ("--json", args.json)):
         if target is not None:  # checked before the work, not after it
@@ -149,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
     show = not args.no_progress and not _in_ci() and sys.stderr.isatty()
     progress = _Progress(total, sys.stderr, show)
     try:
-        result = evaluate_project(config, progress=progress)
+        result = evaluate_project(config, progress=progress, timeout=args.timeout)
     finally:
         progress.close()
     n = len(config.candidates)
@@ -162,4 +168,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         write_text(Path(args.json), json.dumps(result.to_dict(), indent=2) + "\n")
         print(f"wrote {args.json}")
-    return EXIT_OK if result.ok else EXIT_REFUTED
+    if not result.ok:
+        undecided = all(p.outcome == "error" and p.status is Status.INCONCLUSIVE
+                        for p in result.properties if p.outcome in ("failed", "xpassed", "error"))
+        return EXIT_INCONCLUSIVE if undecided else EXIT_REFUTED
+    return EXIT_OK

@@ -46,10 +46,13 @@ def _angle(text: str) -> float:
 
 def run(args: argparse.Namespace) -> int:
     """Compare, print the table (or JSON), optionally plot; exit 1 if a check is refuted."""
+    from friwalk_verify._atomic import check_directory_target
     from friwalk_verify.model.sampling import sample_initial_states
     from friwalk_verify.optimal.compare import compare_approach
     from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
 
+    if args.plot:  # checked before the work, not after it
+        check_directory_target("--plot", args.plot)
     deltas = [_angle(t) for t in args.delta_values]
     states = sample_initial_states(args.sample, seed=args.seed,
                                    domain_l=tuple(args.l_range), design="two_sided")

@@ -12,9 +12,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """``--out DIR`` (default ``proofs``) and ``--check``."""
     parser.add_argument(
         "--out",
-        default="proofs",
+        default=None,
         metavar="DIR",
-        help="directory of the generated Markdown (default: proofs)",
+        help="directory of the generated Markdown (default: proofs, only when run from the "
+        "friwalk-verify checkout itself; elsewhere give DIR explicitly)",
     )
     parser.add_argument(
         "--check",
@@ -32,8 +33,14 @@ def run(args: argparse.Namespace) -> int:
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
 
-    if not isinstance(args.out, str) or not args.out.strip():
+    if args.out is not None and (not isinstance(args.out, str) or not args.out.strip()):
         raise InvalidArgument("--out", args.out, "a directory path")
+    if args.check:  # reading only: the default is harmless anywhere
+        args.out = args.out or "proofs"
+    else:  # checked before the work; the default only inside the checkout
+        from friwalk_verify.commands._output import output_directory
+
+        args.out = str(output_directory("--out", args.out, "proofs"))
     obligations = all_obligations()  # the derivations and the closed-loop certificate
     print(render_table(obligations))
     findings = sum(len(ob.findings) for ob in obligations)

@@ -23,17 +23,20 @@ EPILOG = _epilog()
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """``--out DIR`` and an optional list of figure names."""
-    parser.add_argument("--out", default="figures", metavar="DIR",
-                        help="output directory (default: figures)")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="output directory (default: figures, only when run from the "
+                        "friwalk-verify checkout itself; elsewhere give DIR explicitly)")
     parser.add_argument("names", nargs="*", metavar="NAME",
                         help="figures to draw (default: all; names below), e.g. rf Boundaries")
 
 
 def run(args: argparse.Namespace) -> int:
     """Write the figures; returns the exit status (0)."""
+    from friwalk_verify.commands._output import output_directory
     from friwalk_verify.figures import make_figures
 
-    written = make_figures(args.out, args.names or None)
+    out = output_directory("--out", args.out, "figures")  # before the work, not after it
+    written = make_figures(out, args.names or None)
     for name, (png, pdf) in written.items():
         print(f"{name}: {png} {pdf}")
     return 0

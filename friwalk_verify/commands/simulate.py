@@ -24,6 +24,8 @@ import argparse
 import json
 import sys
 
+DEFAULT_TIMEOUT = 60.0  # seconds
+
 HELP = "simulate the hybrid controller (exact or sampled-data), one run or a batch"
 
 EPILOG = """\
@@ -71,6 +73,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="batch: write every non-converging start to FILE (CSV l,theta); "
                         "the JSON lists at most 100 (default: none)")
 
+    parser.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
+                        help=f"time budget in seconds (default {DEFAULT_TIMEOUT:g}); a run not "
+                        "finished by then is inconclusive (exit 3), nothing written")
+
 
 def emit_json(out: dict) -> None:
     """Print the ``simulate --json`` object (``docs/schema/simulate.json``) on one line."""
@@ -112,10 +118,13 @@ def _batch_text(out: dict, per_second: float) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Parse, call :func:`simulate` or :func:`simulate_batch`, print the result."""
+    from friwalk_verify._atomic import check_directory_target
     from friwalk_verify.conventions import WalkerParameters
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.hybrid.simulation import simulate, simulate_batch
 
+    if args.plot:  # checked before the work, not after it
+        check_directory_target("--plot", args.plot)
     params = WalkerParameters(speed=args.speed)
     common = dict(approach_angle=args.approach_angle, delta=args.delta, mode=args.mode,
                   params=params, sample_rate=args.rate, max_time=args.max_time,

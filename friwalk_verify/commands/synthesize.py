@@ -32,11 +32,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Synthesise, verify, write files; exit 0 certified, 1 LP failed, 3 not certified."""
-    from pathlib import Path
-
+    from friwalk_verify._atomic import check_directory_target, write_directory
     from friwalk_verify.optimal.synthesis import SynthesisSettings, synthesize_delta
     from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
 
+    out = check_directory_target("--out", args.out)  # before the work, not after it
     result = synthesize_delta(
         domain=tuple(args.domain),
         margin=args.margin,
@@ -44,18 +44,17 @@ def run(args: argparse.Namespace) -> int:
         settings=SynthesisSettings(knots=args.knots),
         verify=not args.no_verify,
     )
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     summary = result.to_dict()
-    (out / "synthesis.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
-    # a file of an earlier run must not outlive a failure (no stale delta mistaken for this one)
-    for name in ("delta.txt", "verification.json", "verification.md"):
-        (out / name).unlink(missing_ok=True)
+    files = {"synthesis.json": (json.dumps(summary, indent=2, sort_keys=True) + "\n").encode()}
     if result.text is not None:
-        (out / "delta.txt").write_text(result.text + "\n")
+        files["delta.txt"] = (result.text + "\n").encode()
     if result.report is not None:
-        (out / "verification.json").write_text(result.report.to_json() + "\n")
-        (out / "verification.md").write_text(result.report.to_markdown())
+        files["verification.json"] = (result.report.to_json() + "\n").encode()
+        files["verification.md"] = result.report.to_markdown().encode()
+    # one unit, synthesis.json last; a file of an earlier run must not outlive a failure (no
+    # stale delta mistaken for this one)
+    write_directory(out, files, manifest="synthesis.json",
+                    stale=("delta.txt", "verification.json", "verification.md"))
     if args.json:
         print(json.dumps(summary, indent=2, sort_keys=True))
     else:

@@ -25,10 +25,11 @@ def write_proofs(
 ) -> tuple[Obligation, ...]:
     """Regenerate ``out_dir``: one ``<id>.md`` per obligation and ``README.md`` (UTF-8, LF)."""
     obligations = derive_all() if obligations is None else obligations
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    for name, text in render_all(obligations).items():
-        (out / name).write_bytes(text.encode("utf-8"))
+    from friwalk_verify._atomic import write_directory
+
+    files = {name: text.encode("utf-8") for name, text in render_all(obligations).items()}
+    # README.md (the index of the run) is the manifest: removed first, written last
+    write_directory(Path(out_dir), files, manifest="README.md")
     return obligations
 
 

@@ -20,6 +20,28 @@ __all__: list[str] = []
 
 _MODES = ("exact", "sampled")
 
+#: Size limits of a simulation request (issue 12: every size the user controls is bounded, and
+#: the message states the limit).  |l| in units of R, theta in rad, time normalised (v t / R).
+MAX_ABS_L = 1e3
+MAX_ABS_THETA = 1e3
+MAX_SAMPLE_RATE = 1e3
+MAX_TIME = 1e5
+MAX_STATES = 100_000
+
+
+def _check_limits(states: np.ndarray, max_time: float) -> None:
+    """Refuse requests whose cost is unbounded (tables grow with |l|, steps with the time)."""
+    if len(states) > MAX_STATES:
+        raise InvalidArgument("initial_states", len(states), f"at most {MAX_STATES} states")
+    worst_l = float(np.max(np.abs(states[:, 0])))
+    if worst_l > MAX_ABS_L:
+        raise InvalidArgument("l", worst_l, f"|l| <= {MAX_ABS_L:g} (normalised l/R)")
+    worst_theta = float(np.max(np.abs(states[:, 1])))
+    if worst_theta > MAX_ABS_THETA:
+        raise InvalidArgument("theta", worst_theta, f"|theta| <= {MAX_ABS_THETA:g} rad")
+    if not 0 < max_time <= MAX_TIME:
+        raise InvalidArgument("max_time", max_time, f"a time in (0, {MAX_TIME:g}] (normalised)")
+
 def _controller(approach_angle: Any, delta: Any, handover: Any
                 ) -> tuple[float | None, ApproachFunction | None, float | None]:
     if handover is not None:
@@ -56,8 +78,9 @@ def _options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball:
     if not isinstance(params, WalkerParameters):
         raise InvalidArgument("params", params, "a WalkerParameters")
     rate = check_finite("sample_rate", sample_rate)
-    if rate <= 0:
-        raise InvalidArgument("sample_rate", sample_rate, "a positive rate in Hz")
+    if not 0 < rate <= MAX_SAMPLE_RATE:
+        raise InvalidArgument("sample_rate", sample_rate,
+                              f"a positive rate in Hz, at most {MAX_SAMPLE_RATE:g}")
     eps = check_finite("ball", ball)
     if not 0 < eps < 1:
         raise InvalidArgument("ball", ball, "a radius in (0, 1)")
@@ -71,6 +94,8 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
          band_limit, record, rule="paper"):
     """Forward-motion batch run; returns (engine result, hand-over time offset or None)."""
     from friwalk_verify.hybrid import exact, sampled
+
+    _check_limits(states, max_time)
 
     if mode == "exact":
         if fn is None:

@@ -241,10 +241,11 @@ class _Parser:
             raise token_error(name.text, name.column, f"{arity} argument(s) to {name.text}")
         del close
         if attr in ("sin", "cos", "tan"):
-            big = [a for a in args[0].atoms(self.sp.Number) if a != 0 and abs(a) > MAX_PERIODIC_COEFFICIENT]
+            limit = MAX_PERIODIC_COEFFICIENT
+            big = [a for a in args[0].atoms(self.sp.Number) if a != 0 and abs(a) > limit]
             if big:
                 raise token_error(
-                    name.text, name.column, f"coefficients of magnitude at most {MAX_PERIODIC_COEFFICIENT:g} inside "
+                    name.text, name.column, f"coefficients of magnitude at most {limit:g} inside "
                     f"{name.text}(...) (its enclosure cannot be computed at working precision)"
                 )
         try:

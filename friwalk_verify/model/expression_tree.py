@@ -134,7 +134,9 @@ def check_expression_tree(expr: Any, *, name: str = "delta", text: str | None = 
     extra = expr.free_symbols - {l}
     if extra:
         names = ", ".join(sorted(str(s) for s in extra))
-        raise InvalidArgument(name, shown, f"an expression in the real symbol l only (found {names})")
+        raise InvalidArgument(
+            name, shown, f"an expression in the real symbol l only (found {names})"
+        )
     allowed = tuple(getattr(sympy, f) for f in ALLOWED_FUNCTIONS)
     count = 0
     stack: list[tuple[Any, bool]] = [(expr, False)]
@@ -175,7 +177,9 @@ def check_expression_tree(expr: Any, *, name: str = "delta", text: str | None = 
 def _check_constant(node: Any, name: str, shown: str) -> None:
     value = constant_value(node)
     if value is None:
-        raise InvalidArgument(name, shown, f"finite real constants ({_REAL}; {_shown(node)} is not)")
+        raise InvalidArgument(
+            name, shown, f"finite real constants ({_REAL}; {_shown(node)} is not)"
+        )
     if value != 0 and abs(math.log10(abs(value))) > MAX_CONSTANT_DIGITS:
         raise InvalidArgument(
             name, shown, f"constants within 10**±{MAX_CONSTANT_DIGITS} (found {_shown(node)})"
@@ -198,4 +202,69 @@ def _check_periodic(node: Any, name: str, shown: str) -> None:
             name, shown, f"coefficients of magnitude at most {MAX_PERIODIC_COEFFICIENT:g} inside "
             f"{type(node).__name__}(...) (an enclosure of {_shown(node)} cannot be computed at "
             "working precision)"
+        )
+
+
+#: Largest estimated size (nodes) of d delta / d l accepted for certification.
+MAX_DERIVATIVE_COST: Final[int] = 600
+
+
+def derivative_cost(expr: Any) -> int:
+    """An estimate of the number of nodes of ``d expr / d l`` as sympy writes it, computed in
+    one pass without differentiating (``sympy.diff`` of a 16-argument ``Min`` alone takes
+    seconds).  Sums get the sum of their terms' costs; products the product rule; a function of
+    ``u`` copies ``u`` once more; ``Min``/``Max`` of ``n`` arguments the ``n (n - 1)``
+    Heaviside factors of their derivative.
+
+    Examples
+    --------
+    >>> import sympy
+    >>> l = sympy.Symbol("l", real=True)
+    >>> derivative_cost(sympy.pi / 2 * sympy.tanh(l)) < 20
+    True
+    """
+    import sympy
+
+    sizes: dict[Any, int] = {}
+
+    def size(node: Any) -> int:
+        if node not in sizes:
+            sizes[node] = 1 + sum(size(a) for a in node.args)
+        return sizes[node]
+
+    costs: dict[Any, int] = {}
+
+    def cost(node: Any) -> int:
+        if node in costs:
+            return costs[node]
+        if not node.free_symbols:
+            out = 0
+        elif not node.args:
+            out = 1
+        elif isinstance(node, sympy.Add):
+            out = 1 + sum(cost(a) for a in node.args)
+        elif isinstance(node, sympy.Mul):
+            total = sum(size(a) for a in node.args)
+            out = 1 + sum(cost(a) + total - size(a) + 1 for a in node.args if a.free_symbols)
+        elif isinstance(node, sympy.Min | sympy.Max):
+            n = len(node.args)
+            total = sum(size(a) for a in node.args)
+            out = 1 + sum(cost(a) + (n - 1) * (size(a) + 2) + total for a in node.args)
+        else:
+            out = 2 + 2 * sum(size(a) for a in node.args) + sum(cost(a) for a in node.args)
+        costs[node] = out
+        return out
+
+    return cost(expr)
+
+
+def check_derivative_cost(expr: Any, *, name: str = "delta", text: str | None = None) -> None:
+    """Refuse a δ whose derivative is too large to certify in reasonable time (see
+    :func:`derivative_cost`, limit :data:`MAX_DERIVATIVE_COST`)."""
+    estimate = derivative_cost(expr)
+    if estimate > MAX_DERIVATIVE_COST:
+        raise InvalidArgument(
+            name, text if text is not None else _shown(expr),
+            f"a derivative of at most about {MAX_DERIVATIVE_COST} nodes for certification "
+            f"(estimated {estimate}: too many nested functions or Min/Max arguments)",
         )

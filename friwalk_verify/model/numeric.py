@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["value_and_slope"]
+__all__ = ["value_and_slope", "check_working_precision", "MAX_INTERMEDIATE"]
 
 Pair = tuple[np.ndarray, np.ndarray]
 
@@ -74,6 +74,12 @@ def value_and_slope(expr: Any, l: np.ndarray) -> Pair:
     """``(δ(l), δ'(l))`` of an admitted tree (see :mod:`friwalk_verify.model.expression_tree`)
     on the float array ``l``; NaN where δ is undefined.  Floating-point warnings are silenced:
     non-finite values are the data the callers check."""
+    value, slope = _evaluate(expr, l)[expr]
+    return np.asarray(value, dtype=float), np.asarray(slope, dtype=float)
+
+
+def _evaluate(expr: Any, l: np.ndarray) -> dict[Any, Pair]:
+    """The pair ``(value, slope)`` of every node of ``expr`` on ``l`` (node -> pair)."""
     import sympy
 
     l = np.asarray(l, dtype=float)
@@ -119,5 +125,49 @@ def value_and_slope(expr: Any, l: np.ndarray) -> Pair:
         return out
 
     with np.errstate(all="ignore"):
-        value, slope = ev(expr)
-    return np.asarray(value, dtype=float), np.asarray(slope, dtype=float)
+        ev(expr)
+    return cache
+
+
+#: Largest magnitude of any intermediate value of δ on its domain accepted for certification.
+MAX_INTERMEDIATE = 1e150
+
+
+def check_working_precision(
+    expr: Any, domain: tuple[float, float], *, text: str | None = None, n: int = 4097
+) -> None:
+    """Refuse a δ whose sub-expressions leave the double range on ``domain``.
+
+    Every node of the tree is evaluated on ``n`` points of the domain (a grid offset by the
+    golden ratio, so that isolated poles such as ``l = 0`` are not hit exactly).  A node whose
+    magnitude exceeds :data:`MAX_INTERMEDIATE` where its arguments are finite (e.g.
+    ``sinh(sinh(sinh(l)))`` for ``|l| > 2.7``) cannot be enclosed at working precision: the
+    interval bounds would be infinite and branch and bound would never end.
+
+    Raises
+    ------
+    InvalidArgument
+        Naming the sub-expression, where it overflows, and the limit.
+    """
+    from friwalk_verify.errors import InvalidArgument
+
+    lo, hi = domain
+    l = lo + (hi - lo) * (np.arange(n) + 0.6180339887498949) / n
+    pairs = _evaluate(expr, l)
+    with np.errstate(all="ignore"):
+        for node, (value, _) in pairs.items():
+            if not node.free_symbols or not node.args:
+                continue
+            args_finite = np.ones(n, dtype=bool)
+            for arg in node.args:
+                if arg in pairs:  # (an exponent is a constant, not evaluated)
+                    args_finite &= np.isfinite(pairs[arg][0])
+            bad = args_finite & (np.abs(value) > MAX_INTERMEDIATE)  # inf included, NaN not
+            if np.any(bad):
+                where = float(l[np.argmax(bad)])
+                raise InvalidArgument(
+                    "delta", text if text is not None else str(expr)[:60],
+                    f"sub-expressions within 1e150 on the domain [{lo:g}, {hi:g}] "
+                    f"({str(node)[:40]} exceeds it at l = {where:.6g}: its enclosures cannot be "
+                    "computed at working precision; shrink the domain)",
+                )

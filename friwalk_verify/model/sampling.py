@@ -41,6 +41,10 @@ def _check_seed(seed: Any) -> int | np.random.SeedSequence:
     return _check_count("seed", seed, 0)
 
 
+#: Largest number of initial states drawn at once.
+MAX_SAMPLES = 100_000
+
+
 def _check_count(name: str, value: Any, low: int) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
         expected = "a positive integer" if low == 1 else "a non-negative integer"
@@ -81,6 +85,8 @@ def sample_initial_states(n: int, *, seed: int | np.random.SeedSequence = 0,
     True
     """
     n = _check_count("n", n, 1)
+    if n > MAX_SAMPLES:  # bounded memory: the states are allocated at once
+        raise InvalidArgument("n", n, f"a positive integer, at most {MAX_SAMPLES}")
     seed = _check_seed(seed)
     if design not in DESIGNS:
         raise InvalidArgument("design", design, "one of " + ", ".join(map(repr, DESIGNS)))

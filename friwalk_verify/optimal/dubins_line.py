@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import wrap_angle
-from friwalk_verify.errors import check_finite
+from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.model.kinematics import arc_flow
 
 __all__ = ["DubinsLinePath", "dubins_to_line", "candidate_paths", "check_state"]
@@ -214,6 +214,10 @@ def candidate_paths(l: float, theta: float) -> tuple[DubinsLinePath, ...]:
     return tuple(found)
 
 
+#: Largest |l_tilde| (and |theta|, rad) of the closed form; the simulator has the same limit.
+MAX_ABS_L = 1e3
+
+
 def dubins_to_line(l: float, theta: float) -> DubinsLinePath:
     """The minimum-length approach to a straight path, in closed form.
 
@@ -233,6 +237,10 @@ def dubins_to_line(l: float, theta: float) -> DubinsLinePath:
     >>> p.word, round(p.length, 12), round(5.0 - 2.0 + math.pi, 12)
     ('RSL', 6.14159265359, 6.14159265359)
     """
+    l, theta = check_finite("l", l), check_finite("theta", theta)
+    if abs(l) > MAX_ABS_L or abs(theta) > MAX_ABS_L:
+        raise InvalidArgument("l/theta", (l, theta), f"|l|, |theta| <= {MAX_ABS_L:g} (beyond, "
+                              "the extremals cannot be resolved in double precision)")
     candidates = candidate_paths(l, theta)
     if not candidates:  # pragma: no cover - the C/CC/CSC family always covers the plane
         raise RuntimeError(f"no extremal word found from l={l}, theta={theta}")

@@ -45,8 +45,10 @@ class SynthesisSettings:
     solver: str = "HIGHS"
 
     def __post_init__(self) -> None:
-        if isinstance(self.knots, bool) or not isinstance(self.knots, int) or self.knots < 2:
-            raise InvalidArgument("knots", self.knots, "an integer >= 2")
+        if isinstance(self.knots, bool) or not isinstance(self.knots, int) or not (
+            2 <= self.knots <= 2000
+        ):
+            raise InvalidArgument("knots", self.knots, "an integer in [2, 2000]")
         if not 0.0 < self.delta_max <= math.pi / 2:
             raise InvalidArgument("delta_max", self.delta_max, "an angle in (0, pi/2] rad")
 

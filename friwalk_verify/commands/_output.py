@@ -1,0 +1,39 @@
+"""Output directories of the subcommands: checked before the work, defaults only at home.
+
+``derive`` and ``figures`` regenerate files that are committed in the friwalk-verify checkout
+(``proofs/``, ``figures/``).  Run from anywhere else, their default directory would overwrite
+another project's files of the same name, so there the directory must be given explicitly.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from friwalk_verify._atomic import check_directory_target
+from friwalk_verify.errors import InvalidArgument
+
+__all__ = ["checkout_root", "output_directory"]
+
+
+def checkout_root() -> Path | None:
+    """The friwalk-verify source checkout this package runs from, or ``None`` if installed."""
+    root = Path(__file__).resolve().parents[2]  # <root>/friwalk_verify/commands/_output.py
+    return root if (root / "pyproject.toml").is_file() and (root / ".git").exists() else None
+
+
+def output_directory(flag: str, given: str | None, default: str) -> Path:
+    """``given`` checked for writability; else ``default``, only inside the checkout itself.
+
+    Raises :class:`~friwalk_verify.errors.InvalidArgument` naming ``flag`` when ``given`` is
+    not writable, or when no directory is given outside the checkout.
+    """
+    if given is not None:
+        return check_directory_target(flag, given)
+    root = checkout_root()
+    if root is None or Path.cwd().resolve() != root:
+        where = f"the checkout {root}" if root else "a friwalk-verify source checkout"
+        raise InvalidArgument(
+            flag, None, f"an explicit {flag} DIR (the default {default}/ is written only from "
+            f"{where}, so that it never overwrites another project's {default}/)"
+        )
+    return check_directory_target(flag, default)
