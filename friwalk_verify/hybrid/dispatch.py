@@ -25,11 +25,11 @@ _MODES = ("exact", "sampled")
 MAX_ABS_L = 1e3
 MAX_ABS_THETA = 1e3
 MAX_SAMPLE_RATE = 1e3
-MAX_TIME = 1e5
+MAX_SAMPLED_STEPS = 10_000_000
 MAX_STATES = 100_000
 
 
-def _check_limits(states: np.ndarray, max_time: float) -> None:
+def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float) -> None:
     """Refuse requests whose cost is unbounded (tables grow with |l|, steps with the time)."""
     if len(states) > MAX_STATES:
         raise InvalidArgument("initial_states", len(states), f"at most {MAX_STATES} states")
@@ -39,8 +39,12 @@ def _check_limits(states: np.ndarray, max_time: float) -> None:
     worst_theta = float(np.max(np.abs(states[:, 1])))
     if worst_theta > MAX_ABS_THETA:
         raise InvalidArgument("theta", worst_theta, f"|theta| <= {MAX_ABS_THETA:g} rad")
-    if not 0 < max_time <= MAX_TIME:
-        raise InvalidArgument("max_time", max_time, f"a time in (0, {MAX_TIME:g}] (normalised)")
+    if not max_time > 0:
+        raise InvalidArgument("max_time", max_time, "a positive time (normalised)")
+    if mode == "sampled" and max_time / h > MAX_SAMPLED_STEPS:  # one controller step per h
+        raise InvalidArgument("max_time", max_time, f"at most {MAX_SAMPLED_STEPS:g} controller "
+                              f"steps in sampled mode: max_time <= {MAX_SAMPLED_STEPS * h:g} "
+                              "at this rate and speed")
 
 def _controller(approach_angle: Any, delta: Any, handover: Any
                 ) -> tuple[float | None, ApproachFunction | None, float | None]:
@@ -95,7 +99,7 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
     """Forward-motion batch run; returns (engine result, hand-over time offset or None)."""
     from friwalk_verify.hybrid import exact, sampled
 
-    _check_limits(states, max_time)
+    _check_limits(states, max_time, mode, h)
 
     if mode == "exact":
         if fn is None:
