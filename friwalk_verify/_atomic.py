@@ -1,10 +1,10 @@
 """Output that never lies: checked targets, atomic files and report directories written as a unit.
 
 Every file the toolkit writes goes through :func:`write_text` or :func:`write_bytes`: the data go to
-a temporary file *in the target's directory*, are flushed to disk, and the temporary file is
-renamed over the target with :func:`os.replace` (atomic on POSIX).  A reader therefore sees the old
-file or the new one, never a mixture, and an interrupted run leaves the old file untouched and no
-temporary behind.
+a temporary file *in the target's directory*, and the temporary file is renamed over the target
+with :func:`os.replace` (atomic on POSIX).  A reader therefore sees the old file or the new one,
+never a mixture, and an interrupted run leaves the old file untouched and no temporary behind.
+The promise is atomicity for readers, not durability across a power cut (no ``fsync``).
 
 A report made of several files is staged in memory and committed by :func:`write_directory`:
 
@@ -135,10 +135,8 @@ def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     target = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
+        with os.fdopen(fd, "wb") as handle:  # no fsync: atomic for readers, not a durability
+            handle.write(data)                  # promise (8 ms per file on this machine)
         os.chmod(tmp, 0o644)
         os.replace(tmp, target)
     except BaseException:
