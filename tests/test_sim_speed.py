@@ -86,11 +86,14 @@ def test_compiled_delta_equals_the_tree_walk(text):
 
 @pytest.mark.slow
 def test_a_million_exact_runs_stay_under_400_mb():
-    # the child reports its own peak (RUSAGE_CHILDREN would be the largest of every child the
-    # suite has run so far)
-    code = ("import resource; from friwalk_verify.hybrid.simulation import simulate_batch; "
+    # The child reads its own high-water mark VmHWM from /proc/self/status: that counter belongs
+    # to the process image and starts afresh at exec.  getrusage's ru_maxrss does not: Linux
+    # carries the forking parent's RSS over the exec, so under a long pytest run it reported
+    # the suite's 850 MB rather than the child's 230 MB.
+    code = ("from friwalk_verify.hybrid.simulation import simulate_batch; "
             "b = simulate_batch(delta='pi/2*tanh(l)', sample=1_000_000, seed=0); "
-            "print(b.converged_fraction, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+            "hwm = [x for x in open('/proc/self/status') if x.startswith('VmHWM:')][0]; "
+            "print(b.converged_fraction, hwm.split()[1])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     fraction, peak_kib = out.stdout.split()
