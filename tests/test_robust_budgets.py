@@ -190,3 +190,33 @@ def test_config_from_dev_zero_is_bounded() -> None:
     with pytest.raises(InvalidArgument, match="at most 1048576 bytes"):
         load_project("/dev/zero")
     assert time.perf_counter() - t0 < 2.0
+
+
+def test_the_budget_caps_the_closed_loop_certificate_and_the_report_stays_valid() -> None:
+    """π/2·tanh(1.25 l̃) needs the box cover (|u_eq| reaches 1 in the reach region): the budget,
+    not the 60 s default of the cover, ends it, and the verdict that rests on it is inconclusive
+    (never verified).  The report still validates against the published schema."""
+    import json
+
+    import jsonschema
+
+    from friwalk_verify.check.verify import verify
+
+    t0 = time.perf_counter()
+    report = verify("pi/2*tanh(1.25*l)", simulation=False, gain=False, timeout=6.0)
+    assert time.perf_counter() - t0 < 6.0 + 10.0
+    closed = report.to_dict()["closed_loop"]
+    assert closed["status"] == "inconclusive"
+    assert report.verdict == "inconclusive"
+    schema = json.loads((Path(__file__).parents[1] / "docs/schema/check.json").read_text())
+    jsonschema.validate(report.to_dict(), schema)
+
+
+def test_a_budget_spent_before_the_closed_loop_leaves_it_undecided() -> None:
+    from friwalk_verify.certify.closed_loop import not_decided
+    from friwalk_verify.check.stages import undecided
+
+    cert = not_decided((-3.0, 2.0), detail=undecided(BudgetExhausted("lyapunov", 1.0)).detail)
+    assert cert.status.value == "inconclusive"
+    assert cert.region == (-5.0, 4.0)  # [min(lo, 0) - 2, max(hi, 0) + 2]
+    assert "ran out during lyapunov" in cert.detail
