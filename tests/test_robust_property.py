@@ -1,0 +1,154 @@
+"""Issue 12, section 2: a property test drives the CLI and the API with generated inputs.
+
+Two kinds of input: grammar-valid expression trees (every allowed function, literals from 0 to
+``1e300``, negative numbers, powers) and junk (arbitrary Unicode, and token soup that mixes the
+grammar's tokens with Python syntax an attacker would try).  The only admissible outcomes are an
+answer (a report, exit 0/1/3) or one :class:`~friwalk_verify.errors.InvalidArgument` (exit 2,
+one line on stderr, no traceback), within the stated budget.  Any other exception, an internal
+error (exit 70) or a run past its budget fails the test.
+
+The examples are bounded (``max_examples``) and derandomised, so the suite's run time and its
+result do not depend on the Hypothesis database.  ``capsys`` is read (and so reset) in every
+example, which is why the function-scoped-fixture health check is off.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+
+import pytest
+from hypothesis import HealthCheck, event, given, settings
+from hypothesis import strategies as st
+
+from friwalk_verify import cli
+from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
+from friwalk_verify.model.expression_tree import ALLOWED_FUNCTIONS
+
+_UNARY = [f for f in ALLOWED_FUNCTIONS if f not in ("Min", "Max")]
+_NUMBERS = st.sampled_from(["0", "1", "2", "0.5", "3.14159", "1e-300", "1e300", "1e308",
+                            "10", "-1", "-0.25", "pi", "E", "pi/2", "2**-1074"])
+
+
+def _trees() -> st.SearchStrategy[str]:
+    leaves = st.one_of(st.just("l"), _NUMBERS)
+
+    def extend(inner: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
+        return st.one_of(
+            st.builds(lambda f, a: f"{f}({a})", st.sampled_from(_UNARY), inner),
+            st.builds(lambda f, args: f"{f}({', '.join(args)})", st.sampled_from(["Min", "Max"]),
+                      st.lists(inner, min_size=2, max_size=3)),
+            st.builds(lambda a, op, b: f"({a}){op}({b})", inner,
+                      st.sampled_from(["+", "-", "*", "/", "**"]), inner),
+            st.builds(lambda a: f"-{a}", inner),
+        )
+
+    return st.recursive(leaves, extend, max_leaves=8)
+
+
+_TOKENS = st.sampled_from([
+    "l", "(", ")", ",", "+", "-", "*", "/", "**", "^", "1", "1e400", "0x10", "1_0", "pi",
+    "tanh", "Min", "sympify", "__import__('os')", "lambda", ":", "[", "]", ".", "__class__",
+    "Symbol('x')", "exec", "\\", "'", '"', "#", ";", "\n", " ", "\x00", "３", "δ", "l̃",
+])
+JUNK = st.one_of(st.text(max_size=40), st.lists(_TOKENS, max_size=12).map("".join))
+TEXT = st.one_of(_trees(), JUNK)
+#: mostly trees, for the commands (junk is refused at the parser, which the first test covers)
+TREES_MOSTLY = st.one_of(_trees(), _trees(), _trees(), JUNK)
+
+#: seconds given to each ``check``; the budget's grace period and start-up are on top.
+TIMEOUT = 2.0
+SLACK = 12.0
+
+def _main(argv: list[str]) -> int:
+    """``cli.main``, with argparse's own exits (a text that looks like an option) as statuses."""
+    try:
+        return cli.main(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+
+
+def _settings(max_examples: int) -> settings:
+    return settings(max_examples=max_examples, derandomize=True, deadline=None, database=None,
+                    suppress_health_check=[HealthCheck.too_slow,
+                                           HealthCheck.function_scoped_fixture])
+
+
+@_settings(400)
+@given(TEXT)
+def test_parsing_any_text_is_an_approach_function_or_one_invalid_argument(text: str) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            fn = ApproachFunction.parse(text)
+        except InvalidArgument as exc:
+            event("refused")
+            assert "\n" not in str(exc).strip(), str(exc)
+            return
+    event("parsed")
+    assert fn.expr.free_symbols <= {l_symbol()}  # δ of l̃ alone: no other name got through
+
+
+@pytest.mark.slow
+@_settings(40)
+@given(TREES_MOSTLY)
+def test_the_api_verify_answers_or_refuses_within_its_budget(text: str) -> None:
+    from friwalk_verify.check.verify import verify
+
+    t0 = time.monotonic()
+    try:
+        report = verify(text, simulation=False, gain=False, timeout=TIMEOUT,
+                        closed_loop_timeout=TIMEOUT)
+    except InvalidArgument:
+        event("refused")
+    else:
+        event(f"verdict {report.verdict}")
+        assert report.verdict in ("verified", "refuted", "inconclusive")
+        if report.verdict == "verified":  # verified rests on the closed-loop proof, nothing else
+            assert report.to_dict()["closed_loop"]["status"] == "proved"
+    assert time.monotonic() - t0 < TIMEOUT + SLACK
+
+
+@pytest.mark.slow
+@_settings(40)
+@given(text=TREES_MOSTLY, extra=st.sampled_from([["--no-simulation"], ["--sample", "20"]]))
+def test_the_cli_check_exits_0_1_2_or_3_with_one_line_errors(
+    text: str, extra: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    t0 = time.monotonic()
+    status = _main(["check", text, "--timeout", str(TIMEOUT), *extra])
+    elapsed = time.monotonic() - t0
+    out, err = capsys.readouterr()
+    event(f"exit {status}")
+    assert status in (0, 1, 2, 3), (status, err)
+    assert "Traceback" not in err
+    if status == 2:
+        assert len(err.strip().splitlines()) == 1, err
+    else:
+        assert "verdict:" in out
+    assert elapsed < TIMEOUT + SLACK
+
+
+_MAGNITUDES = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
+                        st.sampled_from([0.0, 1.0, -3.0, 1e3, 1e6, 1e300]))
+
+
+@pytest.mark.slow
+@_settings(30)
+@given(text=TREES_MOSTLY, l0=_MAGNITUDES, theta0=_MAGNITUDES,
+       mode=st.sampled_from(["exact", "sampled"]))
+def test_the_cli_simulate_answers_or_refuses_in_one_line(
+    text: str, l0: float, theta0: float, mode: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    t0 = time.monotonic()
+    status = _main(["simulate", "--delta", text, "--l", repr(l0), "--theta", repr(theta0),
+                       "--mode", mode, "--timeout", str(TIMEOUT)])
+    elapsed = time.monotonic() - t0
+    _, err = capsys.readouterr()
+    event(f"exit {status}")
+    assert status in (0, 1, 2, 3), (status, err)
+    assert "Traceback" not in err
+    if status == 2:
+        assert len(err.strip().splitlines()) == 1, err
+    assert elapsed < TIMEOUT + SLACK
