@@ -33,7 +33,7 @@ written as a decimal number in parentheses, and the result goes through the allo
 
 A ``delay`` key in ``[controller]`` is refused: the sampled semantics
 (:mod:`friwalk_verify.hybrid.sampled`) has no actuation delay.  Every unknown key and bad value
-raises a :class:`~friwalk_verify.ci.config.ConfigError` naming file, line, key and value.
+raises a :class:`~friwalk_verify.ci.config_file.ConfigError` naming file, line, key and value.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Final
 
-from friwalk_verify.ci.config import ConfigError
+from friwalk_verify.ci.config_file import ConfigError
 from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
@@ -337,7 +337,7 @@ def loads_sweep(text: str, *, source: str = "<string>") -> SweepConfig:
     >>> loads_sweep('delta = "tanh(l)"\\n[controller]\\ndelay = 0.1\\n')
     Traceback (most recent call last):
     ...
-    friwalk_verify.ci.config.ConfigError: <string>:3: controller.delay=0.1: expected no delay ...
+    friwalk_verify.ci.config_file.ConfigError: <string>:3: controller.delay=0.1: expected no delay ...
     """
     try:
         data = tomllib.loads(text)

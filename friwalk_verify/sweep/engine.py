@@ -26,6 +26,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from friwalk_verify.budget import check_timeout
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.sweep.chunk import ChunkResult, run_check, run_chunk
 from friwalk_verify.sweep.config import SweepConfig
@@ -56,16 +57,6 @@ def check_workers(workers: Any) -> int:
             1 <= workers <= MAX_WORKERS:
         raise InvalidArgument("workers", workers, f"an integer in [1, {MAX_WORKERS}]")
     return workers
-
-
-def check_timeout(timeout: Any) -> float | None:
-    """``timeout`` in seconds (``None``: no limit), positive and finite."""
-    if timeout is None:
-        return None
-    if isinstance(timeout, bool) or not isinstance(timeout, int | float) or \
-            not 0 < timeout < float("inf"):
-        raise InvalidArgument("timeout", timeout, "a positive number of seconds")
-    return float(timeout)
 
 
 @contextmanager
@@ -209,7 +200,7 @@ def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
         What runs a chunk (:func:`~friwalk_verify.sweep.chunk.run_chunk`; tests wrap it).
     """
     start = time.perf_counter()
-    timeout = check_timeout(timeout)
+    timeout = check_timeout("timeout", timeout)
     plan = tasks(config)
     by_index = {t.index: t for t in plan}
     deltas = _check_deltas(config)

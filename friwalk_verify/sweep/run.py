@@ -15,9 +15,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from friwalk_verify.budget import check_timeout
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.sweep.config import SweepConfig, load_sweep
-from friwalk_verify.sweep.engine import DEFAULT_RETRIES, check_timeout, execute, open_client
+from friwalk_verify.sweep.engine import DEFAULT_RETRIES, execute, open_client
 from friwalk_verify.sweep.result import SweepResult
 
 __all__ = ["sweep", "write_outputs"]
@@ -89,7 +90,7 @@ def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None
         config = load_sweep(config)
     elif not isinstance(config, SweepConfig):
         raise InvalidArgument("config", config, "a SweepConfig or the path of a sweep file")
-    check_timeout(timeout)
+    check_timeout("timeout", timeout)
     if isinstance(retries, bool) or not isinstance(retries, int) or not 0 <= retries <= 10:
         raise InvalidArgument("retries", retries, "an integer in [0, 10]")
     if client is not None and (scheduler is not None or workers is not None):
