@@ -155,6 +155,9 @@ def test_cli_sweep_on_an_existing_scheduler_leaves_it_as_it_is(two, tmp_path, ca
     path.write_text(SWEEP)
     out = tmp_path / "out"
     address = two.scheduler.address
+    # the killed-worker test before this one leaves the nanny restarting a worker: wait for it,
+    # or "before" holds one worker and the restarted one appears during the sweep
+    two.wait_for_workers(2, timeout=120)
     before = sorted(two.scheduler_info()["workers"])
     assert main(["sweep", "--config", str(path), "--scheduler", address, "--out", str(out)]) == 0
     text = capsys.readouterr().out
