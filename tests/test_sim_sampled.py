@@ -85,3 +85,52 @@ def test_approach_automaton_band_orders():
         bands.append(b.band.max(axis=0))
     orders = np.log2(np.array(bands[:-1]) / np.array(bands[1:]))
     assert np.all(np.abs(orders[:, 1] - 1.0) < 0.2) and np.all(np.abs(orders[:, 0] - 2.0) < 0.3)
+
+
+def _switches_before_entry(tr, limit):
+    """Second route: the switch instants of the trace up to the last sample outside the set."""
+    outside = np.flatnonzero(np.max(np.abs(tr.ys), axis=1) > limit)
+    last_out = outside[-1] if outside.size else -1
+    return int(np.count_nonzero(tr.switch_times <= last_out * (tr.ts[1] - tr.ts[0]) + 1e-12))
+
+
+def test_sampled_switches_count_to_convergence_not_the_chattering_on_the_band():
+    h = 0.5 / 50 / 0.3
+    runs = [simulate(delta=paper_delta(), l=5.0, theta=0.5, mode="sampled", max_time=t)
+            for t in (25.0, 50.0)]
+    for tr in runs:
+        assert tr.converged and tr.switch_rate > 0  # it chatters on the band
+        assert tr.switches == _switches_before_entry(tr, 8 * h)
+        assert len(tr.switch_times) > tr.switches + 10 * 25  # the band's chatter, not counted
+    assert runs[0].switches == runs[1].switches and runs[0].time == runs[1].time
+    assert runs[0].switch_rate_per_second == pytest.approx(runs[0].switch_rate * 0.5 / 0.3)
+
+
+def test_doubling_max_time_keeps_the_switch_count_of_converged_batch_runs():
+    states = sample_initial_states(128, seed=3, domain_l=(-8, 8))
+    short, long = (simulate_batch(delta=paper_delta(), initial_states=states, mode="sampled",
+                                  max_time=t) for t in (40.0, 80.0))
+    both = short.converged & long.converged
+    assert both.mean() > 0.9 and np.any(short.switch_rate[both] > 0)
+    np.testing.assert_array_equal(short.switches[both], long.switches[both])
+    np.testing.assert_array_equal(short.time[both], long.time[both])
+    d = long.to_dict()
+    assert d["switch_rate_per_second"]["max"] == pytest.approx(d["switch_rate"]["max"] * 0.5 / 0.3)
+
+
+@pytest.mark.parametrize("l0, sign", [(3.0, 1.0), (5.0, 1.0), (-4.0, -1.0)])
+def test_a_start_on_the_approach_line_needs_exactly_one_switch(l0, sign):
+    # closed form: from (l0, -sign delta0) the automaton goes straight to the corner
+    # l = sign (1 - cos delta0) and turns into the origin on the Controlled circle: one switch,
+    # time (|l0| - 1 + cos delta0)/sin delta0 + delta0 (exact).  Sampled, the run enters the set
+    # max(|l|, |theta|) <= 8 h when the heading reaches 8 h (there |l| = 1 - cos 8h < 8 h),
+    # delta0 - 8 h into the turn, up to a hold h late at the corner and a hold at the entry.
+    d0, h = math.pi / 3, 0.5 / 50 / 0.3
+    straight = (abs(l0) - 1 + math.cos(d0)) / math.sin(d0)
+    exact = simulate(approach_angle=d0, l=l0, theta=-sign * d0)
+    assert exact.switches == 1 and exact.time == pytest.approx(straight + d0, abs=1e-9)
+    for t in (30.0, 60.0):
+        tr = simulate(approach_angle=d0, l=l0, theta=-sign * d0, mode="sampled", max_time=t)
+        assert tr.converged and tr.switches == 1
+        entry = straight + d0 - 8 * h
+        assert entry - 1e-9 <= tr.time <= entry + 2 * h + 1e-9

@@ -30,6 +30,10 @@ HELP = "simulate the hybrid controller (exact or sampled-data), one run or a bat
 
 EPILOG = """\
 units are normalised: l~ = l/R, theta~ in rad, time tau = v t/R (= arc length, |v| = 1).
+switches are counted up to convergence (exact: entering the ball max(|l~|, |theta~|) <= 1e-3;
+sampled: entering the band max(|l~|, |theta~|) <= 8 h for good), or to --max-time for a run that
+does not converge; the sampled chattering on the band is the switch rate of the final window,
+per unit tau and per second (= per tau * |v|/R).
 exit status: 0 every run converged, 1 some run did not, 2 input error."""
 
 
@@ -85,7 +89,7 @@ def emit_json(out: dict) -> None:
     print(json.dumps({"schema_version": JSON_SCHEMA_VERSION, **out}, sort_keys=True))
 
 
-def _batch_text(out: dict, per_second: float) -> str:
+def _batch_text(out: dict) -> str:
     """The human summary of a batch (the JSON has everything)."""
     lines = [f"{out['converged']}/{out['n']} converged ({out['converged_fraction']:.4f}), "
              f"mode {out['mode']}, {out['status']}"]
@@ -94,14 +98,14 @@ def _batch_text(out: dict, per_second: float) -> str:
     else:
         lines.append(f"time = length over the converged runs: mean {out['time']['mean']:.6g}, "
                      f"max {out['time']['max']:.6g}")
-    lines.append(f"switches (to convergence in exact mode, to the time limit in sampled mode): mean "
+    lines.append(f"switches to convergence (to the time limit if not converged): mean "
                  f"{out['switches']['mean']:.6g}, max {out['switches']['max']}")
     if "band" in out:
-        rate = out["switch_rate"]
+        rate, per_s = out["switch_rate"], out["switch_rate_per_second"]
         lines.append(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}"
-                     f"; switch rate in the final window: mean {rate['mean']:.4g}, max "
-                     f"{rate['max']:.4g} per unit tau ({rate['mean'] * per_second:.4g}, "
-                     f"{rate['max'] * per_second:.4g} per s)")
+                     f"; switch rate on the band (final window): mean {rate['mean']:.4g}, max "
+                     f"{rate['max']:.4g} per unit tau ({per_s['mean']:.4g}, "
+                     f"{per_s['max']:.4g} per s)")
     bad = out["counterexamples"]
     if bad:
         count = out["counterexample_count"]
@@ -146,10 +150,6 @@ def run(args: argparse.Namespace) -> int:
         out["domain_l"] = list(args.domain_l)
         out["counterexample_trajectories"] = [
             t.to_dict() for t in batch.counterexample_trajectories(limit=3)]
-        per_second = abs(params.speed) / params.turning_radius  # 1 per unit tau, in 1/s
-        if "switch_rate" in out:
-            out["switch_rate_per_second"] = {k: v * per_second
-                                             for k, v in out["switch_rate"].items()}
         if args.out:
             _write_counterexamples(out_file, batch.counterexamples)
             out["counterexamples_file"] = args.out
@@ -160,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
         if args.json:
             emit_json(out)
         else:
-            print(_batch_text(out, per_second))
+            print(_batch_text(out))
         return 0 if out["converged"] == out["n"] else 1
     if args.out:
         raise InvalidArgument("--out", args.out, "a batch (--sample N)")
@@ -185,11 +185,9 @@ def run(args: argparse.Namespace) -> int:
               f"switches: {out['switches']}\nsegments: {segs}\n"
               f"final: l = {out['final']['l']:.3g}, theta = {out['final']['theta']:.3g}")
         if "band" in out:
-            per_second = abs(params.speed) / params.turning_radius
-            out["switch_rate_per_second"] = out["switch_rate"] * per_second
             print(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}; "
-                  f"switch rate {out['switch_rate']:.3g} per unit tau "
-                  f"({out['switch_rate_per_second']:.3g} per s)")
+                  f"switch rate on the band (final window) {out['switch_rate']:.3g} per unit "
+                  f"tau ({out['switch_rate_per_second']:.3g} per s)")
         for f in out.get("plots", []):
             print(f"wrote {f}")
     sys.stdout.flush()

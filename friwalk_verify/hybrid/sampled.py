@@ -23,9 +23,20 @@ Because the heading moves in steps of ``h`` the loop cannot reach the origin; it
 * **band** ``(l, theta)``: ``max |l|`` and ``max |theta|`` over the final window
   ``[T - W, T]`` (``W = window``, default 10), after the transient;
 * **converged**: ``max(band) <= band_limit`` (default ``8 h``, a documented multiple of ``h``);
-* **time**: the first sample after which ``max(|l|, |theta|) <= band_limit`` for good;
-* **switches** and **switch_rate** (switches per unit normalised time in the final window);
-  **chattering** when more than a quarter of the final-window samples switch.
+* **time**: the first sample after which ``max(|l|, |theta|) <= band_limit`` for good (the
+  run *enters the convergence set*);
+* **switches**: the switches of the held action up to convergence, i.e. decided at samples
+  up to the last one whose state lies outside the convergence set (for a run that does not
+  converge: every switch up to the time limit).  The ZOH realisation of a sliding stretch
+  outside the set chatters and each of its switches counts; the chattering *on the band*,
+  after the entry, does not (it would grow with ``max_time``) and is reported as
+* **switch_rate**: switches per unit normalised time ``tau`` in the final window (on the band
+  for a converged run; times ``|v|/R`` per second); **chattering** when more than a quarter of
+  the final-window samples switch.
+
+The exact semantics (:mod:`~friwalk_verify.hybrid.exact`) count switching events up to the
+convergence ball the same way (a Filippov sliding stretch there is one event), so in both
+semantics ``switches`` does not depend on ``max_time`` once a run has converged.
 
 The number of steps is fixed (``ceil(max_time/h)``), so the run never hangs.
 """
@@ -55,7 +66,11 @@ Policy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 @dataclass(frozen=True, kw_only=True)
 class SampledBatch:
-    """Per-trajectory outcomes of a sampled-data run (arrays ``(N,)`` unless noted)."""
+    """Per-trajectory outcomes of a sampled-data run (arrays ``(N,)`` unless noted).
+
+    ``switches`` counts up to convergence (every switch of a run that does not converge);
+    ``switch_rate`` is per unit ``tau`` in the final window (module docstring).
+    """
 
     h: float
     converged: np.ndarray
@@ -140,14 +155,17 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
         out = zoh_following(states, fused, h=h, steps=steps, window_steps=window_steps,
                             limit=limit)
         return _summary(h, out["band"], out["last_out"], out["switches"],
-                        out["late_switches"], window_steps, limit, out["final"])
+                        out["entry_switches"], out["late_switches"], window_steps, limit,
+                        out["final"])
     l = states[:, 0].astype(float).copy()
     th = wrap_angle(states[:, 1])
     prev = np.full(n, np.nan)
     switches = np.zeros(n, int)
+    entry_switches = np.zeros(n, int)  # up to the last sample outside the convergence set
     late_switches = np.zeros(n, int)
     band = np.zeros((n, 2))
-    last_out = np.where(np.maximum(np.abs(l), np.abs(th)) > limit, 0, -1)
+    outside = np.maximum(np.abs(l), np.abs(th)) > limit
+    last_out = np.where(outside, 0, -1)
     ys = us = None
     if record:
         ys = np.empty((n, steps + 1, 2))
@@ -157,6 +175,7 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
         u = policy(l, th)
         changed = (u != prev) & ~np.isnan(prev)
         switches += changed
+        entry_switches = np.where(outside, switches, entry_switches)
         late = k >= steps - window_steps
         if late:
             late_switches += changed
@@ -173,8 +192,8 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
             np.maximum(band[:, 1], np.abs(th), out=band[:, 1])
         outside = np.maximum(np.abs(l), np.abs(th)) > limit
         last_out = np.where(outside, k + 1, last_out)
-    res = _summary(h, band, last_out, switches, late_switches, window_steps, limit,
-                   np.column_stack([l, th]))
+    res = _summary(h, band, last_out, switches, entry_switches, late_switches, window_steps,
+                   limit, np.column_stack([l, th]))
     if record:
         from dataclasses import replace
 
@@ -183,12 +202,18 @@ def sampled_run(states: np.ndarray, policy: Policy, *, h: float, max_time: float
 
 
 def _summary(h: float, band: np.ndarray, last_out: np.ndarray, switches: np.ndarray,
-             late_switches: np.ndarray, window_steps: int, limit: float,
-             final: np.ndarray) -> SampledBatch:
-    """Converged flags, times and switch rates from a run's counters (module docstring)."""
+             entry_switches: np.ndarray, late_switches: np.ndarray, window_steps: int,
+             limit: float, final: np.ndarray) -> SampledBatch:
+    """Converged flags, times, switch counts and rates from a run's counters (module docstring).
+
+    ``entry_switches`` counts the switches up to the last sample outside the convergence set
+    (``last_out``): for a converged run, the switches before it enters the set for good; for
+    the others every switch (``switches``) is reported.
+    """
     converged = band.max(axis=1) <= limit
     time = np.where(converged, (last_out + 1) * h, np.inf)
     time = np.where(last_out < 0, 0.0, time)
     rate = late_switches / (window_steps * h)
-    return SampledBatch(h=h, converged=converged, time=time, switches=switches, final=final,
+    return SampledBatch(h=h, converged=converged, time=time,
+                        switches=np.where(converged, entry_switches, switches), final=final,
                         band=band, switch_rate=rate, chattering=late_switches > window_steps / 4)

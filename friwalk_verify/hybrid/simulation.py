@@ -20,7 +20,10 @@ Controllers (give exactly one of ``approach_angle`` and ``delta``, or both with 
 Semantics (``mode``): ``"exact"`` (:mod:`friwalk_verify.hybrid.exact`: converged = entering the
 ball ``max(|l|, |theta|) <= ball``, or reaching the origin for the automaton) and ``"sampled"``
 (:mod:`friwalk_verify.hybrid.sampled`: zero-order hold at ``sample_rate`` Hz with
-``h = |v|/(f R)``, band and switch rate).  ``params.speed < 0`` runs the walker backwards
+``h = |v|/(f R)``, band and switch rate).  ``switches`` counts the switching events up to
+convergence in both semantics (it does not grow with ``max_time``); the sampled chattering on
+the band is the ``switch_rate`` of the final window, per unit ``tau`` and per second
+(``switch_rate_per_second = switch_rate |v|/R``).  ``params.speed < 0`` runs the walker backwards
 (:mod:`friwalk_verify.hybrid.reversal`).  Every claim here is sampled evidence
 (:attr:`friwalk_verify.outcomes.Status.SAMPLED`), never a proof.
 """
@@ -122,11 +125,12 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     final = (float(ys[-1, 0]), float(ys[-1, 1]))
     time = float(res.time[0]) + (float(hand[0][0]) if hand is not None and mode == "exact"
                                  else 0.0)
-    band = rate = None
+    band = rate = per_s = None
     chattering = zeno = False
     if mode == "sampled":
         band = (float(res.band[0, 0]), float(res.band[0, 1]))
         rate = float(res.switch_rate[0])
+        per_s = rate * _per_second(params)
         chattering = bool(res.chattering[0])
     else:
         zeno = bool(res.zeno[0])
@@ -136,7 +140,7 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
                       switches=max(len(segments) - 1, 0) if mode == "exact"
                       else int(res.switches[0]),
                       final=final, semantics=mode, band=band, switch_rate=rate,
-                      chattering=chattering, zeno=zeno, initial=(l0, th0),
+                      switch_rate_per_second=per_s, chattering=chattering, zeno=zeno, initial=(l0, th0),
                       approach_rule=rule)
 
 
@@ -224,7 +228,14 @@ def simulate_batch(*, approach_angle: float | None = None,
         counterexamples=states[~conv], final=final,
         semantics=mode, band=getattr(res, "band", None) if mode == "sampled" else None,
         switch_rate=res.switch_rate if mode == "sampled" else None,
+        switch_rate_per_second=(res.switch_rate * _per_second(params) if mode == "sampled"
+                                else None),
         zeno=getattr(res, "zeno", None), options=options, approach_rule=rule)
+
+
+def _per_second(params: WalkerParameters) -> float:
+    """``|v|/R`` in 1/s: a rate per unit ``tau = |v| t/R`` times this is a rate per second."""
+    return abs(params.speed) / params.turning_radius
 
 
 def simulate_path(*, delta: ApproachFunction | str, path: Any = None,

@@ -44,8 +44,15 @@ class Trajectory:
     time, length : float
         To convergence (``inf`` if not converged); equal in normalised units.
     switches : int
+        Switching events up to convergence (entering the ball in exact mode, the band's
+        convergence set in sampled mode; :mod:`~friwalk_verify.hybrid.sampled`), or up to the
+        time limit if the run did not converge.  It does not grow with ``max_time``.
     final : tuple (l, theta)
-    band, switch_rate : sampled mode only (``None`` in exact mode).
+    band : tuple (l, theta) or None
+        Sampled mode: ``max |l|``, ``max |theta|`` over the final window (``None`` exact).
+    switch_rate, switch_rate_per_second : float or None
+        Sampled mode: the chattering on the band, switches per unit ``tau`` and per second
+        (``switch_rate * |v|/R``) in the final window (``None`` in exact mode).
     semantics : str
         ``"exact"`` or ``"sampled"``.
     approach_rule : str or None
@@ -68,6 +75,7 @@ class Trajectory:
     semantics: str
     band: tuple[float, float] | None = None
     switch_rate: float | None = None
+    switch_rate_per_second: float | None = None
     chattering: bool = False
     zeno: bool = False
     initial: tuple[float, float] = (0.0, 0.0)
@@ -102,13 +110,20 @@ class Trajectory:
         if self.band is not None and self.switch_rate is not None:
             out["band"] = {"l": float(self.band[0]), "theta": float(self.band[1])}
             out["switch_rate"] = float(self.switch_rate)
+            if self.switch_rate_per_second is not None:
+                out["switch_rate_per_second"] = float(self.switch_rate_per_second)
             out["chattering"] = bool(self.chattering)
         return out
 
 
 @dataclass(frozen=True, kw_only=True)
 class BatchResult:
-    """A batch of runs from ``N`` initial states (arrays ``(N,)`` unless noted)."""
+    """A batch of runs from ``N`` initial states (arrays ``(N,)`` unless noted).
+
+    ``switches`` counts up to convergence, as in :class:`Trajectory`; ``band`` ``(N, 2)``,
+    ``switch_rate`` (per unit ``tau``) and ``switch_rate_per_second`` are given in sampled
+    mode only (the chattering on the band, final window).
+    """
 
     n: int
     initial_states: np.ndarray = field(repr=False)
@@ -122,6 +137,7 @@ class BatchResult:
     semantics: str
     band: np.ndarray | None = field(default=None, repr=False)
     switch_rate: np.ndarray | None = field(default=None, repr=False)
+    switch_rate_per_second: np.ndarray | None = field(default=None, repr=False)
     zeno: np.ndarray | None = field(default=None, repr=False)
     options: dict[str, Any] = field(default_factory=dict, repr=False)
     approach_rule: str | None = None
@@ -180,4 +196,8 @@ class BatchResult:
                            "theta": float(np.max(self.band[:, 1]))}
             out["switch_rate"] = {"mean": float(np.mean(self.switch_rate)),
                                   "max": float(np.max(self.switch_rate))}
+            if self.switch_rate_per_second is not None:
+                per_s = self.switch_rate_per_second
+                out["switch_rate_per_second"] = {"mean": float(np.mean(per_s)),
+                                                 "max": float(np.max(per_s))}
         return out

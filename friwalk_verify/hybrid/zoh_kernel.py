@@ -44,7 +44,13 @@ def _wrap(a: np.ndarray, tmp: np.ndarray, mask: np.ndarray) -> None:
 
 def zoh_following(states: np.ndarray, delta: ApproachFunction, *, h: float, steps: int,
                   window_steps: int, limit: float) -> dict[str, np.ndarray]:
-    """``switches, late_switches, band (N, 2), last_out, final (N, 2)`` of a ZOH run."""
+    """``switches, entry_switches, late_switches, band (N, 2), last_out, final (N, 2)``.
+
+    ``switches`` counts every switch of the run; ``entry_switches`` those decided at samples
+    up to the last one whose state lies outside the set ``max(|l|, |theta|) <= limit``
+    (sample ``last_out``), i.e. before the run enters the set for good; ``late_switches``
+    those in the final window.
+    """
     value = compiled(delta).value
     n = len(states)
     l = states[:, 0].astype(float).copy()
@@ -52,10 +58,12 @@ def zoh_following(states: np.ndarray, delta: ApproachFunction, *, h: float, step
     c, s = np.cos(th), np.sin(th)
     ch, sh, vh = math.cos(h), math.sin(h), 1.0 - math.cos(h)
     prev = np.zeros(n)
-    switches = np.zeros(n, np.int64)
+    switches = np.zeros(n, np.int64)  # all so far
+    to_entry = np.zeros(n, np.int64)  # up to the last sample outside the set
     late_switches = np.zeros(n, np.int64)
     band = np.zeros((n, 2))
-    last_out = np.where(np.maximum(np.abs(l), np.abs(th)) > limit, 0, -1)
+    outside = np.maximum(np.abs(l), np.abs(th)) > limit  # the state at the current sample
+    last_out = np.where(outside, 0, -1)
     e = np.empty(n)
     u = np.empty(n)
     t1 = np.empty(n)
@@ -75,6 +83,7 @@ def zoh_following(states: np.ndarray, delta: ApproachFunction, *, h: float, step
             switches += mask
             if k >= first_late:
                 late_switches += mask
+            np.copyto(to_entry, switches, where=outside)
         prev, u = u, prev
         i = np.flatnonzero(prev == 0.0) if on.any() else None
         if i is not None:  # Go Straight rows: l <- l + h s, heading kept (restored below)
@@ -103,8 +112,8 @@ def zoh_following(states: np.ndarray, delta: ApproachFunction, *, h: float, step
         np.abs(l, out=t1)
         np.abs(th, out=t2)
         np.maximum(t1, t2, out=t1)
-        np.greater(t1, limit, out=mask)
-        np.copyto(last_out, k + 1, where=mask)
+        np.greater(t1, limit, out=outside)
+        np.copyto(last_out, k + 1, where=outside)
     final = np.column_stack([l, th])
-    return {"switches": switches, "late_switches": late_switches, "band": band,
-            "last_out": last_out, "final": final}
+    return {"switches": switches, "entry_switches": to_entry, "late_switches": late_switches,
+            "band": band, "last_out": last_out, "final": final}
