@@ -18,7 +18,14 @@ nav:
   - Conventions: conventions.md
   - Findings about the paper: findings.md
   - Figure gallery: figures.md
-  - Notebooks: notebooks.md
+  - Notebooks:
+      - notebooks.md
+      - notebooks/01_derivations_tour.md
+      - notebooks/02_verify_delta.md
+      - notebooks/03_approach_vs_optimal.md
+      - notebooks/04_path_following.md
+      - notebooks/05_brake_dynamics.md
+      - notebooks/06_uncooperative_user.md
   - JSON outputs and their schema: schema.md
   - Architecture: architecture.md
   - API reference:
@@ -34,6 +41,9 @@ markdown_extensions:
   - pymdownx.superfences
   - pymdownx.arithmatex:
       generic: true
+hooks:
+  # executes notebooks/*.ipynb and adds them as pages notebooks/NAME.md (tools/mkdocs_notebooks.py)
+  - tools/mkdocs_notebooks.py
 plugins:
   - search
   - mkdocstrings:

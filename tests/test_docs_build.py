@@ -1,5 +1,6 @@
 """``make docs`` in the suite: the site builds with MkDocs in strict mode (a broken reference,
-a missing page or an unparsable docstring fails), into a temporary directory."""
+a missing page or an unparsable docstring fails), into a temporary directory, with the
+notebooks executed into it (cached by their inputs in ``build/docs-notebooks/``)."""
 
 from __future__ import annotations
 
@@ -25,3 +26,13 @@ def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
     assert "initial_states" in api and "domain_theta" in api  # simulate_batch's parameters
     testing = (tmp_path / "site" / "api" / "testing" / "index.html").read_text(encoding="utf-8")
     assert "assert_delta_verified" in testing and "assert_batch_converges" in testing
+    # the notebooks are executed into the site (tools/mkdocs_notebooks.py): the page of
+    # 02_verify_delta shows its source and, in a text block after it, what the run printed
+    # (the f-string '{text:16s} max |u_eq| = {u.max():.4f}' formatted: only an execution
+    # writes it; 0.8355 is the paper's bound, certified by check)
+    page = (tmp_path / "site" / "notebooks" / "02_verify_delta" / "index.html").read_text(
+        encoding="utf-8")
+    source = page.index("turn_demand_on_manifold")
+    printed = page.index("pi/2*tanh(l)     max |u_eq| = 0.8355 at l = ")
+    assert source < printed and 'class="nb-output' in page[source:printed]
+    assert "Executed notebook" in page
