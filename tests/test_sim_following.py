@@ -91,11 +91,11 @@ def test_backward_law_is_the_mirrored_forward_law():
 def test_bracketing_grid_misses_no_crossing(monkeypatch, text):
     # a grid cell could hide a pair of crossings; a 16x finer bracketing grid must not change
     # a single result
-    import friwalk_verify.hybrid.exact as exact
+    import friwalk_verify.hybrid.arc_event as arc_event
 
     s = sample_initial_states(2000, seed=21, domain_l=(-10, 10))
     coarse = simulate_batch(delta=text, initial_states=s)
-    monkeypatch.setattr(exact, "ARC_GRID", 16 * exact.ARC_GRID)
+    monkeypatch.setattr(arc_event, "ARC_GRID", 16 * arc_event.ARC_GRID)
     fine = simulate_batch(delta=text, initial_states=s)
     np.testing.assert_array_equal(coarse.switches, fine.switches)
     np.testing.assert_allclose(coarse.time, fine.time, rtol=0, atol=1e-9)

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from benchmarks.baseline_solve_ivp import exact_run
-from friwalk_verify.hybrid import exact
+from friwalk_verify.hybrid import arc_event, exact
 from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.sampled import following_policy, sampled_run
 from friwalk_verify.model.approach_function import ApproachFunction
@@ -100,3 +100,68 @@ def test_a_million_exact_runs_stay_under_400_mb():
     peak_mib = int(peak_kib) / 1024
     assert float(fraction) == 1.0
     assert peak_mib < 400, peak_mib
+
+
+# --- issue 14, second pass: Lipschitz bracket, secant-started Newton, adaptive quadrature ---
+
+WIDER = FIXED + ("0.8*sin(l)/(1 + l**2)", "Min(l, 2*l)", "exp(-l**2)*atan(3*l)")
+
+
+def _arc_inputs(fn, n: int, seed: int):
+    from friwalk_verify.hybrid.exact import _start_rule
+
+    s = _states(n, seed, reach=10.0)
+    l0, th0 = s[:, 0].copy(), s[:, 1].copy()
+    u, a0, _ = _start_rule(fn, l0, th0)
+    c0, s0 = np.cos(th0), np.sin(th0)
+    return l0, th0, u, a0, c0, s0, a0 - u * compiled(fn).value(l0)
+
+
+@pytest.mark.parametrize("text", WIDER)
+def test_lipschitz_scan_brackets_like_the_full_scan(text):
+    # skipping only points that provably cannot fire gives the same first index, bit for bit
+    fn = ApproachFunction.parse(text)
+    l0, _, u, a0, c0, s0, base = _arc_inputs(fn, 3000, 4)
+    # starts on M and on A too (a0 = 0, -pi): the guard starts on an exit
+    a0[:50], a0[50:100] = 0.0, -math.pi
+    base = a0 - u * compiled(fn).value(l0)
+    full = arc_event.scan_blocks(fn, l0, c0, s0, u, base)
+    skip = arc_event.scan_lipschitz(fn, l0, c0, s0, u, base, a0)
+    for a, b in zip(full, skip, strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+@pytest.mark.parametrize("text", WIDER)
+def test_slope_bounds_are_upper_bounds(text):
+    fn = ApproachFunction.parse(text)
+    centres = np.linspace(-11.0, 11.0, 89)
+    bound = arc_event.slope_bounds(fn, centres)
+    for c, b in zip(centres, bound, strict=True):
+        x = np.linspace(c - 1.0, c + 1.0, 2001)
+        assert np.max(np.abs(compiled(fn).value_and_slope(x)[1])) <= b
+
+
+@pytest.mark.parametrize("text", FIXED)
+def test_exact_engine_equals_the_previous_algorithm(text, monkeypatch):
+    # the previous engine recomputed here: every grid point scanned, Newton from the midpoint
+    # (tests/exact_reference.py, verbatim), 12-node Gauss-Legendre on every partial cell
+    from exact_reference import reference_first_exit
+
+    from friwalk_verify.hybrid import path_following
+
+    fn = ApproachFunction.parse(text)
+    s = _states(20_000, 5, reach=10.0)  # above LIPSCHITZ_ROWS: the Lipschitz scan runs
+    new = exact.following_exact(s, fn, max_time=60.0)
+    with monkeypatch.context() as m:
+        m.setattr(path_following, "_ORDERS", ())
+        m.setattr(exact, "first_exit", reference_first_exit)
+        extent = float(np.max(np.abs(s[:, 0]))) + 4.0  # as following_exact chooses it
+        table = path_following.ManifoldTable.build(fn, ball=1e-3, extent=extent)
+        assert np.all(table.orders == 12)
+        old = exact.following_exact(s, fn, max_time=60.0, table=table)
+    np.testing.assert_array_equal(new.converged, old.converged)
+    np.testing.assert_array_equal(new.switches, old.switches)
+    np.testing.assert_array_equal(new.zeno, old.zeno)
+    np.testing.assert_allclose(new.time[new.converged], old.time[old.converged], rtol=0,
+                               atol=1e-12)
+    np.testing.assert_allclose(new.final, old.final, rtol=0, atol=1e-12)

@@ -4,7 +4,9 @@ One module per concept: :mod:`.modes` (automaton states), :mod:`.approach_automa
 approach angle, closed-form plans), :mod:`.law` (the one path-following law: turn demand of
 the state, guards), :mod:`.path_following` (state-dependent ``delta(l)``, sliding),
 :mod:`.handover` (approach, then follow), :mod:`.reversal` (``v < 0``),
-:mod:`.exact` and :mod:`.sampled` (the two semantics; :mod:`.trace` turns their records into
+:mod:`.exact` and :mod:`.sampled` (the two semantics; :mod:`.arc_event` locates an exact
+arc's first guard crossing, :mod:`.fast_delta` compiles ``delta`` for the hot loops;
+:mod:`.trace` turns their records into
 plottable traces), :mod:`.curved` (Cartesian walker on a
 :class:`~friwalk_verify.model.paths.Path`); initial states come from
 :mod:`friwalk_verify.model.sampling`.

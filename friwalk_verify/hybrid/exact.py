@@ -14,7 +14,9 @@ so between switches the trajectory is analytic:
   anti-manifold ``A = {e = -pi}``, crossed only where ``|u_eq| > 1``: the wrapped error jumps
   and the law switches the turn).  The first guard crossing is bracketed on a grid of
   ``ARC_GRID`` points over one revolution (``a`` grows by ``2 pi`` per revolution, so one
-  exists), evaluated lazily, and bisected to rounding; the entry into the convergence ball is
+  exists), skipping only points that a certified bound of ``|delta'|`` proves inside, and
+  polished by safeguarded Newton to rounding (:mod:`~friwalk_verify.hybrid.arc_event`); the
+  entry into the convergence ball is
   found in closed form from the arc's invariant (``sigma_R`` or ``sigma_L``).  On the manifold
   the motion is the Filippov sliding motion, timed by quadrature
   (:class:`~friwalk_verify.hybrid.path_following.ManifoldTable`).
@@ -36,6 +38,7 @@ import numpy as np
 
 from friwalk_verify.conventions import ACTION_FROM_TURN_DEMAND, Action, wrap_angle
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
+from friwalk_verify.hybrid.arc_event import ARC_GRID, first_exit
 from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.law import (
     crossing_demand,
@@ -46,19 +49,12 @@ from friwalk_verify.hybrid.law import (
 from friwalk_verify.hybrid.modes import Mode
 from friwalk_verify.hybrid.path_following import ManifoldTable
 from friwalk_verify.model.approach_function import ApproachFunction
-from friwalk_verify.model.kinematics import arc_flow
+from friwalk_verify.model.kinematics import arc_flow, turn_demand_on_manifold
 
 __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GRID"]
 
-#: Bracketing grid points per revolution for the manifold crossing on an arc.
-ARC_GRID = 128
 #: Rows per chunk of :func:`following_exact` (bounded working memory).
 ROWS = 1 << 17
-#: Grid columns evaluated per pass (the lazy bracket stops at the first block with a crossing).
-_BLOCK = 16
-_CHUNK = 4096
-#: Iteration cap of the safeguarded Newton polish (it stops earlier at rounding).
-_NEWTON = 40
 _TWO_PI = 2.0 * math.pi
 
 
@@ -172,77 +168,6 @@ def _value(delta: ApproachFunction, x: np.ndarray) -> np.ndarray:
     return compiled(delta).value(x)
 
 
-def _arc_event(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.ndarray,
-               a0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """First ``tau`` in ``(0, 2 pi]`` where the guard value ``a`` leaves ``[-pi, 0)``.
-
-    ``a(tau) = a0 + tau + u (delta(l(tau)) - delta(l0))`` on the arc ``l = l0 - u (cos theta -
-    cos theta0)`` (:func:`~friwalk_verify.hybrid.law.arc_guard_value`; ``u = +-1``).  The start
-    counts as inside (``a0 = 0`` leaves ``M``, ``a0 = -pi`` leaves ``A``).  The grid is
-    evaluated lazily, ``_BLOCK`` columns at a time and only on rows not yet bracketed; the root
-    is then bisected and polished by safeguarded Newton (``a' = 1 + u delta'(l) sin theta``).
-
-    Returns
-    -------
-    (tau, hits_anti) : ndarrays (N,)
-        The crossing time and whether the guard that fired is ``A`` (else ``M``).
-    """
-    n = len(l0)
-    d0 = _value(delta, l0)
-    c0, s0 = np.cos(th0), np.sin(th0)
-    grid = np.linspace(0.0, _TWO_PI, ARC_GRID + 1)[1:]
-    cg, sg = np.cos(grid), np.sin(grid)
-    base = a0 - u * d0
-    k = np.full(n, ARC_GRID - 1)
-    anti = np.zeros(n, dtype=bool)
-    for r0 in range(0, n, _CHUNK):  # row chunks keep the (rows, _BLOCK) arrays in cache
-        rows = np.arange(r0, min(r0 + _CHUNK, n))
-        for j in range(0, ARC_GRID, _BLOCK):
-            if rows.size == 0:
-                break
-            cols = slice(j, min(j + _BLOCK, ARC_GRID))
-            ur = u[rows, None]
-            cos_th = c0[rows, None] * cg[cols] - (ur * s0[rows, None]) * sg[cols]
-            lg = l0[rows, None] - ur * (cos_th - c0[rows, None])
-            a = (base[rows, None] + grid[cols]) + ur * _value(delta, lg)
-            out = (a >= 0.0) | (a < -math.pi)
-            fired = out.any(axis=1)
-            first = np.argmax(out, axis=1)[fired]
-            hit = rows[fired]
-            k[hit] = j + first
-            anti[hit] = a[fired, first] < -math.pi
-            rows = rows[~fired]
-    hi = grid[k]
-    lo = np.where(k > 0, grid[np.maximum(k - 1, 0)], 0.0)
-    # g = s (a - c) goes from < 0 to >= 0: s = +1, c = 0 for M; s = -1, c = -pi for A
-    sgn = np.where(anti, -1.0, 1.0)
-    target = np.where(anti, -math.pi, 0.0)
-
-    both = compiled(delta).value_and_slope
-    # safeguarded Newton inside the bracket (bisection where a step leaves it), per row until
-    # the step is below rounding; only unfinished rows are evaluated
-    tau = 0.5 * (lo + hi)
-    act = np.arange(n)
-    for _ in range(_NEWTON):
-        t_a, u_a, sg_a = tau[act], u[act], sgn[act]
-        th = th0[act] + u_a * t_a
-        value, slope = both(l0[act] - u_a * (np.cos(th) - c0[act]))
-        val = sg_a * (base[act] + t_a + u_a * value - target[act])
-        der = sg_a * (1.0 + u_a * slope * np.sin(th))
-        lo_a = np.where(val < 0, t_a, lo[act])
-        hi_a = np.where(val >= 0, t_a, hi[act])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = t_a - val / der
-        ok = (der > 0) & (step >= lo_a) & (step <= hi_a)
-        new = np.where(val == 0, t_a, np.where(ok, step, 0.5 * (lo_a + hi_a)))
-        lo[act], hi[act], tau[act] = lo_a, hi_a, new
-        going = (np.abs(new - t_a) > 4e-16 * np.maximum(t_a, 1.0)) & (val != 0)
-        act = act[going]
-        if act.size == 0:
-            break
-    return tau, anti
-
-
 def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float = 1e-3,
                     max_time: float | np.ndarray = 200.0, max_events: int = 64,
                     record: bool = False, table: ManifoldTable | None = None) -> ExactBatch:
@@ -256,7 +181,7 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
     budget = np.maximum(np.broadcast_to(np.asarray(max_time, dtype=float), (n,)), 0.0)
     if table is None:
         extent = float(np.max(np.abs(states[:, 0]), initial=0.0)) + 4.0
-        table = ManifoldTable.build(delta, ball=ball, extent=extent)
+        table = ManifoldTable.cached(delta, ball=ball, extent=extent)
     if n > ROWS:
         parts = [following_exact(states[a:a + ROWS], delta, ball=ball,
                                  max_time=budget[a:a + ROWS], max_events=max_events,
@@ -340,13 +265,13 @@ def _start_rule(delta: ApproachFunction, l: np.ndarray,
 
 def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budget, segs):
     l0, th0, uu = l[idx], th[idx], u[idx].astype(float)
-    tau_m, anti = _arc_event(delta, l0, th0, uu, a0[idx])
+    tau_m, anti, c0 = first_exit(delta, l0, th0, uu, a0[idx])
     tau_b = _ball_entry(l0, th0, uu, ball)
     tau_t = budget[idx] - t[idx]
     tau = np.minimum(np.minimum(tau_m, tau_b), tau_t)
     _log(segs, idx, Mode.TURNING, u[idx], t[idx], tau, l0, th0)
     th1 = th0 + uu * tau
-    l1 = l0 - uu * (np.cos(th1) - np.cos(th0))
+    l1 = l0 - uu * (np.cos(th1) - c0)
     th1 = wrap_angle(th1)
     l[idx], th[idx], t[idx] = l1, th1, t[idx] + tau
     hit_ball = (tau_b <= tau_m) & (tau_b <= tau_t)
@@ -357,8 +282,9 @@ def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budge
     m = idx[hit & ~anti]
     if m.size:
         # put the state exactly on M and decide: slide (|u_eq| < 1) or cross (turn at limit)
-        th[m] = -_value(delta, l[m])
-        ueq = equivalent_control(delta, l[m])
+        value, slope = compiled(delta).value_and_slope(l[m])
+        th[m] = -value
+        ueq = turn_demand_on_manifold(value, slope)  # = equivalent_control(delta, l[m])
         feasible = np.abs(ueq) < 1
         sliding[m[feasible]] = True
         cross = m[~feasible]
@@ -377,7 +303,9 @@ def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, bu
     l_end, dur, reason = table.slide(l0)
     tau_t = budget[idx] - t[idx]
     timeout = dur > tau_t
-    _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0, -_value(delta, l0))
+    if segs is not None:
+        _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0,
+             -_value(delta, l0))
     if timeout.any():  # the point on M reached at max_time (bisection on the sliding time)
         k = np.flatnonzero(timeout)
         l_end = l_end.copy()

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -32,10 +33,12 @@ from friwalk_verify.model.approach_function import ApproachFunction
 
 __all__ = ["heading_error", "equivalent_control", "ManifoldTable"]
 
-# 12-point Gauss-Legendre rule on [0, 1].
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(12)
-_GL_X = 0.5 * (_GL_X + 1.0)
-_GL_W = 0.5 * _GL_W
+#: Gauss-Legendre rules on [0, 1] by number of nodes: 12 everywhere, unless a lower order
+#: of ``_ORDERS`` agrees with it to ``_AGREE`` (relative) on the cell and on both halves.
+_RULES = {n: (0.5 * (x + 1.0), 0.5 * w) for n, (x, w) in
+          ((n, np.polynomial.legendre.leggauss(n)) for n in (4, 6, 8, 12))}
+_ORDERS = (8, 6, 4)
+_AGREE = 4.5e-16
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -44,7 +47,9 @@ class ManifoldTable:
 
     Grid nodes are dense (geometric) near ``l = 0`` and near every equilibrium, uniform
     elsewhere, and include every located stop point.  For each cell the integral of
-    ``1/|sin delta|`` is exact to rounding by a 12-point Gauss-Legendre rule.  On each stretch
+    ``1/|sin delta|`` is exact to rounding by a 12-point Gauss-Legendre rule; a partial cell
+    uses the cell's ``orders`` (the fewest nodes of 4, 6, 8 whose rule agrees with the 12-point
+    one to ``4.5e-16`` relative on the cell and on both its halves, else 12).  On each stretch
     between equilibria, ``cumulative`` is the signed integral from the stretch's anchor node, so
     a sliding time is a difference of two values of one stretch plus partial cells.
 
@@ -56,9 +61,14 @@ class ManifoldTable:
         Per cell, the stretch's cumulative integral at the cell's left and right node.
     anchor_side : ndarray (M-1,) of bool
         Whether a cell lies left of its stretch's anchor (its right node is the reference).
+    orders : ndarray (M-1,)
+        Gauss-Legendre nodes used on a part of each cell.
     stops : ndarray (S,)
         Sorted stop points: ball edges (kind 0), ``|u_eq| = 1`` (kind 1), equilibria and the
         table's edges (kind 2); ``kinds`` holds the kinds.
+    stop_values : ndarray (S, 2)
+        The stretch's cumulative integral at each stop, reached from below (column 0) and from
+        above (column 1), as :meth:`duration` computes it.
     """
 
     delta: ApproachFunction
@@ -67,11 +77,18 @@ class ManifoldTable:
     nodes: np.ndarray = field(repr=False)
     cumulative: np.ndarray = field(repr=False)
     anchor_side: np.ndarray = field(repr=False)
+    orders: np.ndarray = field(repr=False)
     stops: np.ndarray = field(repr=False)
+    stop_values: np.ndarray = field(repr=False)
     kinds: np.ndarray = field(repr=False)
     equilibria: np.ndarray = field(repr=False)
     ball_low: float = math.inf
     ball_high: float = -math.inf
+
+    @classmethod
+    def cached(cls, delta: ApproachFunction, *, ball: float, extent: float) -> ManifoldTable:
+        """:meth:`build`, memoised on ``(delta, ball, extent)`` (the table is immutable)."""
+        return _cached_table(delta, float(ball), float(extent))
 
     @classmethod
     def build(cls, delta: ApproachFunction, *, ball: float, extent: float) -> ManifoldTable:
@@ -105,14 +122,34 @@ class ManifoldTable:
         pts = np.concatenate([p for p, _ in stops])
         kinds = np.concatenate([np.full(len(p), k) for p, k in stops])
         order = np.argsort(pts, kind="stable")
-        return cls(delta=delta, ball=ball, extent=extent, nodes=nodes, cumulative=cumulative,
-                   anchor_side=anchor_side, stops=pts[order],
-                   kinds=kinds[order], equilibria=equilibria, ball_low=low, ball_high=high)
+        table = cls(delta=delta, ball=ball, extent=extent, nodes=nodes, cumulative=cumulative,
+                    anchor_side=anchor_side, orders=_orders(sin_d, a, b, cell),
+                    stops=pts[order], stop_values=np.zeros((len(pts), 2)),
+                    kinds=kinds[order], equilibria=equilibria, ball_low=low, ball_high=high)
+        # the end values of duration(l0, stop) for l0 below (c1 shifted onto the stretch of
+        # the start when the stop is a node) and above the stop
+        st = table.stops
+        cs = table._cell(st)
+        below = np.where((table.nodes[np.minimum(cs, len(nodes) - 1)] == st) & (cs > 0), cs - 1,
+                         cs)
+        with np.errstate(invalid="ignore"):
+            table.stop_values[:, 0] = table._value(st, below)
+            table.stop_values[:, 1] = table._value(st, cs)
+        return table
 
-    def _partial(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """``int_a^b dl / |sin delta(l)|`` by Gauss-Legendre (a, b in one cell), signed."""
+    def _partial(self, a: np.ndarray, b: np.ndarray, cell: np.ndarray) -> np.ndarray:
+        """``int_a^b dl / |sin delta(l)|`` by Gauss-Legendre (a, b in ``cell``), signed."""
         value = compiled(self.delta).value
-        return _gl(lambda x: np.sin(value(x)), a, b)
+        sin_d = lambda x: np.sin(value(x))  # noqa: E731
+        orders = self.orders[cell]
+        first = orders[0] if orders.size else 12
+        if np.all(orders == first):
+            return _gl(sin_d, a, b, int(first))
+        out = np.empty(a.shape)
+        for n in np.unique(orders):
+            sel = orders == n
+            out[sel] = _gl(sin_d, a[sel], b[sel], int(n))
+        return out
 
     def _cell(self, l: np.ndarray) -> np.ndarray:
         return np.clip(np.searchsorted(self.nodes, l, side="right") - 1, 0, len(self.nodes) - 2)
@@ -125,7 +162,7 @@ class ManifoldTable:
         out = base.copy()
         part = l != ref  # a point on a node needs no quadrature
         if np.any(part):
-            out[part] += self._partial(ref[part], l[part])
+            out[part] += self._partial(ref[part], l[part], cell[part])
         return out
 
     def slide(self, l0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -148,12 +185,24 @@ class ManifoldTable:
         l_end = self.stops[k]
         reason = self.kinds[k].copy()
         eq = np.isin(l_end, self.equilibria)
-        duration = np.where(eq, np.inf, self.duration(l0, l_end))
+        duration = np.where(eq, np.inf, self._to_stop(l0, k))
         inside = (l0 >= self.ball_low) & (l0 <= self.ball_high)
         l_end = np.where(inside | still, l0, l_end)
         duration = np.where(inside, 0.0, np.where(still, np.inf, duration))
         reason = np.where(inside, 0, np.where(still, 2, reason))
         return l_end, duration, reason.astype(int)
+
+    def _to_stop(self, l0: np.ndarray, k: np.ndarray) -> np.ndarray:
+        """``duration(l0, stops[k])``, the stop's end value read from ``stop_values``."""
+        l1 = self.stops[k]
+        c0 = self._cell(l0)
+        same = c0 == self._cell(l1)
+        end = np.where(l1 > l0, self.stop_values[k, 0], self.stop_values[k, 1])
+        with np.errstate(invalid="ignore"):
+            out = np.abs(end - self._value(l0, c0))
+        if np.any(same):
+            out[same] = np.abs(self._partial(l0[same], l1[same], c0[same]))
+        return out
 
     def duration(self, l0: np.ndarray, l1: np.ndarray) -> np.ndarray:
         """Sliding time ``|int_{l0}^{l1} dl / sin delta(l)|`` (no equilibrium in between)."""
@@ -166,7 +215,7 @@ class ManifoldTable:
         with np.errstate(invalid="ignore"):
             out = np.abs(self._value(l1, c1) - self._value(l0, c0))
         if np.any(same):
-            out[same] = np.abs(self._partial(l0[same], l1[same]))
+            out[same] = np.abs(self._partial(l0[same], l1[same], c0[same]))
         return out
 
     def position(self, l0: np.ndarray, l_end: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -193,11 +242,38 @@ class ManifoldTable:
         return ts, ls
 
 
-def _gl(sin_d, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``int_a^b dl / |sin_d(l)|`` (12-point Gauss-Legendre, signed by ``b - a``)."""
-    x = a[:, None] + (b - a)[:, None] * _GL_X[None, :]
+@lru_cache(maxsize=16)
+def _cached_table(delta: ApproachFunction, ball: float, extent: float) -> ManifoldTable:
+    return ManifoldTable.build(delta, ball=ball, extent=extent)
+
+
+def _gl(sin_d, a: np.ndarray, b: np.ndarray, n: int = 12) -> np.ndarray:
+    """``int_a^b dl / |sin_d(l)|`` (``n``-point Gauss-Legendre, signed by ``b - a``)."""
+    gx, gw = _RULES[n]
+    x = a[:, None] + (b - a)[:, None] * gx[None, :]
     with np.errstate(divide="ignore"):
-        return ((b - a)[:, None] * _GL_W[None, :] / np.abs(sin_d(x))).sum(axis=1)
+        return ((b - a)[:, None] * gw[None, :] / np.abs(sin_d(x))).sum(axis=1)
+
+
+def _orders(sin_d, a: np.ndarray, b: np.ndarray, full: np.ndarray) -> np.ndarray:
+    """Per cell ``[a, b]``: the fewest nodes of ``_ORDERS`` that reproduce the 12-point rule.
+
+    ``full`` is the 12-point value on each cell.  A rule qualifies when it agrees with the
+    12-point rule to ``_AGREE`` (relative) on the cell and on both halves; a cell with a
+    non-finite value keeps 12 nodes.
+    """
+    orders = np.full(len(a), 12, dtype=np.int8)
+    if not _ORDERS or len(a) == 0:
+        return orders
+    m = 0.5 * (a + b)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        refs = [(a, b, full), (a, m, _gl(sin_d, a, m)), (m, b, _gl(sin_d, m, b))]
+        for n in _ORDERS:  # from the most nodes to the fewest: the last rule that agrees wins
+            ok = np.ones(len(a), dtype=bool)
+            for lo, hi, ref in refs:
+                ok &= np.abs(_gl(sin_d, lo, hi, n) - ref) <= _AGREE * np.abs(ref)
+            orders[ok] = n
+    return orders
 
 
 def _roots(f, grid: np.ndarray) -> np.ndarray:
