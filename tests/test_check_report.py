@@ -208,3 +208,42 @@ def test_a_certified_bound_below_the_samples_is_reported_as_a_disagreement(monke
     assert "disagreement" in report.feasibility.detail and report.feasible is False
     assert report.feasibility.extra["sampled_max"] == pytest.approx(0.8355, abs=1e-4)
     assert 0.0 <= paper_maximum_by_scipy()[0] - report.feasibility.extra["sampled_max"] < 1e-6
+
+
+def _inconclusive(report, boxes):
+    """``report`` with a closed-loop certificate that leaves ``boxes`` undecided (constructed)."""
+    from dataclasses import replace
+
+    from friwalk_verify.certify.closed_loop import not_decided
+
+    cert = replace(not_decided(report.domain, detail="constructed for the test"),
+                   boxes_decided=5, boxes_undecided=len(boxes) + 1, undecided_boxes=boxes)
+    return replace(report, verdict="inconclusive", closed_loop=cert.to_dict())
+
+
+def test_phase_portrait_draws_the_undecided_boxes(paper_report, tmp_path: Path) -> None:
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
+
+    from friwalk_verify.check.plot import plot_phase_portrait, write_report
+    from friwalk_verify.check.verify import check_curves
+
+    boxes = ((-2.5, -1.25, 0.5, 1.0), (3.0, 3.75, -3.0, -2.25))
+    report = _inconclusive(paper_report, boxes)
+    ax = plot_phase_portrait(report, check_curves(report), None, Figure().subplots())
+    drawn = [(p.get_x(), p.get_x() + p.get_width(), p.get_y(), p.get_y() + p.get_height())
+             for p in ax.patches if isinstance(p, Rectangle)]
+    assert sorted(drawn) == sorted(boxes)
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    # one entry for the boxes, saying that the list is cut (3 undecided, 2 listed)
+    assert [t for t in legend if "undecided" in t] == [
+        "undecided start boxes\n(closed-loop certificate; 2 of 3 drawn)"]
+    # without undecided boxes nothing is shaded
+    plain = plot_phase_portrait(paper_report, check_curves(paper_report), None,
+                                Figure().subplots())
+    assert not [p for p in plain.patches if isinstance(p, Rectangle)]
+    # check --report writes the figure of an inconclusive report
+    figures = write_report(report, tmp_path / "r")
+    assert figures["phase_portrait"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    data = json.loads((tmp_path / "r" / "check.json").read_text())
+    assert data["closed_loop"]["undecided_boxes"] == [list(b) for b in boxes]

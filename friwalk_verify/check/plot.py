@@ -72,7 +72,11 @@ def plot_phase_portrait(
     trajectories: list[np.ndarray] | None = None,
     ax: Any = None,
 ) -> Any:
-    """The manifold θ̃ = −δ(l̃), the Controlled branches σ_R = 0, σ_L = 0 and trajectories."""
+    """The manifold θ̃ = −δ(l̃), the Controlled branches σ_R = 0, σ_L = 0 and trajectories.
+
+    When the closed-loop certificate (``report.closed_loop``) leaves start boxes undecided,
+    they are shaded, with a legend entry (:func:`_undecided_boxes`).
+    """
     ax = figure_axes(ax)
     theta = np.linspace(-np.pi, np.pi, 721)
     right = theta > 0
@@ -81,13 +85,7 @@ def plot_phase_portrait(
     ax.plot(
         curves["l"], -curves["delta"], color="C0", lw=2, label=r"$\tilde\theta=-\delta(\tilde l)$"
     )
-    from matplotlib.patches import Rectangle
-
-    boxes = (getattr(report, "closed_loop", None) or {}).get("undecided_boxes") or []
-    for i, box in enumerate(boxes):  # the closed-loop certificate's undecided boxes, if any
-        (l0, l1), (t0, t1) = box
-        ax.add_patch(Rectangle((l0, t0), l1 - l0, t1 - t0, facecolor="C1", alpha=0.35, lw=0,
-                               label="undecided boxes (certificate)" if i == 0 else None))
+    _undecided_boxes(ax, getattr(report, "closed_loop", None) or {})
     for k, ys in enumerate(trajectories or []):
         ys = np.asarray(ys, dtype=float)
         wraps = np.flatnonzero(np.abs(np.diff(ys[:, 1])) > np.pi) + 1  # break at heading wraps
@@ -102,12 +100,32 @@ def plot_phase_portrait(
     ax.set_xlabel(r"$\tilde l = l/R$")
     ax.set_ylabel(r"$\tilde\theta$ (rad)")
     n = len(trajectories or [])
-    title = (f"closed-loop phase portrait: {n} simulated runs, arrows give the direction of "
-             "travel" if trajectories else "closed-loop phase portrait (no simulator: manifold "
+    title = (f"closed-loop phase portrait\n{n} simulated runs, arrows give the direction of "
+             "travel" if trajectories else "closed-loop phase portrait\n(no simulator: manifold "
              "and branches only)")
     ax.set_title(title, fontsize="small")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="x-small")
     return ax
+
+
+def _undecided_boxes(ax: Any, closed_loop: Mapping[str, Any]) -> list[Any]:
+    """Shade the start boxes the closed-loop certificate left undecided; return the patches.
+
+    ``closed_loop["undecided_boxes"]`` lists ``[l_lo, l_hi, theta_lo, theta_hi]`` (at most 200;
+    ``boxes_undecided`` counts them all, and the legend says when the list is cut).
+    """
+    from matplotlib.patches import Rectangle
+
+    boxes = closed_loop.get("undecided_boxes") or []
+    total = int(closed_loop.get("boxes_undecided") or len(boxes))
+    label = "undecided start boxes\n(closed-loop certificate"
+    label += f"; {len(boxes)} of {total} drawn)" if total > len(boxes) else ")"
+    patches = []
+    for i, (l0, l1, t0, t1) in enumerate(boxes):
+        patches.append(ax.add_patch(Rectangle(
+            (l0, t0), l1 - l0, t1 - t0, facecolor="C1", edgecolor="C1", alpha=0.35, lw=0.6,
+            zorder=1.5, label=label if i == 0 else None)))
+    return patches
 
 
 def _arrow(ax: Any, ys: np.ndarray) -> None:
