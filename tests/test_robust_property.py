@@ -90,6 +90,40 @@ def test_parsing_any_text_is_an_approach_function_or_one_invalid_argument(text: 
     assert fn.expr.free_symbols <= {l_symbol()}  # δ of l̃ alone: no other name got through
 
 
+@_settings(300)
+@given(_trees())
+def test_the_canonical_text_parses_back_to_the_same_tree(text: str) -> None:
+    """Issue 12 §3: re-serialising a δ round-trips (the text of reports and messages).
+
+    The tree read back from the text has the same values; its text is a fixed point.  (It
+    need not be the same tree: sympy may leave a constant node such as ``Max(0, 1)`` unevaluated
+    inside ``Min`` when the tree is built, and evaluate it when the text is read back.)
+    """
+    import numpy as np
+
+    try:
+        fn = ApproachFunction.parse(text)
+    except InvalidArgument:
+        return
+    again = ApproachFunction.parse(fn.text)
+    assert ApproachFunction.parse(again.text).text == again.text
+    x = np.linspace(-3.0, 3.0, 61) + 1e-3  # (off l = 0, where 1/l-like trees are undefined)
+    with np.errstate(all="ignore"):
+        a, b = fn.value(x), again.value(x)
+    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-300, equal_nan=True)
+
+
+@pytest.mark.parametrize(("typed", "canonical"), [
+    ("3e-300*l + pi/2*tanh(l)", "3*l/1e300 + pi*tanh(l)/2"),
+    ("2.5e-300*atan(l)", "atan(l)/4e299"),
+    ("Min(l, 1e299)", "Min(1e299, l)"),
+])
+def test_the_report_does_not_print_a_300_digit_literal_nobody_typed(
+    typed: str, canonical: str
+) -> None:
+    assert ApproachFunction.parse(typed).text == canonical
+
+
 @pytest.mark.slow
 @_settings(40)
 @given(TREES_MOSTLY)

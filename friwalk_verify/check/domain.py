@@ -137,7 +137,7 @@ def check_real_on_domain(delta: ApproachFunction, domain: tuple[float, float],
         return
     raise InvalidArgument(
         "expression",
-        sympy.sstr(delta.expr),
+        delta.text,
         f"a delta that is real on the domain [{lo:g}, {hi:g}]; it is not real for l in "
         f"{', '.join(stretches)} (e.g. delta({witness[0]:g}) = {witness[1]}); restrict --domain",
     )

@@ -33,7 +33,9 @@ class ApproachFunction:
     expr : sympy.Expr
         The expression; its only free symbol is ``l``.
     text : str
-        A canonical text form (``sympy.sstr``) that :meth:`parse` accepts again.
+        A canonical text form that :meth:`parse` accepts again
+        (:func:`~friwalk_verify.model.expression_text.expression_text`: ``sympy.sstr`` with long
+        exact numbers as ``{m}e{k}``).
     """
 
     expr: Any
@@ -49,6 +51,7 @@ class ApproachFunction:
         (:func:`~friwalk_verify.model.numeric.value_and_slope`)."""
         import sympy
 
+        from friwalk_verify.model.expression_text import expression_text
         from friwalk_verify.model.expression_tree import check_expression_tree
         from friwalk_verify.model.numeric import value_and_slope
 
@@ -65,7 +68,7 @@ class ApproachFunction:
         def slope(l: np.ndarray) -> np.ndarray:
             return value_and_slope(expr, l)[1]
 
-        return cls(expr=expr, text=sympy.sstr(expr), _value=value, _slope=slope)
+        return cls(expr=expr, text=expression_text(expr), _value=value, _slope=slope)
 
     @classmethod
     def parse(cls, text: str) -> ApproachFunction:

@@ -150,6 +150,7 @@ def check_working_precision(
         Naming the sub-expression, where it overflows, and the limit.
     """
     from friwalk_verify.errors import InvalidArgument
+    from friwalk_verify.model.expression_text import expression_text
 
     lo, hi = domain
     l = lo + (hi - lo) * (np.arange(n) + 0.6180339887498949) / n
@@ -166,8 +167,8 @@ def check_working_precision(
             if np.any(bad):
                 where = float(l[np.argmax(bad)])
                 raise InvalidArgument(
-                    "delta", text if text is not None else str(expr)[:60],
+                    "delta", text if text is not None else expression_text(expr)[:60],
                     f"sub-expressions within 1e150 on the domain [{lo:g}, {hi:g}] "
-                    f"({str(node)[:40]} exceeds it at l = {where:.6g}: its enclosures cannot be "
-                    "computed at working precision; shrink the domain)",
+                    f"({expression_text(node)[:40]} exceeds it at l = {where:.6g}: its enclosures "
+                    "cannot be computed at working precision; shrink the domain)",
                 )
