@@ -70,3 +70,17 @@ def test_paper_example_on_the_generic_path():
     first = int(np.argmax(on_path))
     assert np.all(on_path[first:])  # never leaves the band once reached, even on the arcs
     assert np.any(np.abs(r.frenet[first:, 3]) > 0.3)  # and the band includes curved stretches
+
+
+def test_path_switches_count_to_the_band_not_the_chattering_on_it():
+    # the walker is in the band for good well before 20 s; 10 s more of chattering on the band
+    # must not change the count (it adds about 26 switches per second to the total)
+    short, long = (simulate_path(delta="pi/2*tanh(l)", max_time=t) for t in (20.0, 30.0))
+    assert short.converged and long.converged and long.switch_rate > 0
+    assert short.switches == long.switches
+    total = int(np.count_nonzero(np.diff(long.demands[~np.isnan(long.demands)]) != 0))
+    assert total > long.switches + 10 * 20  # the chattering on the band, not counted
+    lt = np.abs(long.frenet[:, 1]) / 0.3
+    last_out = int(np.flatnonzero(np.maximum(lt, np.abs(long.frenet[:, 2])) > 8 * long.h)[-1])
+    changes = np.flatnonzero(np.diff(long.demands) != 0) + 1  # the samples where u switches
+    assert long.switches == int(np.count_nonzero(changes <= last_out))

@@ -95,7 +95,12 @@ class PathTrajectory:
 
     ``band`` is ``(max |l_tilde|, max |theta_tilde|)`` over the final ``window`` seconds before
     the run ends or the walker stops; ``converged`` means ``max(band) <= band_limit``
-    (``8 h`` by default, as on a straight path).
+    (``8 h`` by default, as on a straight path).  As there
+    (:mod:`~friwalk_verify.hybrid.sampled`), ``switches`` counts the switches up to the last
+    sample outside the set ``max(|l_tilde|, |theta_tilde|) <= band_limit`` (every switch of a
+    run that does not converge), so it does not grow with the length of the path once the
+    walker follows it; the chattering on the band is ``switch_rate``, switches **per second**
+    in the final window.
     """
 
     t: np.ndarray = field(repr=False)
@@ -131,11 +136,15 @@ def summarise(run: CurvedRun, params: WalkerParameters, *, window: float,
     tt = run.frenet[0, :end + 1, 2]
     band = (float(np.max(np.abs(lt[-w:]))), float(np.max(np.abs(tt[-w:]))))
     u = us[:end]
-    changes = np.diff(u) != 0
+    changes = np.diff(u) != 0  # changes[k - 1]: a switch at sample k
     limit = 8.0 * run.h if band_limit is None else band_limit
     stopped = bool(run.stopped[0])
+    converged = bool(max(band) <= limit)
+    outside = np.flatnonzero(np.maximum(np.abs(lt), np.abs(tt)) > limit)
+    entry = int(outside[-1]) if outside.size else 0  # the last sample outside the set
+    switches = int(np.count_nonzero(changes[:entry] if converged else changes))
     return PathTrajectory(
         t=run.t, poses=run.poses[0], frenet=run.frenet[0], demands=us,
-        converged=bool(max(band) <= limit), band=band, switches=int(np.count_nonzero(changes)),
+        converged=converged, band=band, switches=switches,
         switch_rate=float(np.count_nonzero(changes[-w:]) / (w * dt)), stopped=stopped,
         stop_time=float(run.t[end]) if stopped else None, h=run.h)
