@@ -169,26 +169,27 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
     finite = np.isfinite(bound)
     reach_m = np.where(finite, 1.0 / (cell * (1.0 + bound)), 0.0)
     reach_a = np.where(finite, 1.0 / (cell * np.maximum(bound - 1.0, 1e-12)), 0.0)
-    us0 = u * s0
+    # the rows' data stacked, compacted to the rows not yet bracketed after each pass
+    work = np.stack([l0, c0, u * s0, base, u, reach_m, reach_a])
     act = np.arange(n)
     j = np.full(n, -1)
     a = a0
     while act.size:
+        w_l0, w_c0, w_us0, w_base, w_u, w_rm, w_ra = work
         # the nearest point that may be outside: ceil of the smaller distance in grid steps
-        to_m = np.maximum(-a - _MARGIN, 0.0) * reach_m[act]
-        to_a = np.maximum(a + (math.pi - _MARGIN), 0.0) * reach_a[act]
+        to_m = np.maximum(-a - _MARGIN, 0.0) * w_rm
+        to_a = np.maximum(a + (math.pi - _MARGIN), 0.0) * w_ra
         skip = np.ceil(np.minimum(to_m, to_a))
         j = np.minimum(j + np.maximum(skip, 1.0).astype(np.int64), ARC_GRID - 1)
-        a = _guard(value, l0[act], c0[act], us0[act], base[act], u[act], j)
-        out = (a >= 0.0) | (a < -math.pi)
-        last = out | (j == ARC_GRID - 1)
+        a = _guard(value, w_l0, w_c0, w_us0, w_base, w_u, j)
+        last = (a >= 0.0) | (a < -math.pi) | (j == ARC_GRID - 1)
         if last.any():
             hit = act[last]
             k[hit] = j[last]
             a_k[hit] = a[last]
             anti[hit] = a[last] < -math.pi
             keep = ~last
-            act, j, a = act[keep], j[keep], a[keep]
+            act, j, a, work = act[keep], j[keep], a[keep], work[:, keep]
     return k, anti, a_k
 
 

@@ -251,7 +251,10 @@ def _start_rule(delta: ApproachFunction, l: np.ndarray,
     unless ``u_eq < -1``, where the flow crosses ``A`` at once and ``u = -1`` (``a0 = -pi``).
     """
     e = heading_error(delta, l, th)
-    ueq = equivalent_control(delta, l)
+    ueq = np.zeros(e.shape)  # needed on M and A only (e = 0, e = -pi)
+    on = (e == 0) | (e == -math.pi)
+    if on.any():
+        ueq[on] = equivalent_control(delta, l[on])
     u = held_demand(e)
     a0 = u * e
     on_m = (e == 0) & (np.abs(ueq) < 1)

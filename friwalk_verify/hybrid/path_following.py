@@ -68,7 +68,9 @@ class ManifoldTable:
         table's edges (kind 2); ``kinds`` holds the kinds.
     stop_values : ndarray (S, 2)
         The stretch's cumulative integral at each stop, reached from below (column 0) and from
-        above (column 1), as :meth:`duration` computes it.
+        above (column 1), as :meth:`duration` computes it; ``stop_cells`` their cells.
+    ref_node, ref_value : ndarray (M-1,)
+        Per cell, the node on its stretch's anchor side and the cumulative integral there.
     """
 
     delta: ApproachFunction
@@ -80,6 +82,9 @@ class ManifoldTable:
     orders: np.ndarray = field(repr=False)
     stops: np.ndarray = field(repr=False)
     stop_values: np.ndarray = field(repr=False)
+    stop_cells: np.ndarray = field(repr=False)
+    ref_node: np.ndarray = field(repr=False)
+    ref_value: np.ndarray = field(repr=False)
     kinds: np.ndarray = field(repr=False)
     equilibria: np.ndarray = field(repr=False)
     ball_low: float = math.inf
@@ -122,14 +127,17 @@ class ManifoldTable:
         pts = np.concatenate([p for p, _ in stops])
         kinds = np.concatenate([np.full(len(p), k) for p, k in stops])
         order = np.argsort(pts, kind="stable")
+        ref_node = np.where(anchor_side, nodes[1:], nodes[:-1])
+        ref_value = np.where(anchor_side, cumulative[:, 1], cumulative[:, 0])
+        st = pts[order]
+        cs = np.clip(np.searchsorted(nodes, st, side="right") - 1, 0, len(nodes) - 2)
         table = cls(delta=delta, ball=ball, extent=extent, nodes=nodes, cumulative=cumulative,
-                    anchor_side=anchor_side, orders=_orders(sin_d, a, b, cell),
-                    stops=pts[order], stop_values=np.zeros((len(pts), 2)),
-                    kinds=kinds[order], equilibria=equilibria, ball_low=low, ball_high=high)
+                    anchor_side=anchor_side, orders=_orders(sin_d, a, b, cell), stops=st,
+                    stop_values=np.zeros((len(pts), 2)), stop_cells=cs, ref_node=ref_node,
+                    ref_value=ref_value, kinds=kinds[order], equilibria=equilibria,
+                    ball_low=low, ball_high=high)
         # the end values of duration(l0, stop) for l0 below (c1 shifted onto the stretch of
         # the start when the stop is a node) and above the stop
-        st = table.stops
-        cs = table._cell(st)
         below = np.where((table.nodes[np.minimum(cs, len(nodes) - 1)] == st) & (cs > 0), cs - 1,
                          cs)
         with np.errstate(invalid="ignore"):
@@ -156,12 +164,11 @@ class ManifoldTable:
 
     def _value(self, l: np.ndarray, cell: np.ndarray) -> np.ndarray:
         """The stretch's cumulative integral at ``l`` (in ``cell``), from its non-singular end."""
-        left = self.anchor_side[cell]
-        ref = np.where(left, self.nodes[cell + 1], self.nodes[cell])
-        base = np.where(left, self.cumulative[cell, 1], self.cumulative[cell, 0])
-        out = base.copy()
+        ref, out = self.ref_node[cell], self.ref_value[cell]
         part = l != ref  # a point on a node needs no quadrature
-        if np.any(part):
+        if np.all(part):
+            out += self._partial(ref, l, cell)
+        elif np.any(part):
             out[part] += self._partial(ref[part], l[part], cell[part])
         return out
 
@@ -196,7 +203,7 @@ class ManifoldTable:
         """``duration(l0, stops[k])``, the stop's end value read from ``stop_values``."""
         l1 = self.stops[k]
         c0 = self._cell(l0)
-        same = c0 == self._cell(l1)
+        same = c0 == self.stop_cells[k]
         end = np.where(l1 > l0, self.stop_values[k, 0], self.stop_values[k, 1])
         with np.errstate(invalid="ignore"):
             out = np.abs(end - self._value(l0, c0))
@@ -250,9 +257,10 @@ def _cached_table(delta: ApproachFunction, ball: float, extent: float) -> Manifo
 def _gl(sin_d, a: np.ndarray, b: np.ndarray, n: int = 12) -> np.ndarray:
     """``int_a^b dl / |sin_d(l)|`` (``n``-point Gauss-Legendre, signed by ``b - a``)."""
     gx, gw = _RULES[n]
-    x = a[:, None] + (b - a)[:, None] * gx[None, :]
-    with np.errstate(divide="ignore"):
-        return ((b - a)[:, None] * gw[None, :] / np.abs(sin_d(x))).sum(axis=1)
+    width = b - a
+    x = a[None, :] + gx[:, None] * width[None, :]  # (n, N): one long row per node
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return (gw @ (1.0 / np.abs(sin_d(x)))) * width
 
 
 def _orders(sin_d, a: np.ndarray, b: np.ndarray, full: np.ndarray) -> np.ndarray:
