@@ -56,7 +56,7 @@ STRUCTURAL = [
     (["simulate", "--approach-angle", "1", "--l", "1", "--theta", "1e300"], "|theta| <= 1000"),
     (["simulate", "--approach-angle", "1", "--l", "1", "--theta", "0", "--mode", "sampled",
       "--rate", "1e5"], "at most 1000"),
-    (["simulate", "--approach-angle", "1", "--sample", "1000000000"], "at most 100000"),
+    (["simulate", "--approach-angle", "1", "--sample", "1000000000"], "at most 1000000"),
     (["simulate", "--approach-angle", "1", "--l", "1", "--theta", "0", "--max-time", "1e300",
       "--mode", "sampled"], "controller steps"),
     (["check", "l", "--sample", "10000000"], "sample"),
@@ -220,3 +220,26 @@ def test_a_budget_spent_before_the_closed_loop_leaves_it_undecided() -> None:
     assert cert.status.value == "inconclusive"
     assert cert.region == (-5.0, 4.0)  # [min(lo, 0) - 2, max(hi, 0) + 2]
     assert "ran out during lyapunov" in cert.detail
+
+
+def test_the_longest_delta_synthesize_can_export_passes_the_derivative_limit() -> None:
+    """synthesize's output (2 atan of a hinge sum, at most 2000 characters, the parser's limit)
+    must stay checkable: the structural limit is for nesting and many-argument Min/Max, which
+    the refusals above exercise, not for a long sum of two-argument hinges."""
+    from friwalk_verify.model.expression import MAX_LENGTH, parse_expression
+    from friwalk_verify.model.expression_tree import MAX_DERIVATIVE_COST, derivative_cost
+
+    terms, k = [], 0
+    head = "2*atan(10.3993388483764*l"
+    while True:
+        knot = f"{0.002 * (k + 1) ** 2:.15g}"
+        term = (f" + (-0.{k + 1:014d})*(Max(0,l-{knot})-Max(0,-l-{knot}))")
+        if len(head) + sum(map(len, terms)) + len(term) + 1 > MAX_LENGTH:
+            break
+        terms.append(term)
+        k += 1
+    text = head + "".join(terms) + ")"
+    assert len(text) <= MAX_LENGTH and k > 20
+    assert derivative_cost(parse_expression(text)) <= MAX_DERIVATIVE_COST
+    assert derivative_cost(parse_expression(MIN16)) > MAX_DERIVATIVE_COST
+    assert derivative_cost(parse_expression(NESTED_SINH)) > MAX_DERIVATIVE_COST

@@ -26,7 +26,7 @@ MAX_ABS_L = 1e3
 MAX_ABS_THETA = 1e3
 MAX_SAMPLE_RATE = 1e3
 MAX_SAMPLED_STEPS = 10_000_000
-MAX_STATES = 100_000
+MAX_STATES = 1_000_000
 
 
 def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float) -> None:

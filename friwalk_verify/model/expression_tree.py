@@ -206,15 +206,17 @@ def _check_periodic(node: Any, name: str, shown: str) -> None:
 
 
 #: Largest estimated size (nodes) of d delta / d l accepted for certification.
-MAX_DERIVATIVE_COST: Final[int] = 600
+MAX_DERIVATIVE_COST: Final[int] = 3000
 
 
 def derivative_cost(expr: Any) -> int:
     """An estimate of the number of nodes of ``d expr / d l`` as sympy writes it, computed in
     one pass without differentiating (``sympy.diff`` of a 16-argument ``Min`` alone takes
     seconds).  Sums get the sum of their terms' costs; products the product rule; a function of
-    ``u`` copies ``u`` once more; ``Min``/``Max`` of ``n`` arguments the ``n (n - 1)``
-    Heaviside factors of their derivative.
+    ``u`` copies ``u`` once more; ``Min``/``Max`` of ``n`` arguments weigh the ``n - 1``
+    Heaviside factors of each non-constant argument's term by ``n - 1`` again (their pairwise
+    rewriting is what grows; a constant argument has no term).  A work estimate in node units,
+    not an exact count.
 
     Examples
     --------
@@ -247,9 +249,14 @@ def derivative_cost(expr: Any) -> int:
             total = sum(size(a) for a in node.args)
             out = 1 + sum(cost(a) + total - size(a) + 1 for a in node.args if a.free_symbols)
         elif isinstance(node, sympy.Min | sympy.Max):
-            n = len(node.args)
+            # d Max(a_1..a_n) = sum_i a_i' prod_{j != i} Heaviside(a_i - a_j): a constant a_i
+            # has no term; each other one carries n - 1 Heaviside factors.  Their pairwise
+            # rewriting (lambdify, interval enclosure) grows with (n - 1)**2, not n - 1: measured
+            # check times 9.5 s for 6 arguments, 25 s for 8 and minutes for 16.
             total = sum(size(a) for a in node.args)
-            out = 1 + sum(cost(a) + (n - 1) * (size(a) + 2) + total for a in node.args)
+            n = len(node.args)
+            out = 1 + sum(cost(a) + (n - 1) ** 2 * (size(a) + 2) + total - size(a)
+                          for a in node.args if a.free_symbols)
         else:
             out = 2 + 2 * sum(size(a) for a in node.args) + sum(cost(a) for a in node.args)
         costs[node] = out

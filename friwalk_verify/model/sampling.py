@@ -42,7 +42,7 @@ def _check_seed(seed: Any) -> int | np.random.SeedSequence:
 
 
 #: Largest number of initial states drawn at once.
-MAX_SAMPLES = 100_000
+MAX_SAMPLES = 1_000_000
 
 
 def _check_count(name: str, value: Any, low: int) -> int:
