@@ -131,13 +131,15 @@ def approach_exact(states: np.ndarray, approach_angle: float, *, record: bool = 
                       zeno=np.zeros(n, bool), segments=segs)
 
 
-def _ball_entry(l0: np.ndarray, th0: np.ndarray, u: np.ndarray, eps: float) -> np.ndarray:
+def _ball_entry(l0: np.ndarray, th0: np.ndarray, u: np.ndarray, eps: float,
+                cos_th0: np.ndarray) -> np.ndarray:
     """First time an arc with demand ``u`` enters ``max(|l|, |wrap theta|) <= eps`` (or inf).
 
     Along the arc ``l = c + u w`` with ``w = 1 - cos theta`` and ``c`` invariant; the entry is
     the first boundary point of the ball set, one of ``theta = +-eps`` or ``l = +-eps``.
+    ``cos_th0`` is ``cos(th0)``.
     """
-    w0 = 1.0 - np.cos(th0)
+    w0 = 1.0 - cos_th0
     c = l0 - u * w0
     best = np.full(l0.shape, np.inf)
     # in the ball |theta| <= eps, so 1 - cos(theta) <= eps^2/2 and |c| <= eps + eps^2/2: only
@@ -269,7 +271,7 @@ def _start_rule(delta: ApproachFunction, l: np.ndarray,
 def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budget, segs):
     l0, th0, uu = l[idx], th[idx], u[idx].astype(float)
     tau_m, anti, c0 = first_exit(delta, l0, th0, uu, a0[idx])
-    tau_b = _ball_entry(l0, th0, uu, ball)
+    tau_b = _ball_entry(l0, th0, uu, ball, c0)
     tau_t = budget[idx] - t[idx]
     tau = np.minimum(np.minimum(tau_m, tau_b), tau_t)
     _log(segs, idx, Mode.TURNING, u[idx], t[idx], tau, l0, th0)
