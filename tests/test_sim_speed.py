@@ -90,15 +90,10 @@ def test_a_million_exact_runs_stay_under_400_mb():
     # to the process image and starts afresh at exec.  getrusage's ru_maxrss does not: Linux
     # carries the forking parent's RSS over the exec, so under a long pytest run it reported
     # the suite's 850 MB rather than the child's 230 MB.
-    # simulate_batch refuses more than dispatch.MAX_STATES (10^5) states per request, so the
-    # engine itself runs the 10^6 states (its chunking bounds the memory)
-    code = ("import numpy as np; from friwalk_verify.hybrid.exact import following_exact; "
-            "from friwalk_verify.model.approach_function import ApproachFunction; "
-            "r = np.random.default_rng(0); n = 1_000_000; "
-            "s = np.column_stack([r.uniform(-10, 10, n), r.uniform(-np.pi, np.pi, n)]); "
-            "b = following_exact(s, ApproachFunction.parse('pi/2*tanh(l)')); "
+    code = ("from friwalk_verify.hybrid.simulation import simulate_batch; "
+            "b = simulate_batch(delta='pi/2*tanh(l)', sample=1_000_000, seed=0); "
             "hwm = [x for x in open('/proc/self/status') if x.startswith('VmHWM:')][0]; "
-            "print(b.converged.mean(), hwm.split()[1])")
+            "print(b.converged_fraction, hwm.split()[1])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     fraction, peak_kib = out.stdout.split()
