@@ -53,7 +53,12 @@ from friwalk_verify.certify.manifold import (
 )
 from friwalk_verify.outcomes import Outcome, Status, _plain
 
-__all__ = ["ClosedLoopCertificate", "certify_closed_loop", "not_decided", "reach_region", "METHOD"]
+__all__ = ["ClosedLoopCertificate", "certify_closed_loop", "not_decided", "reach_region", "METHOD",
+           "COVER_EVALUATIONS"]
+
+#: Default work budget of the box cover (arc enclosures): about 25 s on this 2-core machine,
+#: 50 s under load; the wall-clock timeout is only a backstop, so the answer is reproducible.
+COVER_EVALUATIONS = 1500
 
 METHOD = (
     "interval arithmetic (python-flint arb): certified manifold cells, closed-form arc "
@@ -207,6 +212,7 @@ def certify_closed_loop(
     max_depth: int = 8,
     max_split: int = 3,
     kappa_max: float = 0.0,
+    max_evaluations: int = COVER_EVALUATIONS,
 ) -> ClosedLoopCertificate:
     """Prove, refute or leave undecided the convergence of the closed loop on a domain.
 
@@ -220,7 +226,12 @@ def certify_closed_loop(
     ball : float
         ε of the ball reached on the manifold for the time bound.
     timeout : float
-        Seconds before the box cover stops (undecided boxes are then reported).
+        Wall-clock backstop of the box cover (undecided boxes are then reported, and the
+        detail says that the result depends on the machine's speed).
+    max_evaluations : int
+        Work budget of the box cover in arc enclosures: the cover stops after this many, the
+        same on every machine, so the certificate is reproducible unless ``timeout`` fires
+        first.
     l_boxes, theta_boxes : int
         Initial box grid of the cover (``l_boxes`` default: one per 0.5 of :math:`\\tilde l`).
     max_depth : int
@@ -312,7 +323,7 @@ def certify_closed_loop(
             "paths only", elapsed=time.monotonic() - start, **common,
         )
     cover = Cover(part=part, fns=fns, region=region, deadline=start + timeout,
-                  max_depth=max_depth, max_split=max_split,
+                  max_depth=max_depth, max_split=max_split, max_evaluations=max_evaluations,
                   sin_delta=SidedFunction(sympy.sin(expr), var),
                   turn_demand=SidedFunction(turn_demand_expression(expr), var))
     nl = l_boxes or max(1, int(math.ceil((hi - lo) / 0.5)))
@@ -340,7 +351,7 @@ def certify_closed_loop(
             elapsed=time.monotonic() - start, **common,
         )
     elapsed = time.monotonic() - start
-    timed_out = elapsed > timeout
+    timed_out = time.monotonic() > cover.deadline
     if not cover.undecided:
         return ClosedLoopCertificate(
             status=Status.PROVED, boxes_decided=cover.decided, manifold_cells=cells,
@@ -350,7 +361,13 @@ def certify_closed_loop(
             f"[{lo:g}, {hi:g}] x [-pi, pi) land in the sliding basin "
             f"[{part.basin[0]:.6g}, {part.basin[1]:.6g}]", elapsed=elapsed, **common,
         )
-    why = "the time budget ran out; " if timed_out else ""
+    if timed_out:
+        why = (f"the time budget of {timeout:g} s ran out before the work budget (which boxes "
+               "are undecided depends on the machine's speed); ")
+    elif cover.evaluations > cover.max_evaluations:
+        why = f"the work budget of {max_evaluations} arc enclosures was spent; "
+    else:
+        why = ""
     return ClosedLoopCertificate(
         status=Status.INCONCLUSIVE, boxes_decided=cover.decided,
         boxes_undecided=len(cover.undecided), manifold_cells=cells, basin=part.basin,

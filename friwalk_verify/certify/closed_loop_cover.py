@@ -51,6 +51,12 @@ class Cover:
     exits: dict[Any, Any] = field(default_factory=dict)
     max_split: int = 2
     crossings: dict[Any, Any] = field(default_factory=dict)
+    #: deterministic work budget (arc enclosures); the wall-clock ``deadline`` is a backstop
+    max_evaluations: int = 1500
+
+    def spent(self) -> bool:
+        """The work budget or the wall-clock backstop is exhausted."""
+        return self.evaluations > self.max_evaluations or time.monotonic() > self.deadline
 
 
 def _arcs_of(cover: Cover, l_box: tuple[float, float], th_box: tuple[float, float]):
@@ -105,7 +111,7 @@ def _follow(
     events comes back to an exit set it has left (a certified periodic orbit).
     """
     cover.evaluations += 1
-    if time.monotonic() > cover.deadline or depth > cover.max_depth:
+    if cover.spent() or depth > cover.max_depth:
         return None
     hit = first_landing(
         cover.fns, l_box, th_box, u, region=cover.region, leaving_manifold=leaving > 0,
@@ -260,7 +266,7 @@ def decide_box(cover: Cover, l_box, th_box, level: int) -> None:
         cover.reach = max(cover.reach, *(t for t, _ in results))
         cover.switches = max(cover.switches, *(s for _, s in results))
         return
-    if level < cover.max_split and time.monotonic() < cover.deadline:
+    if level < cover.max_split and not cover.spent():
         lm, tm = 0.5 * (l_box[0] + l_box[1]), 0.5 * (th_box[0] + th_box[1])
         for lb in ((l_box[0], lm), (lm, l_box[1])):
             for tb in ((th_box[0], tm), (tm, th_box[1])):

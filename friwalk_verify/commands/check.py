@@ -84,8 +84,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--closed-loop-timeout", type=float, default=60.0, metavar="S",
-        help="seconds for the box cover of the closed-loop certificate when the one-revolution "
-        "lemma does not apply; undecided boxes are reported when it runs out (default: 60)"
+        help="wall-clock backstop in seconds for the box cover of the closed-loop certificate "
+        "(used when the one-revolution lemma does not apply); the cover normally stops first on "
+        "its work budget of 1500 arc enclosures, the same on every machine, and reports the "
+        "undecided boxes (default: 60)"
     )
     parser.add_argument(
         "--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
