@@ -42,12 +42,17 @@ MAX_TIMEOUT = 86_400.0
 #: Seconds past the deadline after which the backstop interrupts whatever is running.
 GRACE = 2.0
 
+#: Seconds between repeated backstop signals (one may land where it cannot propagate).
+REFIRE = 0.25
 
-class BudgetExhausted(Exception):
+
+class BudgetExhausted(BaseException):
     """The time budget ran out while ``stage`` was running (data for an inconclusive answer).
 
     Deliberately not an :class:`~friwalk_verify.errors.InvalidArgument`: the input was fine, the
-    budget was too small for it.
+    budget was too small for it.  A :class:`BaseException`, like :class:`KeyboardInterrupt`, so
+    that a broad ``except Exception`` (a guard around a sympy call that means "refuse this
+    constant", a simulator-failure report) cannot turn an expired budget into another answer.
     """
 
     def __init__(self, stage: str, seconds: float) -> None:
@@ -120,7 +125,10 @@ class Budget:
 def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
     """Raise :class:`BudgetExhausted` in the main thread at ``deadline + grace`` (``SIGALRM``).
 
-    A no-op for an unlimited budget, outside the main thread or where ``setitimer`` is missing.
+    The timer re-fires every :data:`REFIRE` seconds until the block is left: an exception raised
+    where Python can only report it (a garbage-collector callback, a ``__del__``) is lost, and
+    the next one ends the block.  A no-op for an unlimited budget, outside the main thread or
+    where ``setitimer`` is missing.
     Backstops nest: an inner one never extends an outer deadline, and on exit the outer timer
     and handler are restored.
     """
@@ -137,13 +145,13 @@ def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
         raise BudgetExhausted("a computation that does not check the budget", budget.seconds)
 
     started = time.monotonic()
-    outer, _ = signal.getitimer(signal.ITIMER_REAL)  # 0.0: no timer running
+    outer, outer_interval = signal.getitimer(signal.ITIMER_REAL)  # 0.0: no timer running
     mine = max(budget.remaining() + grace, 1e-3)
     previous = signal.signal(signal.SIGALRM, _expire)
     if outer and outer < mine:  # the outer deadline comes first: let the outer handler fire
         signal.signal(signal.SIGALRM, previous)
     else:
-        signal.setitimer(signal.ITIMER_REAL, mine)
+        signal.setitimer(signal.ITIMER_REAL, mine, REFIRE)
     try:
         yield
     finally:
@@ -151,4 +159,4 @@ def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
         signal.signal(signal.SIGALRM, previous)
         if outer:
             left = outer - (time.monotonic() - started)
-            signal.setitimer(signal.ITIMER_REAL, max(left, 1e-3))
+            signal.setitimer(signal.ITIMER_REAL, max(left, 1e-3), outer_interval)

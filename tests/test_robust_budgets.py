@@ -243,3 +243,24 @@ def test_the_longest_delta_synthesize_can_export_passes_the_derivative_limit() -
     assert derivative_cost(parse_expression(text)) <= MAX_DERIVATIVE_COST
     assert derivative_cost(parse_expression(MIN16)) > MAX_DERIVATIVE_COST
     assert derivative_cost(parse_expression(NESTED_SINH)) > MAX_DERIVATIVE_COST
+
+
+def test_a_lost_backstop_signal_fires_again() -> None:
+    """A BudgetExhausted raised where it cannot propagate (here: swallowed by a handler, as in a
+    gc callback) is followed by another one; a broad ``except Exception`` cannot swallow it."""
+    swallowed = 0
+    t0 = time.monotonic()
+    with pytest.raises(BudgetExhausted), backstop(Budget.start(0.2), grace=0.0):
+        while True:
+            try:
+                while True:
+                    pass
+            except Exception:  # noqa: BLE001 - what a careless library does
+                pytest.fail("BudgetExhausted must not be an Exception")
+            except BudgetExhausted:
+                swallowed += 1
+                if swallowed == 1:
+                    continue  # lost once; the next signal must come
+                raise
+    assert swallowed == 2
+    assert time.monotonic() - t0 < 3.0

@@ -26,6 +26,11 @@ from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
 from friwalk_verify.model.expression_tree import ALLOWED_FUNCTIONS
 
+#: Hypothesis installs a garbage-collector callback (it times gc); a backstop signal that lands
+#: inside it cannot propagate and Python reports it as "unraisable".  The backstop re-fires
+#: (budget.REFIRE) and ends the run, which is what these tests assert (within the budget).
+pytestmark = pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
+
 _UNARY = [f for f in ALLOWED_FUNCTIONS if f not in ("Min", "Max")]
 _NUMBERS = st.sampled_from(["0", "1", "2", "0.5", "3.14159", "1e-300", "1e300", "1e308",
                             "10", "-1", "-0.25", "pi", "E", "pi/2", "2**-1074"])

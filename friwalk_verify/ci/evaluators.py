@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.budget import BudgetExhausted
 from friwalk_verify.ci.config import Candidate, Requirement
 from friwalk_verify.ci.results import PropertyResult
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
@@ -66,11 +67,9 @@ class PropertyContext:
                 )
                 budget = getattr(self._report, "budget", None)
                 if budget and self._report.verdict != "refuted":  # a refutation stands
-                    from friwalk_verify.budget import BudgetExhausted
-
                     raise BudgetExhausted(str(budget["exhausted_during"]),
                                           float(budget["timeout"]))
-            except Exception as exc:
+            except (Exception, BudgetExhausted) as exc:  # (a BaseException: named)
                 self._failure = exc
                 raise
         return self._report
