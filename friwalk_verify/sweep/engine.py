@@ -139,7 +139,14 @@ def _on_cluster(client: Any, jobs: list[_Job], retries: int, deadline: float | N
         for fut in as_completed(list(futures), timeout=remaining):
             finished.add(fut)
             kind, i = futures[fut]
-            yield kind, i, fut.result() if fut.status == "finished" else fut.exception()
+            # result() waits: a finished future whose worker died before the result was fetched
+            # goes back to pending and is recomputed (its status is then not "finished", and
+            # exception() would return None for it)
+            try:
+                value = fut.result()
+            except Exception as exc:  # the task's own failure, after its retries
+                value = exc
+            yield kind, i, value
     except TimeoutError:
         return
     finally:
