@@ -19,13 +19,14 @@ demo: $(STAMP)
 	$(VENV)/bin/friwalk-verify derive --check
 	$(VENV)/bin/friwalk-verify check 'pi/2*tanh(l)'
 
-## test: create or update .venv and run the whole test suite
+## test: create or update .venv and run the whole test suite (TEST_JOBS processes, default 2)
+TEST_JOBS ?= 2
 test: $(STAMP)
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(TEST_JOBS) --dist loadfile
 
 ## test-fast: the suite without tests marked slow
 test-fast: $(STAMP)
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -n $(TEST_JOBS) --dist loadfile -m "not slow"
 
 ## proofs: regenerate proofs/ from the derivations
 proofs: $(STAMP)
