@@ -41,9 +41,15 @@ markdown_extensions:
   - pymdownx.superfences
   - pymdownx.arithmatex:
       generic: true
+extra_javascript:
+  # typesets the arithmatex spans in the browser (the site itself is built offline)
+  - javascripts/mathjax.js
+  - https://unpkg.com/mathjax@3/es5/tex-mml-chtml.js
 hooks:
   # executes notebooks/*.ipynb and adds them as pages notebooks/NAME.md (tools/mkdocs_notebooks.py)
   - tools/mkdocs_notebooks.py
+  # the docstrings' reST :math: roles and .. math:: blocks as MathJax spans (tools/mkdocs_math.py)
+  - tools/mkdocs_math.py
 plugins:
   - search
   - mkdocstrings:

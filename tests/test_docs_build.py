@@ -36,3 +36,12 @@ def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
     printed = page.index("pi/2*tanh(l)     max |u_eq| = 0.8355 at l = ")
     assert source < printed and 'class="nb-output' in page[source:printed]
     assert "Executed notebook" in page
+    # the mathematics is typeset: the docstrings' reST math became arithmatex spans
+    # (tools/mkdocs_math.py) and MathJax is loaded for them
+    core = (tmp_path / "site" / "api" / "core" / "index.html").read_text(encoding="utf-8")
+    check = (tmp_path / "site" / "api" / "check" / "index.html").read_text(encoding="utf-8")
+    for html in (core, check):
+        assert ":math:<code>" not in html and "<p>.. math::</p>" not in html
+        assert "javascripts/mathjax.js" in html and "tex-mml-chtml.js" in html
+    assert '<div class="arithmatex">\\[\\frac{d\\tilde l}{d\\tau}' in core
+    assert '<span class="arithmatex">\\(\\max|u_{eq}| \\le 1\\)</span>' in check
