@@ -65,7 +65,7 @@ docs-figures: $(STAMP)
 
 lint: $(STAMP)
 	$(PY) -m pip install --quiet ruff mypy
-	$(PY) -m ruff check friwalk_verify tests
+	$(PY) -m ruff check friwalk_verify tests benchmarks tools
 	$(PY) -m mypy friwalk_verify
 
 clean:

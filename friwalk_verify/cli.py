@@ -7,7 +7,8 @@ library function and writes its report; heavy imports happen inside ``run``.
 Exit status (the codes live in :mod:`friwalk_verify.outcomes`): ``0`` success / verified, ``1``
 refuted or a required property failed, ``2`` input error (argparse's own code too), ``3``
 inconclusive (also: the time budget ran out), ``70`` internal error (a bug: an unexpected
-exception; never ``1``, which means "refuted"), ``130`` interrupted (SIGINT).  Every failure prints one line on stderr, no traceback (set
+exception; never ``1``, which means "refuted"), ``130`` interrupted (SIGINT).  Every failure
+prints one line on stderr, no traceback (set
 ``FRIWALK_VERIFY_TRACEBACK=1`` to see the traceback of an internal error).
 
 Values that look like negative numbers or expressions (``--domain -1e3 1``, ``--domain -inf inf``,

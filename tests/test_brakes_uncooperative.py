@@ -19,9 +19,9 @@ def study():
 
 def test_a_cooperative_user_reproduces_simulate_batch(study) -> None:
     # second route: the public sampled engine on the same starts (quantised realisation)
-    from friwalk_verify.model.sampling import sample_initial_states
     from friwalk_verify.hybrid.sampled import following_policy, sampled_run
     from friwalk_verify.model.canned import paper_delta
+    from friwalk_verify.model.sampling import sample_initial_states
 
     states = sample_initial_states(32, seed=0, domain_l=(-5.0, 5.0))
     h = 0.5 / 50.0 / 0.3

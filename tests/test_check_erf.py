@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import mpmath
 import numpy as np
 import pytest
@@ -25,7 +23,8 @@ def test_the_erf_enclosure_contains_mpmaths_values(a: float, width: float) -> No
     for x in np.linspace(a, b, 7):
         value = float(mpmath.erf(2 * mpmath.mpf(float(x))) + mpmath.mpf(float(x)))
         assert float(box.lo) <= value + 1e-15 and value - 1e-15 <= float(box.hi)
-    if width < 1e-3:  # and it is tight on a small box: the slope of erf(2l) + l is <= 1 + 4/sqrt(pi)
+    # and it is tight on a small box: the slope of erf(2l) + l is <= 1 + 4/sqrt(pi)
+    if width < 1e-3:
         assert float(box.hi) - float(box.lo) <= 4 * width + 1e-12
 
 
@@ -52,7 +51,10 @@ def test_pi_half_erf_is_not_refuted_and_its_certified_turn_demand_matches_mpmath
     assert str(report.verdict) in ("verified", "inconclusive")
     assert report.closed_loop["status"] in ("proved", "inconclusive")
     # second route: u_eq = sqrt(pi) exp(-l^2) sin(pi/2 erf(l)), maximised with mpmath
-    u = lambda x: mpmath.sqrt(mpmath.pi) * mpmath.exp(-x * x) * mpmath.sin(mpmath.pi / 2 * mpmath.erf(x))  # noqa: E731
+    def u(x):
+        return (mpmath.sqrt(mpmath.pi) * mpmath.exp(-x * x)
+                * mpmath.sin(mpmath.pi / 2 * mpmath.erf(x)))
+
     grid = np.linspace(0.0, 3.0, 3001)
     start = float(grid[int(np.argmax([float(u(mpmath.mpf(float(x)))) for x in grid]))])
     x_star = mpmath.findroot(lambda x: mpmath.diff(u, x), start)

@@ -8,14 +8,14 @@ from typing import Any
 
 import pytest
 
-from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.ci.config import (
     ConfigError,
     find_project_file,
     load_project,
     loads_project,
 )
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.errors import InvalidArgument
 
 GOOD = """\
 seed = 7

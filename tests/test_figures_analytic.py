@@ -9,10 +9,15 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right
 from friwalk_verify.figures.partition import boundary_partition, dark_region, light_region
 from friwalk_verify.figures.rf import frames_figure, project_on_circle
 from friwalk_verify.figures.turning import turning_portrait
+from friwalk_verify.model.boundary_functions import (
+    sigma_left,
+    sigma_negative,
+    sigma_positive,
+    sigma_right,
+)
 from friwalk_verify.model.kinematics import arc_flow
 
 

@@ -7,13 +7,19 @@ import math
 import numpy as np
 import pytest
 
-pytest.importorskip("friwalk_verify.hybrid.simulation", reason="needs friwalk_verify.hybrid.simulation")
+pytest.importorskip("friwalk_verify.hybrid.simulation",
+                    reason="needs friwalk_verify.hybrid.simulation")
 
-from friwalk_verify.model.approach_function import ApproachFunction  # noqa: E402
-from friwalk_verify.model.boundary_functions import sigma_left, sigma_negative, sigma_positive, sigma_right  # noqa: E402
 from friwalk_verify.figures.approach import EXPECTED_SEGMENTS, approach_portrait  # noqa: E402
 from friwalk_verify.figures.following import example_stab, var_delta_portrait  # noqa: E402
 from friwalk_verify.figures.partition import dark_region, light_region  # noqa: E402
+from friwalk_verify.model.approach_function import ApproachFunction  # noqa: E402
+from friwalk_verify.model.boundary_functions import (  # noqa: E402
+    sigma_left,
+    sigma_negative,
+    sigma_positive,
+    sigma_right,
+)
 from friwalk_verify.model.kinematics import turn_demand_on_manifold  # noqa: E402
 
 

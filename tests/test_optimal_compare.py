@@ -8,11 +8,10 @@ import numpy as np
 import pytest
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.optimal.approach_length import hybrid_approach_path
 from friwalk_verify.model.sampling import sample_initial_states
+from friwalk_verify.optimal.approach_length import hybrid_approach_path
 from friwalk_verify.optimal.compare import compare_approach
 from friwalk_verify.optimal.dubins_line import dubins_to_line
-
 
 
 def sample_states(n, *, seed, l_range=(2.0, 6.0)):

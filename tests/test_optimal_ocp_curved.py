@@ -10,10 +10,10 @@ from scipy.optimize import minimize_scalar
 from test_optimal_dubins_line import dubins_pose_lengths
 
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.paths import Arc, Clothoid, Line, Path
 from friwalk_verify.optimal.dubins_line import dubins_to_line
 from friwalk_verify.optimal.ocp import OcpSettings
 from friwalk_verify.optimal.ocp_curved import solve_curved_approach_ocp
-from friwalk_verify.model.paths import Arc, Clothoid, Line, Path
 
 R = 0.3  # default turning radius (m)
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
-from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.optimal.synthesis import SLACK, SynthesisSettings, _solve_lp, synthesize_delta
 

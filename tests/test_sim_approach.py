@@ -9,13 +9,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from friwalk_verify.model.boundary_functions import sigma_left, sigma_right
 from friwalk_verify.conventions import Action
 from friwalk_verify.conventions import WalkerParameters as WP
 from friwalk_verify.hybrid.approach_automaton import plan_approach
-from friwalk_verify.model.sampling import sample_initial_states
 from friwalk_verify.hybrid.modes import Mode, is_paper_subsequence
 from friwalk_verify.hybrid.simulation import simulate, simulate_batch
+from friwalk_verify.model.boundary_functions import sigma_left, sigma_right
+from friwalk_verify.model.sampling import sample_initial_states
 
 angles = st.floats(0.05, math.pi - 0.05)
 ls = st.floats(-8, 8)

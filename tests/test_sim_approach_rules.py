@@ -18,9 +18,9 @@ from hypothesis import strategies as st
 from friwalk_verify.cli import main as cli_main
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.approach_automaton import plan_approach
+from friwalk_verify.hybrid.simulation import simulate, simulate_batch
 from friwalk_verify.model.sampling import sample_initial_states
 from friwalk_verify.optimal.approach_length import hybrid_approach_path
-from friwalk_verify.hybrid.simulation import simulate, simulate_batch
 
 TWO_PI = 2.0 * math.pi
 

@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.model.paths import Arc, Clothoid, Line, Path, generic_path
 from friwalk_verify.hybrid.simulation import simulate_path
+from friwalk_verify.model.paths import Arc, Clothoid, Line, Path, generic_path
 
 
 def test_clothoid_position_matches_adaptive_quadrature():

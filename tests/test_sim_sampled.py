@@ -9,9 +9,9 @@ import pytest
 
 from benchmarks.baseline_solve_ivp import sampled_run as ivp_sampled
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.model.sampling import sample_initial_states
-from friwalk_verify.model.canned import paper_delta
 from friwalk_verify.hybrid.simulation import simulate, simulate_batch
+from friwalk_verify.model.canned import paper_delta
+from friwalk_verify.model.sampling import sample_initial_states
 
 
 def _band(h_rate, states, **kw):

@@ -10,8 +10,8 @@ import pytest
 from hypothesis import Phase, given, settings
 from hypothesis import strategies as st
 
-from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.testing import strategies as fst
 

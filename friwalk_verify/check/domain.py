@@ -40,7 +40,8 @@ def check_curvature_on_domain(
     >>> check_curvature_on_domain(0.5, (-10.0, 10.0), WalkerParameters())
     Traceback (most recent call last):
     ...
-    friwalk_verify.errors.InvalidArgument: curvature=0.5: expected a bound K (1/m) with K*R*max|l| < 1 on the domain [-10, 10] (R = 0.3 m): K <= 0.333 1/m for this domain, or a domain within [-6.66, 6.66] for K = 0.5 1/m
+    friwalk_verify.errors.InvalidArgument: curvature=0.5: expected a bound K (1/m) with
+    K*R*max|l| < 1 on the domain [-10, 10] (R = 0.3 m): K <= 0.333 1/m for this domain, or ...
     """
     kappa = float(normalise_curvature(curvature or 0.0, params))
     lo, hi = domain
@@ -73,7 +74,8 @@ def check_real_on_domain(delta: ApproachFunction, domain: tuple[float, float],
     >>> check_real_on_domain(ApproachFunction.parse("sqrt(l)"), (-10.0, 10.0))
     Traceback (most recent call last):
     ...
-    friwalk_verify.errors.InvalidArgument: expression='sqrt(l)': expected a delta that is real on the domain [-10, 10]; it is not real for l in [-10, 0) (e.g. delta(-10) = 3.16228*I); restrict --domain
+    friwalk_verify.errors.InvalidArgument: expression='sqrt(l)': expected a delta that is real on
+    the domain [-10, 10]; it is not real for l in [-10, 0) (e.g. delta(-10) = 3.16228*I); ...
     """
     import sympy
 

@@ -60,7 +60,8 @@ def plot_turn_demand(report: Any, curves: Mapping[str, np.ndarray], ax: Any = No
     ax.set_ylabel(r"$u_{eq} = \omega R / v$")
     title = "turn demand on the approach manifold"
     if report.curvature:
-        title += f"\nworst case over the sign of the curvature, $|c| \\leq {report.curvature:g}$ 1/m"
+        title += ("\nworst case over the sign of the curvature, "
+                  f"$|c| \\leq {report.curvature:g}$ 1/m")
     ax.set_title(title, fontsize="medium")
     ax.legend(loc="best", fontsize="small")
     return ax

@@ -66,8 +66,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "(default: none)")
     parser.add_argument("--json", metavar="FILE", default=None,
                         help="also write the results as JSON (default: none)")
-    parser.add_argument("--no-progress", action="store_true", help="never show a progress bar (default: shown on a terminal unless CI is "
-                        "set)")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="never show a progress bar (default: shown on a terminal unless CI "
+                        "is set)")
     parser.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
                         help=f"time budget of the whole run in seconds (default "
                         f"{DEFAULT_TIMEOUT:g}); a property's own 'timeout' in the project file "

@@ -28,7 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "against the closed form)")
     parser.add_argument("--json", action="store_true", help="print JSON (default: a table)")
     parser.add_argument("--plot", metavar="DIR",
-                        help="write optimal-ratio.png and optimal-paths.png into DIR (default: none)")
+                        help="write optimal-ratio.png and optimal-paths.png into DIR "
+                        "(default: none)")
     parser.add_argument("--example", type=float, nargs=2, default=(3.0, 0.8),
                         metavar=("L", "THETA"),
                         help="state of optimal-paths.png (default 3 0.8)")

@@ -16,9 +16,12 @@ exit status: 0 agrees with the closed form, 1 refuted, 2 input error, 3 solver f
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options: one state (``--l``, ``--theta``) or a seeded batch (``--sample``, ``--seed``)."""
-    parser.add_argument("--l", type=float, help="initial l~ = l/R, left of the path > 0 (no default)")
-    parser.add_argument("--theta", type=float, help="initial heading error theta~ in rad (no default)")
-    parser.add_argument("--sample", type=int, metavar="N", help="solve N seeded states instead (default: one state)")
+    parser.add_argument("--l", type=float,
+                        help="initial l~ = l/R, left of the path > 0 (no default)")
+    parser.add_argument("--theta", type=float,
+                        help="initial heading error theta~ in rad (no default)")
+    parser.add_argument("--sample", type=int, metavar="N",
+                        help="solve N seeded states instead (default: one state)")
     parser.add_argument("--seed", type=int, default=0, help="seed of --sample (default 0)")
     parser.add_argument("--l-range", type=float, nargs=2, default=(0.0, 4.0), metavar=("LO", "HI"),
                         help="|l~| range of --sample (default 0 4; random side)")

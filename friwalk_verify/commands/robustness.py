@@ -37,7 +37,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bisection-steps", type=int, default=3, metavar="K",
                         help="halvings of each margin bracket (default 3)")
     parser.add_argument("--no-curves", action="store_true",
-                        help="skip the band-vs-rate and band-vs-delay points (default: compute them)")
+                        help="skip the band-vs-rate and band-vs-delay points "
+                        "(default: compute them)")
     parser.add_argument("--sample", type=int, default=200,
                         help="simulated starts per setting (default 200)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulations (default 0)")

@@ -61,8 +61,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", type=float, default=0.5, metavar="V",
                         help="walking speed in m/s, negative = backwards (default 0.5)")
     parser.add_argument("--max-time", type=float, default=None, metavar="T",
-                        help="limit on tau, > 0 (default: 200 exact, plus the automaton's manoeuvre "
-                        "bound with --approach-angle; 40 + 2 max|l~| sampled)")
+                        help="limit on tau, > 0 (default: 200 exact, plus the automaton's "
+                        "manoeuvre bound with --approach-angle; 40 + 2 max|l~| sampled)")
     parser.add_argument("--sample", type=int, metavar="N",
                         help="batch of N initial states instead of one (default: one run)")
     parser.add_argument("--seed", type=int, default=0, metavar="S",

@@ -30,7 +30,8 @@ exit status: 0 complete, 1 the sweep failed, 2 input error, 3 stopped by --timeo
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--config", metavar="FILE", required=True, help="the sweep file (TOML; required)")
+    parser.add_argument("--config", metavar="FILE", required=True,
+                        help="the sweep file (TOML; required)")
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="address of a running Dask scheduler, e.g. tcp://host:8786 "

@@ -23,11 +23,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--knots", type=int, default=31,
                         help="LP knots on [0, max|l~|] (default 31)")
     parser.add_argument("--no-verify", action="store_true",
-                        help="skip the certified check of the result (not recommended; default: check)")
+                        help="skip the certified check of the result "
+                        "(not recommended; default: check)")
     parser.add_argument("--out", metavar="DIR", required=True,
                         help="write delta.txt, synthesis.json and verification.{json,md} here "
                         "(required)")
-    parser.add_argument("--json", action="store_true", help="print the synthesis as JSON (default: text)")
+    parser.add_argument("--json", action="store_true",
+                        help="print the synthesis as JSON (default: text)")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -6,7 +6,8 @@ The law is the one path-following law held for one sample (:func:`~.law.held_dem
 .. math:: e = \operatorname{wrap}(\tilde\theta_m + \delta(\tilde l_m)),\qquad
           u = -1 \text{ if } e > 0,\quad u = +1 \text{ if } e < 0,
 
-(on ``M``, ``e = 0``, the action nearest ``u_eq``) taken on the **measured** state ``(l_m, theta_m) = (l + n_l, theta + n_theta)``.  Disturbances
+(on ``M``, ``e = 0``, the action nearest ``u_eq``) taken on the **measured** state
+``(l_m, theta_m) = (l + n_l, theta + n_theta)``.  Disturbances
 (:class:`Disturbances`):
 
 * ``delay`` (s): the command decided at sample ``k`` acts from ``t_k + d`` (the previous

@@ -38,8 +38,8 @@ import numpy as np
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite, check_initial_states
 from friwalk_verify.hybrid.dispatch import (
-    _controller,
     _check_max_time,
+    _controller,
     _default_max_time,
     _options,
     _rule,
@@ -140,7 +140,8 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
                       switches=max(len(segments) - 1, 0) if mode == "exact"
                       else int(res.switches[0]),
                       final=final, semantics=mode, band=band, switch_rate=rate,
-                      switch_rate_per_second=per_s, chattering=chattering, zeno=zeno, initial=(l0, th0),
+                      switch_rate_per_second=per_s, chattering=chattering, zeno=zeno,
+                      initial=(l0, th0),
                       approach_rule=rule)
 
 
