@@ -259,7 +259,7 @@ def certify_closed_loop(
     start = time.monotonic()
     lo, hi = float(domain[0]), float(domain[1])
     region = reach_region((lo, hi))
-    common = {"method": METHOD, "domain": (lo, hi), "region": region, "ball": ball,
+    common: dict[str, Any] = {"method": METHOD, "domain": (lo, hi), "region": region, "ball": ball,
               "kappa_max": kappa_max}
     var = l_symbol()
     if kappa_max * max(-region[0], region[1]) >= 1.0:

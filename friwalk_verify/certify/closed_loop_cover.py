@@ -254,10 +254,10 @@ def _leave(cover: Cover, exit_set, depth: int, exits, events):
 
 def decide_box(cover: Cover, l_box, th_box, level: int) -> None:
     arcs = _arcs_of(cover, l_box, th_box)
-    results = [] if arcs is not None else None
+    results: list[tuple[float, int]] | None = [] if arcs is not None else None
     for u, shift in arcs or ():
         got = _follow(cover, l_box, (th_box[0] + shift, th_box[1] + shift), u, 0, 0, Trail(), [])
-        if got is None:
+        if got is None or results is None:
             results = None
             break
         results.append(got)

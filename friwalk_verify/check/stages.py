@@ -22,8 +22,14 @@ __all__ = ["run_stages", "undecided", "METHOD"]
 METHOD = "not decided (time budget)"
 
 
-def undecided(exhausted: BudgetExhausted) -> Outcome:
-    """The inconclusive outcome of an obligation the budget left undecided."""
+def undecided(exhausted: BudgetExhausted | None) -> Outcome:
+    """The inconclusive outcome of an obligation the budget left undecided.
+
+    ``exhausted`` is what :func:`run_stages` returned; a stage is missing only when the budget
+    ran out, so ``None`` here is a bug and raises :class:`AssertionError`.
+    """
+    if exhausted is None:
+        raise AssertionError("a stage has no result although the budget did not run out")
     return Outcome(
         status=Status.INCONCLUSIVE,
         method=METHOD,

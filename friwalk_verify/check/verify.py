@@ -238,8 +238,8 @@ def verify(
         raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
     kappa = check_curvature_on_domain(curvature, domain, params)
     check_real_on_domain(af, domain)
-    closed_loop_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
-    if closed_loop_timeout is None:
+    cover_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
+    if cover_timeout is None:
         raise InvalidArgument("closed_loop_timeout", None, "a number of seconds in (0, 86400]")
     budget = Budget.start(check_timeout("timeout", timeout))
     # structural bounds first, so that the budget is rarely what ends a run
@@ -256,7 +256,7 @@ def verify(
         # the verdict rests on this stage: it runs before the evidence stages, with the box
         # cover's own timeout capped by what is left of the budget
         ("closed_loop", lambda: _closed_loop(
-            af, domain, kappa, min(closed_loop_timeout, budget.remaining()))),
+            af, domain, kappa, min(cover_timeout, budget.remaining()))),
     ]
     if gain:
         stages.append(("gain", lambda: _gain_dict(af.expr, domain, kappa)))

@@ -57,7 +57,7 @@ def expression_text(expr: Any) -> str:
     """
     from sympy.printing.str import StrPrinter
 
-    class _Printer(StrPrinter):  # type: ignore[misc]
+    class _Printer(StrPrinter):
         def _print_Integer(self, expr: Any) -> str:
             return _integer_text(int(expr.p))
 
