@@ -66,12 +66,27 @@ TREES_MOSTLY = st.one_of(_trees(), _trees(), _trees(), JUNK)
 TIMEOUT = 2.0
 SLACK = 12.0
 
-def _main(argv: list[str]) -> int:
-    """``cli.main``, with argparse's own exits (a text that looks like an option) as statuses."""
+def _run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
+    """Run ``cli.main`` and assert the contract every command keeps; returns (status, stdout).
+
+    The contract: exit 0/1/2/3 (argparse's own exits, e.g. a text that looks like an option,
+    count as their status), no traceback, exit 2 is one line on stderr, and the run ends within
+    its budget.
+    """
+    t0 = time.monotonic()
     try:
-        return cli.main(argv)
+        status = cli.main(argv)
     except SystemExit as exc:
-        return int(exc.code or 0)
+        status = int(exc.code or 0)
+    elapsed = time.monotonic() - t0
+    out, err = capsys.readouterr()
+    event(f"exit {status}")
+    assert status in (0, 1, 2, 3), (status, err)
+    assert "Traceback" not in err
+    if status == 2:
+        assert len(err.strip().splitlines()) == 1, err
+    assert elapsed < TIMEOUT + SLACK
+    return status, out
 
 
 def _settings(max_examples: int) -> settings:
@@ -155,18 +170,9 @@ def test_the_api_verify_answers_or_refuses_within_its_budget(text: str) -> None:
 def test_the_cli_check_exits_0_1_2_or_3_with_one_line_errors(
     text: str, extra: list[str], capsys: pytest.CaptureFixture[str]
 ) -> None:
-    t0 = time.monotonic()
-    status = _main(["check", text, "--timeout", str(TIMEOUT), *extra])
-    elapsed = time.monotonic() - t0
-    out, err = capsys.readouterr()
-    event(f"exit {status}")
-    assert status in (0, 1, 2, 3), (status, err)
-    assert "Traceback" not in err
-    if status == 2:
-        assert len(err.strip().splitlines()) == 1, err
-    else:
+    status, out = _run_cli(["check", text, "--timeout", str(TIMEOUT), *extra], capsys)
+    if status != 2:
         assert "verdict:" in out
-    assert elapsed < TIMEOUT + SLACK
 
 
 _MAGNITUDES = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
@@ -180,14 +186,5 @@ _MAGNITUDES = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
 def test_the_cli_simulate_answers_or_refuses_in_one_line(
     text: str, l0: float, theta0: float, mode: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    t0 = time.monotonic()
-    status = _main(["simulate", "--delta", text, "--l", repr(l0), "--theta", repr(theta0),
-                       "--mode", mode, "--timeout", str(TIMEOUT)])
-    elapsed = time.monotonic() - t0
-    _, err = capsys.readouterr()
-    event(f"exit {status}")
-    assert status in (0, 1, 2, 3), (status, err)
-    assert "Traceback" not in err
-    if status == 2:
-        assert len(err.strip().splitlines()) == 1, err
-    assert elapsed < TIMEOUT + SLACK
+    _run_cli(["simulate", "--delta", text, "--l", repr(l0), "--theta", repr(theta0),
+              "--mode", mode, "--timeout", str(TIMEOUT)], capsys)
