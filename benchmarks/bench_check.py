@@ -27,7 +27,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     import numpy as np
     import sympy
 
-    from friwalk_verify.certify.feasibility import certify_feasibility
+    from friwalk_verify.certify.theorem.feasibility import certify_feasibility
     from friwalk_verify.check.verify import verify
     from friwalk_verify.derivations.feasibility import turn_demand_expression
     from friwalk_verify.model.symbols import l_symbol

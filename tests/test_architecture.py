@@ -175,3 +175,50 @@ def test_the_cli_imports_no_heavy_library() -> None:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "[]"
+
+
+#: The sub-wings of ``certify``, bottom to top: a sub-wing imports only those of a lower level
+#: (closed_loop, approach and band stand side by side and never import each other).
+CERTIFY_LEVEL = {"interval": 0, "theorem": 1, "closed_loop": 2, "approach": 2, "band": 2}
+CERTIFY = sorted((PACKAGE / "certify").rglob("*.py"))
+
+
+def _certify_targets(path: Path) -> list[tuple[int, str]]:
+    name = _module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            module = node.module or ""
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join(base + ([module] if module else []))
+            modules = [module]
+        elif isinstance(node, ast.Import):
+            modules = [a.name for a in node.names]
+        else:
+            continue
+        for module in modules:
+            parts = module.split(".")
+            if parts[:2] == ["friwalk_verify", "certify"] and len(parts) > 2:
+                out.append((node.lineno, parts[2]))
+    return out
+
+
+def test_certify_is_split_into_sub_wings() -> None:
+    top = {p.name for p in (PACKAGE / "certify").iterdir() if p.suffix == ".py"}
+    assert top == {"__init__.py"}, f"certify/ holds modules outside its sub-wings: {top}"
+    subs = {p.parent.name for p in (PACKAGE / "certify").glob("*/__init__.py")}
+    assert subs == set(CERTIFY_LEVEL)
+
+
+@pytest.mark.parametrize("path", [p for p in CERTIFY if p.parent.name in CERTIFY_LEVEL],
+                         ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_certify_sub_wings_import_downward(path: Path) -> None:
+    own = path.parent.name
+    for line, target in _certify_targets(path):
+        if target == own:
+            continue
+        assert CERTIFY_LEVEL[target] < CERTIFY_LEVEL[own], (
+            f"{path.relative_to(PACKAGE)}:{line} imports certify.{target}, not below "
+            f"certify.{own}")

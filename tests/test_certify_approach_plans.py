@@ -1,4 +1,4 @@
-"""The approach automaton's partition, certified (friwalk_verify.certify.approach_plans).
+"""The approach automaton's partition, certified (friwalk_verify.certify.approach.plans).
 
 Second routes: the float automaton (:func:`friwalk_verify.hybrid.approach_automaton.plan_approach`)
 at seeded random states of every decided box, flown by the exact segment flows; the plan's end
@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 
-from friwalk_verify.certify.approach_cells import SHORTEST_PLANS, point_plans
-from friwalk_verify.certify.approach_endpoints import EXTRA_PLANS, PLANS, endpoint_identities
-from friwalk_verify.certify.approach_plans import certify_approach_plans
+from friwalk_verify.certify.approach.cells import SHORTEST_PLANS, point_plans
+from friwalk_verify.certify.approach.endpoints import EXTRA_PLANS, PLANS, endpoint_identities
+from friwalk_verify.certify.approach.plans import certify_approach_plans
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.approach_automaton import plan_approach, plan_segments
 from friwalk_verify.outcomes import Status

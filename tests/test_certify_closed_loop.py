@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 import sympy
 
-from friwalk_verify.certify.arcs import ArcFunctions, first_landing
-from friwalk_verify.certify.closed_loop import certify_closed_loop
-from friwalk_verify.certify.closed_loop_refute import retrace_periodic
-from friwalk_verify.certify.manifold import partition_manifold, sliding_time_bound
+from friwalk_verify.certify.closed_loop.arcs import ArcFunctions, first_landing
+from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
+from friwalk_verify.certify.closed_loop.refute import retrace_periodic
+from friwalk_verify.certify.closed_loop.manifold import partition_manifold, sliding_time_bound
 from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.model.expression import parse_expression
 from friwalk_verify.outcomes import Status
@@ -177,7 +177,7 @@ def test_arc_enclosures_contain_the_true_first_hit(text: str) -> None:
 def test_the_box_cover_stops_on_its_work_budget_and_is_reproducible() -> None:
     """The cover's budget is counted in arc enclosures, not seconds: two runs give the same
     undecided boxes whatever the machine's load (the wall clock is only a backstop)."""
-    from friwalk_verify.certify.closed_loop import certify_closed_loop
+    from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
     from friwalk_verify.model.approach_function import ApproachFunction
 
     expr = ApproachFunction.parse("pi/2*tanh(2*l)").expr

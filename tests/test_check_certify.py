@@ -15,10 +15,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize_scalar
 
-from friwalk_verify.certify.feasibility import certify_feasibility
-from friwalk_verify.certify.gain import largest_feasible_gain
-from friwalk_verify.certify.hypotheses import check_hypotheses
-from friwalk_verify.certify.lyapunov import certify_negative, lyapunov_outcomes
+from friwalk_verify.certify.theorem.feasibility import certify_feasibility
+from friwalk_verify.certify.theorem.gain import largest_feasible_gain
+from friwalk_verify.certify.theorem.hypotheses import check_hypotheses
+from friwalk_verify.certify.theorem.lyapunov import certify_negative, lyapunov_outcomes
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.expression import parse_expression
 from friwalk_verify.model.symbols import l_symbol

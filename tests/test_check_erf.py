@@ -9,7 +9,7 @@ import sympy
 from hypothesis import given
 from hypothesis import strategies as st
 
-from friwalk_verify.certify.interval import RealFunction
+from friwalk_verify.certify.interval.enclosure import RealFunction
 from friwalk_verify.model.expression import parse_expression
 
 L = sympy.Symbol("l", real=True)

@@ -12,7 +12,7 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from friwalk_verify.certify.interval import Interval, RealFunction, box, compile_enclosure
+from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, box, compile_enclosure
 from friwalk_verify.model.symbols import l_symbol
 
 L = l_symbol()
@@ -138,7 +138,7 @@ SMALL_EXPRESSIONS = _extend(st.recursive(_LEAVES, _extend, max_leaves=3))
 def test_certified_turn_demand_bound_is_never_below_dense_samples(expr) -> None:
     import numpy as np
 
-    from friwalk_verify.certify.feasibility import certify_feasibility
+    from friwalk_verify.certify.theorem.feasibility import certify_feasibility
 
     delta = sympy.atan(expr)  # any real expression, squashed into (-pi/2, pi/2)
     cert = certify_feasibility(delta, (-3.0, 3.0))

@@ -195,7 +195,7 @@ def test_package_import_stays_light() -> None:
 def test_a_certified_bound_below_the_samples_is_reported_as_a_disagreement(monkeypatch) -> None:
     from dataclasses import replace
 
-    import friwalk_verify.certify.feasibility as feasibility
+    import friwalk_verify.certify.theorem.feasibility as feasibility
 
     real = feasibility.certify_feasibility
 
@@ -214,7 +214,7 @@ def _inconclusive(report, boxes):
     """``report`` with a closed-loop certificate that leaves ``boxes`` undecided (constructed)."""
     from dataclasses import replace
 
-    from friwalk_verify.certify.closed_loop import not_decided
+    from friwalk_verify.certify.closed_loop.certificate import not_decided
 
     cert = replace(not_decided(report.domain, detail="constructed for the test"),
                    boxes_decided=5, boxes_undecided=len(boxes) + 1, undecided_boxes=boxes)

@@ -13,11 +13,11 @@ import mpmath
 import pytest
 import sympy
 
-from friwalk_verify.certify import feasibility as feasibility_module
-from friwalk_verify.certify.branch_and_bound import maximise, signed
-from friwalk_verify.certify.counterexample import PointValue, evaluate_at
-from friwalk_verify.certify.feasibility import certify_feasibility
-from friwalk_verify.certify.interval import RealFunction, box, compile_enclosure
+from friwalk_verify.certify.theorem import feasibility as feasibility_module
+from friwalk_verify.certify.interval.branch_and_bound import maximise, signed
+from friwalk_verify.certify.interval.counterexample import PointValue, evaluate_at
+from friwalk_verify.certify.theorem.feasibility import certify_feasibility
+from friwalk_verify.certify.interval.enclosure import RealFunction, box, compile_enclosure
 from friwalk_verify.cli import main
 from friwalk_verify.model.expression import parse_expression
 from friwalk_verify.model.symbols import l_symbol
@@ -123,7 +123,7 @@ def test_a_refuted_feasibility_lists_a_spike_narrower_than_the_resolution() -> N
 def test_a_refuted_feasibility_never_has_an_empty_list(monkeypatch) -> None:
     """When the level set cannot resolve a crossing, the refuting point is still listed and
     the list is marked incomplete, in JSON and Markdown."""
-    from friwalk_verify.certify import level_set as level_module
+    from friwalk_verify.certify.interval import level_set as level_module
     from friwalk_verify.check.verify import verify
 
     real = level_module.level_set
@@ -157,7 +157,7 @@ def test_every_proved_claim_names_its_set() -> None:
         assert row["status"] == "proved", name
         assert row["scope"].startswith(("l in [-10, 10]", "theta in [")), (name, row["scope"])
     assert data["lyapunov"]["manifold"]["scope"] == (
-        "l in [-10, 10] \\ {0} (next to 0 by the Taylor argument of certify/origin.py)"
+        "l in [-10, 10] \\ {0} (next to 0 by the Taylor argument of certify/interval/origin.py)"
     )
     assert data["hypotheses"]["continuous"]["scope"] == "l in [-10, 10]"
     markdown = report.to_markdown()
@@ -167,7 +167,7 @@ def test_every_proved_claim_names_its_set() -> None:
 
 def test_continuity_needs_every_subexpression_defined_not_only_the_whole() -> None:
     """Min(2, 1/(l - 1)) encloses finitely on [1, 3] although 1/(l - 1) has a pole at 1."""
-    from friwalk_verify.certify.hypotheses import check_continuous
+    from friwalk_verify.certify.theorem.hypotheses import check_continuous
 
     expr = parse_expression("1 + Min(1/(l-1), 2)")
     assert evaluate_at(expr, L, 1.0).defined is False  # second route: exact substitution

@@ -33,7 +33,7 @@ OBLIGATION_STATUS = {
 
 @pytest.fixture(scope="module")
 def obligations():
-    from friwalk_verify.certify.closed_loop_obligation import all_obligations
+    from friwalk_verify.certify.closed_loop.obligation import all_obligations
 
     return all_obligations()
 
@@ -63,7 +63,7 @@ def test_check_from_project_directory_uses_default_out() -> None:
 
 
 def test_regeneration_is_byte_for_byte_deterministic(tmp_path: Path) -> None:
-    from friwalk_verify.certify.closed_loop_obligation import all_obligations
+    from friwalk_verify.certify.closed_loop.obligation import all_obligations
 
     write_proofs(tmp_path / "one", all_obligations())  # two independent derivations
     write_proofs(tmp_path / "two", all_obligations())

@@ -213,7 +213,7 @@ def test_the_budget_caps_the_closed_loop_certificate_and_the_report_stays_valid(
 
 
 def test_a_budget_spent_before_the_closed_loop_leaves_it_undecided() -> None:
-    from friwalk_verify.certify.closed_loop import not_decided
+    from friwalk_verify.certify.closed_loop.certificate import not_decided
     from friwalk_verify.check.stages import undecided
 
     cert = not_decided((-3.0, 2.0), detail=undecided(BudgetExhausted("lyapunov", 1.0)).detail)

@@ -132,7 +132,7 @@ class VerificationReport:
         The walker's parameters (``WalkerParameters.to_dict()``).
     closed_loop : mapping or None
         The closed-loop certificate
-        (:meth:`friwalk_verify.certify.closed_loop.ClosedLoopCertificate.to_dict`).
+        (:meth:`friwalk_verify.certify.closed_loop.certificate.ClosedLoopCertificate.to_dict`).
     budget : mapping or None
         Set when the time budget ran out: ``timeout`` (s), ``exhausted_during`` (the stage)
         and ``decided`` (the stages finished before); the undecided obligations are

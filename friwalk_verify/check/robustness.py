@@ -4,7 +4,7 @@ r"""The robustness study: certified band, certified margins and sampled evidence
 walker as built:
 
 * how close to the path the sampled controller keeps the walker, **proved**
-  (:func:`~friwalk_verify.certify.band_search.certify_band`);
+  (:func:`~friwalk_verify.certify.band.search.certify_band`);
 * how much input delay, measurement error and how low a rate it tolerates before the band
   fails.  Each **margin** is a bisection on certificates and is reported as a bracket
   ``[a, b]``: the band is *proved* at ``a`` and fails (the closure leaves the band limit, or
@@ -24,9 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.certify.band import BandCertificate
-from friwalk_verify.certify.band_map import MAX_QUEUE, BandSettings
-from friwalk_verify.certify.band_search import DEFAULT_DOMAIN, DEFAULT_LIMIT, certify_band
+from friwalk_verify.certify.band.certificate import BandCertificate
+from friwalk_verify.certify.band.step_map import MAX_QUEUE, BandSettings
+from friwalk_verify.certify.band.search import DEFAULT_DOMAIN, DEFAULT_LIMIT, certify_band
 from friwalk_verify.check.robustness_report import RobustnessReport
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.disturbed import Disturbances, simulate_disturbed

@@ -2,7 +2,7 @@ r"""``verify``: one approach function δ(l̃) in, one ``VerificationReport`` out
 
 The verdict answers the user's question -- *from every start of the domain, does the walker
 reach the path and stay on it?* -- by the closed-loop certificate
-(:func:`friwalk_verify.certify.closed_loop.certify_closed_loop`, exact semantics, straight path,
+(:func:`friwalk_verify.certify.closed_loop.certificate.certify_closed_loop`, exact semantics, straight path,
 starts :math:`[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)`):
 
 * ``"verified"`` when closed-loop convergence is *proved* on the domain;
@@ -12,9 +12,9 @@ starts :math:`[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)`):
 
 The stability obligations of Theorem ``th:StabProof`` (corrected reading; the walker is steered
 to :math:`\tilde\theta = -\delta(\tilde l)`: the four hypotheses of
-:mod:`friwalk_verify.certify.hypotheses` and the three Lyapunov certificates of
-:mod:`friwalk_verify.certify.lyapunov`) and feasibility against the turning limit
-(:mod:`friwalk_verify.certify.feasibility`) stay on the report as the evidence they are.
+:mod:`friwalk_verify.certify.theorem.hypotheses` and the three Lyapunov certificates of
+:mod:`friwalk_verify.certify.theorem.lyapunov`) and feasibility against the turning limit
+(:mod:`friwalk_verify.certify.theorem.feasibility`) stay on the report as the evidence they are.
 Simulation evidence (:func:`friwalk_verify.hybrid.simulation.simulate_batch`) is attached
 unless ``simulation=False``.
 
@@ -132,7 +132,7 @@ def _cross_checked(
 
 
 def _gain_dict(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> dict[str, Any]:
-    from friwalk_verify.certify.gain import largest_feasible_gain as certify_gain
+    from friwalk_verify.certify.theorem.gain import largest_feasible_gain as certify_gain
 
     cert = certify_gain(delta_expr, domain, kappa_max=kappa_max)
     return {
@@ -221,9 +221,9 @@ def verify(
     -------
     VerificationReport
     """
-    from friwalk_verify.certify.feasibility import certify_feasibility
-    from friwalk_verify.certify.hypotheses import HYPOTHESES, PRINTED_HYPOTHESES, check_hypotheses
-    from friwalk_verify.certify.lyapunov import lyapunov_outcomes
+    from friwalk_verify.certify.theorem.feasibility import certify_feasibility
+    from friwalk_verify.certify.theorem.hypotheses import HYPOTHESES, PRINTED_HYPOTHESES, check_hypotheses
+    from friwalk_verify.certify.theorem.lyapunov import lyapunov_outcomes
 
     af = as_approach_function(delta)
     domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
@@ -284,7 +284,7 @@ def verify(
     budget_note = None if exhausted is None else {
         "timeout": exhausted.seconds, "exhausted_during": exhausted.stage,
         "decided": sorted(done)}
-    from friwalk_verify.certify.closed_loop import not_decided
+    from friwalk_verify.certify.closed_loop.certificate import not_decided
 
     closed = done.get("closed_loop") or not_decided(
         domain, kappa_max=kappa, detail=undecided(exhausted).detail)
@@ -319,7 +319,7 @@ def verify(
 
 def _undecided_feasibility(exhausted: BudgetExhausted | None, domain: tuple[float, float]) -> Any:
     """A feasibility certificate that decides nothing (the budget ran out before it)."""
-    from friwalk_verify.certify.feasibility import FeasibilityCertificate
+    from friwalk_verify.certify.theorem.feasibility import FeasibilityCertificate
 
     assert exhausted is not None
     return FeasibilityCertificate(
@@ -333,7 +333,7 @@ def _closed_loop(
     af: ApproachFunction, domain: tuple[float, float], kappa: float, timeout: float
 ) -> Any:
     """The closed-loop certificate (for every path within the normalised curvature bound)."""
-    from friwalk_verify.certify.closed_loop import certify_closed_loop
+    from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
 
     return certify_closed_loop(af.expr, domain, timeout=timeout, kappa_max=kappa)
 

@@ -1,7 +1,7 @@
 r"""The certified-band properties of a project file: ``band_within``, ``tolerates_delay``,
 ``min_rate`` (issue 15).
 
-Each calls :func:`friwalk_verify.certify.band_search.certify_band` (interval-certified, so a
+Each calls :func:`friwalk_verify.certify.band.search.certify_band` (interval-certified, so a
 pass is **proved**; a band that cannot be certified is a failure, reported *inconclusive*):
 
 * ``band_within = {max = B, rate = f}``: the band at ``f`` Hz is proved and its lateral width
@@ -24,14 +24,14 @@ from friwalk_verify.outcomes import Status
 
 __all__ = ["evaluate"]
 
-_METHOD = "friwalk_verify.certify.band_search.certify_band (interval-certified)"
+_METHOD = "friwalk_verify.certify.band.search.certify_band (interval-certified)"
 
 
 def evaluate(name: str, candidate: Candidate, req: Requirement,
              params: WalkerParameters) -> dict[str, Any]:
     """Keyword arguments of the ``PropertyResult`` of one band property."""
-    from friwalk_verify.certify.band_map import BandSettings
-    from friwalk_verify.certify.band_search import DEFAULT_LIMIT, certify_band
+    from friwalk_verify.certify.band.step_map import BandSettings
+    from friwalk_verify.certify.band.search import DEFAULT_LIMIT, certify_band
 
     assert req.bound is not None and req.sample_rate is not None
     R = params.turning_radius

@@ -35,7 +35,7 @@ PROPERTIES: Final[tuple[str, ...]] = (
 BOOLEAN_PROPERTIES: Final = ("verified", "feasible")
 #: Properties whose bound is a minimum (the others' is a maximum).
 LOWER_BOUNDED: Final = ("turn_demand_margin", "converged_fraction", "tolerates_delay")
-#: Band properties (certified, friwalk_verify.certify.band): extra keys they accept.
+#: Band properties (certified, friwalk_verify.certify.band.certificate): extra keys they accept.
 BAND_KEYS: Final[dict[str, tuple[str, ...]]] = {
     "band_within": ("rate",),
     "tolerates_delay": ("rate", "band_limit"),

@@ -27,7 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Derive every obligation, print the table, then write or check ``args.out``."""
-    from friwalk_verify.certify.closed_loop_obligation import all_obligations
+    from friwalk_verify.certify.closed_loop.obligation import all_obligations
     from friwalk_verify.derivations.proofs_io import check_proofs, write_proofs
     from friwalk_verify.derivations.render import render_table
     from friwalk_verify.errors import InvalidArgument

@@ -50,7 +50,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run :func:`friwalk_verify.check.robustness.robustness` and print it."""
-    from friwalk_verify.certify.band_map import BandSettings
+    from friwalk_verify.certify.band.step_map import BandSettings
     from friwalk_verify.check.robustness import robustness
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK

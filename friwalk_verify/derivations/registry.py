@@ -65,7 +65,7 @@ EXPECTED_STATUS: dict[str, Status] = {
     "g-theorem-1/g.4": P,
     "g-theorem-1/g.5": P,
     "g-theorem-1/g.6": A,  # the convergence step is a human argument
-    "g-theorem-1/g.7": I,  # decided in h-closed-loop (certify/closed_loop_obligation.py)
+    "g-theorem-1/g.7": I,  # decided in h-closed-loop (certify/closed_loop/obligation.py)
     "h-closed-loop/h.1": R,  # paper: H1-H4 give asymptotic stability (2.5 tanh(5 l) cycles)
     "h-closed-loop/h.2": P,
     "h-closed-loop/h.3": Status.ARGUED,

@@ -23,7 +23,7 @@ must stay in ``[-pi, 0)``; the arc ends at the first ``tau`` in ``(0, 2 pi]`` wh
      ``(a + pi) / (D - 1)`` reaches ``A`` (never, if ``D <= 1``); a margin of ``1e-9`` in
      ``a`` covers rounding.  ``D`` is an interval (python-flint ``arb``)
      enclosure of ``|delta'|`` on boxes of width ``1/4``
-     (:func:`~friwalk_verify.certify.branch_and_bound.abs_max`), cached per ``delta``; where
+     (:func:`~friwalk_verify.certify.interval.branch_and_bound.abs_max`), cached per ``delta``; where
      there is none (an unbounded or unsupported slope) the scan visits every point.
 
    A grid cell can hide a pair of crossings closer than ``2 pi / ARC_GRID`` (a graze); both
@@ -114,8 +114,8 @@ def _box_bounds(expr: Any, k_lo: int, k_hi: int) -> np.ndarray:
     """Certified upper bounds of ``|delta'|`` on ``[k BOX, (k + 1) BOX]``, ``k_lo <= k < k_hi``."""
     import sympy
 
-    from friwalk_verify.certify.branch_and_bound import abs_max
-    from friwalk_verify.certify.interval import RealFunction, Unsupported
+    from friwalk_verify.certify.interval.branch_and_bound import abs_max
+    from friwalk_verify.certify.interval.enclosure import RealFunction, Unsupported
     from friwalk_verify.model.symbols import l_symbol
 
     var = l_symbol()

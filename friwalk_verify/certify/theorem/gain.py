@@ -1,7 +1,7 @@
 r"""The largest feasible gain ``k`` of the family :math:`\delta(k\tilde l)`, certified.
 
 On a straight path :math:`u_{eq}^{(k)}(\tilde l) = k\,u_{eq}^{(1)}(k\tilde l)`: one compiled
-turn demand (:class:`~friwalk_verify.certify.feasibility.TurnDemand`) serves every ``k``.
+turn demand (:class:`~friwalk_verify.certify.theorem.feasibility.TurnDemand`) serves every ``k``.
 :func:`largest_feasible_gain` brackets the largest ``k`` with :math:`\max|u_{eq}| \le 1`
 between a certified feasible gain and a certified infeasible one; the infeasible one is
 confirmed by an independent evaluation at its worst point (:mod:`.counterexample`).
@@ -15,10 +15,10 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.branch_and_bound import Maximum
-from friwalk_verify.certify.counterexample import exact_number
-from friwalk_verify.certify.feasibility import METHOD, TurnDemand, turn_demand_functions
-from friwalk_verify.certify.interval import Unsupported
+from friwalk_verify.certify.interval.branch_and_bound import Maximum
+from friwalk_verify.certify.interval.counterexample import exact_number
+from friwalk_verify.certify.theorem.feasibility import METHOD, TurnDemand, turn_demand_functions
+from friwalk_verify.certify.interval.enclosure import Unsupported
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["GainCertificate", "largest_feasible_gain"]

@@ -58,7 +58,7 @@ class Side:
         on ``[0, 1e-6]``; the simplified form replaces it only where it encloses finitely
         there and agrees with the plain form (overlapping enclosures) at three points.
         """
-        from friwalk_verify.certify.interval import Unsupported, box, compile_enclosure
+        from friwalk_verify.certify.interval.enclosure import Unsupported, box, compile_enclosure
 
         g = self.expression(expr, var)
         if not self.touches_origin or self.t_hi <= _PROBE:

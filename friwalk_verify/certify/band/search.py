@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.certify.band import BandCertificate, attraction, closure
-from friwalk_verify.certify.band_map import BandSettings, build_tables
+from friwalk_verify.certify.band.certificate import BandCertificate, attraction, closure
+from friwalk_verify.certify.band.step_map import BandSettings, build_tables
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.outcomes import Status
 
@@ -30,7 +30,7 @@ DEFAULT_LIMIT = (0.02 / 0.3, 0.35)
 
 @lru_cache(maxsize=8)
 def _delta_function(expr: Any) -> Any:
-    from friwalk_verify.certify.interval import RealFunction
+    from friwalk_verify.certify.interval.enclosure import RealFunction
     from friwalk_verify.model.approach_function import l_symbol
 
     # natural extension only: over cells of width ~1e-4 it is tight, and three times cheaper

@@ -13,7 +13,7 @@ a linear-fractional, hence monotone, function of :math:`\kappa` with no pole whi
 
 :func:`certify_feasibility` gives a certified upper bound of :math:`\max|u_{eq}|`, the best
 estimate and its argmax, and the maximal infeasible sub-intervals
-(:func:`~friwalk_verify.certify.gain.largest_feasible_gain` bisects on the gain ``k`` of the
+(:func:`~friwalk_verify.certify.theorem.gain.largest_feasible_gain` bisects on the gain ``k`` of the
 family :math:`\delta(k\tilde l)`).
 """
 
@@ -25,16 +25,16 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.branch_and_bound import Maximum, abs_max, maximise
-from friwalk_verify.certify.counterexample import (
+from friwalk_verify.certify.interval.branch_and_bound import Maximum, abs_max, maximise
+from friwalk_verify.certify.interval.counterexample import (
     CONFIRMATION,
     PointValue,
     evaluate_at,
     undefined_at,
 )
-from friwalk_verify.certify.interval import RealFunction, Unsupported
-from friwalk_verify.certify.level_set import LevelSet, level_set
-from friwalk_verify.certify.sides import Side, sides_of
+from friwalk_verify.certify.interval.enclosure import RealFunction, Unsupported
+from friwalk_verify.certify.interval.level_set import LevelSet, level_set
+from friwalk_verify.certify.interval.sides import Side, sides_of
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Outcome, Status
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from friwalk_verify.certify.band_map import CODE, BandSettings, StepTables
+from friwalk_verify.certify.band.step_map import CODE, BandSettings, StepTables
 from friwalk_verify.outcomes import Status
 
 __all__ = ["BandCertificate", "closure", "attraction", "RangeTable", "decide"]

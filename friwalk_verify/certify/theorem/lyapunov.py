@@ -21,7 +21,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from friwalk_verify.certify.claims import scope_text, strict_sign_claim
+from friwalk_verify.certify.theorem.claims import scope_text, strict_sign_claim
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["certify_negative", "implied_by_hypotheses", "lyapunov_outcomes"]

@@ -13,7 +13,7 @@ beside the derivations by ``friwalk-verify derive`` (:func:`all_obligations`):
   :math:`[-10, 10] \times [-\pi, \pi)` (certificate, lemma);
 * **h.3** the corrected statement -- H1, H2, H4 and :math:`|u_{eq}| < 1` on the reach region
   imply convergence -- is the lemma's human argument (status *argued*), machine-checked per δ by
-  :func:`~friwalk_verify.certify.closed_loop.certify_closed_loop`.
+  :func:`~friwalk_verify.certify.closed_loop.certificate.certify_closed_loop`.
 """
 
 from __future__ import annotations
@@ -35,8 +35,8 @@ def _fmt(x: float) -> str:
 
 
 def _h1() -> Any:
-    from friwalk_verify.certify.closed_loop import certify_closed_loop
-    from friwalk_verify.certify.hypotheses import HYPOTHESES, check_hypotheses
+    from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
+    from friwalk_verify.certify.theorem.hypotheses import HYPOTHESES, check_hypotheses
     from friwalk_verify.derivations.obligation import Result
     from friwalk_verify.model.expression import parse_expression
 
@@ -49,7 +49,7 @@ def _h1() -> Any:
     steps = [
         r"$\delta = 2.5\tanh(5\tilde l)$ on $\tilde l \in [-10, 10]$: "
         + ", ".join(f"{name} {found[name].status.value}" for name in HYPOTHESES)
-        + " (interval arithmetic, `certify/hypotheses.py`).",
+        + " (interval arithmetic, `certify/theorem/hypotheses.py`).",
         f"Closed-loop certificate: {cert.status.value}. {cert.detail}",
     ]
     steps += [f"Event: {event}." for event in counter.get("events", ())]
@@ -75,7 +75,7 @@ def _h1() -> Any:
 
 
 def _h2() -> Any:
-    from friwalk_verify.certify.closed_loop import certify_closed_loop
+    from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
     from friwalk_verify.derivations.obligation import Result
     from friwalk_verify.model.canned import paper_delta
 
@@ -110,7 +110,7 @@ def _h3() -> Any:
         r"(with 0 in it), every start in $[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)$ "
         r"converges.",
         status=Status.ARGUED,
-        method="human argument (the lemma of certify/closed_loop.py); machine-checked per "
+        method="human argument (the lemma of certify/closed_loop/certificate.py); machine-checked per "
         "delta by certify_closed_loop",
         steps=(
             r"Off the manifold the law turns at the limit: a circle of radius $R$, along which "
@@ -138,7 +138,7 @@ def closed_loop_obligation() -> Any:
         r"closed-loop certificate instead of left open.",
         steps=(r"Exact (Filippov) semantics of the one path-following law; straight path.",),
         results=(_h1(), _h2(), _h3()),
-        method="interval arithmetic certificates (certify/closed_loop.py); second routes: "
+        method="interval arithmetic certificates (certify/closed_loop/certificate.py); second routes: "
         "floating-point replay of the periodic orbit, simulation (tests)",
     )
 

@@ -39,7 +39,7 @@ import flint
 import sympy
 from flint import arb
 
-from friwalk_verify.certify.interval_arithmetic import (
+from friwalk_verify.certify.interval.arithmetic import (
     _UNARY,
     UNDEFINED,
     Enclosure,

@@ -1,7 +1,7 @@
 r"""The box cover of the closed-loop certificate: follow every start box to the basin.
 
-Each box of starts is enclosed arc by arc (:func:`~friwalk_verify.certify.arcs.first_landing`);
-its landing is split by :func:`~friwalk_verify.certify.closed_loop_events.landing_groups` and each
+Each box of starts is enclosed arc by arc (:func:`~friwalk_verify.certify.closed_loop.arcs.first_landing`);
+its landing is split by :func:`~friwalk_verify.certify.closed_loop.events.landing_groups` and each
 continuation followed in turn: crossings of :math:`M` and of the anti-manifold flip the turn,
 sliding runs end at exit sets that are left tangentially.  A chain of events that returns,
 deterministically, to an exit set it has left is a periodic orbit (:class:`Cycle`).
@@ -14,9 +14,9 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
-from friwalk_verify.certify.arcs import ArcFunctions, first_landing
-from friwalk_verify.certify.branch_and_bound import _down, _up
-from friwalk_verify.certify.closed_loop_events import (
+from friwalk_verify.certify.closed_loop.arcs import ArcFunctions, first_landing
+from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.closed_loop.events import (
     CROSS_PIECE,
     excursion_returns,
     landing_groups,
@@ -25,7 +25,7 @@ from friwalk_verify.certify.closed_loop_events import (
     slide_time,
     split_excursions,
 )
-from friwalk_verify.certify.manifold import ManifoldPartition
+from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition
 
 __all__ = ["Cover", "Trail", "Cycle", "decide_box", "TWO_PI"]
 

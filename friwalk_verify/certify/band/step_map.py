@@ -240,7 +240,7 @@ def build_tables(delta_fn: object, settings: BandSettings, *, l_extent: float,
 
     Parameters
     ----------
-    delta_fn : friwalk_verify.certify.interval.RealFunction
+    delta_fn : friwalk_verify.certify.interval.enclosure.RealFunction
         ``delta`` with its interval enclosure.
     settings : BandSettings
         Rate and disturbances.

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from friwalk_verify.certify.branch_and_bound import _INF, MAX_PRECISION, Objective, _split
+from friwalk_verify.certify.interval.branch_and_bound import _INF, MAX_PRECISION, Objective, _split
 
 __all__ = ["LevelSet", "level_set"]
 

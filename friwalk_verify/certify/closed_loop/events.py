@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from friwalk_verify.certify.branch_and_bound import _down, _up
-from friwalk_verify.certify.manifold import ManifoldPartition, sliding_time_over
+from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition, sliding_time_over
 
 __all__ = [
     "landing_groups", "excursion_returns", "near_basin", "split_excursions", "possible_arrivals",
@@ -121,8 +121,8 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
     within ``2 m / g``, arriving from the side ``s c < 0``, which needs :math:`|u_{eq}| \\le 1`:
     not on a crossing cell, so in the basin or its edge, where sliding (towards the origin,
     certified by the sign of :math:`\\sin\\delta`) enters the basin."""
-    from friwalk_verify.certify.arcs import _second_derivative, _step_state
-    from friwalk_verify.certify.interval import Interval, box
+    from friwalk_verify.certify.closed_loop.arcs import _second_derivative, _step_state
+    from friwalk_verify.certify.interval.enclosure import Interval, box
 
     part, basin = cover.part, cover.part.basin
     if basin is None or a <= 0.0 <= b:

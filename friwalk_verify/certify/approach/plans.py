@@ -46,14 +46,14 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from friwalk_verify.certify.approach_cells import (
+from friwalk_verify.certify.approach.cells import (
     SHORTEST_PLANS,
     Angle,
     Box,
     point_plans,
     sign_cells,
 )
-from friwalk_verify.certify.approach_endpoints import PLANS, endpoint_identities
+from friwalk_verify.certify.approach.endpoints import PLANS, endpoint_identities
 from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_domain
 from friwalk_verify.outcomes import Outcome, Status
 
@@ -90,7 +90,7 @@ class ApproachPlanCertificate:
     max_segments : int
         Largest number of segments of a plan (3).
     identities : tuple
-        :class:`~friwalk_verify.certify.approach_endpoints.EndpointIdentity` per plan.
+        :class:`~friwalk_verify.certify.approach.endpoints.EndpointIdentity` per plan.
     plans_used : dict
         How many decided boxes fly each plan in some cell (the plan of the smallest bound).
     leaves : tuple

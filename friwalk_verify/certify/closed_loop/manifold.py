@@ -31,8 +31,8 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.branch_and_bound import _down, _up
-from friwalk_verify.certify.interval import Interval, RealFunction, Unsupported
+from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, Unsupported
 
 __all__ = [
     "ManifoldCell", "ManifoldPartition", "SidedFunction", "partition_manifold",
@@ -103,7 +103,7 @@ class SidedFunction:
     enclose finitely (the value at ``l = 0`` itself is the one-sided limit)."""
 
     def __init__(self, expr: Any, var: Any) -> None:
-        from friwalk_verify.certify.sides import sides_of
+        from friwalk_verify.certify.interval.sides import sides_of
 
         self._side = {}
         for side in sides_of(-1.0, 1.0):
@@ -112,7 +112,7 @@ class SidedFunction:
 
     def enclose(self, a: float, b: float) -> Interval:
         """Enclosure over ``[a, b]`` (a hull of both sides when it contains 0)."""
-        from friwalk_verify.certify.interval_arithmetic import _make, _max, _min
+        from friwalk_verify.certify.interval.arithmetic import _make, _max, _min
 
         parts = []
         if b > 0.0:
@@ -132,7 +132,7 @@ class SidedFunction:
 
 class _Functions:
     def __init__(self, expr: Any, var: Any, kappa: float = 0.0) -> None:
-        from friwalk_verify.certify.feasibility import turn_demand_functions
+        from friwalk_verify.certify.theorem.feasibility import turn_demand_functions
 
         # the turn demand at the extreme curvatures +-kappa (u_eq is monotone in kappa)
         self.turn_demands = [SidedFunction(u, var) for u in turn_demand_functions(expr, kappa)]
@@ -206,7 +206,7 @@ def _origin_cell(expr: Any, fns: _Functions, radius: float) -> str:
     :math:`\\tilde l\\sin\\delta > 0` for :math:`\\tilde l \\ne 0` (its proof handles the origin by
     the leading Taylor term, :mod:`.origin`); feasibility is enclosed cell by cell.
     """
-    from friwalk_verify.certify.hypotheses import check_hypotheses
+    from friwalk_verify.certify.theorem.hypotheses import check_hypotheses
     from friwalk_verify.outcomes import Status
 
     found = check_hypotheses(expr, (-radius, radius))

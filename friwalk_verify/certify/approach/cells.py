@@ -21,7 +21,7 @@ from typing import Any
 
 from flint import arb
 
-from friwalk_verify.certify.approach_endpoints import PLANS
+from friwalk_verify.certify.approach.endpoints import PLANS
 from friwalk_verify.errors import InvalidArgument, check_approach_angle
 
 __all__ = ["Angle", "Box", "SHORTEST_PLANS", "sign_cells", "point_plans"]

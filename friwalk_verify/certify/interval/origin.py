@@ -22,7 +22,7 @@ from typing import Any
 import sympy
 from flint import arb
 
-from friwalk_verify.certify.interval import (
+from friwalk_verify.certify.interval.enclosure import (
     Interval,
     Unsupported,
     box,

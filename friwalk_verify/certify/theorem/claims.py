@@ -17,11 +17,11 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.branch_and_bound import certify_sign, signed
-from friwalk_verify.certify.counterexample import CONFIRMATION, evaluate_at, exact_number
-from friwalk_verify.certify.interval import RealFunction, Unsupported, working_precision
-from friwalk_verify.certify.origin import sign_near_origin
-from friwalk_verify.certify.sides import Side, sides_of
+from friwalk_verify.certify.interval.branch_and_bound import certify_sign, signed
+from friwalk_verify.certify.interval.counterexample import CONFIRMATION, evaluate_at, exact_number
+from friwalk_verify.certify.interval.enclosure import RealFunction, Unsupported, working_precision
+from friwalk_verify.certify.interval.origin import sign_near_origin
+from friwalk_verify.certify.interval.sides import Side, sides_of
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["strict_sign_claim", "weak_sign_claim", "scope_text", "METHOD", "ORIGIN_METHOD"]
@@ -29,7 +29,7 @@ __all__ = ["strict_sign_claim", "weak_sign_claim", "scope_text", "METHOD", "ORIG
 METHOD = "interval arithmetic (python-flint arb), branch and bound"
 ORIGIN_METHOD = METHOD + "; Taylor expansion with certified Lagrange remainder at the origin"
 MAX_EXACT = 4  # undecided boxes tried by exact (sympy) evaluation
-TAYLOR = "next to 0 by the Taylor argument of certify/origin.py"
+TAYLOR = "next to 0 by the Taylor argument of certify/interval/origin.py"
 PRESCREEN_PRECISION = 2048  # bits of the arb pre-screen before sympy is called at a point
 
 

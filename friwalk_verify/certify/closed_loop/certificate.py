@@ -42,11 +42,11 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.arcs import ArcFunctions
-from friwalk_verify.certify.closed_loop_cover import TWO_PI, Cover, Cycle, decide_box
-from friwalk_verify.certify.closed_loop_refute import find_counterexample
-from friwalk_verify.certify.interval import Unsupported
-from friwalk_verify.certify.manifold import (
+from friwalk_verify.certify.closed_loop.arcs import ArcFunctions
+from friwalk_verify.certify.closed_loop.cover import TWO_PI, Cover, Cycle, decide_box
+from friwalk_verify.certify.closed_loop.refute import find_counterexample
+from friwalk_verify.certify.interval.enclosure import Unsupported
+from friwalk_verify.certify.closed_loop.manifold import (
     SidedFunction,
     partition_manifold,
     sliding_time_bound,
@@ -161,7 +161,7 @@ class ClosedLoopCertificate:
 def _periodic_counterexample(expr: Any, var: Any, cycle: Cycle, domain) -> dict[str, Any] | None:
     """The exit point of a certified cycle as a counterexample (``None`` if it is not a start
     of the domain, or the floating-point replay disagrees)."""
-    from friwalk_verify.certify.closed_loop_refute import retrace_periodic
+    from friwalk_verify.certify.closed_loop.refute import retrace_periodic
 
     lo, hi = cycle.exit_set
     if not (domain[0] <= lo and hi <= domain[1]) or not retrace_periodic(expr, var, cycle.exit_set):
@@ -279,7 +279,7 @@ def certify_closed_loop(
             elapsed=time.monotonic() - start, **common,
         )
     cells = len(part.cells)
-    from friwalk_verify.certify.hypotheses import check_continuous
+    from friwalk_verify.certify.theorem.hypotheses import check_continuous
 
     continuous = check_continuous(expr, var, *region)
     if continuous.status is not Status.PROVED:  # Filippov solutions and the arguments need it

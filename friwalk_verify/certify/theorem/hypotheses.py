@@ -27,20 +27,20 @@ from typing import Any
 import sympy
 from flint import arb
 
-from friwalk_verify.certify.branch_and_bound import (
+from friwalk_verify.certify.interval.branch_and_bound import (
     abs_max,
     maximise,
 )
-from friwalk_verify.certify.claims import strict_sign_claim, weak_sign_claim
-from friwalk_verify.certify.counterexample import CONFIRMATION, evaluate_at, undefined_at
-from friwalk_verify.certify.interval import (
+from friwalk_verify.certify.theorem.claims import strict_sign_claim, weak_sign_claim
+from friwalk_verify.certify.interval.counterexample import CONFIRMATION, evaluate_at, undefined_at
+from friwalk_verify.certify.interval.enclosure import (
     Interval,
     RealFunction,
     Unsupported,
     box,
     compile_enclosure,
 )
-from friwalk_verify.certify.sides import Side, sides_of
+from friwalk_verify.certify.interval.sides import Side, sides_of
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["HYPOTHESES", "PRINTED_HYPOTHESES", "check_hypotheses"]

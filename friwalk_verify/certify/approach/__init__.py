@@ -1,0 +1,22 @@
+"""The approach automaton's certificate: every state has a plan of at most 3 segments.
+
+* :mod:`.endpoints`: the endpoint identities of the boundary functions;
+* :mod:`.cells`: the partition's cells and their point plans;
+* :mod:`.plans`: :func:`certify_approach_plans`.
+
+Sub-wing of ``certify`` (layer 3). May import: the ground floor, ``model``, ``derivations`` and
+``certify.interval``.
+"""
+
+from __future__ import annotations
+
+from friwalk_verify._lazy import by_module, lazy_exports
+
+_EXPORTS = by_module({
+    ".plans": ("ApproachPlanCertificate", "certify_approach_plans"),
+    ".cells": ("point_plans",),
+    ".endpoints": ("endpoint_identities",),
+})
+
+__all__ = sorted(_EXPORTS)
+__getattr__ = lazy_exports(__name__, _EXPORTS)

@@ -1,0 +1,28 @@
+"""The closed-loop certificate behind ``check``'s verdict: every start of the domain converges.
+
+* :mod:`.certificate`: :func:`certify_closed_loop` and its result;
+* :mod:`.manifold`: certified cells of the approach manifold (sliding in / out, crossing) and
+  the sliding basin of the origin;
+* :mod:`.arcs`: closed-form arcs enclosed up to their first switching surface;
+* :mod:`.cover`, :mod:`.events`: the box cover of the starts and what happens where an arc lands;
+* :mod:`.refute`: certified counterexamples (equilibria, runs that leave the region, cycles);
+* :mod:`.obligation`: the obligation ``h-closed-loop`` of ``proofs/``.
+
+Sub-wing of ``certify`` (layer 3). May import: the ground floor, ``model``, ``derivations``,
+``certify.interval`` and ``certify.theorem``.
+"""
+
+from __future__ import annotations
+
+from friwalk_verify._lazy import by_module, lazy_exports
+
+_EXPORTS = by_module({
+    ".arcs": ("first_landing",),
+    ".certificate": ("ClosedLoopCertificate", "certify_closed_loop", "not_decided",
+                     "reach_region"),
+    ".manifold": ("ManifoldPartition", "partition_manifold"),
+    ".obligation": ("closed_loop_obligation",),
+})
+
+__all__ = sorted(_EXPORTS)
+__getattr__ = lazy_exports(__name__, _EXPORTS)
