@@ -181,11 +181,11 @@ def test_the_box_cover_stops_on_its_work_budget_and_is_reproducible() -> None:
     from friwalk_verify.model.approach_function import ApproachFunction
 
     expr = ApproachFunction.parse("pi/2*tanh(2*l)").expr
-    runs = [certify_closed_loop(expr, (-3.0, 3.0), timeout=600.0, max_evaluations=60)
+    runs = [certify_closed_loop(expr, (-3.0, 3.0), timeout=600.0, effort=60)
             for _ in range(2)]
     assert runs[0].status.value == "inconclusive"
     assert "work budget of 60 arc enclosures was spent" in runs[0].detail
     assert runs[0].undecided_boxes == runs[1].undecided_boxes
     assert runs[0].boxes_decided == runs[1].boxes_decided
-    more = certify_closed_loop(expr, (-3.0, 3.0), timeout=600.0, max_evaluations=120)
+    more = certify_closed_loop(expr, (-3.0, 3.0), timeout=600.0, effort=120)
     assert more.boxes_decided >= runs[0].boxes_decided  # more work decides no fewer boxes

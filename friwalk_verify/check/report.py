@@ -298,10 +298,24 @@ def closed_loop_lines(closed: Mapping[str, Any] | None) -> list[str]:
             f"|l̃| ≤ {closed['ball']:g} on it: τ ≤ {_fmt(closed['ball_time_bound'])}; "
             f"switches ≤ {closed['switch_bound']}"
         )
+    if "effort" in closed:
+        lines.append(f"* work: {closed['evaluations']} of the effort of {closed['effort']} arc "
+                     "enclosures" + ("; the wall-clock backstop fired first (machine-dependent)"
+                                     if closed.get("backstop") else ""))
     counter = closed.get("counterexample")
     if counter:
-        lines.append(f"* counterexample ({counter['kind']}): l̃ = {_fmt(counter['l'])}, "
+        robust = f", {counter['stability']}" if counter.get("stability") else ""
+        lines.append(f"* counterexample ({counter['kind']}{robust}): l̃ = {_fmt(counter['l'])}, "
                      f"θ̃ = {_fmt(counter['theta'])}")
+        for other in counter.get("others") or ():
+            lines.append(f"* also an equilibrium ({other['stability']}) at l̃ in "
+                         f"{_fmt(other['l'])}")
+    if closed.get("status") == "inconclusive" and closed.get("proved_subdomain"):
+        a, b = closed["proved_subdomain"]
+        lines.append(f"* proved on the subdomain l̃ ∈ [{a:.6g}, {b:.6g}] (every start there "
+                     "converges; its start boxes are all decided)")
+    if closed.get("suggestion"):
+        lines.append(f"* what to try: {closed['suggestion'].removeprefix('try ')}")
     return lines
 
 

@@ -187,6 +187,8 @@ def verify(
     sample: int = 200,
     gain: bool = True,
     closed_loop_timeout: float = 60.0,
+    effort: int | None = None,
+    progress: Any = None,
     timeout: float | None = None,
 ) -> VerificationReport:
     """Verify an approach function δ(l̃) against Theorem ``th:StabProof`` and the turning limit.
@@ -210,7 +212,15 @@ def verify(
         Also bracket the largest feasible gain k of δ(k·l̃).
     closed_loop_timeout : float
         Seconds given to the box cover of the closed-loop certificate (the lemma and the
-        refutations take a few seconds; undecided boxes are reported when it runs out).
+        refutations take a few seconds; undecided boxes are reported when it runs out).  A
+        backstop only: the cover stops first on ``effort``.
+    effort : int or None
+        Work budget of the closed-loop certificate's box cover in arc enclosures (``None``: the
+        default :data:`~friwalk_verify.certify.closed_loop.result.EFFORT`, 2500), the same on
+        every machine: more effort decides no fewer start boxes.  At most 200,000.
+    progress : callable or None
+        ``progress(done, total)`` after each column of start boxes of the certificate (a
+        progress bar; display only).
     timeout : float or None
         Time budget in seconds (``None``: none).  When it runs out, the obligations not yet
         decided are *inconclusive* (``budget`` in the report says where it ran out); those
@@ -238,6 +248,12 @@ def verify(
         raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
     kappa = check_curvature_on_domain(curvature, domain, params)
     check_real_on_domain(af, domain)
+    from friwalk_verify.certify.closed_loop.result import EFFORT, MAX_EFFORT
+
+    if effort is None:
+        effort = EFFORT
+    elif isinstance(effort, bool) or not isinstance(effort, int) or not 1 <= effort <= MAX_EFFORT:
+        raise InvalidArgument("effort", effort, f"an integer in [1, {MAX_EFFORT}]")
     cover_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
     if cover_timeout is None:
         raise InvalidArgument("closed_loop_timeout", None, "a number of seconds in (0, 86400]")
@@ -256,7 +272,7 @@ def verify(
         # the verdict rests on this stage: it runs before the evidence stages, with the box
         # cover's own timeout capped by what is left of the budget
         ("closed_loop", lambda: _closed_loop(
-            af, domain, kappa, min(cover_timeout, budget.remaining()))),
+            af, domain, kappa, min(cover_timeout, budget.remaining()), effort, progress)),
     ]
     if gain:
         stages.append(("gain", lambda: _gain_dict(af.expr, domain, kappa)))
@@ -330,12 +346,14 @@ def _undecided_feasibility(exhausted: BudgetExhausted | None, domain: tuple[floa
 
 
 def _closed_loop(
-    af: ApproachFunction, domain: tuple[float, float], kappa: float, timeout: float
+    af: ApproachFunction, domain: tuple[float, float], kappa: float, timeout: float,
+    effort: int, progress: Any,
 ) -> Any:
     """The closed-loop certificate (for every path within the normalised curvature bound)."""
     from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
 
-    return certify_closed_loop(af.expr, domain, timeout=timeout, kappa_max=kappa)
+    return certify_closed_loop(af.expr, domain, timeout=timeout, kappa_max=kappa, effort=effort,
+                               progress=progress)
 
 
 @_quiet_numpy

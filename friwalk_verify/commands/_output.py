@@ -7,12 +7,14 @@ another project's files of the same name, so there the directory must be given e
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
+from typing import Any
 
 from friwalk_verify._atomic import check_directory_target
 from friwalk_verify.errors import InvalidArgument
 
-__all__ = ["checkout_root", "output_directory"]
+__all__ = ["checkout_root", "output_directory", "progress_bar"]
 
 
 def checkout_root() -> Path | None:
@@ -37,3 +39,31 @@ def output_directory(flag: str, given: str | None, default: str) -> Path:
             f"{where}, so that it never overwrites another project's {default}/)"
         )
     return check_directory_target(flag, default)
+
+
+class _Bar:
+    """A tqdm bar on stderr driven by ``update(done, total)`` calls (display only)."""
+
+    def __init__(self, desc: str) -> None:
+        self._desc = desc
+        self._bar: Any = None
+
+    def update(self, done: int, total: int) -> None:
+        """Show ``done`` of ``total``."""
+        if self._bar is None:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=total, desc=self._desc, unit="column", file=sys.stderr,
+                             leave=False)
+        self._bar.n = done
+        self._bar.refresh()
+
+    def close(self) -> None:
+        """Remove the bar from the terminal."""
+        if self._bar is not None:
+            self._bar.close()
+
+
+def progress_bar(desc: str) -> _Bar | None:
+    """A progress bar on stderr when stderr is a terminal, else ``None`` (nothing printed)."""
+    return _Bar(desc) if sys.stderr.isatty() else None

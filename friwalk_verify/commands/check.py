@@ -86,8 +86,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--closed-loop-timeout", type=float, default=60.0, metavar="S",
         help="wall-clock backstop in seconds for the box cover of the closed-loop certificate "
         "(used when the one-revolution lemma does not apply); the cover normally stops first on "
-        "its work budget of 1500 arc enclosures, the same on every machine, and reports the "
-        "undecided boxes (default: 60)"
+        "its work budget (--effort), the same on every machine, and the result says when the "
+        "backstop fired instead (default: 60)"
+    )
+    parser.add_argument(
+        "--effort", type=int, default=None, metavar="N",
+        help="work budget of the closed-loop certificate's box cover, in arc enclosures, 1 to "
+        "200000: the same answer on every machine, and more effort decides no fewer start "
+        "boxes; an inconclusive answer says what effort to try (default: 2500)",
     )
     parser.add_argument(
         "--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
@@ -199,10 +205,12 @@ def run(args: argparse.Namespace) -> int:
     """Run ``check``; returns the exit status."""
     from friwalk_verify._atomic import check_directory_target
     from friwalk_verify.check.verify import verify
+    from friwalk_verify.commands._output import progress_bar
     from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
 
     if args.report:  # checked before the work, not after minutes of it
         check_directory_target("--report", args.report)
+    bar = None if args.json else progress_bar("closed-loop certificate")
     report = verify(
         args.expression,
         domain=tuple(args.domain),
@@ -211,8 +219,12 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         sample=args.sample,
         closed_loop_timeout=args.closed_loop_timeout,
+        effort=args.effort,
+        progress=bar.update if bar is not None else None,
         timeout=args.timeout,
     )
+    if bar is not None:
+        bar.close()
     data = report.to_dict()
     if args.report:
         from pathlib import Path

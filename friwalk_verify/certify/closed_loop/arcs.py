@@ -33,9 +33,9 @@ from dataclasses import dataclass
 import sympy
 from flint import arb
 
+from friwalk_verify.certify.interval.arithmetic import _UNARY, _add, _mul
 from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, Unsupported, box
-from friwalk_verify.certify.interval.arithmetic import _UNARY, _add, _mul
 
 __all__ = ["ArcFunctions", "Landing", "first_landing"]
 
@@ -90,6 +90,10 @@ class Landing:
     l_hi: float
     time: float
     surface: str = "manifold"
+    #: For a ``"manifold"`` landing: the hull of :math:`\tilde l` where some of the starts may
+    #: have crossed the anti-manifold first (those turn the other way from there; the landing
+    #: covers the others), or ``None``.
+    anti: tuple[float, float] | None = None
 
 
 def _hull(x: Interval) -> tuple[float, float]:
@@ -133,6 +137,7 @@ def first_landing(
     horizon: float = 2.0 * math.pi + 0.5,
     leaving_manifold: bool = False,
     tangent: bool = False,
+    graze: bool = True,
 ) -> Landing | None:
     """First hit of the manifold by the arcs ``u`` from every start of a box, or ``None``.
 
@@ -171,6 +176,7 @@ def first_landing(
     l0, th0 = box(*l_box), box(*theta_box)
     landing: list[float] | None = None
     anti: list[float] | None = None
+    maybe: list[float] | None = None  # where some (not all) starts may cross c = +-pi
     t_start = 0.0
     if leaving_manifold:
         t_start = 0.0 if tangent else _departure_window(fns, l0, th0, u, step, False)
@@ -206,25 +212,47 @@ def first_landing(
             continue
         beyond = c_lo > _PI_HI if u < 0 else c_hi < -_PI_HI  # certainly across the anti-manifold
         if beyond:  # every start crossed c = +-pi first (transversally, c' towards it)
-            if anti is None or landing is not None:
+            if landing is not None:
                 return None
+            if anti is None or maybe is not None:
+                if maybe is None:
+                    return None
+                lo_, hi_ = (maybe[0], maybe[1]) if anti is None else (
+                    min(maybe[0], anti[0]), max(maybe[1], anti[1]))
+                return Landing(l_lo=lo_, l_hi=hi_, time=t_b, surface="anti")
             return Landing(l_lo=anti[0], l_hi=anti[1], time=t_b, surface="anti")
         if near_anti:
             r_lo, r_hi = _rate(fns, l_lo, l_hi, theta, u)
             away = r_hi < 0.0 if u < 0 else r_lo > 0.0  # c moves in the arc's own direction
             if not away:
                 towards = r_lo > 0.0 if u < 0 else r_hi < 0.0
-                if not towards or landing is not None or touches:
+                if touches:
                     return None
-                anti = [l_lo, l_hi] if anti is None else [
-                    min(anti[0], l_lo), max(anti[1], l_hi)]
+                if towards and landing is None and maybe is None:
+                    anti = [l_lo, l_hi] if anti is None else [
+                        min(anti[0], l_lo), max(anti[1], l_hi)]
+                    continue
+                if not graze:
+                    return None
+                # some starts of the box may reach c = +-pi here (a graze near |u_eq| = 1, or
+                # after others landed): those turn the other way from the anti-manifold at an
+                # l of this step; the others go on along the same arc, which stays enclosed
+                maybe = [l_lo, l_hi] if maybe is None else [
+                    min(maybe[0], l_lo), max(maybe[1], l_hi)]
+                if anti is not None:
+                    maybe = [min(maybe[0], anti[0]), max(maybe[1], anti[1])]
+                    anti = None
                 continue
         if anti is not None:  # a crossing of c = +-pi started: it must complete first
-            return None
+            if not graze:
+                return None
+            maybe = anti if maybe is None else [min(maybe[0], anti[0]), max(maybe[1], anti[1])]
+            anti = None
         if past:
             if landing is None:
                 return None  # pragma: no cover - a hit is always seen before it is passed
-            return Landing(l_lo=landing[0], l_hi=landing[1], time=t_b)
+            return Landing(l_lo=landing[0], l_hi=landing[1], time=t_b,
+                           anti=None if maybe is None else (maybe[0], maybe[1]))
         if touches:
             landing = [l_lo, l_hi] if landing is None else [
                 min(landing[0], l_lo), max(landing[1], l_hi)]

@@ -36,127 +36,38 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping
-from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 import sympy
 
 from friwalk_verify.certify.closed_loop.arcs import ArcFunctions
-from friwalk_verify.certify.closed_loop.cover import TWO_PI, Cover, Cycle, decide_box
-from friwalk_verify.certify.closed_loop.refute import find_counterexample
-from friwalk_verify.certify.interval.enclosure import Unsupported
+from friwalk_verify.certify.closed_loop.cover import TWO_PI, Cover, Cycle, decide_box, decide_column
+from friwalk_verify.certify.closed_loop.inconclusive import (
+    proved_subdomain,
+    reason_text,
+    suggestion,
+    undecided_regions,
+)
 from friwalk_verify.certify.closed_loop.manifold import (
     SidedFunction,
     partition_manifold,
     sliding_time_bound,
 )
-from friwalk_verify.outcomes import Outcome, Status, _plain
+from friwalk_verify.certify.closed_loop.refute import find_counterexample
+from friwalk_verify.certify.closed_loop.result import (
+    EFFORT,
+    MAX_EFFORT,
+    METHOD,
+    ClosedLoopCertificate,
+    not_decided,
+    reach_region,
+)
+from friwalk_verify.certify.interval.enclosure import Unsupported
+from friwalk_verify.outcomes import Status
 
 __all__ = ["ClosedLoopCertificate", "certify_closed_loop", "not_decided", "reach_region", "METHOD",
-           "COVER_EVALUATIONS"]
-
-#: Default work budget of the box cover (arc enclosures): about 25 s on this 2-core machine,
-#: 50 s under load; the wall-clock timeout is only a backstop, so the answer is reproducible.
-COVER_EVALUATIONS = 1500
-
-METHOD = (
-    "interval arithmetic (python-flint arb): certified manifold cells, closed-form arc "
-    "enclosures to the first switching surface, certified refutations"
-)
-
-
-@dataclass(frozen=True, kw_only=True)
-class ClosedLoopCertificate:
-    """Outcome of :func:`certify_closed_loop` (the ``closed_loop`` object of ``check``).
-
-    Attributes
-    ----------
-    status : Status
-        ``PROVED`` (every start of the domain converges), ``REFUTED`` (certified
-        counterexample) or ``INCONCLUSIVE`` (see ``undecided_boxes`` and ``detail``).
-    method : str
-        How it was decided (``"lemma"`` or ``"box cover"`` is named in ``detail``).
-    domain : (float, float)
-        :math:`[\\tilde l_{lo}, \\tilde l_{hi}]`; headings cover :math:`[-\\pi, \\pi)`.
-    region : (float, float)
-        The reach region :math:`R` of the claim.
-    ball : float
-        Radius ε of the ball :math:`|\\tilde l| \\le \\varepsilon` on the manifold.
-    boxes_decided, boxes_undecided : int
-        Start boxes of :math:`D` decided / left undecided (the lemma decides :math:`D` as one box).
-    manifold_cells : int
-        Certified cells of the manifold.
-    basin : (float, float) or None
-        Sliding basin of the origin on :math:`M`.
-    reaching_time_bound : float or None
-        Certified bound of the normalised time τ to reach the basin on :math:`M`.
-    ball_time_bound : float or None
-        Certified bound of τ from the start to the ball (reaching + sliding).
-    switch_bound : int or None
-        Bound on the switching events before sliding to the origin.
-    counterexample : mapping or None
-        For ``REFUTED``: ``kind`` (``"equilibrium"`` or ``"leaves region"``), the start, and
-        the certified values.
-    undecided_boxes : tuple of (l_lo, l_hi, theta_lo, theta_hi)
-        Start boxes left undecided (at most 200 listed; ``boxes_undecided`` counts them all).
-    detail : str
-        One or two sentences naming the argument and the set of the claim.
-    elapsed : float
-        Seconds taken.
-    """
-
-    status: Status
-    method: str
-    domain: tuple[float, float]
-    region: tuple[float, float]
-    ball: float
-    boxes_decided: int = 0
-    boxes_undecided: int = 0
-    manifold_cells: int = 0
-    basin: tuple[float, float] | None = None
-    reaching_time_bound: float | None = None
-    ball_time_bound: float | None = None
-    switch_bound: int | None = None
-    counterexample: Mapping[str, Any] | None = None
-    undecided_boxes: tuple[tuple[float, float, float, float], ...] = field(default=())
-    detail: str = ""
-    elapsed: float = 0.0
-    kappa_max: float = 0.0
-
-    def outcome(self) -> Outcome:
-        """The certificate as an :class:`~friwalk_verify.outcomes.Outcome`."""
-        return Outcome(
-            status=self.status, method=self.method, counterexample=self.counterexample,
-            detail=self.detail,
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (the ``closed_loop`` object of the ``check`` report)."""
-        return {
-            "status": self.status.value,
-            "method": self.method,
-            "claim": "every start in domain x [-pi, pi) stays in region x [-pi, pi) and "
-            "converges to the origin (exact semantics; paths: "
-            + (f"every path with |kappa| <= {self.kappa_max:g}" if self.kappa_max else
-               "straight") + ")",
-            "kappa_max": self.kappa_max,
-            "domain": list(self.domain),
-            "region": list(self.region),
-            "ball": self.ball,
-            "boxes_decided": self.boxes_decided,
-            "boxes_undecided": self.boxes_undecided,
-            "manifold_cells": self.manifold_cells,
-            "basin": None if self.basin is None else list(self.basin),
-            "reaching_time_bound": _plain(self.reaching_time_bound),
-            "ball_time_bound": _plain(self.ball_time_bound),
-            "switch_bound": self.switch_bound,
-            "counterexample": _plain(self.counterexample),
-            "undecided_boxes": [list(b) for b in self.undecided_boxes[:200]],
-            "detail": self.detail,
-            "elapsed": round(self.elapsed, 3),
-        }
-
+           "EFFORT", "MAX_EFFORT"]
 
 def _periodic_counterexample(expr: Any, var: Any, cycle: Cycle, domain) -> dict[str, Any] | None:
     """The exit point of a certified cycle as a counterexample (``None`` if it is not a start
@@ -181,26 +92,6 @@ def _periodic_counterexample(expr: Any, var: Any, cycle: Cycle, domain) -> dict[
     }
 
 
-def reach_region(domain: tuple[float, float]) -> tuple[float, float]:
-    """The reach region :math:`R = [\\min(\\tilde l_{lo}, 0) - 2, \\max(\\tilde l_{hi}, 0) + 2]`.
-
-    A turning arc is a circle of normalised radius 1, so no start of the domain leaves
-    :math:`R` before it reaches the manifold under the one-revolution lemma (h.3).
-    """
-    return (min(float(domain[0]), 0.0) - 2.0, max(float(domain[1]), 0.0) + 2.0)
-
-
-def not_decided(
-    domain: tuple[float, float], *, kappa_max: float = 0.0, detail: str, ball: float = 1e-3
-) -> ClosedLoopCertificate:
-    """The inconclusive certificate of a closed loop that was not attempted (``detail``: why)."""
-    lo, hi = float(domain[0]), float(domain[1])
-    return ClosedLoopCertificate(
-        status=Status.INCONCLUSIVE, method=METHOD, domain=(lo, hi),
-        region=reach_region((lo, hi)), ball=ball, kappa_max=kappa_max, detail=detail,
-    )
-
-
 def certify_closed_loop(
     expr: Any,
     domain: tuple[float, float],
@@ -209,10 +100,11 @@ def certify_closed_loop(
     timeout: float = 120.0,
     l_boxes: int | None = None,
     theta_boxes: int = 16,
-    max_depth: int = 8,
+    max_depth: int = 400,
     max_split: int = 3,
     kappa_max: float = 0.0,
-    max_evaluations: int = COVER_EVALUATIONS,
+    effort: int = EFFORT,
+    progress: Callable[[int, int], None] | None = None,
 ) -> ClosedLoopCertificate:
     """Prove, refute or leave undecided the convergence of the closed loop on a domain.
 
@@ -228,14 +120,18 @@ def certify_closed_loop(
     timeout : float
         Wall-clock backstop of the box cover (undecided boxes are then reported, and the
         detail says that the result depends on the machine's speed).
-    max_evaluations : int
+    effort : int
         Work budget of the box cover in arc enclosures: the cover stops after this many, the
         same on every machine, so the certificate is reproducible unless ``timeout`` fires
-        first.
+        first (``backstop`` then says so).  More effort decides no fewer boxes.
+    progress : callable or None
+        Called as ``progress(done, total)`` after each column of start boxes (for a progress
+        bar; it must not raise).
     l_boxes, theta_boxes : int
         Initial box grid of the cover (``l_boxes`` default: one per 0.5 of :math:`\\tilde l`).
     max_depth : int
-        Events (crossings, exits) followed per box.
+        Longest chain of nodes of the transition graph followed from a start
+        (:mod:`.cover`).
     max_split : int
         Times an undecided box is split in four before it is reported undecided.
     kappa_max : float
@@ -260,7 +156,7 @@ def certify_closed_loop(
     lo, hi = float(domain[0]), float(domain[1])
     region = reach_region((lo, hi))
     common: dict[str, Any] = {"method": METHOD, "domain": (lo, hi), "region": region, "ball": ball,
-              "kappa_max": kappa_max}
+                              "kappa_max": kappa_max, "effort": effort}
     var = l_symbol()
     if kappa_max * max(-region[0], region[1]) >= 1.0:
         return ClosedLoopCertificate(
@@ -323,19 +219,23 @@ def certify_closed_loop(
             "paths only", elapsed=time.monotonic() - start, **common,
         )
     cover = Cover(part=part, fns=fns, region=region, deadline=start + timeout,
-                  max_depth=max_depth, max_split=max_split, max_evaluations=max_evaluations,
+                  max_depth=max_depth, max_split=max_split, max_evaluations=effort,
                   sin_delta=SidedFunction(sympy.sin(expr), var),
                   turn_demand=SidedFunction(turn_demand_expression(expr), var))
     nl = l_boxes or max(1, int(math.ceil((hi - lo) / 0.5)))
     try:
         for i in range(nl):
             l_box = (lo + (hi - lo) * i / nl, lo + (hi - lo) * (i + 1) / nl)
-            for j in range(theta_boxes):
-                th_box = (-math.pi + TWO_PI * j / theta_boxes,
-                          -math.pi + TWO_PI * (j + 1) / theta_boxes)
-                decide_box(cover, l_box, th_box, 0)
+            if not decide_column(cover, l_box, theta_boxes):
+                for j in range(theta_boxes):
+                    th_box = (-math.pi + TWO_PI * j / theta_boxes,
+                              -math.pi + TWO_PI * (j + 1) / theta_boxes)
+                    decide_box(cover, l_box, th_box, 0)
+            if progress is not None:
+                progress(i + 1, nl)
     except Cycle as cycle:
         counter = _periodic_counterexample(expr, var, cycle, (lo, hi))
+        work = {"evaluations": cover.evaluations, "reasons": dict(cover.failures)}
         if counter is None:
             return ClosedLoopCertificate(
                 status=Status.INCONCLUSIVE, manifold_cells=cells, basin=part.basin,
@@ -343,37 +243,46 @@ def certify_closed_loop(
                 detail="a cycle of the certified event chain was found through the exit set "
                 f"[{cycle.exit_set[0]:.9g}, {cycle.exit_set[1]:.9g}], but it is not a start of "
                 "the domain or the floating-point replay did not confirm it",
-                elapsed=time.monotonic() - start, **common,
+                elapsed=time.monotonic() - start, **work, **common,
             )
         return ClosedLoopCertificate(
             status=Status.REFUTED, counterexample=counter, manifold_cells=cells,
             basin=part.basin, boxes_decided=cover.decided, detail=counter["detail"],
-            elapsed=time.monotonic() - start, **common,
+            elapsed=time.monotonic() - start, **work, **common,
         )
     elapsed = time.monotonic() - start
-    timed_out = time.monotonic() > cover.deadline
+    backstop = time.monotonic() > cover.deadline and cover.evaluations < effort
+    work = {"evaluations": cover.evaluations, "reasons": dict(cover.failures),
+            "backstop": backstop}
     if not cover.undecided:
         return ClosedLoopCertificate(
             status=Status.PROVED, boxes_decided=cover.decided, manifold_cells=cells,
             basin=part.basin, reaching_time_bound=cover.reach,
             ball_time_bound=cover.reach + slide, switch_bound=cover.switches,
-            detail=f"box cover: the arcs of all {cover.decided} start boxes of "
-            f"[{lo:g}, {hi:g}] x [-pi, pi) land in the sliding basin "
-            f"[{part.basin[0]:.6g}, {part.basin[1]:.6g}]", elapsed=elapsed, **common,
+            detail=f"transition graph: the arcs of all {cover.decided} start boxes of "
+            f"[{lo:g}, {hi:g}] x [-pi, pi) reach the sliding basin "
+            f"[{part.basin[0]:.6g}, {part.basin[1]:.6g}] along every path of a certified graph "
+            f"of {len(cover.edges)} nodes on the switching surfaces (exit sets of sliding, "
+            "crossings of the manifold and the anti-manifold), with no cycle",
+            elapsed=elapsed, **work, **common,
         )
-    if timed_out:
-        why = (f"the time budget of {timeout:g} s ran out before the work budget (which boxes "
-               "are undecided depends on the machine's speed); ")
-    elif cover.evaluations > cover.max_evaluations:
-        why = f"the work budget of {max_evaluations} arc enclosures was spent; "
+    if backstop:
+        why = (f"the wall-clock backstop of {timeout:g} s fired before the work budget of "
+               f"{effort} arc enclosures was spent (which boxes are undecided depends on the "
+               "machine's speed); ")
+    elif cover.evaluations >= effort:
+        why = f"the work budget of {effort} arc enclosures was spent; "
     else:
         why = ""
+    regions = undecided_regions(cover.undecided)
+    sub = proved_subdomain((lo, hi), cover.undecided)
     return ClosedLoopCertificate(
         status=Status.INCONCLUSIVE, boxes_decided=cover.decided,
         boxes_undecided=len(cover.undecided), manifold_cells=cells, basin=part.basin,
-        undecided_boxes=tuple(cover.undecided[:200]),
-        detail=f"{why}{len(cover.undecided)} start boxes undecided (their arcs leave the reach "
-        f"region, meet the manifold outside the sliding basin "
-        f"[{part.basin[0]:.6g}, {part.basin[1]:.6g}], or cross it more than {max_depth} times)",
-        elapsed=elapsed, **common,
+        undecided_boxes=tuple(cover.undecided[:200]), undecided_regions=regions,
+        proved_subdomain=sub, suggestion=suggestion(cover, effort, backstop, sub, MAX_EFFORT),
+        detail=f"{why}{len(cover.undecided)} start boxes undecided, in "
+        + ", ".join(f"l in [{a:.4g}, {b:.4g}] x theta in [{c:.4g}, {d:.4g}]"
+                    for a, b, c, d in regions)
+        + f" ({reason_text(cover.failures)})", elapsed=elapsed, **work, **common,
     )

@@ -1,10 +1,33 @@
-r"""The box cover of the closed-loop certificate: follow every start box to the basin.
+r"""The box cover of the closed-loop certificate, as a transition graph on the switching surfaces.
 
-Each box of starts is enclosed arc by arc (:func:`~friwalk_verify.certify.closed_loop.arcs.first_landing`);
-its landing is split by :func:`~friwalk_verify.certify.closed_loop.events.landing_groups` and each
-continuation followed in turn: crossings of :math:`M` and of the anti-manifold flip the turn,
-sliding runs end at exit sets that are left tangentially.  A chain of events that returns,
-deterministically, to an exit set it has left is a periodic orbit (:class:`Cycle`).
+Every start box is enclosed arc by arc (:func:`~friwalk_verify.certify.closed_loop.arcs.first_landing`)
+up to its first landing on the manifold :math:`M`.  After a landing the state is *on a
+switching surface*, where it is fixed by :math:`\tilde l` alone (:math:`\tilde\theta =
+-\delta(\tilde l)` on :math:`M`, :math:`\pi - \delta(\tilde l)` on the anti-manifold), so what
+follows is one of finitely many **nodes** of a graph:
+
+* ``("cross", u, w, i)``: leaving :math:`M` transversally with turn ``u`` from
+  :math:`\tilde l \in [i w, (i+1) w]` (after a crossing, or where an arc arrives on a crossing
+  cell);
+* ``("anti", u, w, i)``: leaving the anti-manifold with turn ``u`` from that cell;
+* ``("exit", lo, hi, u)``: leaving :math:`M` tangentially from an exit set of sliding
+  (:math:`|u_{eq}| = 1`), with ``u = sign(u_eq)``.
+
+Each node is expanded **once** (memoised, independent of how it was reached): its arcs are
+enclosed to their landing, and the landing split by
+:func:`~friwalk_verify.certify.closed_loop.events.landing_groups` into the basin (done), sliding
+runs that end at exit sets, crossings and the basin's edge -- the node's successors.  A cell
+whose arcs cannot be enclosed is replaced by its four sub-cells (down to ``CROSS_PIECE / 64``).
+The walker converges from a start box when every path of the graph from it ends in the basin;
+the bounds are the longest path (time) and its length (switches).
+
+*Theorem (transition graph).*  If every path from every start box ends in the basin, every
+trajectory of the exact semantics from :math:`D` reaches the basin along a path of the graph
+(every edge is an enclosure of all the motions it stands for), within the longest path's time,
+and then slides to the origin.  A path that returns to a node it left is a cycle: when every
+node on it has a single successor and it passes an exit set (a set fixed by certified
+arithmetic, replayed in floating point as a second route), it is a periodic orbit and refutes
+convergence (:class:`Cycle`); otherwise the nodes on it are undecided.
 """
 
 from __future__ import annotations
@@ -12,10 +35,9 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import Any
 
 from friwalk_verify.certify.closed_loop.arcs import ArcFunctions, first_landing
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.closed_loop.events import (
     CROSS_PIECE,
     excursion_returns,
@@ -26,21 +48,35 @@ from friwalk_verify.certify.closed_loop.events import (
     split_excursions,
 )
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition
+from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 
-__all__ = ["Cover", "Trail", "Cycle", "decide_box", "TWO_PI"]
+__all__ = ["Cover", "Cycle", "decide_box", "decide_column", "revolution_successors", "TWO_PI",
+           "FINEST"]
 
 TWO_PI = 2.0 * math.pi
+#: Finest cell of a crossing or anti-manifold node.
+FINEST = CROSS_PIECE / 64
+#: Widest set followed as itself on the chain of an exit set (wider ones: grid cells).
+THIN = CROSS_PIECE / 8
+#: Longest chain of nodes followed from one start (a longer one is undecided).
+MAX_CHAIN = 400
+
+_FAIL = None
 
 
 @dataclass
 class Cover:
-    """Mutable book-keeping of the box cover (local to one call of the certificate)."""
+    """Book-keeping of the transition graph (local to one call of the certificate).
+
+    ``evaluations`` counts arc enclosures; ``max_evaluations`` is the deterministic work
+    budget, ``deadline`` the wall-clock backstop.
+    """
 
     part: ManifoldPartition
     fns: ArcFunctions
     region: tuple[float, float]
     deadline: float
-    max_depth: int
+    max_depth: int = MAX_CHAIN
     decided: int = 0
     undecided: list[tuple[float, float, float, float]] = field(default_factory=list)
     sin_delta: Any = None
@@ -48,15 +84,36 @@ class Cover:
     reach: float = 0.0
     switches: int = 0
     evaluations: int = 0
-    exits: dict[Any, Any] = field(default_factory=dict)
-    max_split: int = 2
-    crossings: dict[Any, Any] = field(default_factory=dict)
-    #: deterministic work budget (arc enclosures); the wall-clock ``deadline`` is a backstop
+    max_split: int = 3
     max_evaluations: int = 1500
+    #: node -> ``None`` (undecided) or ``(successors, own time)``; successors are
+    #: ``(node, extra time)``
+    edges: dict[Any, Any] = field(default_factory=dict)
+    #: node -> ``None`` (undecided) or ``(time, switches)`` to the basin
+    solved: dict[Any, Any] = field(default_factory=dict)
+    #: why nodes were left undecided (counts by step)
+    failures: dict[str, int] = field(default_factory=dict)
+    #: caches of the event certificates (:mod:`.events`), by kind
+    memo: dict[str, Any] = field(default_factory=dict)
+    #: the cycles of the over-approximation met (chains of nodes)
+    cycles: list[Any] = field(default_factory=list)
 
     def spent(self) -> bool:
         """The work budget or the wall-clock backstop is exhausted."""
-        return self.evaluations > self.max_evaluations or time.monotonic() > self.deadline
+        return self.evaluations >= self.max_evaluations or time.monotonic() > self.deadline
+
+    def fail(self, why: str) -> None:
+        """Count an undecided step."""
+        self.failures[why] = self.failures.get(why, 0) + 1
+
+
+class Cycle(Exception):
+    """A deterministic chain of nodes returned to an exit set it left: a periodic orbit."""
+
+    def __init__(self, exit_set: tuple[float, float], events: list[str]) -> None:
+        super().__init__(exit_set)
+        self.exit_set = exit_set
+        self.events = events
 
 
 def _arcs_of(cover: Cover, l_box: tuple[float, float], th_box: tuple[float, float]):
@@ -79,58 +136,28 @@ def _arcs_of(cover: Cover, l_box: tuple[float, float], th_box: tuple[float, floa
     return [(+1, shift), (-1, shift + TWO_PI)]
 
 
-class Trail(NamedTuple):
-    """Exit sets met along one chain of events: all of them (``seen``), and those left since
-    the chain became deterministic (``certain``: every landing met one continuation only)."""
-
-    seen: tuple[tuple[float, float], ...] = ()
-    certain: tuple[tuple[float, float], ...] = ()
-
-    def uncertain(self) -> Trail:
-        """The same trail after a branching (a union of alternatives follows)."""
-        return Trail(self.seen, ())
+def _cells(kind: str, u: int, a: float, b: float, thin: bool = False):
+    """The nodes of ``kind`` covering ``[a, b]``: grid cells of ``CROSS_PIECE``, shared by every
+    path that meets them, or (``thin``, on the chain of one exit set, where the set stays
+    narrow) ``[a, b]`` itself, so that the chain stays deterministic."""
+    if thin and b - a < THIN:
+        return [(kind, u, 0.0, a, b)]
+    width = CROSS_PIECE
+    return [(kind, u, width, i) for i in range(math.floor(a / width), math.floor(b / width) + 1)]
 
 
-class Cycle(Exception):
-    """A chain of certified events returned to an exit set it left from: a periodic orbit."""
-
-    def __init__(self, exit_set: tuple[float, float], events: list[str]) -> None:
-        super().__init__(exit_set)
-        self.exit_set = exit_set
-        self.events = events
-
-
-def _follow(
-    cover: Cover, l_box: tuple[float, float], th_box: tuple[float, float], u: int,
-    depth: int, leaving: int, exits: Trail, events: list[str],
-) -> tuple[float, int] | None:
-    """Time and switches until every arc from the box is sliding in the basin, or ``None``.
-
-    ``leaving`` is 0 for a start off the manifold, 1 after a transversal crossing and 2 at an
-    exit point of sliding (tangent departure).  Raises :class:`Cycle` when the chain of
-    events comes back to an exit set it has left (a certified periodic orbit).
-    """
-    cover.evaluations += 1
-    if cover.spent() or depth > cover.max_depth:
-        return None
-    hit = first_landing(
-        cover.fns, l_box, th_box, u, region=cover.region, leaving_manifold=leaving > 0,
-        tangent=leaving == 2,
-    )
-    if hit is None:
-        return None
+def _successors(cover: Cover, hit: Any, u: int, thin: bool = False
+                ) -> list[tuple[Any, float]] | None:
+    """The nodes that follow a landing of arcs ``u`` (``None``: undecidable)."""
+    out: list[tuple[Any, float]] = []
     if hit.surface == "anti":  # crossed c = +-pi: the law turns the other way from there
-        nxt = _anti(cover, hit.l_lo, hit.l_hi, -u, depth + 1, exits, [
-            *events, f"u={u:+d} arc crosses the anti-manifold at l in "
-            f"[{hit.l_lo:.6g}, {hit.l_hi:.6g}]"], CROSS_PIECE)
-        return None if nxt is None else (hit.time + nxt[0], 1 + nxt[1])
+        return [(n, 0.0) for n in _cells("anti", -u, hit.l_lo, hit.l_hi, thin)]
+    if hit.anti is not None:  # some starts may cross c = +-pi first: follow them from there
+        out += [(n, 0.0) for n in _cells("anti", -u, hit.anti[0], hit.anti[1], thin)]
     groups = landing_groups(cover.part, hit.l_lo, hit.l_hi)
     if groups is None:
+        cover.fail("landing on undecided manifold cells")
         return None
-    if len(groups) > 1:
-        exits = exits.uncertain()
-    events = [*events, f"u={u:+d} arc lands on M at l in [{hit.l_lo:.6g}, {hit.l_hi:.6g}]"]
-    worst_time, worst_switches = 0.0, 1
     for group in groups:
         kind, a, b = group[0], group[1], group[2]
         if kind == "basin":
@@ -139,24 +166,12 @@ def _follow(
             for pa, pb in possible_arrivals(cover.part, a, b, u):
                 if excursion_returns(cover, pa, pb):
                     continue  # a crossing beside the basin's edge comes straight back into it
-                if cover.part.basin is not None and near_basin(cover.part, pa, pb):
-                    pieces = split_excursions(cover, pa, pb)
-                    if pieces is None:
-                        return None
-                    for qa, qb in pieces:
-                        nxt = _cross(cover, qa, qb, -u, depth + 1, exits, [
-                            *events, f"crosses M at l in [{qa:.6g}, {qb:.6g}]"], CROSS_PIECE)
-                        if nxt is None:
-                            return None
-                        worst_time = max(worst_time, nxt[0])
-                        worst_switches = max(worst_switches, 1 + nxt[1])
-                    continue
-                nxt = _cross(cover, pa, pb, -u, depth + 1, exits,
-                             [*events, f"crosses M at l in [{pa:.6g}, {pb:.6g}]"], CROSS_PIECE)
-                if nxt is None:
+                pieces = (split_excursions(cover, pa, pb) if cover.part.basin is not None
+                          and near_basin(cover.part, pa, pb) else [(pa, pb)])
+                if pieces is None:
                     return None
-                worst_time = max(worst_time, nxt[0])
-                worst_switches = max(worst_switches, 1 + nxt[1])
+                for qa, qb in pieces:
+                    out += [(n, 0.0) for n in _cells("cross", -u, qa, qb, thin)]
             continue
         if kind == "edge":
             # at the basin's edge (|u_eq| = 1 inside): the walker slides into the basin, or
@@ -165,102 +180,203 @@ def _follow(
             inward = _down(s) > 0.0 if a > 0.0 else _up(s) < 0.0
             if inward and excursion_returns(cover, a, b):
                 continue  # no departure is possible there: it slides into the basin
-            nxt = _leave(cover, (a, b), depth, exits, [
-                *events, f"meets M at the basin's edge l in [{a:.9g}, {b:.9g}]"]
-            ) if inward else None
-            if nxt is None:
+            node = _exit_node(cover, (a, b)) if inward else None
+            if node is None:
+                cover.fail("basin edge")
                 return None
-            worst_time, worst_switches = max(worst_time, nxt[0]), max(worst_switches, 2 + nxt[1])
+            out.append((node, 0.0))
             continue
         exit_set, slid = group[3], group[4]
-        nxt = _leave(cover, exit_set, depth, exits, [
-            *events, f"slides to the exit set l in [{exit_set[0]:.9g}, {exit_set[1]:.9g}]"])
-        if nxt is None:
+        node = _exit_node(cover, exit_set)
+        if node is None:
+            cover.fail("exit set without a certified turn")
             return None
-        worst_time = max(worst_time, slide_time(cover, slid) + nxt[0])
-        worst_switches = max(worst_switches, 2 + nxt[1])
-    return hit.time + worst_time, worst_switches
+        out.append((node, slide_time(cover, slid)))
+    return out
 
 
-def _cross(cover: Cover, a: float, b: float, u: int, depth: int, exits, events,
-           width: float) -> tuple[float, int] | None:
-    """Follow the arcs ``u`` leaving ``M`` from ``[a, b]``, covered by the cells of a fixed grid
-    of width ``width`` (each followed whole: a superset, so results are cached by cell; a cell
-    that fails is covered again by a grid four times finer, down to ``CROSS_PIECE / 16``)."""
-    worst_time, worst_switches = 0.0, 0
-    first, last = math.floor(a / width), math.floor(b / width)
-    if last > first:
-        exits = exits.uncertain()
-    for i in range(first, last + 1):
-        lo, hi = i * width, (i + 1) * width
-        key = (width, i, u, depth, exits)
-        if key not in cover.crossings:  # the whole grid cell, as a superset: cacheable
-            d = cover.fns.delta.enclose(lo, hi)
-            cover.crossings[key] = _follow(cover, (lo, hi), (-_up(d), -_down(d)), u, depth, 1,
-                                           exits, events)
-        got = cover.crossings[key]
-        if got is None and width > CROSS_PIECE / 64:
-            got = _cross(cover, max(a, lo), min(b, hi), u, depth, exits.uncertain(), events,
-                         width / 4)
-        if got is None:
-            return None
-        worst_time, worst_switches = max(worst_time, got[0]), max(worst_switches, got[1])
-    return worst_time, worst_switches
-
-
-def _anti(cover: Cover, a: float, b: float, u: int, depth: int, exits, events,
-          width: float) -> tuple[float, int] | None:
-    """Follow the arcs ``u`` from the anti-manifold :math:`c = \\mp\\pi` over ``[a, b]`` (after
-    the crossing, ``c`` continues from ``-pi`` for ``u = +1`` and from ``+pi`` for ``u = -1``),
-    in grid cells of ``width`` like :func:`_cross`."""
-    worst_time, worst_switches = 0.0, 0
-    if math.floor(b / width) > math.floor(a / width):
-        exits = exits.uncertain()
-    for i in range(math.floor(a / width), math.floor(b / width) + 1):
-        lo, hi = max(a, i * width), min(b, (i + 1) * width)
-        d = cover.fns.delta.enclose(lo, hi)
-        base = -math.pi if u > 0 else math.pi
-        got = _follow(cover, (lo, hi), (base - _up(d), base - _down(d)), u, depth, 0, exits,
-                      events)
-        if got is None and width > CROSS_PIECE / 64:
-            got = _anti(cover, lo, hi, u, depth, exits.uncertain(), events, width / 4)
-        if got is None:
-            return None
-        worst_time, worst_switches = max(worst_time, got[0]), max(worst_switches, got[1])
-    return worst_time, worst_switches
-
-
-def _leave(cover: Cover, exit_set, depth: int, exits, events):
-    """The continuation from an exit set of sliding (cached: many boxes reach the same one)."""
-    if exit_set in exits.certain:  # back where a deterministic chain left: a periodic orbit
-        raise Cycle(exit_set, events)
-    if exit_set in exits.seen:  # a loop of the over-approximation only: undecided
-        return None
+def _exit_node(cover: Cover, exit_set: tuple[float, float]):
     demand = cover.turn_demand.enclose(*exit_set)
     if _down(demand) > 0.0:  # |u_eq| = 1 on the exit set: the law turns towards sign(u_eq)
-        u_exit = +1
-    elif _up(demand) < 0.0:
-        u_exit = -1
+        return ("exit", exit_set[0], exit_set[1], +1)
+    if _up(demand) < 0.0:
+        return ("exit", exit_set[0], exit_set[1], -1)
+    return None
+
+
+def _expand(cover: Cover, node: Any):
+    """``(successors, time)`` of a surface node, or ``None``; memoised."""
+    if node in cover.edges:
+        return cover.edges[node]
+    if cover.spent():
+        return None  # not memoised: the budget, not the node, is the reason
+    cover.evaluations += 1
+    kind = node[0]
+    if kind == "exit":
+        lo, hi, u = node[1], node[2], node[3]
+        d = cover.fns.delta.enclose(lo, hi)
+        hit = first_landing(cover.fns, (lo, hi), (-_up(d), -_down(d)), u, region=cover.region,
+                            leaving_manifold=True, tangent=True)
     else:
+        u, width = node[1], node[2]
+        lo, hi = (node[3], node[4]) if width == 0.0 else (node[3] * width, (node[3] + 1) * width)
+        d = cover.fns.delta.enclose(lo, hi)
+        if kind == "cross":
+            th = (-_up(d), -_down(d))
+        else:  # after the anti-manifold c continues from -pi (u = +1) or +pi (u = -1)
+            base = -math.pi if u > 0 else math.pi
+            th = (base - _up(d), base - _down(d))
+        hit = first_landing(cover.fns, (lo, hi), th, u, region=cover.region,
+                            leaving_manifold=kind == "cross", graze=width <= FINEST)
+    thin = kind == "exit" or node[2] == 0.0
+    result = None
+    if hit is not None:
+        succ = _successors(cover, hit, u, thin)
+        if succ is not None:
+            result = (succ, hit.time, False)
+    else:
+        cover.fail(f"{kind} arcs not enclosed to a landing")
+    if result is None and kind != "exit":
+        if node[2] == 0.0:  # a thin set that failed: its grid cells, refined as they need
+            result = ([(n, 0.0) for n in _cells(kind, u, lo, hi)], 0.0, True)
+        elif node[2] > FINEST:  # refine the cell
+            width, i = node[2] / 4, node[3]
+            result = ([((kind, u, width, 4 * i + k), 0.0) for k in range(4)], 0.0, True)
+    cover.edges[node] = result
+    return result
+
+
+def _solve(cover: Cover, node: Any, stack: list[Any], index: dict[Any, int]):
+    """``(time, switches)`` from ``node`` to the basin along every path, or ``None``.
+
+    Raises :class:`Cycle` for a deterministic cycle through an exit set.
+    """
+    if node in cover.solved:
+        return cover.solved[node]
+    if node in index:  # back on the chain: a cycle of the graph
+        start = index[node]
+        chain = stack[start:]
+        single = all(len(cover.edges[n][0]) == 1 for n in chain)
+        exits = [n for n in chain if n[0] == "exit"]
+        if single and exits:
+            raise Cycle((exits[0][1], exits[0][2]), [_describe(n) for n in chain])
+        cover.fail("cycle of the over-approximation")
+        cover.cycles.append(tuple(chain))
         return None
-    key = (exit_set, u_exit)
-    if key not in cover.exits:
-        d = cover.fns.delta.enclose(*exit_set)
-        cover.exits[key] = _follow(cover, exit_set, (-_up(d), -_down(d)), u_exit, depth + 1, 2,
-                                   Trail((*exits.seen, exit_set), (*exits.certain, exit_set)),
-                                   events)
-    return cover.exits[key]
+    if len(stack) >= cover.max_depth:
+        cover.fail("chain too long")
+        return None
+    expanded = _expand(cover, node)
+    if expanded is None:
+        return None
+    succ, own, refined = expanded
+    index[node] = len(stack)
+    stack.append(node)
+    worst_time, worst_switches = 0.0, 0
+    result: tuple[float, int] | None = None
+    try:
+        for nxt, extra in succ:
+            got = _solve(cover, nxt, stack, index)
+            if got is None:
+                break
+            worst_time = max(worst_time, extra + got[0])
+            worst_switches = max(worst_switches, got[1])
+        else:
+            result = (own + worst_time, worst_switches + (0 if refined else 1))
+    finally:
+        stack.pop()
+        del index[node]
+    if result is not None or not cover.spent():
+        cover.solved[node] = result
+    return result
+
+
+def _describe(node: Any) -> str:
+    if node[0] == "exit":
+        return (f"leaves M tangentially from the exit set l in [{node[1]:.9g}, {node[2]:.9g}] "
+                f"turning u={node[3]:+d}")
+    where = "M" if node[0] == "cross" else "the anti-manifold"
+    lo, hi = (node[3], node[4]) if node[2] == 0.0 else (node[3] * node[2],
+                                                          (node[3] + 1) * node[2])
+    return f"leaves {where} at l in [{lo:.9g}, {hi:.9g}] turning u={node[1]:+d}"
+
+
+def revolution_successors(cover: Cover, l_box: tuple[float, float]):
+    r"""The one-revolution lemma on a column of starts ``l_box x [-pi, pi)``, or ``None``.
+
+    If :math:`|u_{eq}| < 1` and sliding goes towards the path (``"in"`` cells) on all of
+    :math:`W = [\tilde l_a - 2, \tilde l_b + 2]` (inside the region), every arc from the column
+    reaches :math:`M` within one revolution (:math:`c` loses :math:`2\pi` per revolution and
+    cannot cross the anti-manifold, where :math:`c' = \mp 1 + u_{eq}` has the arc's sign) at a
+    point of :math:`W` (a unit circle moves less than 2 in :math:`\tilde l`); from there it
+    slides into the basin or to the exit set that ends its sliding run.  Returns the successor
+    nodes (exit sets, with the sliding time) of that landing.
+    """
+    lo, hi = l_box[0] - 2.0, l_box[1] + 2.0
+    if lo < cover.region[0] or hi > cover.region[1]:
+        return None
+    if any(c.kind != "in" and not cover.part.in_basin(c.lo, c.hi)
+           for c in cover.part.cells if c.hi >= lo and c.lo <= hi):
+        return None
+    groups = landing_groups(cover.part, lo, hi)
+    if groups is None or any(g[0] not in ("basin", "exit") for g in groups):
+        return None
+    out = []
+    for group in groups:
+        if group[0] == "exit":
+            node = _exit_node(cover, group[3])
+            if node is None:
+                return None
+            out.append((node, slide_time(cover, group[4])))
+    return out
+
+
+def decide_column(cover: Cover, l_box: tuple[float, float], theta_boxes: int) -> bool:
+    """Decide every start of ``l_box x [-pi, pi)`` by :func:`revolution_successors` (counted as
+    ``theta_boxes`` decided boxes); ``False`` when the lemma does not apply or a successor is
+    undecided."""
+    succ = revolution_successors(cover, l_box)
+    if succ is None:
+        return False
+    worst_time, worst_switches = 0.0, 0
+    for nxt, extra in succ:
+        got = _solve(cover, nxt, [], {})
+        if got is None:
+            return False
+        worst_time = max(worst_time, extra + got[0])
+        worst_switches = max(worst_switches, got[1])
+    cover.decided += theta_boxes
+    cover.reach = max(cover.reach, TWO_PI + worst_time)
+    cover.switches = max(cover.switches, 1 + worst_switches)
+    return True
 
 
 def decide_box(cover: Cover, l_box, th_box, level: int) -> None:
+    """Decide the start box ``l_box x th_box`` (split in four up to ``max_split`` times)."""
     arcs = _arcs_of(cover, l_box, th_box)
     results: list[tuple[float, int]] | None = [] if arcs is not None else None
     for u, shift in arcs or ():
-        got = _follow(cover, l_box, (th_box[0] + shift, th_box[1] + shift), u, 0, 0, Trail(), [])
-        if got is None or results is None:
+        if cover.spent():
             results = None
             break
-        results.append(got)
+        cover.evaluations += 1
+        hit = first_landing(cover.fns, l_box, (th_box[0] + shift, th_box[1] + shift), u,
+                            region=cover.region, graze=level >= cover.max_split)
+        succ = _successors(cover, hit, u) if hit is not None else None
+        if succ is None or results is None:
+            results = None
+            break
+        worst_time, worst_switches = 0.0, 0
+        for nxt, extra in succ:
+            got = _solve(cover, nxt, [], {})
+            if got is None:
+                results = None
+                break
+            worst_time = max(worst_time, extra + got[0])
+            worst_switches = max(worst_switches, got[1])
+        if results is None:
+            break
+        results.append((hit.time + worst_time, 1 + worst_switches))
     if results is not None:
         cover.decided += 1
         cover.reach = max(cover.reach, *(t for t, _ in results))
@@ -273,4 +389,3 @@ def decide_box(cover: Cover, l_box, th_box, level: int) -> None:
                 decide_box(cover, lb, tb, level + 1)
         return
     cover.undecided.append((l_box[0], l_box[1], th_box[0], th_box[1]))
-

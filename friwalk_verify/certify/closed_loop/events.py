@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition, sliding_time_over
+from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 
 __all__ = [
     "landing_groups", "excursion_returns", "near_basin", "split_excursions", "possible_arrivals",
@@ -108,7 +108,11 @@ def landing_groups(part: ManifoldPartition, lo: float, hi: float):
 
 def slide_time(cover: Any, cells) -> float:
     """Certified bound of the sliding time across ``cells`` (see ``sliding_time_over``)."""
-    return sliding_time_over(cover.sin_delta, cells)
+    memo = cover.memo.setdefault("slide", {})
+    key = tuple((c.lo, c.hi) for c in cells)
+    if key not in memo:
+        memo[key] = sliding_time_over(cover.sin_delta, cells)
+    return memo[key]
 
 
 def excursion_returns(cover: Any, a: float, b: float) -> bool:
@@ -194,11 +198,15 @@ def split_excursions(cover: Any, a: float, b: float) -> list[tuple[float, float]
     """The parts of ``[a, b]`` (in pieces of ``CROSS_PIECE / 8``) whose departures are not
     certified to come straight back into the basin (:func:`excursion_returns`)."""
     width = CROSS_PIECE / 8
-    n = max(1, int(math.ceil((b - a) / width)))
+    memo = cover.memo.setdefault("excursion", {})
     rest: list[tuple[float, float]] = []
-    for i in range(n):
-        lo, hi = a + (b - a) * i / n, a + (b - a) * (i + 1) / n
-        if excursion_returns(cover, lo, hi):
+    for i in range(math.floor(a / width), math.floor(b / width) + 1):
+        lo, hi = max(a, i * width), min(b, (i + 1) * width)
+        if lo >= hi and (lo, hi) != (a, b):
+            continue
+        if i not in memo:  # the whole grid cell (a superset), cached: many landings meet it
+            memo[i] = excursion_returns(cover, i * width, (i + 1) * width)
+        if memo[i]:
             continue
         if rest and rest[-1][1] == lo:
             rest[-1] = (rest[-1][0], hi)

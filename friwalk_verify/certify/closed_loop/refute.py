@@ -24,9 +24,13 @@ from typing import Any
 
 import sympy
 
+from friwalk_verify.certify.closed_loop.manifold import (
+    ManifoldPartition,
+    SidedFunction,
+    sliding_time_over,
+)
 from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.interval.enclosure import RealFunction
-from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition, SidedFunction, sliding_time_over
 
 __all__ = ["find_counterexample"]
 
@@ -44,22 +48,38 @@ def _mp_sign(expr: Any, var: Any, x: float) -> int:
     return 1 if value > 0 else -1 if value < 0 else 0
 
 
-def _equilibrium(expr, var, part, domain, sin_delta, turn_demand) -> dict[str, Any] | None:
+def _bracket(sin_delta: RealFunction, a: float, b: float, sa: int, sb: int):
+    """Bisect a certified sign change of ``sin δ`` on ``[a, b]`` down to rounding."""
+    for _ in range(200):
+        mid = 0.5 * (a + b)
+        if mid in (a, b):
+            break
+        sm = _sign(sin_delta, mid)
+        if sm == 0:
+            break
+        a, b, sa, sb = (mid, b, sm, sb) if sm == sa else (a, mid, sa, sm)
+    return a, b, sa, sb
+
+
+def _probe_points(part: ManifoldPartition, lo: float, hi: float) -> list[float]:
+    r"""Cell edges in ``[lo, hi]``, and inside the origin cell a geometric grid
+    :math:`\pm r 2^{-k}` (``k <= 60``): an equilibrium next to the path is bracketed too."""
+    r = max(-part.origin[0], part.origin[1])
+    inner = [sign * r * 2.0 ** -k for k in range(61) for sign in (-1.0, 1.0)]
+    points = {c.lo for c in part.cells} | {c.hi for c in part.cells} | {lo, hi} | set(inner)
+    return sorted(p for p in points if lo <= p <= hi and p != 0.0)
+
+
+def _equilibria(expr, var, part, domain, sin_delta, turn_demand, limit: int = 8):
+    """Certified equilibria off the path in the domain (at most ``limit``), each a dict."""
     lo, hi = domain
-    points = sorted({c.lo for c in part.cells} | {c.hi for c in part.cells} | {lo, hi})
-    points = [p for p in points if lo <= p <= hi and not part.origin[0] < p < part.origin[1]]
+    points = _probe_points(part, lo, hi)
     signs = [_sign(sin_delta, p) for p in points]
+    found: list[dict[str, Any]] = []
     for a, b, sa, sb in zip(points, points[1:], signs, signs[1:], strict=False):
         if sa * sb >= 0 or a < 0.0 < b:
             continue
-        for _ in range(200):  # bisection on certified signs, to rounding
-            mid = 0.5 * (a + b)
-            if mid in (a, b):
-                break
-            sm = _sign(sin_delta, mid)
-            if sm == 0:
-                break
-            a, b, sa, sb = (mid, b, sm, sb) if sm == sa else (a, mid, sa, sm)
+        a, b, sa, sb = _bracket(sin_delta, a, b, sa, sb)
         u = turn_demand.enclose(a, b)
         if not (-1.0 < _down(u) and _up(u) < 1.0):
             continue
@@ -67,16 +87,37 @@ def _equilibrium(expr, var, part, domain, sin_delta, turn_demand) -> dict[str, A
             continue  # the independent evaluation disagrees: no counterexample
         l_star = 0.5 * (a + b)
         theta = -float(sympy.N(expr.subs(var, sympy.Float(l_star, 30)), 17))
-        return {
+        # on M the motion is l' = -sin δ: it points at l* from both sides when sin δ < 0 to
+        # the left and > 0 to the right (and M attracts, |u_eq| < 1): a stable equilibrium
+        stable = sa < 0 < sb
+        found.append({
             "kind": "equilibrium",
             "l": [a, b],
             "theta": theta,
             "turn_demand": [_down(u), _up(u)],
+            "stability": "stable" if stable else "unstable",
             "detail": f"an equilibrium off the path: sin δ changes sign (certified) on "
             f"[{a:.17g}, {b:.17g}] in the domain, where |u_eq| < 1; the start (l, θ) = "
-            f"(l*, -δ(l*)) ≈ ({l_star:.9g}, {theta:.9g}) slides nowhere and never converges",
-        }
-    return None
+            f"(l*, -δ(l*)) ≈ ({l_star:.9g}, {theta:.9g}) slides nowhere and never converges "
+            + ("(stable: sliding on M moves towards it from both sides, so nearby starts, and "
+               "a floating-point replay, stay there too)" if stable else
+               "(unstable: sliding on M moves away from it on both sides; a floating-point "
+               "replay of the start may drift off)"),
+        })
+        if len(found) >= limit:
+            break
+    return found
+
+
+def _equilibrium(expr, var, part, domain, sin_delta, turn_demand) -> dict[str, Any] | None:
+    """The most robust certified equilibrium off the path: a stable one where one exists (the
+    others are listed under ``others``)."""
+    found = _equilibria(expr, var, part, domain, sin_delta, turn_demand)
+    if not found:
+        return None
+    best = next((e for e in found if e["stability"] == "stable"), found[0])
+    others = [{"l": e["l"], "stability": e["stability"]} for e in found if e is not best]
+    return {**best, "others": others} if others else best
 
 
 def _leaves(expr, var, part, domain, sin_delta) -> dict[str, Any] | None:
