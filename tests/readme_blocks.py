@@ -46,6 +46,17 @@ Normalisation (applied to the expected and the actual text alike)
 * a duration ``in 17.74s`` (pytest's, also ``in 286.1s (0:04:46)``) or ``in 54.7 s`` reads
   ``in <T>s``.
 
+Comparison
+----------
+Text that is not a number is compared exactly.  A number (``-12``, ``4.909237235811231``,
+``-2.22e-16``; not digits inside a word such as ``x2``) matches a number in the same place
+whose value is within the tolerance :data:`REL_TOL` = 1e-9 relative, or :data:`ABS_TOL` = 1e-12
+absolute near zero: ``|a - b| <= max(REL_TOL * max(|a|, |b|), ABS_TOL)``.  The last digits
+of a float depend on the CPU's vector instructions and on numpy's dispatch, so
+``4.909237235811231`` matches ``4.90923723581123`` and ``-2.22e-16`` matches ``4.44e-16``,
+while a count or a value off in its 9th significant digit does not.  The doctest blocks use
+the same rule (after doctest's own comparison fails).
+
 A line ``...`` alone in the expected output matches any number of lines (zero included);
 ``...`` inside a line matches any text within that line.
 ``--update`` keeps a block that matches as it is, and otherwise writes the full actual output
@@ -73,6 +84,10 @@ FENCE = re.compile(r"^(?P<indent>\s*)```(?P<info>[\w-]*)\s*$")
 DIRECTIVE = re.compile(r"^\s*<!--\s*readme-test:\s*(?P<verb>\w+)\s*(?P<arg>.*?)\s*-->\s*$")
 ELLIPSIS = "..."
 TIMING = re.compile(r" in \d+(?:\.\d+)? ?s\b(?: \(\d+:\d\d:\d\d\))?")
+#: A number as the comparison reads it: not part of a word (``x2``) or a dotted version.
+NUMBER = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?![\w.]*\d)(?![A-Za-z_])")
+REL_TOL = 1e-9   # relative tolerance of a number in an expected output
+ABS_TOL = 1e-12  # absolute floor of it, near zero
 COMMAND_TIMEOUT = 900.0  # seconds per command; on timeout the whole process group is killed
 
 
@@ -197,11 +212,35 @@ def normalise(text: str, workdir: Path | None = None) -> list[str]:
     return out
 
 
+def numbers_match(a: float, b: float) -> bool:
+    """The documented numeric tolerance: see the module docstring."""
+    return abs(a - b) <= max(REL_TOL * max(abs(a), abs(b)), ABS_TOL)
+
+
+def _pattern(expected: str) -> tuple[str, list[float]]:
+    """A regex for ``expected``: text escaped, ``...`` any text, each number a group."""
+    parts: list[str] = []
+    values: list[float] = []
+    for k, segment in enumerate(expected.split(ELLIPSIS)):
+        if k:
+            parts.append(".*")
+        pos = 0
+        for m in NUMBER.finditer(segment):
+            parts.append(re.escape(segment[pos:m.start()]) + f"({NUMBER.pattern})")
+            values.append(float(m.group()))
+            pos = m.end()
+        parts.append(re.escape(segment[pos:]))
+    return "".join(parts), values
+
+
 def _line_matches(expected: str, actual: str) -> bool:
-    if ELLIPSIS not in expected:
-        return expected == actual
-    pattern = ".*".join(re.escape(part) for part in expected.split(ELLIPSIS))
-    return re.fullmatch(pattern, actual) is not None
+    if expected == actual:
+        return True
+    pattern, values = _pattern(expected)
+    m = re.fullmatch(pattern, actual)
+    if m is None:
+        return False
+    return all(numbers_match(v, float(g)) for v, g in zip(values, m.groups(), strict=True))
 
 
 def matches(expected: list[str], actual: list[str]) -> bool:
@@ -338,12 +377,22 @@ def _run_console(block: Block, cwd: Path, env: dict[str, str], outcome: Outcome)
         outcome.replacements.append((cmd.out_start, cmd.out_end, new))
 
 
+class _TolerantChecker(doctest.OutputChecker):
+    """doctest's comparison, then the documented numeric tolerance line by line."""
+
+    def check_output(self, want: str, got: str, optionflags: int) -> bool:
+        if super().check_output(want, got, optionflags):
+            return True
+        return matches([" ".join(ln.split()) for ln in normalise(want)],
+                       [" ".join(ln.split()) for ln in normalise(got)])
+
+
 def _run_doctest(block: Block, cwd: Path, outcome: Outcome) -> None:
     parser = doctest.DocTestParser()
     test = parser.get_doctest("\n".join(block.body) + "\n", {}, block.label, str(block.path),
                               block.line)
     flags = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
-    runner = doctest.DocTestRunner(optionflags=flags)
+    runner = doctest.DocTestRunner(checker=_TolerantChecker(), optionflags=flags)
     report: list[str] = []
     old = Path.cwd()
     sys.path.insert(0, str(ROOT))

@@ -27,7 +27,8 @@ PACKAGE = Path(friwalk_verify.__file__).resolve().parent
 
 #: The unit of each top-level module or wing: the ground floor and the front are one unit each.
 UNIT = {
-    **dict.fromkeys(("conventions", "errors", "outcomes", "_plot", "_lazy", "_atomic", "budget"),
+    **dict.fromkeys(("conventions", "errors", "outcomes", "_plot", "_lazy", "_atomic", "budget",
+                     "_format"),
                     "ground"),
     **{wing: wing for wing in ("model", "derivations", "certify", "hybrid", "brakes", "check",
                                "optimal", "figures", "ci", "sweep", "testing")},

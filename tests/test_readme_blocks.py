@@ -11,8 +11,11 @@ from pathlib import Path
 
 import pytest
 from readme_blocks import (
+    ABS_TOL,
+    REL_TOL,
     ROOT,
     matches,
+    numbers_match,
     normalise,
     parse_blocks,
     parse_commands,
@@ -72,7 +75,40 @@ def test_ellipsis_and_normalisation(tmp_path: Path) -> None:
     assert normalise("3 passed in 286.10s (0:04:46)") == ["3 passed in <T>s"]
     assert normalise("28 certificates in 54.7 s.") == ["28 certificates in <T>s."]
     assert normalise(f"wrote {tmp_path}/a.png", tmp_path) == ["wrote ./a.png"]
-    assert not matches(normalise("1.0703"), normalise("1.0772"))  # numbers are never normalised
+    assert not matches(normalise("1.0703"), normalise("1.0772"))  # not within the tolerance
+
+
+def test_numbers_compare_within_the_documented_tolerance() -> None:
+    assert (REL_TOL, ABS_TOL) == (1e-9, 1e-12)  # the values the docstring and README state
+    # off in the 15th/16th significant digit (two CPUs' last digits): the same number
+    assert matches(["time = length = 4.909237235811231"], ["time = length = 4.90923723581123"])
+    assert matches(['{"max": 16.931981784743176, "mean": 1}'],
+                   ['{"max": 16.931981784743172, "mean": 1}'])
+    # off in the 5th: a different number
+    assert not matches(["time = length = 4.9092"], ["time = length = 4.9093"])
+    assert not matches(["x = 1.234567"], ["x = 1.234667"])
+    # below the absolute floor both are zero
+    assert matches(["final: l = -2.22e-16, theta = 0"], ["final: l = 4.44e-16, theta = 0"])
+    assert not matches(["final: l = -2.22e-6"], ["final: l = 4.44e-6"])
+    # counts are exact; words are compared exactly, numbers in words are words
+    assert not matches(["switches: 95"], ["switches: 96"])
+    assert not matches(["converged: True"], ["converged: False"])
+    assert not matches(["segments: TURN_LEFT 1"], ["segments: TURN_RIGHT 1"])
+    assert not matches(["commit 0d297ba"], ["commit 0d297bb"])
+    assert not matches(["1 passed"], ["1 failed"])
+    # the tolerance and the ellipsis together, and the number's position is kept
+    assert matches(["l = 1.0000000000001 ... t = 2"], ["l = 1 and then t = 2.0000000000001"])
+    assert not matches(["a 1 b 2"], ["a 2 b 1"])
+    assert numbers_match(1e12, 1e12 + 1) and not numbers_match(1e12, 1e12 + 1e4)
+
+
+def test_a_doctest_block_uses_the_same_tolerance(tmp_path: Path) -> None:
+    doc = tmp_path / "x.md"
+    doc.write_text("```python\n>>> 0.1 + 0.2\n0.3\n>>> 2 / 3\n0.6666666666666667\n```\n"
+                   "```python\n>>> 2 / 3\n0.6667\n```\n")
+    outcome = run_file(doc, scratch=tmp_path / "s")
+    assert outcome.ran == 2 and len(outcome.mismatches) == 1, outcome.mismatches
+    assert "x.md:7" in outcome.mismatches[0]  # the second block (its fence on line 7)
 
 
 def test_a_multiline_command_and_its_output_are_split(tmp_path: Path) -> None:

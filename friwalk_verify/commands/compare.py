@@ -48,6 +48,7 @@ def _angle(text: str) -> float:
 def run(args: argparse.Namespace) -> int:
     """Compare, print the table (or JSON), optionally plot; exit 1 if a check is refuted."""
     from friwalk_verify._atomic import check_directory_target
+    from friwalk_verify._format import human_mapping
     from friwalk_verify.model.sampling import sample_initial_states
     from friwalk_verify.optimal.compare import compare_approach
     from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
@@ -67,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
             o = getattr(result, name)
             print(f"{name}: {o.status.value}: {o.detail}")
             if o.counterexample:
-                print(f"  counterexample: {dict(o.counterexample)}")
+                print(f"  counterexample: {human_mapping(o.counterexample)}")
     if args.plot:
         from friwalk_verify.optimal.compare import example_paths
         from friwalk_verify.optimal.plot import write_comparison_figures

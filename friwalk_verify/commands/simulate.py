@@ -123,6 +123,7 @@ def _batch_text(out: dict) -> str:
 def run(args: argparse.Namespace) -> int:
     """Parse, call :func:`simulate` or :func:`simulate_batch`, print the result."""
     from friwalk_verify._atomic import check_directory_target
+    from friwalk_verify._format import human
     from friwalk_verify.conventions import WalkerParameters
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.hybrid.simulation import simulate, simulate_batch
@@ -181,9 +182,10 @@ def run(args: argparse.Namespace) -> int:
         emit_json(out)
     else:
         segs = " -> ".join(out["segments"][:12]) + (" ..." if len(out["segments"]) > 12 else "")
-        print(f"converged: {out['converged']}  time = length = {out['time']}  "
+        print(f"converged: {out['converged']}  time = length = {human(out['time'])}  "
               f"switches: {out['switches']}\nsegments: {segs}\n"
-              f"final: l = {out['final']['l']:.3g}, theta = {out['final']['theta']:.3g}")
+              f"final: l = {human(out['final']['l'], digits=3)}, "
+              f"theta = {human(out['final']['theta'], digits=3)}")
         if "band" in out:
             print(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}; "
                   f"switch rate on the band (final window) {out['switch_rate']:.3g} per unit "

@@ -60,10 +60,12 @@ class PathRun:
 
     def summary(self) -> str:
         """One paragraph for notebooks."""
+        from friwalk_verify._format import human
+
         tr = self.trajectory
         return (f"delta = {self.delta}; from {self.start}; converged: {tr.converged}; "
                 f"final band (l, theta) = ({tr.band[0]:.4f}, {tr.band[1]:.4f}) (normalised); "
-                f"{tr.switches} switches; stopped at t = {tr.stop_time} s; "
+                f"{tr.switches} switches; stopped at t = {human(tr.stop_time)} s; "
                 f"final pose = {tuple(round(v, 3) for v in self.final_pose)}")
 
     def to_dict(self) -> dict[str, Any]:
