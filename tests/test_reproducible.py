@@ -15,7 +15,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 TOOL = ROOT / "tools" / "npy_baseline.py"
-PROBE = ("import json; from numpy._core import _multiarray_umath as m; "
+PROBE = ("import json\ntry:\n    from numpy._core import _multiarray_umath as m\n"
+         "except ImportError:\n    from numpy.core import _multiarray_umath as m\n"
          "print(json.dumps({'features': m.__cpu_features__, 'baseline': m.__cpu_baseline__, "
          "'dispatch': m.__cpu_dispatch__}))")
 
