@@ -47,8 +47,8 @@ def fake_report(text: str) -> Any:
 
 
 def fake_verify(delta: Any, *, domain: Any, curvature: Any, params: Any, simulation: bool,
-                seed: int, gain: bool) -> Any:
-    assert simulation is False and gain is False
+                seed: int, gain: bool, closed_loop: bool = True) -> Any:
+    assert simulation is False and gain is False and isinstance(closed_loop, bool)
     return fake_report(delta.text)
 
 

@@ -51,6 +51,8 @@ __all__ = ["verify", "largest_feasible_gain", "STABILITY_OBLIGATIONS", "check_cu
 _CROSS_CHECK_POINTS = 100_001
 #: Largest ``|l_tilde|`` accepted in a domain.
 _DOMAIN_LIMIT = 1e6
+#: ``closed_loop`` of a report made with ``verify(..., closed_loop=False)``.
+NOT_RUN_DETAIL = "not run: closed_loop=False (the feasibility question alone)"
 
 #: The obligations whose proofs make a δ "verified".
 STABILITY_OBLIGATIONS = (
@@ -188,6 +190,7 @@ def verify(
     gain: bool = True,
     closed_loop_timeout: float = 60.0,
     timeout: float | None = None,
+    closed_loop: bool = True,
 ) -> VerificationReport:
     """Verify an approach function δ(l̃) against Theorem ``th:StabProof`` and the turning limit.
 
@@ -216,6 +219,12 @@ def verify(
         decided are *inconclusive* (``budget`` in the report says where it ran out); those
         decided before are kept.  In the main thread a timer interrupts a long stage; elsewhere
         the budget is checked between stages.
+    closed_loop : bool
+        Run the closed-loop certificate, on which the verdict rests (default).  ``False``
+        answers the feasibility question alone (``assert_feasible``, the ``feasible`` and
+        ``turn_demand_margin`` properties of ``ci``): feasibility, hypotheses and Lyapunov
+        obligations are certified, the box cover is not run, and the verdict is
+        *inconclusive* with ``closed_loop`` saying so.
 
     Returns
     -------
@@ -238,6 +247,8 @@ def verify(
         raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
     kappa = check_curvature_on_domain(curvature, domain, params)
     check_real_on_domain(af, domain)
+    if not isinstance(closed_loop, bool):
+        raise InvalidArgument("closed_loop", closed_loop, "True or False")
     cover_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
     if cover_timeout is None:
         raise InvalidArgument("closed_loop_timeout", None, "a number of seconds in (0, 86400]")
@@ -253,11 +264,12 @@ def verify(
         ("hypotheses", lambda: check_hypotheses(af.expr, domain)),
         ("lyapunov", lambda: lyapunov_outcomes(
             af.expr, domain, {name: done["hypotheses"][name] for name in HYPOTHESES})),
+    ]
+    if closed_loop:
         # the verdict rests on this stage: it runs before the evidence stages, with the box
         # cover's own timeout capped by what is left of the budget
-        ("closed_loop", lambda: _closed_loop(
-            af, domain, kappa, min(cover_timeout, budget.remaining()))),
-    ]
+        stages.append(("closed_loop", lambda: _closed_loop(
+            af, domain, kappa, min(cover_timeout, budget.remaining()))))
     if gain:
         stages.append(("gain", lambda: _gain_dict(af.expr, domain, kappa)))
     if simulation:
@@ -287,7 +299,8 @@ def verify(
     from friwalk_verify.certify.closed_loop import not_decided
 
     closed = done.get("closed_loop") or not_decided(
-        domain, kappa_max=kappa, detail=undecided(exhausted).detail)
+        domain, kappa_max=kappa, detail=undecided(exhausted).detail if closed_loop else
+        NOT_RUN_DETAIL)
     verdict = {Status.PROVED: Verdict.VERIFIED, Status.REFUTED: Verdict.REFUTED}.get(
         closed.status, Verdict.INCONCLUSIVE)
     return VerificationReport(

@@ -47,31 +47,40 @@ class PropertyContext:
     seed: int
     _report: Any = field(default=None)
     _failure: BaseException | None = field(default=None)
+    _closed_loop: bool = field(default=False)
 
-    def report(self) -> Any:
-        """The candidate's ``VerificationReport`` (a failure is cached and raised again)."""
+    def report(self, *, closed_loop: bool = True) -> Any:
+        """The candidate's ``VerificationReport`` (a failure is cached and raised again).
+
+        ``closed_loop=False`` (the feasibility properties) skips the closed-loop cover unless
+        the candidate also requires ``verified``, whose full report then serves all three.
+        """
         if self._failure is not None:
             raise self._failure
-        if self._report is None:
-            try:
-                from friwalk_verify.check.verify import verify
+        if self._report is not None and (self._closed_loop or not closed_loop):
+            return self._report
+        closed_loop = closed_loop or any(r.name == "verified" for r in self.candidate.requirements)
+        try:
+            from friwalk_verify.check.verify import verify
 
-                self._report = verify(
-                    self.candidate.delta,
-                    domain=self.candidate.domain,
-                    curvature=self.candidate.curvature,
-                    params=self.params,
-                    simulation=False,
-                    seed=self.seed,
-                    gain=False,
-                )
-                budget = getattr(self._report, "budget", None)
-                if budget and self._report.verdict != "refuted":  # a refutation stands
-                    raise BudgetExhausted(str(budget["exhausted_during"]),
-                                          float(budget["timeout"]))
-            except (Exception, BudgetExhausted) as exc:  # (a BaseException: named)
-                self._failure = exc
-                raise
+            self._report = verify(
+                self.candidate.delta,
+                domain=self.candidate.domain,
+                curvature=self.candidate.curvature,
+                params=self.params,
+                simulation=False,
+                seed=self.seed,
+                gain=False,
+                closed_loop=closed_loop,
+            )
+            self._closed_loop = closed_loop
+            budget = getattr(self._report, "budget", None)
+            if budget and self._report.verdict != "refuted":  # a refutation stands
+                raise BudgetExhausted(str(budget["exhausted_during"]),
+                                      float(budget["timeout"]))
+        except (Exception, BudgetExhausted) as exc:  # (a BaseException: named)
+            self._failure = exc
+            raise
         return self._report
 
 
@@ -95,7 +104,7 @@ def _verified(ctx: PropertyContext, req: Requirement) -> PropertyResult:
 
 
 def _feasible(ctx: PropertyContext, req: Requirement) -> PropertyResult:
-    report = ctx.report()
+    report = ctx.report(closed_loop=False)
     outcome = report.feasibility
     feasible = report.feasible is True and outcome.status is Status.PROVED
     text = {Status.PROVED: "feasible", Status.REFUTED: "infeasible"}.get(outcome.status,
@@ -116,7 +125,7 @@ def _grid_turn_demand(ctx: PropertyContext) -> tuple[float, float]:
 def _turn_demand_margin(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     """``1 - max |u_eq|``: proved from the certified upper bound, refuted from an attained
     value; the bound is cross-checked against an independent grid evaluation."""
-    report = ctx.report()
+    report = ctx.report(closed_loop=False)
     bound = float(report.turn_demand_bound)
     attained = float(report.turn_demand_max)
     method = "friwalk_verify.check.verify.verify (interval bound); cross-checked on a grid"

@@ -24,11 +24,11 @@ __all__ = [
 
 
 def _verify(delta: Any, domain: tuple[float, float], curvature: Any, params: Any,
-            seed: int) -> Any:
+            seed: int, *, closed_loop: bool = True) -> Any:
     from friwalk_verify.check.verify import verify
 
     return verify(as_approach_function(delta), domain=domain, curvature=curvature, params=params,
-                  simulation=False, seed=seed, gain=False)
+                  simulation=False, seed=seed, gain=False, closed_loop=closed_loop)
 
 
 def _name(delta: Any) -> str:
@@ -60,8 +60,11 @@ def assert_delta_verified(delta: Any, *, domain: tuple[float, float] = (-10.0, 1
 
 def assert_feasible(delta: Any, *, domain: tuple[float, float] = (-10.0, 10.0),
                     curvature: Any = None, params: Any = None, seed: int = 0) -> Any:
-    """Assert the approach manifold is feasible, ``|u_eq| <= 1`` on ``domain`` (proved)."""
-    report = _verify(delta, domain, curvature, params, seed)
+    """Assert the approach manifold is feasible, ``|u_eq| <= 1`` on ``domain`` (proved).
+
+    Only the feasibility certificate is run (``verify(..., closed_loop=False)``), not the
+    closed-loop cover: the returned report's verdict is therefore *inconclusive*."""
+    report = _verify(delta, domain, curvature, params, seed, closed_loop=False)
     if report.feasible is not True:
         intervals = [list(iv) for iv in report.infeasible_intervals]
         raise AssertionError(
@@ -75,8 +78,9 @@ def assert_turn_demand_margin(delta: Any, margin: float, *,
                               domain: tuple[float, float] = (-10.0, 10.0), curvature: Any = None,
                               params: Any = None, seed: int = 0) -> Any:
     """Assert ``1 - (certified max |u_eq|) >= margin``: the walker keeps ``margin`` of its
-    turning authority on the manifold (eq. ``kin``)."""
-    report = _verify(delta, domain, curvature, params, seed)
+    turning authority on the manifold (eq. ``kin``); like :func:`assert_feasible` it runs the
+    feasibility certificate only, not the closed-loop cover."""
+    report = _verify(delta, domain, curvature, params, seed, closed_loop=False)
     bound = float(report.turn_demand_bound)
     if not 1.0 - bound >= margin:
         raise AssertionError(
