@@ -51,7 +51,8 @@ def test_proved_on_minus_ten_ten(certificates, delta):
     assert cert.max_segments == 3
     assert cert.max_length_seen <= cert.max_length_bound <= cert.max_length_seen + 1e-3
     assert all(cert.plans_used[p] > 0 for p in PLANS)
-    assert cert.elapsed < 10.0
+    # the work, deterministic (not a wall-clock ceiling): 1297-1374 boxes measured
+    assert cert.boxes_decided <= 2000
     d = cert.to_dict()
     assert d["outcome"]["status"] == "proved" and "leaves" not in d
 
