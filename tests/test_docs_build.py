@@ -36,6 +36,13 @@ def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
     printed = page.index("pi/2*tanh(l)     max |u_eq| = 0.8355 at l = ")
     assert source < printed and 'class="nb-output' in page[source:printed]
     assert "Executed notebook" in page
+    # every notebook is executed here, once per make test (tests/test_notebooks.py skips its
+    # own execution when this test runs): each has its executed page, and a cell error would
+    # have failed the build
+    for notebook in sorted((ROOT / "notebooks").glob("*.ipynb")):
+        html = (tmp_path / "site" / "notebooks" / notebook.stem / "index.html").read_text(
+            encoding="utf-8")
+        assert "Executed notebook" in html and 'class="nb-output' in html, notebook.name
     # the mathematics is typeset: the docstrings' reST math became arithmatex spans
     # (tools/mkdocs_math.py) and MathJax is loaded for them
     core = (tmp_path / "site" / "api" / "core" / "index.html").read_text(encoding="utf-8")

@@ -4,11 +4,18 @@ The kernel is the interpreter running the tests (``sys.executable``, i.e. the ve
 a kernel spec named ``python3`` written to a temporary ``JUPYTER_PATH``.  A notebook lists the
 modules it needs in ``metadata.friwalk.requires``; if one is not built yet the notebook is
 skipped with the module's name.  Committed notebooks must have no outputs.
+
+Executed once per ``make test`` (issue 19): where MkDocs is installed (the ``docs`` extra,
+which ``make test`` installs), ``tests/test_docs_build.py`` builds the site and its hook
+(``tools/mkdocs_notebooks.py``) executes every notebook with this interpreter, failing on any
+cell error, and that test checks each notebook's executed page; the execution here is then
+skipped.  Without MkDocs it runs here.
 """
 
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import json
 import sys
 from pathlib import Path
@@ -19,6 +26,8 @@ nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parents[1] / "notebooks").glob("*.ipynb"))
+#: the docs build of this suite executes the notebooks (module docstring)
+EXECUTED_BY_DOCS_BUILD = importlib.util.find_spec("mkdocs") is not None
 
 
 @pytest.fixture(scope="module")
@@ -51,6 +60,8 @@ def test_notebooks_exist_and_are_stripped() -> None:
 @pytest.mark.filterwarnings("ignore::DeprecationWarning")
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_notebook_executes(path: Path, venv_kernel: str) -> None:
+    if EXECUTED_BY_DOCS_BUILD:
+        pytest.skip("executed once, by the docs build (tests/test_docs_build.py)")
     nb = nbformat.read(path, as_version=4)
     for module in nb.metadata.get("friwalk", {}).get("requires", []):
         try:
