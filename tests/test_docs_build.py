@@ -52,3 +52,16 @@ def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
         assert "javascripts/mathjax.js" in html and "tex-mml-chtml.js" in html
     assert '<div class="arithmatex">\\[\\frac{d\\tilde l}{d\\tau}' in core
     assert '<span class="arithmatex">\\(\\max|u_{eq}| \\le 1\\)</span>' in check
+
+
+def test_make_docs_and_the_suite_share_the_notebook_cache() -> None:
+    """The cache key of an executed notebook is the same with ``PYTHONPATH=.`` (this suite's
+    docs build) as without it (``make docs``), so the notebooks run once for both (issue 19:
+    the checkout's egg-info, listed twice on that path, once changed the key)."""
+    code = ("import runpy, pathlib; hook = runpy.run_path('tools/mkdocs_notebooks.py'); "
+            "print(hook['_inputs_digest'](pathlib.Path('friwalk_verify')).hex())")
+    base = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    keys = [subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True,
+                           text=True, check=True, timeout=120).stdout.strip()
+            for env in (base, {**base, "PYTHONPATH": str(ROOT)})]
+    assert len(keys[0]) == 64 and keys[0] == keys[1]

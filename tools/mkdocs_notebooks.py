@@ -44,7 +44,9 @@ def _inputs_digest(package: Path) -> bytes:
         h.update(path.relative_to(package).as_posix().encode())
         h.update(path.read_bytes())
     h.update(sys.version.encode())
-    versions = sorted(f"{d.metadata['Name']}=={d.version}" for d in metadata.distributions())
+    # a set: ``PYTHONPATH=.`` (the docs-build test) lists the checkout's egg-info once more,
+    # and the same key must serve ``make docs`` and ``make test`` (one execution, issue 19)
+    versions = sorted({f"{d.metadata['Name']}=={d.version}" for d in metadata.distributions()})
     h.update("\n".join(versions).encode())
     return h.digest()
 
