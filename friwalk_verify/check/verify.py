@@ -51,6 +51,8 @@ __all__ = ["verify", "largest_feasible_gain", "STABILITY_OBLIGATIONS", "check_cu
 _CROSS_CHECK_POINTS = 100_001
 #: Largest ``|l_tilde|`` accepted in a domain.
 _DOMAIN_LIMIT = 1e6
+#: ``closed_loop`` of a report made with ``verify(..., closed_loop=False)``.
+NOT_RUN_DETAIL = "not run: closed_loop=False (the feasibility question alone)"
 
 #: The obligations whose proofs make a δ "verified".
 STABILITY_OBLIGATIONS = (
@@ -190,6 +192,7 @@ def verify(
     effort: int | None = None,
     progress: Any = None,
     timeout: float | None = None,
+    closed_loop: bool = True,
 ) -> VerificationReport:
     """Verify an approach function δ(l̃) against Theorem ``th:StabProof`` and the turning limit.
 
@@ -226,6 +229,12 @@ def verify(
         decided are *inconclusive* (``budget`` in the report says where it ran out); those
         decided before are kept.  In the main thread a timer interrupts a long stage; elsewhere
         the budget is checked between stages.
+    closed_loop : bool
+        Run the closed-loop certificate, on which the verdict rests (default).  ``False``
+        answers the feasibility question alone (``assert_feasible``, the ``feasible`` and
+        ``turn_demand_margin`` properties of ``ci``): feasibility, hypotheses and Lyapunov
+        obligations are certified, the box cover is not run, and the verdict is
+        *inconclusive* with ``closed_loop`` saying so.
 
     Returns
     -------
@@ -254,6 +263,8 @@ def verify(
         effort = EFFORT
     elif isinstance(effort, bool) or not isinstance(effort, int) or not 1 <= effort <= MAX_EFFORT:
         raise InvalidArgument("effort", effort, f"an integer in [1, {MAX_EFFORT}]")
+    if not isinstance(closed_loop, bool):
+        raise InvalidArgument("closed_loop", closed_loop, "True or False")
     cover_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
     if cover_timeout is None:
         raise InvalidArgument("closed_loop_timeout", None, "a number of seconds in (0, 86400]")
@@ -269,11 +280,12 @@ def verify(
         ("hypotheses", lambda: check_hypotheses(af.expr, domain)),
         ("lyapunov", lambda: lyapunov_outcomes(
             af.expr, domain, {name: done["hypotheses"][name] for name in HYPOTHESES})),
+    ]
+    if closed_loop:
         # the verdict rests on this stage: it runs before the evidence stages, with the box
         # cover's own timeout capped by what is left of the budget
-        ("closed_loop", lambda: _closed_loop(
-            af, domain, kappa, min(cover_timeout, budget.remaining()), effort, progress)),
-    ]
+        stages.append(("closed_loop", lambda: _closed_loop(
+            af, domain, kappa, min(cover_timeout, budget.remaining()), effort, progress)))
     if gain:
         stages.append(("gain", lambda: _gain_dict(af.expr, domain, kappa)))
     if simulation:
@@ -303,7 +315,8 @@ def verify(
     from friwalk_verify.certify.closed_loop.certificate import not_decided
 
     closed = done.get("closed_loop") or not_decided(
-        domain, kappa_max=kappa, detail=undecided(exhausted).detail)
+        domain, kappa_max=kappa, detail=undecided(exhausted).detail if closed_loop else
+        NOT_RUN_DETAIL)
     verdict = {Status.PROVED: Verdict.VERIFIED, Status.REFUTED: Verdict.REFUTED}.get(
         closed.status, Verdict.INCONCLUSIVE)
     return VerificationReport(
