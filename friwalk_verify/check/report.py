@@ -314,6 +314,10 @@ def closed_loop_lines(closed: Mapping[str, Any] | None) -> list[str]:
         a, b = closed["proved_subdomain"]
         lines.append(f"* proved on the subdomain l̃ ∈ [{a:.6g}, {b:.6g}] (every start there "
                      "converges; its start boxes are all decided)")
+    if closed.get("largest_proved_gain"):
+        gain = closed["largest_proved_gain"]
+        lines.append(f"* proved for δ(k·l̃) with k = {gain['k']:g} (each k tried certified: "
+                     + ", ".join(f"{t['k']:g} {t['status']}" for t in gain["tried"]) + ")")
     if closed.get("suggestion"):
         lines.append(f"* what to try: {closed['suggestion'].removeprefix('try ')}")
     return lines

@@ -2,8 +2,8 @@ r"""``verify``: one approach function δ(l̃) in, one ``VerificationReport`` out
 
 The verdict answers the user's question -- *from every start of the domain, does the walker
 reach the path and stay on it?* -- by the closed-loop certificate
-(:func:`friwalk_verify.certify.closed_loop.certificate.certify_closed_loop`, exact semantics, straight path,
-starts :math:`[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)`):
+(:func:`friwalk_verify.certify.closed_loop.certificate.certify_closed_loop`, exact semantics,
+straight path, starts :math:`[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)`):
 
 * ``"verified"`` when closed-loop convergence is *proved* on the domain;
 * ``"refuted"`` when a certified counterexample exists (an equilibrium off the path, a start
@@ -241,7 +241,11 @@ def verify(
     VerificationReport
     """
     from friwalk_verify.certify.theorem.feasibility import certify_feasibility
-    from friwalk_verify.certify.theorem.hypotheses import HYPOTHESES, PRINTED_HYPOTHESES, check_hypotheses
+    from friwalk_verify.certify.theorem.hypotheses import (
+        HYPOTHESES,
+        PRINTED_HYPOTHESES,
+        check_hypotheses,
+    )
     from friwalk_verify.certify.theorem.lyapunov import lyapunov_outcomes
 
     af = as_approach_function(delta)
@@ -288,6 +292,11 @@ def verify(
             af, domain, kappa, min(cover_timeout, budget.remaining()), effort, progress)))
     if gain:
         stages.append(("gain", lambda: _gain_dict(af.expr, domain, kappa)))
+        if closed_loop and not kappa:
+            from friwalk_verify.check.proved_gain import largest_proved_gain
+
+            stages.append(("proved_gain", lambda: largest_proved_gain(
+                af.expr, domain, done, effort, min(cover_timeout, budget.remaining()))))
     if simulation:
         stages.append(("simulation",
                        lambda: _simulation_evidence(af, domain, params, seed, sample)))
@@ -319,6 +328,9 @@ def verify(
         NOT_RUN_DETAIL)
     verdict = {Status.PROVED: Verdict.VERIFIED, Status.REFUTED: Verdict.REFUTED}.get(
         closed.status, Verdict.INCONCLUSIVE)
+    closed_dict = closed.to_dict()
+    if done.get("proved_gain"):
+        closed_dict["largest_proved_gain"] = done["proved_gain"]
     return VerificationReport(
         expression=af.text,
         verdict=verdict,
@@ -340,7 +352,7 @@ def verify(
         curvature=curvature,
         simulation=sim,
         parameters=params.to_dict(),
-        closed_loop=closed.to_dict(),
+        closed_loop=closed_dict,
         elapsed=elapsed,
         budget=budget_note,
     )

@@ -1,7 +1,8 @@
 r"""The box cover of the closed-loop certificate, as a transition graph on the switching surfaces.
 
-Every start box is enclosed arc by arc (:func:`~friwalk_verify.certify.closed_loop.arcs.first_landing`)
-up to its first landing on the manifold :math:`M`.  After a landing the state is *on a
+Every start box is enclosed arc by arc
+(:func:`~friwalk_verify.certify.closed_loop.arcs.first_landing`) up to its first landing on
+the manifold :math:`M`.  After a landing the state is *on a
 switching surface*, where it is fixed by :math:`\tilde l` alone (:math:`\tilde\theta =
 -\delta(\tilde l)` on :math:`M`, :math:`\pi - \delta(\tilde l)` on the anti-manifold), so what
 follows is one of finitely many **nodes** of a graph:
@@ -93,6 +94,8 @@ class Cover:
     solved: dict[Any, Any] = field(default_factory=dict)
     #: why nodes were left undecided (counts by step)
     failures: dict[str, int] = field(default_factory=dict)
+    #: cells refined to break a cycle of the over-approximation
+    refined: int = 0
     #: caches of the event certificates (:mod:`.events`), by kind
     memo: dict[str, Any] = field(default_factory=dict)
     #: the cycles of the over-approximation met (chains of nodes)
@@ -105,6 +108,33 @@ class Cover:
     def fail(self, why: str) -> None:
         """Count an undecided step."""
         self.failures[why] = self.failures.get(why, 0) + 1
+
+
+class Refine(Exception):
+    """A cycle of the over-approximation passes ``node``: refine it and solve again."""
+
+    def __init__(self, node: Any) -> None:
+        super().__init__(node)
+        self.node = node
+
+
+def _refine(cover: Cover, node: Any) -> None:
+    """Replace ``node``'s successors by its four sub-cells and forget every undecided result
+    (it may have come from the cycle that the refinement breaks)."""
+    kind, u, width, i = node[:4]
+    cover.edges[node] = ([((kind, u, width / 4, 4 * i + k), 0.0) for k in range(4)], 0.0, True)
+    cover.solved = {n: r for n, r in cover.solved.items() if r is not None}
+    cover.refined += 1
+
+
+def _solve_refining(cover: Cover, node: Any):
+    """:func:`_solve` from ``node``, refining the coarsest cell of each over-approximated cycle
+    met (each refinement narrows a cell, so this ends)."""
+    while True:
+        try:
+            return _solve(cover, node, [], {})
+        except Refine as r:
+            _refine(cover, r.node)
 
 
 class Cycle(Exception):
@@ -260,6 +290,9 @@ def _solve(cover: Cover, node: Any, stack: list[Any], index: dict[Any, int]):
         exits = [n for n in chain if n[0] == "exit"]
         if single and exits:
             raise Cycle((exits[0][1], exits[0][2]), [_describe(n) for n in chain])
+        coarse = [n for n in chain if n[0] != "exit" and n[2] > FINEST and not cover.edges[n][2]]
+        if coarse and not cover.spent():
+            raise Refine(max(coarse, key=lambda n: (n[2], n)))
         cover.fail("cycle of the over-approximation")
         cover.cycles.append(tuple(chain))
         return None
@@ -340,7 +373,7 @@ def decide_column(cover: Cover, l_box: tuple[float, float], theta_boxes: int) ->
         return False
     worst_time, worst_switches = 0.0, 0
     for nxt, extra in succ:
-        got = _solve(cover, nxt, [], {})
+        got = _solve_refining(cover, nxt)
         if got is None:
             return False
         worst_time = max(worst_time, extra + got[0])
@@ -368,7 +401,7 @@ def decide_box(cover: Cover, l_box, th_box, level: int) -> None:
             break
         worst_time, worst_switches = 0.0, 0
         for nxt, extra in succ:
-            got = _solve(cover, nxt, [], {})
+            got = _solve_refining(cover, nxt)
             if got is None:
                 results = None
                 break

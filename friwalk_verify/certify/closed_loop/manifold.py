@@ -152,7 +152,14 @@ def _feasibility(fns: _Functions, a: float, b: float) -> str | None:
         return "cross+"
     if u_hi < -1.0:
         return "cross-"
-    return "feasible" if -1.0 < u_lo and u_hi < 1.0 else None
+    if -1.0 < u_lo and u_hi < 1.0:
+        return "feasible"
+    if len(bounds) > 1:  # with a curvature bound: decided per curvature, but not alike
+        kinds = {"feasible" if -1.0 < _down(u) and _up(u) < 1.0 else
+                 "cross" if _down(u) > 1.0 or _up(u) < -1.0 else None for u in bounds}
+        if None not in kinds and len(kinds) > 1:
+            return "mixed"  # feasible for some curvatures of the bound, not for others
+    return None
 
 
 def _direction(fns: _Functions, a: float, b: float) -> str | None:
@@ -169,6 +176,8 @@ def _direction(fns: _Functions, a: float, b: float) -> str | None:
 
 def _classify(fns: _Functions, a: float, b: float, *, sign_known: bool) -> str | None:
     feasible = _feasibility(fns, a, b)
+    if feasible == "mixed":
+        return "undecided"  # final: splitting the cell cannot decide it
     if feasible != "feasible":
         return feasible
     return "in" if sign_known else _direction(fns, a, b)
@@ -188,7 +197,7 @@ def _cover(
             out.append(ManifoldCell(lo=lo, hi=hi, kind="undecided"))  # the budget is spent
             continue
         kind = _classify(fns, lo, hi, sign_known=sign_known)
-        if kind is None and hi - lo > MIN_CELL * max(1.0, abs(lo)):
+        if kind is None and hi - lo > MIN_CELL * max(1.0, abs(lo)):  # split it
             mid = 0.5 * (lo + hi)
             stack.append((mid, hi))
             stack.append((lo, mid))
