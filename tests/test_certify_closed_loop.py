@@ -189,3 +189,102 @@ def test_the_box_cover_stops_on_its_work_budget_and_is_reproducible() -> None:
     assert runs[0].boxes_decided == runs[1].boxes_decided
     more = certify_closed_loop(expr, (-3.0, 3.0), timeout=600.0, effort=120)
     assert more.boxes_decided >= runs[0].boxes_decided  # more work decides no fewer boxes
+
+
+# --- issue 18: designs with infeasible stretches, refutations that do not miss the obvious ---
+
+
+@pytest.mark.slow
+def test_a_design_with_infeasible_stretches_is_proved_and_its_bounds_hold_in_simulation() -> None:
+    from friwalk_verify import simulate_batch
+
+    expr, delta, slope = _numeric("pi/2*tanh(2*l)")
+    xs = np.linspace(-1.0, 1.0, 2001)
+    assert np.max(np.abs(slope(xs) * np.sin(delta(xs)))) > 1.5  # infeasible near the path
+    cert = certify_closed_loop(expr, (-10.0, 10.0))
+    assert cert.status is Status.PROVED, cert.detail
+    assert "transition graph" in cert.detail and cert.evaluations <= cert.effort
+    assert math.isfinite(cert.ball_time_bound) and cert.switch_bound >= 2
+    # second route (sampled evidence): exact runs from a grid reach the ball within the bound
+    grid = np.array([(x, t) for x in np.linspace(-10, 10, 11)
+                     for t in np.linspace(-math.pi, math.pi, 8, endpoint=False)])
+    batch = simulate_batch(delta="pi/2*tanh(2*l)", initial_states=grid, mode="exact",
+                           max_time=cert.ball_time_bound + 5.0)
+    assert bool(np.all(batch.converged))
+    assert float(np.max(batch.time)) <= cert.ball_time_bound
+
+
+def test_an_equilibrium_inside_the_origin_cell_is_found_and_marked_stable() -> None:
+    from friwalk_verify import simulate
+
+    expr, _, _ = _numeric("pi/2*tanh(l) + 0.1")
+    cert = certify_closed_loop(expr, (-10.0, 10.0))
+    assert cert.status is Status.REFUTED
+    counter = cert.counterexample
+    assert counter["kind"] == "equilibrium" and counter["stability"] == "stable"
+    a, b = counter["l"]
+    root = math.atanh(-0.2 / math.pi)  # delta(l*) = 0 in closed form, |l*| < 0.07
+    assert a <= root <= b and b - a < 1e-12
+    # the printed start replays in floating point: it stays at the equilibrium
+    run = simulate(delta="pi/2*tanh(l) + 0.1", l=0.5 * (a + b), theta=counter["theta"],
+                   mode="exact", max_time=50.0)
+    assert not run.converged
+    assert abs(run.ys[-1, 0] - root) < 1e-6
+
+
+@pytest.mark.slow
+def test_a_periodic_orbit_through_the_domain_refutes_even_when_its_exit_points_lie_outside() -> None:
+    from friwalk_verify import simulate
+
+    expr, _, _ = _numeric("2.5*tanh(5*l)")
+    cert = certify_closed_loop(expr, (0.09, 0.2), timeout=120)
+    assert cert.status is Status.REFUTED, cert.detail
+    counter = cert.counterexample
+    lo, hi = counter["exit_set"]
+    assert not (0.09 <= lo and hi <= 0.2)  # the exit point is not a start of the domain
+    assert 0.09 <= counter["l"] <= 0.2
+    run = simulate(delta="2.5*tanh(5*l)", l=counter["l"], theta=counter["theta"], mode="exact",
+                   max_time=200.0)
+    assert not run.converged and run.switches > 20  # it keeps cycling
+
+
+def test_undecided_boxes_are_grouped_into_a_few_covering_regions() -> None:
+    from friwalk_verify.certify.closed_loop.inconclusive import (
+        proved_subdomain,
+        undecided_regions,
+    )
+
+    boxes = [(0.0, 0.5, -1.0, 0.0), (0.5, 1.0, 0.0, 1.0), (3.0, 3.5, -3.0, -2.0)]
+    boxes += [(5.0 + 0.1 * k, 5.1 + 0.1 * k, 0.0, 0.1) for k in range(0, 20, 2)]
+    regions = undecided_regions(boxes, most=3)
+    assert len(regions) <= 3
+    for a, b, c, d in boxes:  # every box is covered by a region
+        assert any(ra <= a and b <= rb and rc <= c and d <= rd for ra, rb, rc, rd in regions)
+    # the gaps between the boxes: [-2, 0], [1, 3], [3.5, 5], 0.1 wide ones, then [6.9, 10]
+    assert proved_subdomain((-2.0, 10.0), boxes) == pytest.approx((6.9, 10.0))
+    assert proved_subdomain((-2.0, 6.0), boxes) == (-2.0, 0.0)  # the first of the widest
+    assert proved_subdomain((0.0, 1.0), [(0.0, 1.0, 0.0, 1.0)]) is None
+
+
+@pytest.mark.slow
+def test_an_inconclusive_answer_names_a_proved_subdomain_that_a_second_run_proves() -> None:
+    expr, _, _ = _numeric("pi/2*tanh(2*l)")
+    small = certify_closed_loop(expr, (-6.0, 6.0), effort=150, timeout=600)
+    assert small.status is Status.INCONCLUSIVE
+    assert "effort=600" in small.suggestion
+    assert small.undecided_regions and len(small.undecided_regions) <= 6
+    for a, b, c, d in small.undecided_boxes:
+        assert any(ra <= a and b <= rb and rc <= c and d <= rd
+                   for ra, rb, rc, rd in small.undecided_regions)
+    sub = small.proved_subdomain
+    assert sub is not None and sub[1] > sub[0]
+    assert certify_closed_loop(expr, sub).status is Status.PROVED  # a second, independent run
+
+
+def test_effort_is_validated_at_the_boundary() -> None:
+    from friwalk_verify import verify
+    from friwalk_verify.errors import InvalidArgument
+
+    for bad in (0, -1, 10**9, 2.5, True):
+        with pytest.raises(InvalidArgument, match="effort"):
+            verify("pi/2*tanh(l)", effort=bad, simulation=False)

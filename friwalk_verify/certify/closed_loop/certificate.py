@@ -70,15 +70,34 @@ __all__ = ["ClosedLoopCertificate", "certify_closed_loop", "not_decided", "reach
            "EFFORT", "MAX_EFFORT"]
 
 def _periodic_counterexample(expr: Any, var: Any, cycle: Cycle, domain) -> dict[str, Any] | None:
-    """The exit point of a certified cycle as a counterexample (``None`` if it is not a start
-    of the domain, or the floating-point replay disagrees)."""
+    """A start of the domain on a certified cycle as a counterexample (``None`` if no node of
+    the cycle lies in the domain, or the floating-point replay disagrees).
+
+    The exit point itself when it lies in the domain; otherwise the middle of the first node
+    of the cycle inside it: every state of a node of the cycle is carried (certified, one
+    successor at each node) to the exit set, whose trajectory returns to it.
+    """
+    from friwalk_verify.certify.closed_loop.cover import node_interval
     from friwalk_verify.certify.closed_loop.refute import retrace_periodic
 
     lo, hi = cycle.exit_set
-    if not (domain[0] <= lo and hi <= domain[1]) or not retrace_periodic(expr, var, cycle.exit_set):
+    if not retrace_periodic(expr, var, cycle.exit_set):
         return None
-    x = 0.5 * (lo + hi)
-    theta = -float(sympy.N(expr.subs(var, sympy.Float(x, 30)), 17))
+    x, where = 0.5 * (lo + hi), "the exit point l* itself"
+    base = 0.0
+    if not (domain[0] <= lo and hi <= domain[1]):
+        inside = [n for n in cycle.nodes if n[0] in ("cross", "anti")
+                  and domain[0] <= node_interval(n)[0] and node_interval(n)[1] <= domain[1]]
+        if not inside:
+            return None
+        a, b = node_interval(inside[0])
+        x = 0.5 * (a + b)
+        base = math.pi if inside[0][0] == "anti" else 0.0
+        where = (f"a point of the cycle inside the domain, on the "
+                 f"{'anti-manifold' if base else 'manifold'} at l in [{a:.9g}, {b:.9g}], which "
+                 "the certified chain carries to the exit set")
+    theta = base - float(sympy.N(expr.subs(var, sympy.Float(x, 30)), 17))
+    theta = (theta + math.pi) % (2.0 * math.pi) - math.pi if base else theta
     return {
         "kind": "periodic orbit",
         "l": x,
@@ -87,8 +106,9 @@ def _periodic_counterexample(expr: Any, var: Any, cycle: Cycle, domain) -> dict[
         "events": cycle.events,
         "detail": f"a periodic orbit: sliding ends at the exit point l* in [{lo:.9g}, {hi:.9g}] "
         f"(|u_eq| = 1), and the certified chain of arcs and crossings that leaves it returns to "
-        f"it; the start (l*, -δ(l*)) ≈ ({x:.9g}, {theta:.9g}) cycles and never converges "
-        "(replayed in floating point as a second route)",
+        f"it; the start (l, θ) ≈ ({x:.9g}, {theta:.9g}), {where}, cycles and never converges "
+        "(replayed in floating point as a second route; the orbit attracts on the manifold, "
+        "where sliding carries nearby states to the exit point)",
     }
 
 
@@ -226,11 +246,14 @@ def certify_closed_loop(
     try:
         for i in range(nl):
             l_box = (lo + (hi - lo) * i / nl, lo + (hi - lo) * (i + 1) / nl)
-            if not decide_column(cover, l_box, theta_boxes):
-                for j in range(theta_boxes):
-                    th_box = (-math.pi + TWO_PI * j / theta_boxes,
-                              -math.pi + TWO_PI * (j + 1) / theta_boxes)
+            column = decide_column(cover, l_box, theta_boxes)
+            for j in range(theta_boxes) if column is not True else ():
+                th_box = (-math.pi + TWO_PI * j / theta_boxes,
+                          -math.pi + TWO_PI * (j + 1) / theta_boxes)
+                if column is None:
                     decide_box(cover, l_box, th_box, 0)
+                else:
+                    cover.undecided.append((l_box[0], l_box[1], th_box[0], th_box[1]))
             if progress is not None:
                 progress(i + 1, nl)
     except Cycle as cycle:

@@ -51,7 +51,7 @@ from friwalk_verify.certify.closed_loop.events import (
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition
 from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 
-__all__ = ["Cover", "Cycle", "decide_box", "decide_column", "revolution_successors", "TWO_PI",
+__all__ = ["Cover", "Cycle", "node_interval", "decide_box", "decide_column", "revolution_successors", "TWO_PI",
            "FINEST"]
 
 TWO_PI = 2.0 * math.pi
@@ -140,10 +140,13 @@ def _solve_refining(cover: Cover, node: Any):
 class Cycle(Exception):
     """A deterministic chain of nodes returned to an exit set it left: a periodic orbit."""
 
-    def __init__(self, exit_set: tuple[float, float], events: list[str]) -> None:
+    def __init__(self, exit_set: tuple[float, float], events: list[str],
+                 nodes: tuple[Any, ...] = ()) -> None:
         super().__init__(exit_set)
         self.exit_set = exit_set
         self.events = events
+        #: the nodes of the cycle (each with one successor: every state of a node goes round)
+        self.nodes = nodes
 
 
 def _arcs_of(cover: Cover, l_box: tuple[float, float], th_box: tuple[float, float]):
@@ -289,7 +292,7 @@ def _solve(cover: Cover, node: Any, stack: list[Any], index: dict[Any, int]):
         single = all(len(cover.edges[n][0]) == 1 for n in chain)
         exits = [n for n in chain if n[0] == "exit"]
         if single and exits:
-            raise Cycle((exits[0][1], exits[0][2]), [_describe(n) for n in chain])
+            raise Cycle((exits[0][1], exits[0][2]), [_describe(n) for n in chain], tuple(chain))
         coarse = [n for n in chain if n[0] != "exit" and n[2] > FINEST and not cover.edges[n][2]]
         if coarse and not cover.spent():
             raise Refine(max(coarse, key=lambda n: (n[2], n)))
@@ -322,6 +325,15 @@ def _solve(cover: Cover, node: Any, stack: list[Any], index: dict[Any, int]):
     if result is not None or not cover.spent():
         cover.solved[node] = result
     return result
+
+
+def node_interval(node: Any) -> tuple[float, float]:
+    """The range of :math:`\tilde l` of a node."""
+    if node[0] == "exit":
+        return node[1], node[2]
+    if node[2] == 0.0:
+        return node[3], node[4]
+    return node[3] * node[2], (node[3] + 1) * node[2]
 
 
 def _describe(node: Any) -> str:
@@ -364,13 +376,14 @@ def revolution_successors(cover: Cover, l_box: tuple[float, float]):
     return out
 
 
-def decide_column(cover: Cover, l_box: tuple[float, float], theta_boxes: int) -> bool:
+def decide_column(cover: Cover, l_box: tuple[float, float], theta_boxes: int) -> bool | None:
     """Decide every start of ``l_box x [-pi, pi)`` by :func:`revolution_successors` (counted as
-    ``theta_boxes`` decided boxes); ``False`` when the lemma does not apply or a successor is
-    undecided."""
+    ``theta_boxes`` decided boxes): ``True``; ``None`` when the lemma does not apply (the box
+    cover decides the column); ``False`` when it applies but a node it lands on is undecided
+    (the column's arcs all land on that stretch: the box cover would not decide it either)."""
     succ = revolution_successors(cover, l_box)
     if succ is None:
-        return False
+        return None
     worst_time, worst_switches = 0.0, 0
     for nxt, extra in succ:
         got = _solve_refining(cover, nxt)
