@@ -1,7 +1,8 @@
 """friwalk-verify: machine-checked analysis of the FriWalk bang-bang path follower.
 
 The public verbs are :func:`verify` (``check`` wing), :func:`simulate` and :func:`simulate_batch`
-(``hybrid`` wing) and :func:`sweep` (``sweep`` wing, on Dask); they import on first use so that
+(``hybrid`` wing), :func:`sweep` (``sweep`` wing, on Dask) and :func:`design` (``design`` wing,
+on the same Dask engine); they import on first use so that
 ``import friwalk_verify`` stays fast.
 The layout of the package is described in ``docs/architecture.md``.
 """
@@ -17,7 +18,8 @@ _EXPORTS = {
     "simulate": ".hybrid.simulation",
     "simulate_batch": ".hybrid.simulation",
     "sweep": ".sweep.run",
+    "design": ".design.run",
 }
 
-__all__ = ["verify", "simulate", "simulate_batch", "sweep"]
+__all__ = ["verify", "simulate", "simulate_batch", "sweep", "design"]
 __getattr__ = lazy_exports(__name__, _EXPORTS)

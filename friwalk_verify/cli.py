@@ -31,6 +31,7 @@ from friwalk_verify.commands import (
     ci,
     compare,
     derive,
+    design,
     figures,
     optimal,
     robustness,
@@ -81,6 +82,7 @@ COMMANDS: dict[str, ModuleType] = {
     "ci": ci,
     "sweep": sweep,
     "robustness": robustness,
+    "design": design,
 }
 
 

@@ -30,7 +30,8 @@ UNIT = {
     **dict.fromkeys(("conventions", "errors", "outcomes", "_plot", "_lazy", "_atomic", "budget"),
                     "ground"),
     **{wing: wing for wing in ("model", "derivations", "certify", "hybrid", "brakes", "check",
-                               "optimal", "figures", "ci", "sweep", "testing")},
+                               "optimal", "figures", "ci", "sweep", "testing",
+                               "design")},
     **dict.fromkeys(("commands", "cli", "__main__", "__init__"), "front"),
 }
 
@@ -48,6 +49,7 @@ LAYER = {
     "ci": 8,
     "sweep": 8,
     "testing": 9,
+    "design": 9,
     "front": 10,
 }
 

@@ -1,0 +1,48 @@
+"""The design wing: from the walker's requirements to a certified member of a δ family.
+
+* :mod:`.requirements` -- the walker and its requirements (:class:`DesignRequirements`);
+* :mod:`.families` -- the families (built-in and a user's expression with named parameters);
+* :mod:`.evaluate` -- what a worker runs: one certificate of one member;
+* :mod:`.result` -- :class:`DesignResult` (JSON, Markdown, the ``friwalk.toml`` fragment);
+* :mod:`.plot` -- the trade-off figure (takes a result, computes nothing);
+* :mod:`.run` -- :func:`design`, the verb, on the Dask engine of ``sweep``.
+
+The package object is itself callable, ``friwalk_verify.design(...)`` being :func:`.run.design`,
+so that the verb and the wing may share the name ``design``.
+
+Layer 9, beside ``testing``.  May import: ground floor, ``model``, ``certify``, ``check``,
+``ci`` and ``sweep`` (its Dask client); dask/distributed and matplotlib only inside functions.
+Not ``testing`` or ``commands``.
+"""
+
+from __future__ import annotations
+
+import sys
+import types
+from typing import Any
+
+from friwalk_verify._lazy import by_module, lazy_exports
+
+_EXPORTS = by_module({
+    ".requirements": ("DesignRequirements",),
+    ".families": ("Family", "Parameter", "FAMILIES", "family"),
+    ".evaluate": ("gain_task", "closed_loop_task", "band_task"),
+    ".result": ("DesignResult", "Member", "OBJECTIVES"),
+    ".plot": ("plot_design", "write_design_figure"),
+    ".run": ("design", "make_family"),
+})
+
+__all__ = sorted(_EXPORTS)
+__getattr__ = lazy_exports(__name__, _EXPORTS)
+
+
+class _CallableWing(types.ModuleType):
+    """This package, callable as :func:`friwalk_verify.design.run.design`."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        from friwalk_verify.design.run import design
+
+        return design(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableWing
