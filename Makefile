@@ -60,6 +60,8 @@ docs-figures: $(STAMP)
 	$(VENV)/bin/friwalk-verify figures --out build/docs-figures
 	$(VENV)/bin/friwalk-verify simulate --approach-angle 1.0471975511965976 --l 4 --theta 2 --plot build/docs-figures
 	$(VENV)/bin/friwalk-verify compare --sample 200 --seed 0 --hybrid closed-form --plot build/docs-figures
+	$(VENV)/bin/friwalk-verify design tanh --delay 0.05 --band-limit 0.02 --all-bands --report build/docs-figures/design > /dev/null
+	cp build/docs-figures/design/design.png build/docs-figures/design-tradeoff.png
 	cp build/docs-figures/*.png docs/figures/
 	rm -f docs/figures/simulate-plane.png docs/figures/simulate-errors.png
 

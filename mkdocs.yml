@@ -15,6 +15,7 @@ nav:
       - Verify a δ: guide/verify.md
       - Regenerate the derivations: guide/derivations.md
       - Property checks in CI: guide/ci.md
+      - Design a δ from requirements: guide/design.md
   - Conventions: conventions.md
   - Findings about the paper: findings.md
   - Figure gallery: figures.md

@@ -14,18 +14,23 @@ from pathlib import Path
 from typing import Any
 
 SCHEMA_DIR = Path(__file__).resolve().parent.parent / "docs" / "schema"
-KINDS = ("check", "simulate", "ci")
+KINDS = ("check", "simulate", "ci", "design")
 
 
 @functools.cache
 def validator(kind: str) -> Any:
     """A ``jsonschema`` validator of ``docs/schema/<kind>.json`` (the schema checked first)."""
     import jsonschema
+    from referencing import Registry, Resource
 
     schema = json.loads((SCHEMA_DIR / f"{kind}.json").read_text(encoding="utf-8"))
     cls = jsonschema.validators.validator_for(schema)
     cls.check_schema(schema)
-    return cls(schema)
+    # a schema may $ref another one by its $id (design.json uses check.json's closed_loop)
+    others = [json.loads(p.read_text(encoding="utf-8")) for p in sorted(SCHEMA_DIR.glob("*.json"))]
+    registry = Registry().with_resources(
+        (s["$id"], Resource.from_contents(s)) for s in others if "$id" in s)
+    return cls(schema, registry=registry)
 
 
 def validate(kind: str, data: Any) -> Any:

@@ -61,6 +61,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "(default pi/2*tanh(l); 'none' for none)")
     parser.add_argument("--cover-evaluations", type=int, default=None, metavar="N",
                         help="work budget of the closed-loop box cover per member (default 100)")
+    parser.add_argument("--all-bands", action="store_true",
+                        help="certify the band of every proved member (default: only of those "
+                        "that could be chosen)")
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--scheduler", metavar="ADDRESS",
                        help="a running Dask scheduler, e.g. tcp://host:8786 (default: a local "
@@ -110,7 +113,7 @@ def run(args: argparse.Namespace) -> int:
                     reference=None if args.reference.strip() == "none" else args.reference,
                     cover_evaluations=(DEFAULT_COVER_EVALUATIONS if args.cover_evaluations is None
                                        else args.cover_evaluations),
-                    scheduler=args.scheduler, workers=args.workers)
+                    all_bands=args.all_bands, scheduler=args.scheduler, workers=args.workers)
     if args.report:
         from friwalk_verify.design.plot import write_design_report
 

@@ -95,6 +95,10 @@ def plot_design(result: Any, axes: Any = None) -> Any:
     limit = result.requirements.band_limit * 100
     bottom.axhline(limit, color="C3", ls="--", label=f"band limit {limit:g} cm")
     bottom.plot([], [], "o", color="0.3", mfc="none", label="band proved, member rejected")
+    if not result.budget.get("all_bands", True):
+        bottom.text(0.01, 0.98, "band certified where needed only (members that could be "
+                    "chosen); --all-bands: every proved member", transform=bottom.transAxes,
+                    fontsize=7, va="top")
     bottom.set_ylabel("certified band |l| (cm)")
     bottom.set_xlabel(f"parameter {x}")
     bottom.set_ylim(0.0, max(limit * 1.3, *(m.band_m * 130 for m in result.members

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from friwalk_verify.design.requirements import DesignRequirements
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION
 
 __all__ = ["Member", "DesignResult", "OBJECTIVES"]
 
@@ -181,7 +182,7 @@ class DesignResult:
         machine-dependent fields (workers, elapsed), so that two runs compare equal."""
         best = self.best
         out: dict[str, Any] = {
-            "schema_version": "1", "family": self.family,
+            "schema_version": JSON_SCHEMA_VERSION, "family": self.family,
             "requirements": self.requirements.to_dict(), "objective": self.objective,
             "objective_description": OBJECTIVES[self.objective], "search": self.search,
             "budget": self.budget, "gains": self.gains,
@@ -229,8 +230,9 @@ class DesignResult:
         for m in self.members:
             band = "not run" if m.band is None else (
                 _fmt(m.band_m, "m") if m.band_m is not None else str(m.band["status"]))
-            verdict = ("**chosen**" if m.index == self.chosen else
-                       "accepted" if m.accepted else f"rejected: {m.reason}")
+            verdict = ("**chosen**" if m.index == self.chosen else "accepted" if m.accepted
+                       else m.reason if m.reason.startswith("not chosen")
+                       else f"rejected: {m.reason}")
             lines.append(f"| {m.index} | `{m.delta}` | {m.feasibility} | {m.status} | {band} | "
                          f"{_fmt(m.objective, self.unit)} | {verdict} |")
         lines += ["", self.note()]

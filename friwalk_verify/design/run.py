@@ -13,7 +13,8 @@ independent certificates:
 2. **closed loop** of every member (``check``'s certificate).  Infeasible members are certified
    too, with the box cover's work budget ``cover_evaluations``: a certificate that proves them
    is used as it is;
-3. **band** of every member whose closed loop is proved (``robustness``'s certificate).
+3. **band** (``robustness``'s certificate) of the proved members, in objective order, until one
+   is accepted (``all_bands=True``: of every proved member).
 
 The objective and the band are **not** assumed monotone in any parameter (no proof): every grid
 member is certified.  Results are gathered in search order, so the answer does not depend on
@@ -37,6 +38,10 @@ __all__ = ["design", "make_family", "DEFAULT_GRID", "DEFAULT_COVER_EVALUATIONS"]
 
 #: Grid points of the first parameter and of the second (the gain) in the default search.
 DEFAULT_GRID = (3, 4)
+#: The reason of a proved member whose band was not needed (it cannot be chosen).
+NOT_NEEDED = "not chosen: no better than an accepted member (band not needed)"
+#: Band certificates per round when only the needed ones are computed (not the worker count).
+BAND_ROUND = 2
 #: Default work budget of the box cover for members the one-revolution lemma does not prove.
 DEFAULT_COVER_EVALUATIONS = 100
 
@@ -137,8 +142,8 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
            objective: str = "ball_time", grid: tuple[int, ...] | None = None,
            reference: str | None = "pi/2*tanh(l)",
            cover_evaluations: int = DEFAULT_COVER_EVALUATIONS,
-           scheduler: str | None = None, workers: int | None = None, client: Any = None,
-           in_process: bool = False) -> DesignResult:
+           all_bands: bool = False, scheduler: str | None = None, workers: int | None = None,
+           client: Any = None, in_process: bool = False) -> DesignResult:
     r"""The best certified member of ``family`` for ``requirements`` (module docstring).
 
     Parameters
@@ -160,6 +165,9 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
         A δ certified the same way, for comparison (default the paper's ``pi/2*tanh(l)``).
     cover_evaluations : int
         Work budget (arc enclosures) of the closed-loop box cover per member.
+    all_bands : bool
+        Certify the band of every proved member (a full lower panel of the figure); by default
+        only those at least as good as the chosen one (the others cannot be chosen).
     scheduler, workers, client
         The Dask engine: an existing scheduler, the workers of a local cluster (default: the
         cores), or a client.  ``in_process=True`` runs everything here, one after the other.
@@ -188,13 +196,16 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
     if in_process and (client is not None or scheduler is not None or workers is not None):
         raise InvalidArgument("in_process", in_process, "no scheduler, workers or client")
     if client is not None or in_process:
-        return _search(fam, req, n, objective, reference, cover_evaluations, client, start)
+        return _search(fam, req, n, objective, reference, cover_evaluations, all_bands, client,
+                       start)
     with open_client(scheduler=scheduler, workers=workers) as own:
-        return _search(fam, req, n, objective, reference, cover_evaluations, own, start)
+        return _search(fam, req, n, objective, reference, cover_evaluations, all_bands, own,
+                       start)
 
 
 def _search(fam: Family, req: DesignRequirements, n: tuple[int, ...], objective: str,
-            reference: str | None, cover: int, client: Any, start: float) -> DesignResult:
+            reference: str | None, cover: int, all_bands: bool, client: Any,
+            start: float) -> DesignResult:
     run = _runner(client)
     points = _points(fam, n)
     gains: dict[str, Any] = {}
@@ -225,14 +236,16 @@ def _search(fam: Family, req: DesignRequirements, n: tuple[int, ...], objective:
     every = texts + ([reference] if reference is not None else [])
     loops = run(closed_loop_task, [(t, req, cover) for t in every])
     proved = [i for i, c in enumerate(loops) if c["status"] == "proved"]
-    bands_found = run(band_task, [(every[i], req) for i in proved])
-    bands: dict[int, dict[str, Any]] = dict(zip(proved, bands_found, strict=True))
+    ref_i = len(points) if reference is not None else None
+    bands = _bands(run, every, loops, proved, ref_i, req, objective, all_bands)
     members = []
     for i, text in enumerate(every):
         pt = points[i] if i < len(points) else {}
         f = feas[i] if i < len(points) else "undecided"
         cl, band = loops[i], bands.get(i)
         reason = _reason(f, cl, band, req)
+        if cl["status"] == "proved" and band is None:
+            reason = NOT_NEEDED
         members.append(Member(index=i, values=pt, numbers={k: _number(v) for k, v in pt.items()},
                               delta=text, feasibility=f, closed_loop=cl, band=band,
                               objective=_objective(objective, cl, band, req),
@@ -249,10 +262,34 @@ def _search(fam: Family, req: DesignRequirements, n: tuple[int, ...], objective:
                         members=tuple(members), gains=gains, chosen=chosen,
                         closest=None if chosen is not None else _closest(members, req),
                         reference=ref, search=search,
-                        budget={"grid": list(n), "cover_evaluations": cover},
+                        budget={"grid": list(n), "cover_evaluations": cover,
+                                "all_bands": all_bands or objective == "band"},
                         workers=0 if client is None else len(
                             client.scheduler_info().get("workers", {})),
                         elapsed_s=time.perf_counter() - start)
+
+
+def _bands(run: Any, texts: list[str], loops: list[dict[str, Any]], proved: list[int],
+           ref_i: int | None, req: DesignRequirements, objective: str, all_bands: bool
+           ) -> dict[int, dict[str, Any]]:
+    """Band certificates of the proved members: all of them (``all_bands``, or the band
+    objective), else in rounds of :data:`BAND_ROUND` in objective order until one is accepted
+    (the members after it cannot be chosen).  The round size does not depend on the number of
+    workers, so neither does the answer."""
+    members = [i for i in proved if i != ref_i]
+    order = sorted(members, key=lambda i: (req.seconds(loops[i]["ball_time_bound"]) or
+                                           math.inf, i))
+    todo = [ref_i] if ref_i in proved else []
+    found: dict[int, dict[str, Any]] = {}
+    step = len(order) if all_bands or objective == "band" else BAND_ROUND
+    while order or todo:
+        batch, order = order[:step], order[step:]
+        done = run(band_task, [(texts[i], req) for i in batch + todo])
+        found.update(zip(batch + todo, done, strict=True))
+        todo = []
+        if any(not _reason("", loops[i], found[i], req) for i in batch):
+            break
+    return found
 
 
 def _round_down(x: float) -> float:
