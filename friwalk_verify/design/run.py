@@ -29,7 +29,8 @@ from collections.abc import Callable
 from typing import Any
 
 from friwalk_verify.design.evaluate import band_task, closed_loop_task, gain_task
-from friwalk_verify.design.families import Family, Parameter, family as builtin_family, value_text
+from friwalk_verify.design.families import Family, Parameter, value_text
+from friwalk_verify.design.families import family as builtin_family
 from friwalk_verify.design.requirements import DesignRequirements
 from friwalk_verify.design.result import OBJECTIVES, DesignResult, Member
 from friwalk_verify.errors import InvalidArgument
