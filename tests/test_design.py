@@ -187,3 +187,18 @@ def test_the_paper_walker_gets_a_faster_certified_tanh(tmp_path) -> None:
     paths = write_design_report(result, tmp_path / "out")
     assert json.loads(paths["json"].read_text())["chosen"] == result.chosen
     assert paths["png"].stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_a_users_expression_is_searched_on_its_grid_only() -> None:
+    result = design("pi/2*tanh(c*l)", PAPER, parameters={"c": ("1", "1.5")}, grid=(2,),
+                    reference=None, cover_evaluations=0, in_process=True)
+    assert result.family["gain"] is None and result.gains == {}
+    assert result.search.startswith("grid only")
+    first, second = result.members
+    assert (first.values, second.values) == ({"c": "1"}, {"c": "1.5"})
+    # each member's own feasibility certificate: k* of pi/2*tanh(l) is 1.19682 (see above)
+    assert (first.feasibility, second.feasibility) == ("proved feasible", "proved infeasible")
+    assert "infeasible" in second.reason and second.objective is None
+    assert result.best is first and result.rejected_better() == (second,)
+    validate("design", result.to_dict())

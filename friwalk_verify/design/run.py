@@ -106,7 +106,8 @@ def _reason(feasibility: str, cl: dict[str, Any], band: dict[str, Any] | None,
             feasibility == "proved infeasible" else ""
         return head + "closed loop not proved (inconclusive)"
     if band is None or band["status"] != "proved":
-        return "band not certified (" + str(band and band["status"]) + ")"
+        why = "" if band is None else f"{band['status']}: {str(band['detail']).split(';')[0]}"
+        return f"band not certified ({why})"
     width = float(band["band"]["l_m"])
     if width > req.band_limit:
         return f"band over the limit ({width * 100:.3g} cm > {req.band_limit * 100:g} cm)"
