@@ -70,6 +70,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        "cluster)")
     where.add_argument("--workers", type=int, metavar="N",
                        help="worker processes of the local cluster (default: the cores)")
+    where.add_argument("--in-process", action="store_true",
+                       help="no cluster: certify here, one member after the other (small "
+                       "searches)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--report", metavar="DIR", default=None,
                         help="write design.json, design.md, design.png and friwalk.toml to DIR")
@@ -113,7 +116,8 @@ def run(args: argparse.Namespace) -> int:
                     reference=None if args.reference.strip() == "none" else args.reference,
                     cover_evaluations=(DEFAULT_COVER_EVALUATIONS if args.cover_evaluations is None
                                        else args.cover_evaluations),
-                    all_bands=args.all_bands, scheduler=args.scheduler, workers=args.workers)
+                    all_bands=args.all_bands, scheduler=args.scheduler, workers=args.workers,
+                    in_process=args.in_process)
     if args.report:
         from friwalk_verify.design.plot import write_design_report
 
