@@ -257,9 +257,10 @@ def _search(fam: Family, req: DesignRequirements, n: tuple[int, ...], objective:
     chosen = min(accepted, key=lambda m: (m.objective, m.index)).index if accepted else None
     search = (f"gain {fam.gain}: largest feasible value bracketed by bisection on certificates "
               "(feasibility is monotone in a gain: proved); objective and band not assumed "
-              "monotone: every grid member certified" if fam.gain else
-              "grid only: no monotonicity is proved for a user's expression; every grid "
-              "member certified")
+              "monotone: the closed loop of every grid member is certified, the band of each "
+              "member that could be chosen" if fam.gain else
+              "grid only: no monotonicity is proved for a user's expression; the closed loop "
+              "of every grid member is certified, the band of each member that could be chosen")
     return DesignResult(family=fam.to_dict(), requirements=req, objective=objective,
                         members=tuple(members), gains=gains, chosen=chosen,
                         closest=None if chosen is not None else _closest(members, req),
