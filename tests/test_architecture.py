@@ -31,7 +31,8 @@ UNIT = {
                      "_format"),
                     "ground"),
     **{wing: wing for wing in ("model", "derivations", "certify", "hybrid", "brakes", "check",
-                               "optimal", "figures", "ci", "sweep", "testing")},
+                               "optimal", "figures", "ci", "sweep", "testing",
+                               "design")},
     **dict.fromkeys(("commands", "cli", "__main__", "__init__"), "front"),
 }
 
@@ -49,6 +50,7 @@ LAYER = {
     "ci": 8,
     "sweep": 8,
     "testing": 9,
+    "design": 9,
     "front": 10,
 }
 
