@@ -93,7 +93,7 @@ def test_times_are_converted_at_the_lowest_speed() -> None:
     (["design", "tanh", "--param", "b"], "NAME=LO:HI"),
     (["design", "tanh", "--noise-l", "0.05"], "contradict"),
     (["design", "tanh", "--grid", "3"], "integer"),
-    (["design", "tanh", "--cover-evaluations", "-1"], "cover_evaluations"),
+    (["design", "tanh", "--effort", "-1"], "effort"),
 ])
 def test_bad_input_is_one_line_and_exit_2(argv, message, capsys) -> None:
     assert main(argv) == 2
@@ -127,7 +127,7 @@ def test_no_member_satisfies_a_too_narrow_band(capsys) -> None:
 @pytest.mark.slow
 def test_the_member_at_the_largest_feasible_gain_joins_the_grid() -> None:
     one = design("tanh", PAPER, parameters={"a": ("pi/2", "pi/2"), "b": ("1", "1.5")},
-                 grid=(1, 2), reference=None, cover_evaluations=0, in_process=True)
+                 grid=(1, 2), reference=None, effort=0, in_process=True)
     assert one.workers == 0
     gain = one.gains["a=pi/2"]
     assert gain["status"] == "proved" and 1.1968 < gain["k_feasible"] < gain["k_infeasible"] \
@@ -157,7 +157,8 @@ def test_the_paper_walker_gets_a_faster_certified_tanh(tmp_path) -> None:
     assert best.objective < ref.objective
     # re-derived from scratch by check and robustness: the same certificates
     for member in (best, ref):
-        report = verify(member.delta, simulation=False, gain=False).to_dict()
+        report = verify(member.delta, simulation=False, gain=False,
+                        effort=result.to_dict()["budget"]["effort"]).to_dict()
         closed = {k: v for k, v in report["closed_loop"].items() if k != "elapsed"}
         assert closed == member.closed_loop and closed["status"] == "proved"
         rob = robustness(member.delta, PAPER.band_settings(), band_limit=0.02, margins=(),
@@ -192,7 +193,7 @@ def test_the_paper_walker_gets_a_faster_certified_tanh(tmp_path) -> None:
 @pytest.mark.slow
 def test_a_users_expression_is_searched_on_its_grid_only() -> None:
     result = design("pi/2*tanh(c*l)", PAPER, parameters={"c": ("1", "1.5")}, grid=(2,),
-                    reference=None, cover_evaluations=0, in_process=True)
+                    reference=None, effort=0, in_process=True)
     assert result.family["gain"] is None and result.gains == {}
     assert result.search.startswith("grid only")
     first, second = result.members

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from friwalk_verify.check.closed_loop_text import closed_loop_lines
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Outcome, Verdict, _plain
 
@@ -275,52 +276,6 @@ def verdict_reason(data: Mapping[str, Any]) -> str:
         kind = (closed.get("counterexample") or {}).get("kind", "")
         return "certified counterexample to closed-loop convergence" + (f": {kind}" if kind else "")
     return "closed-loop convergence neither proved nor refuted"
-
-
-def closed_loop_lines(closed: Mapping[str, Any] | None) -> list[str]:
-    """Bullet lines describing the closed-loop certificate (Markdown and text)."""
-    if not closed:
-        return ["* not run"]
-    lo, hi = closed["domain"]
-    lines = [
-        f"* status: **{closed['status']}**: {closed['detail']}",
-        f"* claim: every start in l̃ ∈ [{lo:g}, {hi:g}], θ̃ ∈ [-π, π) stays in l̃ ∈ "
-        f"[{closed['region'][0]:g}, {closed['region'][1]:g}] and converges to the origin "
-        + ("(exact semantics; every path with |κ| ≤ "
-           f"{closed['kappa_max']:g}, normalised)" if closed.get("kappa_max") else
-           "(exact semantics, straight path)"),
-        f"* start boxes decided / undecided: {closed['boxes_decided']} / "
-        f"{closed['boxes_undecided']}; manifold cells: {closed['manifold_cells']}",
-    ]
-    if closed.get("reaching_time_bound") is not None:
-        lines.append(
-            f"* reaching the manifold: τ ≤ {_fmt(closed['reaching_time_bound'])}; the ball "
-            f"|l̃| ≤ {closed['ball']:g} on it: τ ≤ {_fmt(closed['ball_time_bound'])}; "
-            f"switches ≤ {closed['switch_bound']}"
-        )
-    if "effort" in closed:
-        lines.append(f"* work: {closed['evaluations']} of the effort of {closed['effort']} arc "
-                     "enclosures" + ("; the wall-clock backstop fired first (machine-dependent)"
-                                     if closed.get("backstop") else ""))
-    counter = closed.get("counterexample")
-    if counter:
-        robust = f", {counter['stability']}" if counter.get("stability") else ""
-        lines.append(f"* counterexample ({counter['kind']}{robust}): l̃ = {_fmt(counter['l'])}, "
-                     f"θ̃ = {_fmt(counter['theta'])}")
-        for other in counter.get("others") or ():
-            lines.append(f"* also an equilibrium ({other['stability']}) at l̃ in "
-                         f"{_fmt(other['l'])}")
-    if closed.get("status") == "inconclusive" and closed.get("proved_subdomain"):
-        a, b = closed["proved_subdomain"]
-        lines.append(f"* proved on the subdomain l̃ ∈ [{a:.6g}, {b:.6g}] (every start there "
-                     "converges; its start boxes are all decided)")
-    if closed.get("largest_proved_gain"):
-        gain = closed["largest_proved_gain"]
-        lines.append(f"* proved for δ(k·l̃) with k = {gain['k']:g} (each k tried certified: "
-                     + ", ".join(f"{t['k']:g} {t['status']}" for t in gain["tried"]) + ")")
-    if closed.get("suggestion"):
-        lines.append(f"* what to try: {closed['suggestion'].removeprefix('try ')}")
-    return lines
 
 
 def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | None = None) -> str:

@@ -34,6 +34,7 @@ import numpy as np
 
 from friwalk_verify.budget import Budget, BudgetExhausted, check_timeout
 from friwalk_verify.check.domain import check_curvature_on_domain, check_real_on_domain
+from friwalk_verify.check.gain import DOMAIN_LIMIT, gain_dict, largest_feasible_gain
 from friwalk_verify.check.report import VerificationReport
 from friwalk_verify.check.stages import run_stages, undecided
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
@@ -50,7 +51,7 @@ __all__ = ["verify", "largest_feasible_gain", "STABILITY_OBLIGATIONS", "check_cu
 #: Grid of the sampled cross-check of the certified turn-demand bound.
 _CROSS_CHECK_POINTS = 100_001
 #: Largest ``|l_tilde|`` accepted in a domain.
-_DOMAIN_LIMIT = 1e6
+_DOMAIN_LIMIT = DOMAIN_LIMIT
 #: ``closed_loop`` of a report made with ``verify(..., closed_loop=False)``.
 NOT_RUN_DETAIL = "not run: closed_loop=False (the feasibility question alone)"
 
@@ -131,36 +132,6 @@ def _cross_checked(
     else:
         outcome = replace(outcome, extra=extra)
     return replace(cert, outcome=outcome)
-
-
-def _gain_dict(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> dict[str, Any]:
-    from friwalk_verify.certify.theorem.gain import largest_feasible_gain as certify_gain
-
-    cert = certify_gain(delta_expr, domain, kappa_max=kappa_max)
-    return {
-        **cert.outcome.to_dict(),
-        "k_feasible": cert.k_feasible,
-        "k_infeasible": cert.k_infeasible,
-    }
-
-
-def largest_feasible_gain(
-    delta: Any,
-    *,
-    domain: tuple[float, float] = (-10.0, 10.0),
-    curvature: float | None = None,
-    params: WalkerParameters | None = None,
-) -> dict[str, Any]:
-    """The largest gain ``k`` with :math:`\\max|u_{eq}| \\le 1` for the family δ(k·l̃).
-
-    Returns the certificate as a dictionary: ``status``, ``k_feasible`` (certified feasible),
-    ``k_infeasible`` (certified infeasible), ``method``, ``detail``.
-    """
-    af = as_approach_function(delta)
-    domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
-    params = params or WalkerParameters()
-    kappa = check_curvature_on_domain(check_curvature(curvature), domain, params)
-    return _gain_dict(af.expr, domain, kappa)
 
 
 def _quiet_numpy(func: Any) -> Any:
@@ -291,9 +262,9 @@ def verify(
         stages.append(("closed_loop", lambda: _closed_loop(
             af, domain, kappa, min(cover_timeout, budget.remaining()), effort, progress)))
     if gain:
-        stages.append(("gain", lambda: _gain_dict(af.expr, domain, kappa)))
+        stages.append(("gain", lambda: gain_dict(af.expr, domain, kappa)))
         if closed_loop and not kappa:
-            from friwalk_verify.check.proved_gain import largest_proved_gain
+            from friwalk_verify.check.gain import largest_proved_gain
 
             stages.append(("proved_gain", lambda: largest_proved_gain(
                 af.expr, domain, done, effort, min(cover_timeout, budget.remaining()))))

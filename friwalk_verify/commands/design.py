@@ -59,7 +59,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--reference", default="pi/2*tanh(l)", metavar="EXPR",
                         help="a delta certified the same way, for comparison "
                         "(default pi/2*tanh(l); 'none' for none)")
-    parser.add_argument("--cover-evaluations", type=int, default=None, metavar="N",
+    parser.add_argument("--effort", type=int, default=None, metavar="N",
                         help="work budget of the closed-loop box cover per member (default 100)")
     parser.add_argument("--all-bands", action="store_true",
                         help="certify the band of every proved member (default: only of those "
@@ -92,7 +92,7 @@ def parse_param(text: str) -> tuple[str, tuple[str, str]]:
 def run(args: argparse.Namespace) -> int:
     """Run :func:`friwalk_verify.design.run.design` and print its result."""
     from friwalk_verify.design.requirements import DesignRequirements
-    from friwalk_verify.design.run import DEFAULT_COVER_EVALUATIONS, design
+    from friwalk_verify.design.run import DEFAULT_EFFORT, design
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.outcomes import EXIT_OK, EXIT_REFUTED
 
@@ -114,8 +114,8 @@ def run(args: argparse.Namespace) -> int:
     result = design(args.family, req, parameters=params or None, objective=args.objective,
                     grid=grid,
                     reference=None if args.reference.strip() == "none" else args.reference,
-                    cover_evaluations=(DEFAULT_COVER_EVALUATIONS if args.cover_evaluations is None
-                                       else args.cover_evaluations),
+                    effort=(DEFAULT_EFFORT if args.effort is None
+                                       else args.effort),
                     all_bands=args.all_bands, scheduler=args.scheduler, workers=args.workers,
                     in_process=args.in_process)
     if args.report:

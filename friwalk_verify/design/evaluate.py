@@ -40,7 +40,7 @@ def gain_task(text: str, req: DesignRequirements) -> dict[str, Any]:
             "detail": cert.outcome.detail}
 
 
-def closed_loop_task(text: str, req: DesignRequirements, cover_evaluations: int
+def closed_loop_task(text: str, req: DesignRequirements, effort: int
                      ) -> dict[str, Any]:
     """The closed-loop certificate of ``text`` on the domain (``check``'s ``closed_loop``)."""
     from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
@@ -48,7 +48,7 @@ def closed_loop_task(text: str, req: DesignRequirements, cover_evaluations: int
 
     cert = certify_closed_loop(as_approach_function(text).expr, req.domain,
                                timeout=CLOSED_LOOP_TIMEOUT, kappa_max=req.kappa,
-                               max_evaluations=cover_evaluations)
+                               effort=effort)
     out = cert.to_dict()
     out.pop("elapsed", None)
     return out

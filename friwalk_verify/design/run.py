@@ -11,7 +11,7 @@ independent certificates:
    l)` -- so the gain grid is classified feasible / infeasible without a certificate per point,
    and the member at ``k*`` (rounded down to 4 digits) joins the grid;
 2. **closed loop** of every member (``check``'s certificate).  Infeasible members are certified
-   too, with the box cover's work budget ``cover_evaluations``: a certificate that proves them
+   too, with the box cover's work budget ``effort``: a certificate that proves them
    is used as it is;
 3. **band** (``robustness``'s certificate) of the proved members, in objective order, until one
    is accepted (``all_bands=True``: of every proved member).
@@ -35,7 +35,7 @@ from friwalk_verify.design.requirements import DesignRequirements
 from friwalk_verify.design.result import OBJECTIVES, DesignResult, Member
 from friwalk_verify.errors import InvalidArgument
 
-__all__ = ["design", "make_family", "DEFAULT_GRID", "DEFAULT_COVER_EVALUATIONS"]
+__all__ = ["design", "make_family", "DEFAULT_GRID", "DEFAULT_EFFORT"]
 
 #: Grid points of the first parameter and of the second (the gain) in the default search.
 DEFAULT_GRID = (3, 4)
@@ -44,7 +44,7 @@ NOT_NEEDED = "not chosen: no better than an accepted member (band not needed)"
 #: Band certificates per round when only the needed ones are computed (not the worker count).
 BAND_ROUND = 2
 #: Default work budget of the box cover for members the one-revolution lemma does not prove.
-DEFAULT_COVER_EVALUATIONS = 100
+DEFAULT_EFFORT = 100
 
 
 def make_family(family: str | Family, parameters: dict[str, tuple[str, str]] | None) -> Family:
@@ -143,7 +143,7 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
            parameters: dict[str, tuple[str, str]] | None = None,
            objective: str = "ball_time", grid: tuple[int, ...] | None = None,
            reference: str | None = "pi/2*tanh(l)",
-           cover_evaluations: int = DEFAULT_COVER_EVALUATIONS,
+           effort: int = DEFAULT_EFFORT,
            all_bands: bool = False, scheduler: str | None = None, workers: int | None = None,
            client: Any = None, in_process: bool = False) -> DesignResult:
     r"""The best certified member of ``family`` for ``requirements`` (module docstring).
@@ -165,7 +165,7 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
         of each line; 4 for a one-parameter family).
     reference : str or None
         A δ certified the same way, for comparison (default the paper's ``pi/2*tanh(l)``).
-    cover_evaluations : int
+    effort : int
         Work budget (arc enclosures) of the closed-loop box cover per member.
     all_bands : bool
         Certify the band of every proved member (a full lower panel of the figure); by default
@@ -188,9 +188,9 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
     n = _check_grid(DEFAULT_GRID[-len(fam.parameters):] if grid is None else grid, fam)
     if objective not in OBJECTIVES:
         raise InvalidArgument("objective", objective, f"one of {sorted(OBJECTIVES)}")
-    if isinstance(cover_evaluations, bool) or not isinstance(cover_evaluations, int) or \
-            not 0 <= cover_evaluations <= 100_000:
-        raise InvalidArgument("cover_evaluations", cover_evaluations, "an integer in [0, 100000]")
+    if isinstance(effort, bool) or not isinstance(effort, int) or \
+            not 0 <= effort <= 100_000:
+        raise InvalidArgument("effort", effort, "an integer in [0, 100000]")
     if reference is not None:
         from friwalk_verify.model.expression import parse_expression
 
@@ -198,10 +198,10 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
     if in_process and (client is not None or scheduler is not None or workers is not None):
         raise InvalidArgument("in_process", in_process, "no scheduler, workers or client")
     if client is not None or in_process:
-        return _search(fam, req, n, objective, reference, cover_evaluations, all_bands, client,
+        return _search(fam, req, n, objective, reference, effort, all_bands, client,
                        start)
     with open_client(scheduler=scheduler, workers=workers) as own:
-        return _search(fam, req, n, objective, reference, cover_evaluations, all_bands, own,
+        return _search(fam, req, n, objective, reference, effort, all_bands, own,
                        start)
 
 
@@ -265,7 +265,7 @@ def _search(fam: Family, req: DesignRequirements, n: tuple[int, ...], objective:
                         members=tuple(members), gains=gains, chosen=chosen,
                         closest=None if chosen is not None else _closest(members, req),
                         reference=ref, search=search,
-                        budget={"grid": list(n), "cover_evaluations": cover,
+                        budget={"grid": list(n), "effort": cover,
                                 "all_bands": all_bands or objective == "band"},
                         workers=0 if client is None else len(
                             client.scheduler_info().get("workers", {})),

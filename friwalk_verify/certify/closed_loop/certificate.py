@@ -13,19 +13,20 @@ It is decided in three steps, each certified with python-flint ``arb``:
 1. **Manifold** (:mod:`.manifold`): cells of :math:`R` where sliding exists and moves towards
    the path, and the *basin* (the run of such cells through the origin).
 2. **Refutations**: an equilibrium off the path (a zero of :math:`\sin\delta` at
-   :math:`\tilde l^* \ne 0` in :math:`D`, bracketed by certified signs, where sliding exists:
-   the start :math:`(\tilde l^*, -\delta(\tilde l^*))` never moves), or a run of cells sliding
-   *away* from the path from a point of :math:`D` to the edge of :math:`R` (that start leaves
-   :math:`R`).  Each counterexample is re-checked by an independent evaluation (sympy/mpmath at
-   50 digits).
-3. **Proof**. *Lemma* (straight path): if the basin is all of :math:`R`, every start reaches
-   :math:`M` within one revolution (:math:`\tau < 2\pi`; along an arc :math:`c = \tilde\theta +
-   \delta` changes by :math:`\mp 2\pi` per revolution and cannot cross the anti-manifold
-   :math:`c = \pm\pi`, where :math:`c' = \mp 1 + u_{eq}` has the arc's sign), moves less than
-   2 in :math:`\tilde l`, and lands in the basin.  *Otherwise* a box cover of :math:`D`: each
-   box's arcs are enclosed (:mod:`.arcs`) up to their first landing on :math:`M`; a landing in
-   the basin decides the box, a landing where :math:`|u_{eq}| > 1` is followed across
-   :math:`M` (a bounded number of times); the rest is left undecided.
+   :math:`\tilde l^* \ne 0` in :math:`D`, inside the origin cell too, bracketed by certified
+   signs, where sliding exists; the stable one is named first), or a run of cells sliding
+   *away* from the path from a point of :math:`D` to the edge of :math:`R`.  Each is re-checked
+   by an independent evaluation (sympy/mpmath at 50 digits).
+3. **Proof**. *Lemma* (h.3): if the basin is all of :math:`R`, every start reaches :math:`M`
+   within one revolution (:math:`c = \tilde\theta + \delta` changes by :math:`\mp 2\pi` per
+   revolution and cannot cross the anti-manifold, where :math:`c' = \mp 1 + u_{eq}` has the
+   arc's sign), moves less than 2 in :math:`\tilde l`, and lands in the basin.  *Otherwise*
+   the **transition graph** (h.4, :mod:`.cover`, :mod:`.starts`): columns of starts where the
+   lemma holds locally and boxes whose arcs are enclosed (:mod:`.arcs`) land on nodes of the
+   switching surfaces (exit sets, crossing cells, anti-manifold cells), each expanded once;
+   convergence when every path ends in the basin, a periodic orbit (refuted, replayed in
+   floating point) when a deterministic cycle passes an exit set.  The work (arc enclosures)
+   is bounded by ``effort``, the same on every machine.
 
 The result reports the boxes decided and undecided, a bound on the time to reach :math:`M`, on
 the number of switches, and on the time to reach the ball :math:`|\tilde l| \le \varepsilon` on
@@ -42,7 +43,7 @@ from typing import Any
 import sympy
 
 from friwalk_verify.certify.closed_loop.arcs import ArcFunctions
-from friwalk_verify.certify.closed_loop.cover import TWO_PI, Cover, Cycle, decide_box, decide_column
+from friwalk_verify.certify.closed_loop.cover import TWO_PI, Cover, Cycle
 from friwalk_verify.certify.closed_loop.inconclusive import (
     proved_subdomain,
     reason_text,
@@ -63,6 +64,7 @@ from friwalk_verify.certify.closed_loop.result import (
     not_decided,
     reach_region,
 )
+from friwalk_verify.certify.closed_loop.starts import decide_box, decide_column
 from friwalk_verify.certify.interval.enclosure import Unsupported
 from friwalk_verify.outcomes import Status
 

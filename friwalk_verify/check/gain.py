@@ -1,7 +1,8 @@
-r"""What to try after an inconclusive closed loop: the largest gain of δ(k·l̃) that is proved.
+r"""The gain of the family δ(k·l̃): the largest feasible k, and the largest k proved.
 
-Used by :func:`~friwalk_verify.check.verify.verify` as a stage after the certificate and the
-largest feasible gain (``closed_loop.largest_proved_gain`` of the report).
+:func:`largest_feasible_gain` brackets the largest k with max |u_eq| ≤ 1 (certified);
+:func:`largest_proved_gain` is a stage of :func:`~friwalk_verify.check.verify.verify` after an
+inconclusive closed loop (``closed_loop.largest_proved_gain`` of the report).
 """
 
 from __future__ import annotations
@@ -9,9 +10,16 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from friwalk_verify.check.domain import check_curvature_on_domain
+from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.errors import check_curvature, check_domain
+from friwalk_verify.model.approach_function import as_approach_function
 from friwalk_verify.outcomes import Status
 
-__all__ = ["largest_proved_gain"]
+#: The largest |l| of a domain (as in :mod:`.verify`).
+DOMAIN_LIMIT = 1e6
+
+__all__ = ["largest_proved_gain", "largest_feasible_gain", "gain_dict"]
 
 
 def largest_proved_gain(expr: Any, domain: tuple[float, float], done: Mapping[str, Any],
@@ -69,3 +77,34 @@ def largest_proved_gain(expr: Any, domain: tuple[float, float], done: Mapping[st
     return {"k": best, "tried": tried,
             "detail": f"the closed loop of delta({best:g}*l) is proved on the domain (each k "
             "tried certified on its own, a quarter of the effort each)"}
+
+
+def gain_dict(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> dict[str, Any]:
+    """The certified bracket of the largest feasible gain, as a dictionary."""
+    from friwalk_verify.certify.theorem.gain import largest_feasible_gain as certify_gain
+
+    cert = certify_gain(delta_expr, domain, kappa_max=kappa_max)
+    return {
+        **cert.outcome.to_dict(),
+        "k_feasible": cert.k_feasible,
+        "k_infeasible": cert.k_infeasible,
+    }
+
+
+def largest_feasible_gain(
+    delta: Any,
+    *,
+    domain: tuple[float, float] = (-10.0, 10.0),
+    curvature: float | None = None,
+    params: WalkerParameters | None = None,
+) -> dict[str, Any]:
+    """The largest gain ``k`` with :math:`\\max|u_{eq}| \\le 1` for the family δ(k·l̃).
+
+    Returns the certificate as a dictionary: ``status``, ``k_feasible`` (certified feasible),
+    ``k_infeasible`` (certified infeasible), ``method``, ``detail``.
+    """
+    af = as_approach_function(delta)
+    domain = check_domain("domain", domain, limit=DOMAIN_LIMIT)
+    params = params or WalkerParameters()
+    kappa = check_curvature_on_domain(check_curvature(curvature), domain, params)
+    return gain_dict(af.expr, domain, kappa)
