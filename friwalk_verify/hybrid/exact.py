@@ -19,7 +19,10 @@ so between switches the trajectory is analytic:
   entry into the convergence ball is
   found in closed form from the arc's invariant (``sigma_R`` or ``sigma_L``).  On the manifold
   the motion is the Filippov sliding motion, timed by quadrature
-  (:class:`~friwalk_verify.hybrid.path_following.ManifoldTable`).
+  (:class:`~friwalk_verify.hybrid.path_following.ManifoldTable`).  The table covers
+  ``|l| <= max |l0| + 4``; a slide that reaches its edge with time left goes on, on a table
+  of extent ``|l|`` plus the time left (``|l'| <= 1``, so the run cannot leave it), up to
+  ``|l| = MAX_EXTENT``: the continuation is the same sliding stretch (one segment, no switch).
 
 **Converged** means: the state enters the ball ``max(|l|, |theta|) <= ball`` (default
 ``1e-3``), or, for the approach automaton, reaches the origin; ``time`` (= normalised arc length,
@@ -32,7 +35,7 @@ independent ``solve_ivp`` cross-check in the tests is the guard against that.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -55,6 +58,9 @@ __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GR
 
 #: Rows per chunk of :func:`following_exact` (bounded working memory).
 ROWS = 1 << 17
+#: Largest ``|l|`` a sliding stretch is followed to (the manifold table's size grows with it:
+#: 40 nodes per unit of ``l``).  A slide that reaches it stops there, not converged.
+MAX_EXTENT = 1e4
 _TWO_PI = 2.0 * math.pi
 
 
@@ -208,25 +214,33 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
     done |= inside
     sliding |= on_m & ~done
     segs: list[list[Segment]] | None = [[] for _ in range(n)] if record else None
+    further = np.zeros(n, bool)  # a slide continued past the table's edge: not a new event
     while True:
         active = np.flatnonzero(~done)
         if active.size == 0:
             break
-        over = events[active] >= max_events
+        fresh = active[~further[active]]
+        over = events[fresh] >= max_events
         if over.any():
-            zeno[active[over]] = True
-            done[active[over]] = True
-            active = active[~over]
-        events[active] += 1
-        switches[active] += 1
+            zeno[fresh[over]] = True
+            done[fresh[over]] = True
+            active = np.flatnonzero(~done)
+            fresh = fresh[~over]
+        events[fresh] += 1
+        switches[fresh] += 1
         arc = active[~sliding[active]]
         sl = active[sliding[active]]
         if arc.size:
             _step_arc(delta, arc, l, th, t, u, a0, sliding, done, converged, ball, budget,
                       segs)
         if sl.size:
-            _step_slide(delta, table, sl, l, th, t, u, a0, sliding, done, converged, budget,
-                        segs)
+            edge = _step_slide(delta, table, sl, l, th, t, u, a0, sliding, done, converged,
+                               budget, segs, further[sl])
+            further[sl] = False
+            if edge.size:
+                further[edge] = True
+                reach = float(np.max(np.abs(l[edge]) + (budget[edge] - t[edge]))) + 1.0
+                table = ManifoldTable.cached(delta, ball=ball, extent=min(reach, MAX_EXTENT))
     final = np.column_stack([l, wrap_angle(th)])
     time = np.where(converged, t, np.inf)
     return ExactBatch(converged=converged, time=time, switches=np.maximum(switches, 0),
@@ -303,14 +317,25 @@ def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budge
         a0[x] = -math.pi
 
 
-def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, budget, segs):
+def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, budget, segs,
+                further):
+    """Slide rows ``idx`` to their next stop; returns the rows that go on past the table.
+
+    ``further`` marks rows whose slide continues one that reached the previous table's edge:
+    their segment is extended, not a new one.
+    """
     l0 = l[idx]
     l_end, dur, reason = table.slide(l0)
     tau_t = budget[idx] - t[idx]
     timeout = dur > tau_t
     if segs is not None:
-        _log(segs, idx, Mode.SLIDING, None, t[idx], np.minimum(dur, tau_t), l0,
-             -_value(delta, l0))
+        span = np.minimum(dur, tau_t)
+        new = ~further
+        _log(segs, idx[new], Mode.SLIDING, None, t[idx][new], span[new], l0[new],
+             -_value(delta, l0[new]))
+        for j in np.flatnonzero(further):
+            last = segs[idx[j]][-1]
+            segs[idx[j]][-1] = replace(last, duration=last.duration + float(span[j]))
     if timeout.any():  # the point on M reached at max_time (bisection on the sliding time)
         k = np.flatnonzero(timeout)
         l_end = l_end.copy()
@@ -322,8 +347,11 @@ def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, bu
     conv = (reason == 0) & ~timeout
     converged[idx[conv]] = True
     leave = (reason == 1) & ~timeout
-    done[idx[~leave]] = True
+    # the table's edge with time left: slide on (a larger table), unless at MAX_EXTENT
+    on = (reason == 3) & ~timeout & (np.abs(l_end) < MAX_EXTENT)
+    done[idx[~leave & ~on]] = True
     lv = idx[leave]
     sliding[lv] = False
     u[lv] = crossing_demand(equivalent_control(delta, l[lv]))
     a0[lv] = 0.0
+    return idx[on]

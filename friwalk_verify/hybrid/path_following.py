@@ -64,8 +64,8 @@ class ManifoldTable:
     orders : ndarray (M-1,)
         Gauss-Legendre nodes used on a part of each cell.
     stops : ndarray (S,)
-        Sorted stop points: ball edges (kind 0), ``|u_eq| = 1`` (kind 1), equilibria and the
-        table's edges (kind 2); ``kinds`` holds the kinds.
+        Sorted stop points: ball edges (kind 0), ``|u_eq| = 1`` (kind 1), equilibria (kind 2)
+        and the table's edges ``+-extent`` (kind 3); ``kinds`` holds the kinds.
     stop_values : ndarray (S, 2)
         The stretch's cumulative integral at each stop, reached from below (column 0) and from
         above (column 1), as :meth:`duration` computes it; ``stop_cells`` their cells.
@@ -121,7 +121,7 @@ class ManifoldTable:
         cell[singular[:-1] | singular[1:]] = np.inf
         cumulative, anchor_side = _stretches(nodes, cell, singular, np.abs(sin_d(nodes)))
         eq_out = equilibria[(equilibria < low) | (equilibria > high)]
-        stops = [(eq_out, 2), (leaves, 1), (np.array([-extent, extent]), 2)]
+        stops = [(eq_out, 2), (leaves, 1), (np.array([-extent, extent]), 3)]
         if math.isfinite(low):
             stops.append((np.array([low, high]), 0))
         pts = np.concatenate([p for p, _ in stops])
@@ -180,7 +180,8 @@ class ManifoldTable:
         (l_end, duration, reason) : ndarrays (N,)
             ``reason`` is ``0`` = reached the ball (converged), ``1`` = left ``M`` where
             ``|u_eq| = 1``, ``2`` = an equilibrium of the sliding motion (``duration = inf``,
-            ``l_end`` the equilibrium) or the table's edge (never converges).
+            ``l_end`` the equilibrium), ``3`` = the table's edge ``+-extent`` (the slide goes
+            on beyond it: the caller continues on a larger table).
         """
         l0 = np.asarray(l0, dtype=float)
         s0 = np.sin(compiled(self.delta).value(l0))

@@ -51,8 +51,9 @@ def trace_exact(res, state, angle, fn, d_h, hand, eps, pps, rule="paper"):
             from friwalk_verify.hybrid.path_following import ManifoldTable
 
             l_end = segs[j + 1].l0 if j + 1 < len(segs) else float(res.final[0, 0])
-            if table is None:
-                table = ManifoldTable.build(fn, ball=eps, extent=max(abs(s.l0), 1.0) + 4.0)
+            reach = max(abs(s.l0), abs(l_end), 1.0) + 4.0  # a slide may go outward
+            if table is None or table.extent < reach:
+                table = ManifoldTable.build(fn, ball=eps, extent=reach)
             tt, ll = table.times_along(s.l0, l_end, pps)
             ts.append(s.t0 + tt[1:])
             ys.append(np.column_stack([ll[1:], -fn.value(ll[1:])]))
