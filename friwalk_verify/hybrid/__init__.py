@@ -43,7 +43,7 @@ _EXPORTS = by_module({
     ".reversal": ("mirror_states", "mirror_action"),
     ".sampled": (
         "SampledBatch", "following_policy", "approach_policy", "sampled_run", "BAND_LIMIT_FACTOR",
-        "REALISATIONS",
+        "REALISATIONS", "path_band_limit", "EQUILIBRIUM_GRID",
     ),
     ".simulation": (
         "Trajectory", "BatchResult", "simulate", "simulate_batch", "simulate_path", "DEFAULT_BALL",

@@ -129,6 +129,9 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
             return res, (t_h, start, used)
         return exact.following_exact(states, fn, ball=eps, max_time=max_time,
                                      max_events=max_events, record=record), None
+    if fn is not None:  # the band is tied to the path: no off-path equilibrium inside it
+        limit = sampled.BAND_LIMIT_FACTOR * h if band_limit is None else float(band_limit)
+        band_limit = sampled.path_band_limit(fn, limit, ball=eps)
     if fn is None:
         policy = sampled.approach_policy(angle, h, rule)
     elif d_h is None:

@@ -23,6 +23,9 @@ Because the heading moves in steps of ``h`` the loop cannot reach the origin; it
 * **band** ``(l, theta)``: ``max |l|`` and ``max |theta|`` over the final window
   ``[T - W, T]`` (``W = window``, default 10), after the transient;
 * **converged**: ``max(band) <= band_limit`` (default ``8 h``, a documented multiple of ``h``);
+  for the path-following law the simulation front cuts the limit to half the distance of the
+  nearest off-path equilibrium of the sliding motion (:func:`path_band_limit`), so that a run
+  settled off the path is not converged;
 * **time**: the first sample after which ``max(|l|, |theta|) <= band_limit`` for good (the
   run *enters the convergence set*);
 * **switches**: the switches of the held action up to convergence, i.e. decided at samples
@@ -56,10 +59,13 @@ from friwalk_verify.hybrid.law import equivalent_control, heading_error, held_de
 from friwalk_verify.model.approach_function import ApproachFunction
 
 __all__ = ["SampledBatch", "following_policy", "approach_policy", "sampled_run",
-           "BAND_LIMIT_FACTOR", "REALISATIONS"]
+           "path_band_limit", "BAND_LIMIT_FACTOR", "REALISATIONS", "EQUILIBRIUM_GRID"]
 
 #: ``band_limit = BAND_LIMIT_FACTOR * h`` unless given.
 BAND_LIMIT_FACTOR = 8.0
+#: Nodes of the grid on ``[-2 limit, 2 limit]`` where :func:`path_band_limit` isolates the
+#: equilibria of the sliding motion.
+EQUILIBRIUM_GRID = 4001
 
 Policy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -123,6 +129,51 @@ def following_policy(delta: ApproachFunction, h: float, *, realisation: str = "z
 
     policy.zoh_delta = delta  # type: ignore[attr-defined]  # sampled_run's fused kernel
     return policy
+
+
+def path_band_limit(delta: ApproachFunction, limit: float, *, ball: float) -> float:
+    r"""The convergence band tied to the path: ``min(limit, d/2)``, ``d`` from the equilibria.
+
+    An equilibrium of the sliding motion :math:`\tilde l' = -\sin\delta(\tilde l)` is a
+    root ``l*`` of ``sin delta`` (there ``u_eq = delta' sin delta = 0``: it is feasible); the
+    state ``(l*, theta* = -delta(l*))`` is at rest on ``M``, and a sampled run that reaches it
+    chatters there for good.  A band of ``O(h)`` around the origin can contain one
+    (``pi/2*tanh(l)+0.3``: ``l* = -0.1934``, inside ``8 h = 0.267`` at 50 Hz) and would count a
+    run settled off the path as converged.  So the band is cut to half the distance
+    ``d = max(|l*|, |theta*|)`` of the nearest equilibrium with ``d > ball``:
+
+    .. math:: \text{limit}_{\text{path}} = \min\bigl(\text{limit},\ \tfrac12
+              \min_{d(l^*) > \text{ball}} d(l^*)\bigr),
+
+    i.e. converged means settled nearer the path than any off-path equilibrium.  An
+    equilibrium with ``d <= ball`` (the exact semantics' convergence ball) counts as the path,
+    as it does in exact mode.  Only equilibria with ``|l*| < 2 limit`` can cut the band; they
+    are isolated by sign changes of ``sin delta`` on ``EQUILIBRIUM_GRID`` nodes of
+    ``[-2 limit, 2 limit]``, bisected to rounding.  Two roots in one cell, or a tangency, are not
+    seen (the resolution of :class:`~.path_following.ManifoldTable` too).
+
+    Examples
+    --------
+    >>> from friwalk_verify.model.approach_function import ApproachFunction
+    >>> h = 1 / 30
+    >>> path_band_limit(ApproachFunction.parse("pi/2*tanh(l)"), 8 * h, ball=1e-3) == 8 * h
+    True
+    >>> round(path_band_limit(ApproachFunction.parse("pi/2*tanh(l)+0.3"), 8 * h, ball=1e-3), 4)
+    0.0967
+    """
+    from friwalk_verify.hybrid.fast_delta import compiled
+    from friwalk_verify.hybrid.path_following import _roots
+
+    value = compiled(delta).value
+    grid = np.unique(np.concatenate([np.linspace(-2.0 * limit, 2.0 * limit, EQUILIBRIUM_GRID),
+                                     [0.0]]))
+    with np.errstate(invalid="ignore"):
+        roots = _roots(lambda x: np.sin(value(x)), grid)
+    if roots.size == 0:
+        return float(limit)
+    d = np.maximum(np.abs(roots), np.abs(wrap_angle(-value(roots))))
+    off = d[d > ball]
+    return float(min(limit, 0.5 * float(off.min()))) if off.size else float(limit)
 
 
 def approach_policy(approach_angle: float, h: float, rule: str = "paper") -> Policy:
