@@ -4,7 +4,9 @@ r"""Level sets by branch and bound: where a certified objective exceeds a level.
 undecided (U) around the crossings, and reads off the maximal sub-intervals where ``g > c``
 with endpoints to a tolerance.  Undecided runs that are not a resolved crossing (a tangency, a
 spike narrower than the resolution, ``g`` undefined) are returned as such: the list of
-intervals is then *incomplete*, and says so.
+intervals is then *incomplete*, and says so.  An undecided run narrower than the resolution
+between two certified ``g > c`` runs (``g`` jumps there, e.g. at a kink of ``delta``) is part
+of one interval: adjacent intervals are merged.
 """
 
 from __future__ import annotations
@@ -104,7 +106,11 @@ def level_set(
         right = tags[i + 1] if i + 1 < n else "edge"
         width = ends[i] - starts[i]
         between = {left, right} == {"F", "I"} or ("edge" in (left, right) and "I" in (left, right))
-        if not between or width > 10 * resolution:
+        # g > level certified on both sides: a jump of g inside (the derivative at a kink of a
+        # Min/Max saturation), read as part of the interval (a gap narrower than the
+        # resolution is not resolved, as a crossing's position is not)
+        jump = left == right == "I"
+        if not (between or jump) or width > 10 * resolution:
             unresolved.append((starts[i], ends[i]))
         tolerance = max(tolerance, width / 2)
     # Read off the I runs, extending each endpoint to the middle of an adjacent U run (to the

@@ -46,7 +46,10 @@ __all__ = [
 ]
 
 METHOD = "interval arithmetic (python-flint arb), branch and bound with mean-value forms"
-RESOLUTION = 1e-7
+#: Width at which the level set stops bisecting a crossing of ``|u_eq| = 1``: the endpoints of
+#: the infeasible intervals are within half of it, plus rounding (issue 18: within 1e-8 of the
+#: true ones, also at a kink of a Min/Max saturation, where ``u_eq`` jumps).
+RESOLUTION = 1e-9
 
 
 def _exact(value: float) -> Any:
@@ -226,6 +229,25 @@ class TurnDemand:
         )
 
 
+def _cover_point(intervals: tuple[tuple[float, float], ...], complete: bool, x: float,
+                 near: float) -> tuple[tuple[tuple[float, float], ...], bool]:
+    """The intervals with the certified infeasible point ``x`` covered (never dropped).
+
+    Within ``near`` of an interval (the point beyond an endpoint by less than the endpoints'
+    uncertainty, e.g. the supremum of a jump at a kink, found by the maximiser on the other
+    side of the level set's endpoint) that interval is extended to ``x``; farther, ``x`` is
+    listed as ``(x, x)`` and the list is incomplete (the level set missed a stretch).
+    """
+    if any(a <= x <= b for a, b in intervals):
+        return intervals, complete
+    gaps = [max(a - x, x - b) for a, b in intervals]
+    if gaps and min(gaps) <= near:
+        i = gaps.index(min(gaps))
+        a, b = intervals[i]
+        return intervals[:i] + ((min(a, x), max(b, x)),) + intervals[i + 1:], complete
+    return tuple(sorted((*intervals, (x, x)))), False
+
+
 def certify_feasibility(
     delta_expr: Any, domain: tuple[float, float], *, kappa_max: float = 0.0
 ) -> FeasibilityCertificate:
@@ -283,9 +305,8 @@ def certify_feasibility(
             "confirmed": f"|u_eq| = {confirmed.text.lstrip('-')} by {CONFIRMATION}",
         }
         detail = f"|u_eq| = {best.lower:.9g} > 1 at l = {best.argmax:.9g}"
-        if not any(a <= best.argmax <= b for a, b in intervals):  # never drop a point found
-            intervals = tuple(sorted((*intervals, (best.argmax, best.argmax))))
-            complete = False
+        intervals, complete = _cover_point(intervals, complete, best.argmax,
+                                           max(2 * levels.tolerance, RESOLUTION))
     else:
         status = Status.INCONCLUSIVE
         if best.lower > 1.0:
