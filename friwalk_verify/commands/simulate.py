@@ -32,8 +32,9 @@ EPILOG = """\
 units are normalised: l~ = l/R, theta~ in rad, time tau = v t/R (= arc length, |v| = 1).
 switches are counted up to convergence (exact: entering the ball max(|l~|, |theta~|) <= 1e-3;
 sampled: entering the band max(|l~|, |theta~|) <= 8 h for good, cut to half the distance of the
-nearest off-path equilibrium sin delta(l~*) = 0), or to --max-time for a run that does not converge; the sampled chattering on the band is the switch rate of the final window,
-per unit tau and per second (= per tau * |v|/R).
+nearest off-path equilibrium sin delta(l~*) = 0), or to --max-time for a run that does not
+converge; the sampled chattering on the band is the switch rate of the final window, per unit
+tau and per second (= per tau * |v|/R).
 exit status: 0 every run converged, 1 some run did not, 2 input error."""
 
 
