@@ -86,7 +86,8 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
         Exact mode: switch budget per run (exceeded = ``zeno``).
     window, band_limit : float
         Sampled mode: final window for the band, and the band that counts as converged
-        (default ``8 h``).
+        (default ``8 h``; for the law, given or not, cut to half the distance of the nearest
+        off-path equilibrium of the sliding motion, :func:`~.sampled.path_band_limit`).
     points_per_segment : int
         Exact mode: samples of each analytic segment in ``ts``/``ys``.
     approach_rule : {"paper", "shortest"}
