@@ -18,6 +18,7 @@ $(STAMP): pyproject.toml | $(PY)
 demo: $(STAMP)
 	$(VENV)/bin/friwalk-verify derive --check
 	$(VENV)/bin/friwalk-verify check 'pi/2*tanh(l)'
+	@echo "friwalk-verify is installed in $(VENV): run '. $(VENV)/bin/activate' to use it as friwalk-verify (or call $(VENV)/bin/friwalk-verify)"
 
 ## test: create or update .venv and run the whole test suite (TEST_JOBS processes, default 2)
 TEST_JOBS ?= 2

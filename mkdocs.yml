@@ -50,6 +50,8 @@ hooks:
   - tools/mkdocs_notebooks.py
   # the docstrings' reST :math: roles and .. math:: blocks as MathJax spans (tools/mkdocs_math.py)
   - tools/mkdocs_math.py
+  # the JSON Schemas shipped in friwalk_verify/schemas/, published as schema/NAME.json
+  - tools/mkdocs_schemas.py
 plugins:
   - search
   - mkdocstrings:

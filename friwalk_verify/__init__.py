@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from friwalk_verify._lazy import lazy_exports
 
-__version__ = "0.1.0"
+#: The version of the package, in this one place (``pyproject.toml`` reads it; CHANGELOG.md).
+__version__ = "0.2.0"
 
 _EXPORTS = {
     "verify": ".check.verify",

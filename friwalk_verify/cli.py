@@ -34,6 +34,7 @@ from friwalk_verify.commands import (
     figures,
     optimal,
     robustness,
+    schema,
     simulate,
     sweep,
     synthesize,
@@ -81,6 +82,7 @@ COMMANDS: dict[str, ModuleType] = {
     "ci": ci,
     "sweep": sweep,
     "robustness": robustness,
+    "schema": schema,
 }
 
 

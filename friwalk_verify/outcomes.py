@@ -33,6 +33,8 @@ __all__ = [
     "EXIT_INTERNAL_ERROR",
     "EXIT_INTERRUPTED",
     "JSON_SCHEMA_VERSION",
+    "SCHEMA_NAMES",
+    "json_schema",
 ]
 
 #: Exit status: success, verified, every required property holds.
@@ -49,9 +51,41 @@ EXIT_INTERNAL_ERROR = 70
 EXIT_INTERRUPTED = 130
 
 #: Version of the JSON outputs of ``check``, ``simulate`` and ``ci`` (the ``schema_version``
-#: key; schemas in ``docs/schema/``).  A new optional key keeps it; a removed or renamed key, or
-#: a changed meaning, bumps it.
+#: key; schemas shipped in the package, :func:`json_schema`).  A new optional key keeps it; a
+#: removed or renamed key, or a changed meaning, bumps it.
 JSON_SCHEMA_VERSION = "1"
+
+#: Names of the JSON Schemas shipped in ``friwalk_verify/schemas/NAME.json``: the outputs of
+#: ``check --json``, ``ci --json FILE`` and ``simulate --json``.
+SCHEMA_NAMES = ("check", "ci", "simulate")
+
+
+def json_schema(name: str) -> str:
+    """The text of the JSON Schema (draft 2020-12) of one output, as installed with the package.
+
+    Found with :mod:`importlib.resources`, so it works from a wheel as from the checkout.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`SCHEMA_NAMES`.
+
+    Raises
+    ------
+    ValueError
+        ``name`` is not one of :data:`SCHEMA_NAMES`.
+
+    Examples
+    --------
+    >>> import json
+    >>> json.loads(json_schema("check"))["properties"]["schema_version"]["const"]
+    '1'
+    """
+    from importlib.resources import files
+
+    if name not in SCHEMA_NAMES:
+        raise ValueError(f"schema name={name!r}: expected one of {', '.join(SCHEMA_NAMES)}")
+    return (files("friwalk_verify") / "schemas" / f"{name}.json").read_text(encoding="utf-8")
 
 
 class Status(enum.Enum):

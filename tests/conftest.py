@@ -1,5 +1,5 @@
 """Shared test settings: Hypothesis profiles (``dev`` default, ``ci`` under CI=true), and every
-JSON output produced in-process validated against ``docs/schema/``."""
+JSON output produced in-process validated against ``friwalk_verify/schemas/``."""
 
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 @pytest.fixture(autouse=True, scope="session")
 def _json_outputs_follow_their_schema() -> Iterator[None]:
-    """Every check / simulate / ci JSON produced in-process is validated (docs/schema/)."""
+    """Every check / simulate / ci JSON produced in-process is validated (friwalk_verify/schemas/)."""
     from json_schemas import validate
 
     from friwalk_verify.check.report import VerificationReport

@@ -1,4 +1,4 @@
-"""Validate JSON outputs against the published schemas in ``docs/schema/``.
+"""Validate JSON outputs against the schemas shipped in the package (``friwalk_verify/schemas/``).
 
 ``tests/conftest.py`` wraps every producer of the ``check``, ``simulate`` and ``ci`` JSON
 (``VerificationReport.to_dict``, ``ProjectResult.to_dict``, ``commands.simulate.emit_json``) so
@@ -10,19 +10,19 @@ from __future__ import annotations
 
 import functools
 import json
-from pathlib import Path
 from typing import Any
 
-SCHEMA_DIR = Path(__file__).resolve().parent.parent / "docs" / "schema"
+from friwalk_verify.outcomes import json_schema
+
 KINDS = ("check", "simulate", "ci")
 
 
 @functools.cache
 def validator(kind: str) -> Any:
-    """A ``jsonschema`` validator of ``docs/schema/<kind>.json`` (the schema checked first)."""
+    """A ``jsonschema`` validator of ``friwalk_verify/schemas/<kind>.json`` (checked first)."""
     import jsonschema
 
-    schema = json.loads((SCHEMA_DIR / f"{kind}.json").read_text(encoding="utf-8"))
+    schema = json.loads(json_schema(kind))
     cls = jsonschema.validators.validator_for(schema)
     cls.check_schema(schema)
     return cls(schema)

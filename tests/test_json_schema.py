@@ -1,4 +1,4 @@
-"""The JSON outputs of check, simulate and ci validate against docs/schema/*.json."""
+"""The JSON outputs of check, simulate and ci validate against the shipped schemas."""
 
 from __future__ import annotations
 

@@ -11,6 +11,7 @@ import pytest
 from friwalk_verify import cli
 from friwalk_verify.budget import Budget, BudgetExhausted, backstop, check_timeout
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import json_schema
 
 NESTED_SINH = "sinh(" * 63 + "l" + ")" * 63
 MIN16 = "Min(" + ", ".join(["atan(l)"] + [f"atan({k}*l)" for k in range(2, 17)]) + ")"
@@ -208,7 +209,7 @@ def test_the_budget_caps_the_closed_loop_certificate_and_the_report_stays_valid(
     closed = report.to_dict()["closed_loop"]
     assert closed["status"] == "inconclusive"
     assert report.verdict == "inconclusive"
-    schema = json.loads((Path(__file__).parents[1] / "docs/schema/check.json").read_text())
+    schema = json.loads(json_schema("check"))
     jsonschema.validate(report.to_dict(), schema)
 
 
