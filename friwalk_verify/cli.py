@@ -86,6 +86,11 @@ COMMANDS: dict[str, ModuleType] = {
 }
 
 
+#: The exit statuses every subcommand can return besides its own (end of each ``--help``).
+_EVERY_COMMAND = ("any command: 70 internal error (a bug of friwalk-verify: please report it), "
+                  "130 interrupted (Ctrl-C).")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with one subparser per subcommand."""
     from friwalk_verify import __version__
@@ -100,7 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for name, module in COMMANDS.items():
         p = sub.add_parser(name, help=module.HELP, description=module.HELP,
-                           epilog=getattr(module, "EPILOG", None),
+                           epilog=getattr(module, "EPILOG", "") + "\n" + _EVERY_COMMAND,
                            formatter_class=argparse.RawDescriptionHelpFormatter)
         module.add_arguments(p)
         p.set_defaults(_run=module.run)

@@ -27,7 +27,7 @@ settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 @pytest.fixture(autouse=True, scope="session")
 def _json_outputs_follow_their_schema() -> Iterator[None]:
-    """Every check / simulate / ci JSON produced in-process is validated (friwalk_verify/schemas/)."""
+    """Every check / simulate / ci JSON produced in-process is validated (package schemas)."""
     from json_schemas import validate
 
     from friwalk_verify.check.report import VerificationReport

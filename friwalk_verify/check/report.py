@@ -1,8 +1,7 @@
 """The report of ``check``: JSON is the machine truth, Markdown is rendered from that JSON.
 
-:class:`VerificationReport` is the result of
-:func:`friwalk_verify.check.verify.verify`; its Markdown is rendered from ``to_dict()`` only, so
-the two can never disagree.
+:class:`VerificationReport` is the result of :func:`friwalk_verify.check.verify.verify`; its
+Markdown is rendered from ``to_dict()`` only, so the two can never disagree.
 """
 
 from __future__ import annotations
@@ -215,6 +214,11 @@ class VerificationReport:
         return render_markdown(self.to_dict(), figures=figures)
 
 
+#: What the printed reading is: a finding about the paper, not an obligation of the design.
+PRINTED_NOTE = ("A finding about the paper, not about this design: th:StabProof as printed "
+                "(monotone read as -sign(l̃)·δ' ≥ 0); the verdict does not rest on it.")
+
+
 def short_scope(scope: str | None) -> str:
     """A scope without its parenthesised note (``"l in [-10, 10] \\ {0}"``), or ``"—"``."""
     return scope.split(" (")[0] if scope else "—"
@@ -248,9 +252,6 @@ def summary_rows(data: Mapping[str, Any]) -> list[tuple[str, str, str, str, str]
         for name, row in data[group].items():
             rows.append(row_of(prefix + name, row))
     rows.append(row_of("feasible |u_eq| <= 1", data["feasibility"]))
-    for name, row in data["printed_theorem"].items():
-        if name == "printed_monotone":
-            rows.append(row_of("printed: " + name, row))
     sim = data.get("simulation")
     if sim is not None:
         rows.append(
@@ -369,7 +370,8 @@ def render_markdown(data: Mapping[str, Any], *, figures: Mapping[str, str] | Non
         "",
         render_outcome_table(data["hypotheses"]),
     ]
-    out += ["", "## Printed reading", "", render_outcome_table(data["printed_theorem"])]
+    out += ["", "## About the paper: its printed hypotheses", "", PRINTED_NOTE, "",
+            render_outcome_table(data["printed_theorem"])]
     out += ["", "## Lyapunov decrease", "", render_outcome_table(data["lyapunov"])]
     out += ["", "## Feasibility", "", render_outcome_table({"feasible": data["feasibility"]})]
     out += ["", "## Details", ""]

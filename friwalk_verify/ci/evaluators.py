@@ -87,7 +87,11 @@ def _verified(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     obligations = {**report.hypotheses, **report.lyapunov}
     open_ = [f"{name} {o.status.value}: {o.detail}" for name, o in obligations.items()
              if o.status is not Status.PROVED]
-    detail = "; ".join(open_) if open_ else f"all {len(obligations)} obligations proved"
+    closed = getattr(report, "closed_loop", None) or {}  # a fake report may have none
+    # the verdict rests on the closed-loop certificate, not on the theorem's obligations
+    detail = (f"verdict {verdict.value}: closed-loop certificate {closed.get('status', 'not run')}"
+              f" ({closed.get('detail', 'no certificate')}); theorem obligations, which do not "
+              "decide it: " + ("; ".join(open_) if open_ else f"all {len(obligations)} proved"))
     return _result(ctx, req, measured=verdict.value, measured_text=verdict.value,
                    passed=verdict is Verdict.VERIFIED, error=False, status=verdict.status,
                    method="friwalk_verify.check.verify.verify",

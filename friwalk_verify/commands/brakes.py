@@ -8,6 +8,9 @@ import json
 HELP = "measure when the brakes make the walker turn at radius R (dynamic-model study)"
 
 
+EPILOG = "exit status: 0 the study ran (its findings are in the tables), 2 input error."
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the study."""
     parser.add_argument("--json", action="store_true",

@@ -143,6 +143,12 @@ def _human(data: dict) -> str:
                 notes.append(f"  {group}.{name}: {row['status']}: {row['detail']}")
     if notes:
         out += ["", "why not proved:", *notes]
+    printed = data["printed_theorem"].get("printed_monotone")
+    if printed:  # a finding about the paper, in a section of its own (not a row of the table)
+        out += ["", "about the paper, not this design (th:StabProof as printed; the verdict does "
+                "not rest on it):",
+                f"  printed_monotone (-sign(l) delta' >= 0): {printed['status']}: "
+                + printed["detail"].split(": ", 1)[-1]]
     out.append("")
     bound = data["turn_demand_bound"]
     out.append(

@@ -36,7 +36,8 @@ project file keys (friwalk.toml at the top level, or [tool.friwalk-verify] in py
     domain = [-10, 10]      l~ interval of the claims (default [-10, 10])
     curvature = 0.2         path curvature bound |c| <= K in 1/m (default: none)
     expect = "pass"         or "fail": must fail some property (strict xfail; default pass)
-    require.verified = true                 every obligation of th:StabProof proved
+    require.verified = true                 check's verdict is verified: the closed-loop
+                                            certificate proves every start converges
     require.feasible = true                 |u_eq| <= 1 proved on the domain
     require.turn_demand_margin = 0.1        or {{ min = 0.1 }}: 1 - max |u_eq| >= 0.1
     require.converged_fraction = {{ min, samples, seed, l_range, theta_range }}
@@ -49,7 +50,8 @@ project file keys (friwalk.toml at the top level, or [tool.friwalk-verify] in py
   (l_range defaults to domain, theta_range to [-pi, pi], sample_rate to 50 Hz)
 
 exit status: 0 every required property holds (or an expected failure failed), 1 a property
-  failed, an expected failure passed or a property could not be evaluated, 2 input error."""
+  failed, an expected failure passed or a property could not be evaluated, 2 input error,
+  3 undecided: every failure is inconclusive (a budget ran out, --timeout included)."""
 
 
 EPILOG = _epilog()

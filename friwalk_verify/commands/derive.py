@@ -8,6 +8,12 @@ HELP = ("regenerate proofs/ from the symbolic derivations and the closed-loop ce
         "(or --check it) and print the table")
 
 
+EPILOG = """\
+--check compares with the proofs/ of a friwalk-verify source checkout: run it from the checkout,
+  or give the directory to compare with as --out DIR.
+exit status: 0 written (or --check: matches), 1 --check found a difference, 2 input error."""
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """``--out DIR`` (default ``proofs``) and ``--check``."""
     parser.add_argument(
@@ -35,7 +41,14 @@ def run(args: argparse.Namespace) -> int:
 
     if args.out is not None and (not isinstance(args.out, str) or not args.out.strip()):
         raise InvalidArgument("--out", args.out, "a directory path")
-    if args.check:  # reading only: the default is harmless anywhere
+    if args.check:  # reading only: the default is harmless anywhere, if it is there
+        from pathlib import Path
+
+        if args.out is None and not Path("proofs").is_dir():
+            raise InvalidArgument(
+                "--out", None, "a proofs/ directory to compare with (derive --check compares with "
+                "the committed proofs/ of the friwalk-verify checkout, and there is none here): "
+                "run it from the checkout, or give --out DIR")
         args.out = args.out or "proofs"
     else:  # checked before the work; the default only inside the checkout
         from friwalk_verify.commands._output import output_directory

@@ -11,6 +11,11 @@ HELP = ("certified band of the sampled controller under delay, noise, speed and 
         "and the certified delay/noise/rate margins")
 
 
+EPILOG = """\
+exit status: 0 band proved at the given settings, 2 input error, 3 inconclusive (the band is
+  not certified at these settings)."""
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``robustness``."""
     parser.add_argument("expression", metavar="EXPR",

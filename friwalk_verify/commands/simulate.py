@@ -15,7 +15,8 @@ The JSON lists at most 100 non-converging starts (``counterexample_count`` gives
 ``--out FILE`` writes every one of them as CSV (``l,theta``).
 
 Both controllers at once need ``--handover DIST`` (approach automaton until ``|l| <= DIST``).
-Exit status: 0 if the run (every run of the batch) converged, 1 otherwise, 2 on bad input.
+Exit status: 0 if the run (every run of the batch) converged, 1 otherwise, 2 on bad input, 3
+when the ``--timeout`` budget ran out.
 """
 
 from __future__ import annotations
@@ -34,7 +35,8 @@ switches are counted up to convergence (exact: entering the ball max(|l~|, |thet
 sampled: entering the band max(|l~|, |theta~|) <= 8 h for good), or to --max-time for a run that
 does not converge; the sampled chattering on the band is the switch rate of the final window,
 per unit tau and per second (= per tau * |v|/R).
-exit status: 0 every run converged, 1 some run did not, 2 input error."""
+exit status: 0 every run converged, 1 some run did not, 2 input error, 3 the --timeout
+  budget ran out (inconclusive, nothing written)."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -120,6 +122,31 @@ def _batch_text(out: dict) -> str:
     return "\n".join(lines)
 
 
+def _chain(names: list[str]) -> str:
+    return " -> ".join(names[:12]) + (" ..." if len(names) > 12 else "")
+
+
+def _single_text(out: dict, end: float) -> str:
+    """The human summary of one run; ``end`` is the last simulated time (the JSON's keys and
+    names: ``segments`` are the brakes' actions, ``modes`` the controller's states)."""
+    if out["converged"]:
+        head = f"converged: yes  time = length = {out['time']:.6g}  switches: {out['switches']}"
+    elif out["zeno"]:
+        head = (f"converged: no  stopped at tau = {end:.6g} on the event limit: the switches "
+                f"accumulate (suspected Zeno behaviour)  switches: {out['switches']}")
+    else:
+        goal = ("the ball max(|l~|, |theta~|) <= 1e-3" if out["mode"] == "exact"
+                else "the band's convergence set for good")
+        head = (f"converged: no  stopped at the time limit tau = {end:.6g} before entering "
+                f"{goal} (a longer --max-time may converge)  switches: {out['switches']}")
+    lines = [head, f"segments: {_chain(out['segments'])}", f"modes: {_chain(out['modes'])}"]
+    if "SLIDING" in out["modes"]:
+        lines.append("  (a SLIDING segment slides on the approach manifold: the brakes "
+                     "chatter, GO_STRAIGHT on average)")
+    lines.append(f"final: l = {out['final']['l']:.3g}, theta = {out['final']['theta']:.3g}")
+    return "\n".join(lines)
+
+
 def run(args: argparse.Namespace) -> int:
     """Parse, call :func:`simulate` or :func:`simulate_batch`, print the result."""
     from friwalk_verify._atomic import check_directory_target
@@ -180,10 +207,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(out)
     else:
-        segs = " -> ".join(out["segments"][:12]) + (" ..." if len(out["segments"]) > 12 else "")
-        print(f"converged: {out['converged']}  time = length = {out['time']}  "
-              f"switches: {out['switches']}\nsegments: {segs}\n"
-              f"final: l = {out['final']['l']:.3g}, theta = {out['final']['theta']:.3g}")
+        print(_single_text(out, float(traj.ts[-1])))
         if "band" in out:
             print(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}; "
                   f"switch rate on the band (final window) {out['switch_rate']:.3g} per unit "

@@ -123,8 +123,21 @@ class _Parser:
         tok = self.peek()
         if tok.text != text or tok.kind != "op":
             shown = tok.text or "end of input"
-            raise token_error(shown, tok.column, f"{text!r}")
+            raise token_error(shown, tok.column, f"{text!r}" + self.product_hint())
         return self.take()
+
+    def product_hint(self) -> str:
+        """``"; did you mean 2*l? ..."`` when the unexpected token follows an operand directly
+        (``2l``, ``2 pi``, ``l(1 + l)``, ``(l)(l)``): a product needs an explicit ``*``."""
+        if self.i == 0:
+            return ""
+        before, tok = self.tokens[self.i - 1], self.tokens[self.i]
+        ends = before.kind in ("number", "name") or before.text == ")"
+        starts = tok.kind in ("number", "name") or tok.text == "("
+        if not (ends and starts) or before.text in FUNCTIONS:
+            return ""
+        return (f"; did you mean {before.text}*{tok.text}? a product needs an explicit * "
+                "(no implicit multiplication)")
 
     def enter(self, tok: Token) -> None:
         self.depth += 1
@@ -351,5 +364,6 @@ def parse_expression(text: str) -> sympy.Expr:
         ) from None
     end = parser.peek()
     if end.kind != "end":
-        raise token_error(end.text, end.column, "an operator or the end of the expression")
+        raise token_error(end.text, end.column, "an operator or the end of the expression"
+                          + parser.product_hint())
     return check_expression_tree(expr, name="expression", text=text)
