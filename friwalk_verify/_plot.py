@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["STYLE", "style", "new_axes", "figure_axes", "save", "png_bytes", "write_png",
-           "math_label"]
+           "math_label", "FIGURE_FORMATS", "figure_bytes"]
 
 #: The rc parameters every figure is drawn with (independent of the user's matplotlibrc).
 STYLE: dict[str, Any] = {
@@ -83,13 +83,31 @@ def figure_axes(ax: Any = None, *, size: tuple[float, float] = (6.0, 3.6)) -> An
     return Figure(figsize=size).subplots()
 
 
-def png_bytes(fig: Any, *, dpi: float | None = None) -> bytes:
-    """The PNG of ``fig`` with no ``Software`` metadata (the same bytes on every run)."""
+#: Formats :func:`figure_bytes` writes, with the metadata matplotlib would fill with the run's
+#: date and tool versions (left out: drawing a figure again gives the same bytes).
+FIGURE_FORMATS: dict[str, dict[str, None]] = {
+    "png": {"Software": None},
+    "pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
+    "svg": {"Date": None, "Creator": None},
+}
+
+
+def figure_bytes(fig: Any, *, format: str = "png", dpi: float | None = None) -> bytes:
+    """``fig`` rendered in memory as PNG, PDF or SVG (:data:`FIGURE_FORMATS`), the same bytes
+    on every run (SVG ids from a fixed hash salt)."""
     import io
 
+    import matplotlib
+
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None})
+    with matplotlib.rc_context({"svg.hashsalt": STYLE["svg.hashsalt"]}):
+        fig.savefig(buffer, format=format, dpi=dpi, metadata=FIGURE_FORMATS[format])
     return buffer.getvalue()
+
+
+def png_bytes(fig: Any, *, dpi: float | None = None) -> bytes:
+    """The PNG of ``fig`` with no ``Software`` metadata (the same bytes on every run)."""
+    return figure_bytes(fig, format="png", dpi=dpi)
 
 
 def write_png(fig: Any, path: str | Path, *, dpi: float | None = None) -> Path:

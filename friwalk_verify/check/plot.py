@@ -2,7 +2,8 @@
 
 Each ``plot_*`` takes the report (and sampled curves from
 :func:`friwalk_verify.check.verify.check_curves`), draws on an optional ``ax`` and returns it.
-PNG output is deterministic (:func:`friwalk_verify._plot.png_bytes`).
+Titles name the δ and the outcome in words; PNG, PDF or SVG output is deterministic
+(:func:`friwalk_verify._plot.figure_bytes`).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify._plot import figure_axes, png_bytes
+from friwalk_verify._plot import figure_axes, figure_bytes
 
 __all__ = ["plot_delta", "plot_turn_demand", "plot_phase_portrait", "write_report"]
 
@@ -29,6 +30,29 @@ def delta_title(report: Any) -> str:
     return r"$\delta(\tilde{l}) = " + label[1:]
 
 
+#: The closed-loop certificate's status in words, for the titles.
+_CLOSED_LOOP_WORDS = {"proved": "convergence proved", "refuted": "convergence refuted",
+                      "inconclusive": "convergence undecided"}
+
+
+def verdict_words(report: Any) -> str:
+    """``"verified: convergence proved"`` and the like: the outcome in words, for a title."""
+    status = (getattr(report, "closed_loop", None) or {}).get("status", "inconclusive")
+    return f"{report.verdict}: {_CLOSED_LOOP_WORDS.get(status, 'convergence undecided')}"
+
+
+def feasibility_words(report: Any) -> str:
+    """``"feasible: max |u_eq| <= 0.836 (certified)"`` or the infeasible stretches, in mathtext."""
+    bound = report.turn_demand_bound
+    shown = "" if bound is None or not np.isfinite(bound) else f"{bound:.3f}"
+    if report.feasible:
+        return rf"feasible: $\max|u_{{eq}}| \leq {shown}$ (certified)"
+    n = len(report.infeasible_intervals)
+    if n:
+        return f"infeasible on {n} interval{'s' * (n != 1)} of " + r"$\tilde l$ (certified)"
+    return "feasibility not decided"
+
+
 def plot_delta(report: Any, curves: Mapping[str, np.ndarray], ax: Any = None) -> Any:
     """δ(l̃) over the domain, with the bounds ±π of the hypothesis ``bounded``."""
     ax = figure_axes(ax)
@@ -42,7 +66,7 @@ def plot_delta(report: Any, curves: Mapping[str, np.ndarray], ax: Any = None) ->
     ax.set_ylim(-1.15 * np.pi, 1.15 * np.pi)
     ax.set_xlabel(r"$\tilde l = l/R$")
     ax.set_ylabel(r"$\delta$ (rad)")
-    ax.set_title(delta_title(report), fontsize="medium")
+    ax.set_title(f"{delta_title(report)}\nverdict {verdict_words(report)}", fontsize="medium")
     ax.legend(loc="upper left", fontsize="small")
     return ax
 
@@ -58,9 +82,9 @@ def plot_turn_demand(report: Any, curves: Mapping[str, np.ndarray], ax: Any = No
     ax.axhline(-report.turn_demand_bound, color="C1", lw=0.8, ls=":")
     ax.set_xlabel(r"$\tilde l = l/R$")
     ax.set_ylabel(r"$u_{eq} = \omega R / v$")
-    title = "turn demand on the approach manifold"
+    title = f"turn demand of {delta_title(report)}\n{feasibility_words(report)}"
     if report.curvature:
-        title += ("\nworst case over the sign of the curvature, "
+        title += ("; worst case over the sign of the curvature, "
                   f"$|c| \\leq {report.curvature:g}$ 1/m")
     ax.set_title(title, fontsize="medium")
     ax.legend(loc="best", fontsize="small")
@@ -96,17 +120,32 @@ def plot_phase_portrait(
         ax.plot(ys[0, 0], ys[0, 1], "o", color="C3", ms=3.5,
                 label="start points" if k == 0 else None)
         _arrow(ax, ys)
-    ax.set_xlim(*report.domain)
+    ax.set_xlim(*phase_limits(report, trajectories))
     ax.set_ylim(-np.pi, np.pi)
     ax.set_xlabel(r"$\tilde l = l/R$")
     ax.set_ylabel(r"$\tilde\theta$ (rad)")
     n = len(trajectories or [])
-    title = (f"closed-loop phase portrait\n{n} simulated runs, arrows give the direction of "
-             "travel" if trajectories else "closed-loop phase portrait\n(no simulator: manifold "
-             "and branches only)")
+    title = (f"closed loop of {delta_title(report)}: {verdict_words(report)}\n"
+             + (f"{n} simulated runs (sampled evidence), arrows give the direction of travel"
+                if trajectories else "(no simulator: manifold and branches only)"))
     ax.set_title(title, fontsize="small")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="x-small")
     return ax
+
+
+def phase_limits(report: Any, trajectories: list[np.ndarray] | None) -> tuple[float, float]:
+    """The l̃ range of the phase portrait: the trajectories' (starts included) and the undecided
+    boxes', with a margin of a tenth, at least [-1, 1], within the domain (else the domain)."""
+    lo, hi = (float(x) for x in report.domain)
+    points = [np.asarray(ys, dtype=float)[:, 0] for ys in trajectories or [] if len(ys)]
+    boxes = (getattr(report, "closed_loop", None) or {}).get("undecided_boxes") or []
+    points += [np.asarray([b[0], b[1]], dtype=float) for b in boxes]  # shaded: in view too
+    finite = np.concatenate(points)[np.isfinite(np.concatenate(points))] if points else []
+    if len(finite) == 0:
+        return lo, hi
+    a, b = min(float(finite.min()), -1.0), max(float(finite.max()), 1.0)
+    pad = 0.1 * (b - a)
+    return max(lo, a - pad), min(hi, b + pad)
 
 
 def _undecided_boxes(ax: Any, closed_loop: Mapping[str, Any]) -> list[Any]:
@@ -142,8 +181,9 @@ def _arrow(ax: Any, ys: np.ndarray) -> None:
                             "mutation_scale": 9})
 
 
-def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
-    """Write ``check.md``, ``check.json`` and three PNG figures into ``out_dir``, as a unit.
+def write_report(report: Any, out_dir: Path, *, format: str = "png") -> dict[str, Path]:
+    """Write ``check.md``, ``check.json`` and three figures (``format``: png, pdf or svg) into
+    ``out_dir``, as a unit.
 
     Everything is rendered in memory first and committed by
     :func:`friwalk_verify._atomic.write_directory` with ``check.json`` as the manifest (removed
@@ -170,8 +210,8 @@ def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
         fig = Figure(figsize=(7.6 if name == "phase_portrait" else 6.0, 3.8))
         draw(fig.subplots())
         fig.tight_layout()
-        files[f"{name}.png"] = png_bytes(fig, dpi=120)
-    figures = {name[: -len(".png")]: out_dir / name for name in files}
+        files[f"{name}.{format}"] = figure_bytes(fig, format=format, dpi=120)
+    figures = {name.rsplit(".", 1)[0]: out_dir / name for name in files}
     md = report.to_markdown(figures={k: v.name for k, v in figures.items()})
     files["check.md"] = (md + "\n").encode("utf-8")
     files["check.json"] = (report.to_json() + "\n").encode("utf-8")

@@ -29,7 +29,7 @@ EXPR grammar (an allow-list; nothing is passed to eval or sympify):
   functions {names}
             (Min and Max take 2 to 16 arguments)
   e.g. 'pi/2*tanh(l)', '2*atan(l)', 'l/sqrt(1 + l**2)', 'pi/2*(2/(1 + exp(-2*l)) - 1)'
-  An EXPR starting with '-' goes after '--':  friwalk-verify check -- '-pi/2*tanh(l)'
+  An EXPR starting with '-' is a value, not an option:  friwalk-verify check '-pi/2*tanh(l)'
 
 simulation evidence (sampled, never a proof): --sample initial states drawn with
   numpy.random.default_rng(--seed), uniform on l~ in [max(LO, -5), min(HI, 5)] (the domain
@@ -70,6 +70,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--report", metavar="DIR", default=None,
                         help="also write check.md, check.json and three figures into DIR "
                         "(default: none)")
+    parser.add_argument("--format", choices=("png", "pdf", "svg"), default=None,
+                        help="file format of the --report figures (default: png)")
     parser.add_argument(
         "--require-feasible", action="store_true",
         help="exit 1 unless the manifold is feasible (default: feasibility is reported only)"
@@ -209,6 +211,11 @@ def run(args: argparse.Namespace) -> int:
 
     if args.report:  # checked before the work, not after minutes of it
         check_directory_target("--report", args.report)
+    elif args.format:
+        from friwalk_verify.errors import InvalidArgument
+
+        raise InvalidArgument("--format", args.format, "--report DIR as well (the figures' "
+                              "format)")
     report = verify(
         args.expression,
         domain=tuple(args.domain),
@@ -225,7 +232,7 @@ def run(args: argparse.Namespace) -> int:
 
         from friwalk_verify.check.plot import write_report
 
-        write_report(report, Path(args.report))
+        write_report(report, Path(args.report), format=args.format or "png")
     if args.json:
         sys.stdout.write(report.to_json() + "\n")
     else:

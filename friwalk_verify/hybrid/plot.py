@@ -37,7 +37,11 @@ def plot_plane(traj: Any, ax: Any = None) -> Any:
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel(r"$x/R$")
     ax.set_ylabel(r"$\tilde l = l/R$")
-    ax.set_title(f"trajectory ({traj.semantics}); converged: {traj.converged}")
+    start = f"({traj.initial[0]:.4g}, {traj.initial[1]:.4g})"
+    outcome = (f"converged, length {traj.length:.4g}" if traj.converged else
+               f"did not converge by $\\tau$ = {float(traj.ts[-1]):.4g}")
+    ax.set_title(f"walker path from $(\\tilde l, \\tilde\\theta)$ = {start}, "
+                 f"{traj.semantics} semantics:\n{outcome} (sampled evidence)", fontsize="medium")
     ax.legend(loc="best")
     return ax
 

@@ -20,7 +20,7 @@ from friwalk_verify.sweep.result import SweepResult
 __all__ = ["plot_sweep", "write_figures"]
 
 _AXIS_COLUMN = {"rate": "rate_hz", "speed": "speed_mps"}
-_LABEL = {"rate_hz": "controller rate (Hz)", "speed_mps": "speed (m/s)"}
+_LABEL = {"rate_hz": "controller rate (Hz)", "speed_mps": "speed $v$ (m/s)"}
 
 
 def _groups(result: SweepResult) -> dict[tuple[tuple[str, Any], ...], list[dict[str, Any]]]:
@@ -36,17 +36,23 @@ def _groups(result: SweepResult) -> dict[tuple[tuple[str, Any], ...], list[dict[
     return groups
 
 
+def _delta_title(delta: str) -> str:
+    """``δ(l̃) = pi/2*tanh(k*l)``: the family's text as given (its parameters are names the
+    allow-list parser does not know, and user text is never handed to ``sympify``)."""
+    return r"$\delta(\tilde l)$ = " + delta.replace("$", "")
+
+
 def plot_sweep(result: SweepResult, ax: Any = None) -> tuple[Any, Any, Any]:
     """Draw the three panels on ``ax`` (three axes) or on a new figure; return the axes."""
     cfg = result.config
     x = _AXIS_COLUMN.get(cfg.x, cfg.x)
     axes = new_axes(ax, ncols=3, size=(3.6, 3.0))
     demand = "turn_demand_bound" if cfg.check else "turn_demand_max"
-    panels = (("converged_fraction", "converged fraction", None),
-              (demand, "max |u_eq| (certified bound)" if cfg.check
-               else "max |u_eq| (sampled)", 1.0),
-              ("band_theta_max", "band: max |theta| (rad, solid), |l| (dashed)"
-               if cfg.mode == "sampled"
+    panels = (("converged_fraction", "converged fraction (of the states)", None),
+              (demand, r"$\max|u_{eq}|$ (certified bound)" if cfg.check
+               else r"$\max|u_{eq}|$ (sampled)", 1.0),
+              ("band_theta_max", r"band: $\max|\tilde\theta|$ (rad, solid), "
+               r"$\max|\tilde l|$ ($l/R$, dashed)" if cfg.mode == "sampled"
                else "band (sampled mode only)", None))
     for a, (col, label, limit) in zip(axes, panels, strict=True):
         for key, recs in _groups(result).items():
@@ -65,7 +71,7 @@ def plot_sweep(result: SweepResult, ax: Any = None) -> tuple[Any, Any, Any]:
     if any(line.get_label() and not line.get_label().startswith("_")
            for line in axes[0].get_lines()):
         axes[0].legend(fontsize=7)
-    axes[0].set_title(f"delta = {cfg.delta}", fontsize=8, loc="left")
+    axes[0].set_title(_delta_title(cfg.delta), fontsize=8, loc="left")
     return axes
 
 
