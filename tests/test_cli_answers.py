@@ -169,3 +169,16 @@ def test_derive_check_outside_the_checkout_says_what_it_needs(
     assert err.count("\n") == 1
     assert "compares with the committed proofs/ of the friwalk-verify checkout" in err
     assert "run it from the checkout, or give --out DIR" in err
+
+
+def test_a_run_that_slides_away_says_it_stopped_before_the_time_limit(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # -pi/2*tanh(l) slides away from the path (check refutes it: "leaves region"); the run ends
+    # at the end of the simulated range, long before the default limit of 200
+    argv = ["simulate", "--delta", "-pi/2*tanh(l)", "--l", "1", "--theta", "0"]
+    assert cli.main(argv) == outcomes.EXIT_REFUTED
+    head = capsys.readouterr().out.splitlines()[0]
+    assert re.fullmatch(r"converged: no  stopped at tau = [0-9.]+, before the time limit 200: "
+                        r"the sliding motion ends away from the path .*", head), head
+    assert "time limit tau" not in head

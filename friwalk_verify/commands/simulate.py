@@ -126,14 +126,19 @@ def _chain(names: list[str]) -> str:
     return " -> ".join(names[:12]) + (" ..." if len(names) > 12 else "")
 
 
-def _single_text(out: dict, end: float) -> str:
-    """The human summary of one run; ``end`` is the last simulated time (the JSON's keys and
-    names: ``segments`` are the brakes' actions, ``modes`` the controller's states)."""
+def _single_text(out: dict, end: float, limit: float | None = None) -> str:
+    """The human summary of one run; ``end`` is the last simulated time, ``limit`` the run's
+    time limit (the JSON's keys and names: ``segments`` are the brakes' actions, ``modes`` the
+    controller's states)."""
     if out["converged"]:
         head = f"converged: yes  time = length = {out['time']:.6g}  switches: {out['switches']}"
     elif out["zeno"]:
         head = (f"converged: no  stopped at tau = {end:.6g} on the event limit: the switches "
                 f"accumulate (suspected Zeno behaviour)  switches: {out['switches']}")
+    elif limit is not None and end < limit * (1 - 1e-9):  # stopped short of the time limit
+        head = (f"converged: no  stopped at tau = {end:.6g}, before the time limit "
+                f"{limit:.6g}: the sliding motion ends away from the path (an equilibrium of "
+                f"it, or the end of the simulated range of l~)  switches: {out['switches']}")
     else:
         goal = ("the ball max(|l~|, |theta~|) <= 1e-3" if out["mode"] == "exact"
                 else "the band's convergence set for good")
@@ -207,7 +212,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(out)
     else:
-        print(_single_text(out, float(traj.ts[-1])))
+        print(_single_text(out, float(traj.ts[-1]), traj.max_time))
         if "band" in out:
             print(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}; "
                   f"switch rate on the band (final window) {out['switch_rate']:.3g} per unit "

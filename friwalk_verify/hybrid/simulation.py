@@ -142,7 +142,7 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
                       final=final, semantics=mode, band=band, switch_rate=rate,
                       switch_rate_per_second=per_s, chattering=chattering, zeno=zeno,
                       initial=(l0, th0),
-                      approach_rule=rule)
+                      approach_rule=rule, max_time=tmax)
 
 
 def simulate_batch(*, approach_angle: float | None = None,

@@ -60,6 +60,10 @@ class Trajectory:
         path-following law alone.
     status : Status
         Always :attr:`Status.SAMPLED`: a simulation is evidence, not proof.
+    max_time : float or None
+        The time limit the run was given (normalised; ``None`` when not recorded): a run that
+        did not converge stopped on it, on the event limit (``zeno``), or before it where the
+        sliding motion ends away from the path.
     """
 
     ts: np.ndarray = field(repr=False)
@@ -81,6 +85,7 @@ class Trajectory:
     initial: tuple[float, float] = (0.0, 0.0)
     approach_rule: str | None = None
     status: Status = Status.SAMPLED
+    max_time: float | None = None
 
     def positions(self) -> np.ndarray:
         """Planar positions ``(T, 2)`` (normalised; path on the ``x`` axis, ``y = l``).
