@@ -48,8 +48,9 @@ figures: $(STAMP)
 	$(VENV)/bin/friwalk-verify figures --out figures
 
 ## docs: build the documentation site strictly into site/ (a broken reference fails; make test builds it too)
+## (offline: MathJax is vendored in docs/javascripts/mathjax/; progress is logged per notebook)
 docs: $(STAMP)
-	NO_MKDOCS_2_WARNING=1 $(PY) -m mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 $(PY) -m mkdocs build --strict
 
 ## readme: rerun every console block of README.md and docs/*.md and rewrite their expected output
 readme: $(STAMP)

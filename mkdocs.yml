@@ -6,15 +6,26 @@ site_dir: site
 strict: true
 theme:
   name: material
+  # no web fonts from a CDN: the system fonts (the site works offline)
+  font: false
   features:
     - navigation.sections
     - content.code.copy
 nav:
   - Getting started: index.md
+  - "Tutorial: from refuted to verified to CI": tutorial.md
   - User guide:
-      - Verify a δ: guide/verify.md
-      - Regenerate the derivations: guide/derivations.md
-      - Property checks in CI: guide/ci.md
+      - "check: verify a δ": guide/check.md
+      - "derive: the derivations": guide/derivations.md
+      - "simulate: the hybrid closed loop": guide/simulate.md
+      - "optimal, compare, synthesize": guide/optimal.md
+      - "figures and notebooks": guide/figures.md
+      - "brakes: the dynamic model": guide/brakes.md
+      - "robustness: the walker as built": guide/robustness.md
+      - "ci: property checks in CI": guide/ci.md
+      - "sweep: grids on Dask": guide/sweep.md
+      - Budgets and limits: guide/budgets.md
+      - Benchmarks: guide/benchmarks.md
   - Conventions: conventions.md
   - Findings about the paper: findings.md
   - Figure gallery: figures.md
@@ -42,9 +53,10 @@ markdown_extensions:
   - pymdownx.arithmatex:
       generic: true
 extra_javascript:
-  # typesets the arithmatex spans in the browser (the site itself is built offline)
+  # typesets the arithmatex spans in the browser, offline: MathJax 3 (TeX in, SVG out, no font
+  # files) is vendored in docs/javascripts/mathjax/ (no CDN at build or view time)
   - javascripts/mathjax.js
-  - https://unpkg.com/mathjax@3/es5/tex-mml-chtml.js
+  - javascripts/mathjax/tex-svg.js
 hooks:
   # executes notebooks/*.ipynb and adds them as pages notebooks/NAME.md (tools/mkdocs_notebooks.py)
   - tools/mkdocs_notebooks.py

@@ -5,6 +5,7 @@ notebooks executed into it (cached by their inputs in ``build/docs-notebooks/``)
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -42,6 +43,21 @@ def test_the_documentation_site_builds_strictly(tmp_path: Path) -> None:
     check = (tmp_path / "site" / "api" / "check" / "index.html").read_text(encoding="utf-8")
     for html in (core, check):
         assert ":math:<code>" not in html and "<p>.. math::</p>" not in html
-        assert "javascripts/mathjax.js" in html and "tex-mml-chtml.js" in html
+        assert "javascripts/mathjax.js" in html and "javascripts/mathjax/tex-svg.js" in html
     assert '<div class="arithmatex">\\[\\frac{d\\tilde l}{d\\tau}' in core
     assert '<span class="arithmatex">\\(\\max|u_{eq}| \\le 1\\)</span>' in check
+    # offline: MathJax is vendored, no page loads a script, a style or a font from elsewhere
+    # (the MathJax of the site is the vendored file; no CDN at build or view time)
+    assert (tmp_path / "site" / "javascripts" / "mathjax" / "tex-svg.js").stat().st_size > 10**6
+    for page in (tmp_path / "site").rglob("*.html"):
+        html = page.read_text(encoding="utf-8")
+        assert not re.search(r'<script[^>]+src="(https?:)?//', html), page
+        assert not re.search(r'<link[^>]+href="(https?:)?//[^"]*(font|css|js)', html), page
+    # the schemas shipped in the package are published beside schema.md
+    for name in ("check", "ci", "simulate"):
+        assert (tmp_path / "site" / "schema" / f"{name}.json").read_bytes() == (
+            ROOT / "friwalk_verify" / "schemas" / f"{name}.json").read_bytes()
+    # no warning in the build (IPKernelApp's TCP warning is gone with IPC transport), and
+    # the notebooks report their progress
+    assert "WARNING" not in proc.stderr and "IPKernelApp" not in proc.stderr, proc.stderr
+    assert "notebook 01_derivations_tour.ipynb: done in" in proc.stderr

@@ -65,11 +65,20 @@ def _execute(notebook: Path) -> Any:
             "display_name": "friwalk-verify docs", "language": "python"}))
         os.environ.update(JUPYTER_PATH=root, MPLBACKEND="Agg",
                           PYDEVD_DISABLE_FILE_VALIDATION="1")
+        from jupyter_client.manager import KernelManager
+
+        # IPC (Unix sockets in the temporary directory), not TCP on localhost: no network, and
+        # no IPKernelApp warning about unencrypted TCP on every notebook
+        km = KernelManager(kernel_name="python3", transport="ipc",
+                           connection_file=str(Path(root) / "kernel.json"),
+                           ip=str(Path(root) / "kernel-ipc"))
         try:
-            nbclient.NotebookClient(nb, kernel_name="python3", timeout=CELL_TIMEOUT,
+            nbclient.NotebookClient(nb, km=km, timeout=CELL_TIMEOUT,
                                     resources={"metadata": {"path": str(notebook.parent)}}
                                     ).execute()
         finally:
+            if km.has_kernel:  # a kernel manager we own: its kernel ends with the notebook,
+                km.shutdown_kernel(now=True)  # not at MkDocs' exit ("Parent appears ...")
             for key, value in saved.items():
                 if value is None:
                     os.environ.pop(key, None)
@@ -168,12 +177,20 @@ def on_files(files: Any, config: Any) -> Any:
     root = Path(config["config_file_path"]).resolve().parent
     cache = root / "build" / "docs-notebooks"
     inputs = _inputs_digest(root / "friwalk_verify")
+    import logging
+    import time
+
+    log = logging.getLogger("mkdocs.hooks.notebooks")  # shown by mkdocs build (INFO)
     for notebook in sorted((root / "notebooks").glob("*.ipynb")):
+        start = time.monotonic()
+        log.info("notebook %s: executing (or read from the cache %s)", notebook.name,
+                 cache.relative_to(root))
         try:
             page, images = render(_executed(notebook, inputs, cache),
                                   notebook.stem)
         except Exception as exc:  # a failing cell, a dead kernel, a timeout: the build fails
             raise PluginError(f"notebook {notebook.name} did not execute: {exc}") from exc
+        log.info("notebook %s: done in %.0f s", notebook.name, time.monotonic() - start)
         files.append(File.generated(config, f"notebooks/{notebook.stem}.md", content=page))
         for name, data in images.items():
             files.append(File.generated(config, f"notebooks/{name}", content=data))

@@ -1,4 +1,4 @@
-// MathJax for the \( ... \) and \[ ... \] spans that pymdownx.arithmatex (generic mode) writes:
+// MathJax (vendored in javascripts/mathjax/, offline) for the \( ... \) and \[ ... \] spans that pymdownx.arithmatex (generic mode) writes:
 // the mathematics of the docstrings and pages is typeset in the browser.  From the
 // mkdocs-material documentation (reference/math, MathJax); re-typesets on instant navigation.
 window.MathJax = {
@@ -11,7 +11,10 @@ window.MathJax = {
   options: {
     ignoreHtmlClass: ".*|",
     processHtmlClass: "arithmatex"
-  }
+  },
+  // offline: SVG output needs no font files, and nothing is loaded from elsewhere
+  svg: { fontCache: "global" },
+  loader: { load: [] }
 };
 
 if (typeof document$ !== "undefined") {

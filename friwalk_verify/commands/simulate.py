@@ -85,7 +85,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def emit_json(out: dict) -> None:
-    """Print the ``simulate --json`` object (``docs/schema/simulate.json``) on one line."""
+    """Print the ``simulate --json`` object (``friwalk-verify schema simulate``) on one line."""
     from friwalk_verify.outcomes import JSON_SCHEMA_VERSION
 
     print(json.dumps({"schema_version": JSON_SCHEMA_VERSION, **out}, sort_keys=True))
