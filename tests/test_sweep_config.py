@@ -245,7 +245,7 @@ def test_progress_is_off_under_ci_and_off_a_terminal(monkeypatch) -> None:
     assert not _show_progress(args)
 
 
-def test_the_example_sweep_file_is_valid_and_is_the_one_in_the_readme() -> None:
+def test_the_example_sweep_file_is_valid_and_is_the_one_in_the_docs() -> None:
     from pathlib import Path
 
     from friwalk_verify.sweep.config import load_sweep
@@ -255,7 +255,7 @@ def test_the_example_sweep_file_is_valid_and_is_the_one_in_the_readme() -> None:
     assert len(cells(cfg)) == 15 and cfg.check and cfg.x == "k"
     text = (root / "examples" / "sweep.toml").read_text()
     body = text[text.index("delta = "):]  # the file without its header comment
-    assert body in (root / "README.md").read_text()
+    assert body in (root / "docs" / "guide" / "sweep.md").read_text()  # the sweep page
 
 
 def test_a_failing_chunk_is_reported_as_a_failure() -> None:
