@@ -35,6 +35,7 @@ from friwalk_verify.commands import (
     figures,
     optimal,
     robustness,
+    schema,
     simulate,
     sweep,
     synthesize,
@@ -83,7 +84,13 @@ COMMANDS: dict[str, ModuleType] = {
     "sweep": sweep,
     "robustness": robustness,
     "design": design,
+    "schema": schema,
 }
+
+
+#: The exit statuses every subcommand can return besides its own (end of each ``--help``).
+_EVERY_COMMAND = ("any command: 70 internal error (a bug of friwalk-verify: please report it), "
+                  "130 interrupted (Ctrl-C).")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -100,7 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for name, module in COMMANDS.items():
         p = sub.add_parser(name, help=module.HELP, description=module.HELP,
-                           epilog=getattr(module, "EPILOG", None),
+                           epilog=getattr(module, "EPILOG", "") + "\n" + _EVERY_COMMAND,
                            formatter_class=argparse.RawDescriptionHelpFormatter)
         module.add_arguments(p)
         p.set_defaults(_run=module.run)

@@ -15,7 +15,8 @@ The JSON lists at most 100 non-converging starts (``counterexample_count`` gives
 ``--out FILE`` writes every one of them as CSV (``l,theta``).
 
 Both controllers at once need ``--handover DIST`` (approach automaton until ``|l| <= DIST``).
-Exit status: 0 if the run (every run of the batch) converged, 1 otherwise, 2 on bad input.
+Exit status: 0 if the run (every run of the batch) converged, 1 otherwise, 2 on bad input, 3
+when the ``--timeout`` budget ran out.
 """
 
 from __future__ import annotations
@@ -35,7 +36,8 @@ sampled: entering the band max(|l~|, |theta~|) <= 8 h for good, cut to half the 
 nearest off-path equilibrium sin delta(l~*) = 0), or to --max-time for a run that does not
 converge; the sampled chattering on the band is the switch rate of the final window, per unit
 tau and per second (= per tau * |v|/R).
-exit status: 0 every run converged, 1 some run did not, 2 input error."""
+exit status: 0 every run converged, 1 some run did not, 2 input error, 3 the --timeout
+  budget ran out (inconclusive, nothing written)."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -84,7 +86,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def emit_json(out: dict) -> None:
-    """Print the ``simulate --json`` object (``docs/schema/simulate.json``) on one line."""
+    """Print the ``simulate --json`` object (``friwalk-verify schema simulate``) on one line."""
     from friwalk_verify.outcomes import JSON_SCHEMA_VERSION
 
     print(json.dumps({"schema_version": JSON_SCHEMA_VERSION, **out}, sort_keys=True))
@@ -118,6 +120,40 @@ def _batch_text(out: dict) -> str:
                      + (f" ... ({where})" if count > 5 else ""))
     else:
         lines.append("did not converge from: no initial state")
+    return "\n".join(lines)
+
+
+def _chain(names: list[str]) -> str:
+    return " -> ".join(names[:12]) + (" ..." if len(names) > 12 else "")
+
+
+def _single_text(out: dict, end: float, limit: float | None = None) -> str:
+    """The human summary of one run; ``end`` is the last simulated time, ``limit`` the run's
+    time limit (the JSON's keys and names: ``segments`` are the brakes' actions, ``modes`` the
+    controller's states)."""
+    from friwalk_verify._format import human
+
+    if out["converged"]:
+        head = (f"converged: yes  time = length = {human(out['time'])}  "
+                f"switches: {out['switches']}")
+    elif out["zeno"]:
+        head = (f"converged: no  stopped at tau = {end:.6g} on the event limit: the switches "
+                f"accumulate (suspected Zeno behaviour)  switches: {out['switches']}")
+    elif limit is not None and end < limit * (1 - 1e-9):  # stopped short of the time limit
+        head = (f"converged: no  stopped at tau = {end:.6g}, before the time limit "
+                f"{limit:.6g}: the sliding motion ends away from the path (an equilibrium of "
+                f"it, or the end of the simulated range of l~)  switches: {out['switches']}")
+    else:
+        goal = ("the ball max(|l~|, |theta~|) <= 1e-3" if out["mode"] == "exact"
+                else "the band's convergence set for good")
+        head = (f"converged: no  stopped at the time limit tau = {end:.6g} before entering "
+                f"{goal} (a longer --max-time may converge)  switches: {out['switches']}")
+    lines = [head, f"segments: {_chain(out['segments'])}", f"modes: {_chain(out['modes'])}"]
+    if "SLIDING" in out["modes"]:
+        lines.append("  (a SLIDING segment slides on the approach manifold: the brakes "
+                     "chatter, GO_STRAIGHT on average)")
+    lines.append(f"final: l = {human(out['final']['l'], digits=3)}, "
+                 f"theta = {human(out['final']['theta'], digits=3)}")
     return "\n".join(lines)
 
 
@@ -182,11 +218,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(out)
     else:
-        segs = " -> ".join(out["segments"][:12]) + (" ..." if len(out["segments"]) > 12 else "")
-        print(f"converged: {out['converged']}  time = length = {human(out['time'])}  "
-              f"switches: {out['switches']}\nsegments: {segs}\n"
-              f"final: l = {human(out['final']['l'], digits=3)}, "
-              f"theta = {human(out['final']['theta'], digits=3)}")
+        print(_single_text(out, float(traj.ts[-1]), traj.max_time))
         if "band" in out:
             print(f"band: |l| <= {out['band']['l']:.3g}, |theta| <= {out['band']['theta']:.3g}; "
                   f"switch rate on the band (final window) {out['switch_rate']:.3g} per unit "

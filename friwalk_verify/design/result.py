@@ -178,7 +178,7 @@ class DesignResult:
         return "\n".join(lines) + "\n"
 
     def to_dict(self, *, timing: bool = True) -> dict[str, Any]:
-        """JSON-ready values (``docs/schema/design.json``); ``timing=False`` drops the
+        """JSON-ready values (``friwalk_verify/schemas/design.json``); ``timing=False`` drops the
         machine-dependent fields (workers, elapsed), so that two runs compare equal."""
         best = self.best
         out: dict[str, Any] = {
