@@ -19,7 +19,11 @@ the first being ``l0 - (cos(theta0 + u s) - cos theta0)/u`` rewritten without ca
 
 Disturbances, all set-valued (every element of the set is covered):
 
-* **speed** ``v in [v_lo, v_hi]`` (m/s): the normalised step ``h = v T_s / R`` is an interval;
+* **speed** ``v(t) in [v_lo, v_hi]`` (m/s), any measurable function of time, free within a
+  sample: a held action traces the same arc whatever the speed, so only the arc lengths
+  matter, and each sub-step of a sample (below) has its own length ``s_i in rho_i [h_lo, h_hi]``,
+  ``h = v T_s / R``, independently of the other; the heading shift and the ``l`` increment are
+  both enclosed over the two lengths taken independently;
 * **input delay** ``d`` (s): the command decided at sample ``k`` acts from ``t_k + d``; with
   ``d = (m + rho) T_s``, step ``k`` applies ``u_{k-m-1}`` for ``rho h`` then ``u_{k-m}``.  The
   pending commands are a queue of bits carried in the state;
@@ -200,9 +204,12 @@ def _shift_cells(settings: BandSettings, m_theta: int, a: int, b: int,
                  eps_h: arb, w: arb) -> tuple[int, int]:
     """Heading-cell shift range of one step with commands ``a`` (first ``rho h``), ``b``."""
     _, rho = settings.delay_split
-    c = a * rho + b * (1 - rho)  # heading change in units of h, exact
     r_lo = Fraction(settings.speed[0]) / Fraction(settings.speed[1])
-    ends = sorted([c * m_theta * r_lo, c * m_theta])  # h in [r_lo h_hi, h_hi], h_hi = m w
+    # the speed is free within the sample: the two sub-steps have independent lengths
+    # s1 in rho [r_lo, 1] h_hi and s2 in (1 - rho) [r_lo, 1] h_hi (h_hi = m w), exact
+    parts = [sorted([u * f * r_lo * m_theta, u * f * m_theta]) for u, f in ((a, rho),
+                                                                            (b, 1 - rho))]
+    ends = [parts[0][0] + parts[1][0], parts[0][1] + parts[1][1]]
     widen = eps_h / w  # curvature: +-eps h in cells (h <= h_hi)
     lo_cells = math.floor(ends[0]) if widen.is_zero() else math.floor(
         float((arb(ends[0].numerator) / ends[0].denominator - widen).lower()) - 1e-9)
