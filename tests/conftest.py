@@ -27,10 +27,11 @@ settings.load_profile("ci" if os.environ.get("CI") else "dev")
 
 @pytest.fixture(autouse=True, scope="session")
 def _json_outputs_follow_their_schema() -> Iterator[None]:
-    """Every check / simulate / ci JSON produced in-process is validated (docs/schema/)."""
+    """Every check / simulate / ci / robustness JSON produced in-process is validated."""
     from json_schemas import validate
 
     from friwalk_verify.check.report import VerificationReport
+    from friwalk_verify.check.robustness_report import RobustnessReport
     from friwalk_verify.ci.properties import ProjectResult
     from friwalk_verify.commands import simulate as simulate_command
 
@@ -50,5 +51,7 @@ def _json_outputs_follow_their_schema() -> Iterator[None]:
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(VerificationReport, "to_dict", checked("check", VerificationReport.to_dict))
         mp.setattr(ProjectResult, "to_dict", checked("ci", ProjectResult.to_dict))
+        mp.setattr(RobustnessReport, "to_dict",
+                   checked("robustness", RobustnessReport.to_dict))
         mp.setattr(simulate_command, "emit_json", emit_checked)
         yield

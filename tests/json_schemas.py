@@ -1,7 +1,8 @@
 """Validate JSON outputs against the published schemas in ``docs/schema/``.
 
-``tests/conftest.py`` wraps every producer of the ``check``, ``simulate`` and ``ci`` JSON
-(``VerificationReport.to_dict``, ``ProjectResult.to_dict``, ``commands.simulate.emit_json``) so
+``tests/conftest.py`` wraps every producer of the ``check``, ``simulate``, ``ci`` and
+``robustness`` JSON (``VerificationReport.to_dict``, ``ProjectResult.to_dict``,
+``commands.simulate.emit_json``, ``RobustnessReport.to_dict``) so
 that each JSON the test suite produces in-process is validated; ``tests/test_json_schema.py``
 validates the CLI's own output too.
 """
@@ -14,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 SCHEMA_DIR = Path(__file__).resolve().parent.parent / "docs" / "schema"
-KINDS = ("check", "simulate", "ci")
+KINDS = ("check", "simulate", "ci", "robustness")
 
 
 @functools.cache

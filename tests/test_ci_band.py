@@ -47,3 +47,41 @@ def test_band_property_config_errors_name_file_and_line(line, expected):
     with pytest.raises(ConfigError) as err:
         loads_project(text, source="friwalk.toml")
     assert str(err.value).startswith("friwalk.toml:4:") and expected in str(err.value)
+
+
+SPEED_CURVATURE = """
+[[candidate]]
+name = "paper"
+delta = "pi/2*tanh(l)"
+require.band_within = {{ max = {band}, rate = 50.0 }}
+require.tolerates_speed = {{ min = {speed}, rate = 50.0, band_limit = 0.02 }}
+require.tolerates_curvature = {{ min = {curvature}, rate = 50.0, band_limit = 0.02 }}
+"""
+
+
+@pytest.mark.slow
+def test_speed_and_curvature_properties_and_band_within_between_samples():
+    from friwalk_verify.certify.band.search import certify_band
+    from friwalk_verify.certify.band.step_map import BandSettings
+
+    def run(**kw):
+        config = loads_project(SPEED_CURVATURE.format(**kw))
+        result = evaluate_candidate(config.candidates[0], params=config.params)
+        return {p.name: p for p in result.properties}
+
+    good = run(band=0.006, speed=1.0, curvature=0.5)
+    assert all(p.passed and p.status is Status.PROVED for p in good.values())
+    nominal = certify_band(config_delta(), BandSettings())
+    # band_within measures the between-samples extent, not the at-sample one
+    assert good["band_within"].measured == pytest.approx(nominal.b_l_between * 0.3, rel=1e-12)
+    assert good["band_within"].measured > nominal.b_l * 0.3
+    # 4.5 m/s: a step h = 0.3 leaves the 2 cm limit; a tight band_within between the two extents
+    bad = run(band=round(nominal.b_l * 0.3 + 0.0002, 6), speed=4.5, curvature=0.5)
+    assert not bad["band_within"].passed and not bad["tolerates_speed"].passed
+    assert bad["tolerates_speed"].status is Status.INCONCLUSIVE
+
+
+def config_delta():
+    from friwalk_verify.model.approach_function import ApproachFunction
+
+    return ApproachFunction.parse("pi/2*tanh(l)")

@@ -5,10 +5,14 @@ walker as built:
 
 * how close to the path the sampled controller keeps the walker, **proved**
   (:func:`~friwalk_verify.certify.band.search.certify_band`);
-* how much input delay, measurement error and how low a rate it tolerates before the band
-  fails.  Each **margin** is a bisection on certificates and is reported as a bracket
-  ``[a, b]``: the band is *proved* at ``a`` and fails (the closure leaves the band limit, or
-  attraction is undecided) at ``b``.  ``b = None`` means it still holds at the search end.
+* how much input delay, measurement error, speed, path curvature and how low a rate it
+  tolerates before the band fails.  Each **margin** is a bisection on certificates and is
+  reported as "certified up to ``a``; not certified at ``b``": the band is *proved* at ``a``;
+  at ``b`` the proof gave up (the closure leaves the band limit, or attraction is undecided),
+  which is not a failure of the loop.  ``b = None``: still certified at the search end.
+  Beside it, the **observed failure** (:mod:`.robustness_observed`): the smallest disturbance
+  at which an adversary that plays the disturbances within their bounds drives a simulated
+  trajectory out of the band limit -- **sampled evidence**.
 
 Beside each certificate: batch simulations (:func:`~friwalk_verify.hybrid.disturbed.
 simulate_disturbed`) at the same settings, worst-case noise model, which are **sampled
@@ -27,6 +31,7 @@ import numpy as np
 from friwalk_verify.certify.band.certificate import BandCertificate
 from friwalk_verify.certify.band.step_map import MAX_QUEUE, BandSettings
 from friwalk_verify.certify.band.search import DEFAULT_DOMAIN, DEFAULT_LIMIT, certify_band
+from friwalk_verify.check.robustness_observed import observed_failure, with_value
 from friwalk_verify.check.robustness_report import RobustnessReport
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.disturbed import Disturbances, simulate_disturbed
@@ -34,40 +39,60 @@ from friwalk_verify.model.approach_function import ApproachFunction, as_approach
 
 __all__ = ["robustness", "Margin", "sampled_evidence", "band_curve", "margin_search"]
 
-#: Margins searched by default (fields of :class:`BandSettings`).
-MARGINS = ("delay", "noise_l", "noise_theta", "rate")
+#: Margins searched by default (fields of :class:`BandSettings`; ``speed`` is the top of the
+#: speed range, its bottom kept).
+MARGINS = ("delay", "noise_l", "noise_theta", "rate", "speed", "curvature")
+#: Unit of each margin.
+UNITS = {"delay": "s", "noise_l": "m", "noise_theta": "rad", "rate": "Hz", "speed": "m/s",
+         "curvature": "1/m"}
 
 
 @dataclass(frozen=True, kw_only=True)
 class Margin:
-    """A margin bracket: the band is proved at ``certified`` and fails at ``fails``.
+    """A margin: certified up to ``certified``, not certified at ``not_certified``.
 
     Attributes
     ----------
     name : str
-        ``delay`` (s), ``noise_l`` (m), ``noise_theta`` (rad) or ``rate`` (Hz).
+        ``delay`` (s), ``noise_l`` (m), ``noise_theta`` (rad), ``rate`` (Hz), ``speed`` (top of
+        the speed range, m/s) or ``curvature`` (1/m).
     certified : float or None
-        The value at which the band is proved (``None``: not even at the given settings).
-    fails : float or None
-        The value at which it is not (``None``: it still holds at the search end).
+        The band is proved at this value (``None``: not even at the given settings).
+    not_certified : float or None
+        The proof gives up at this value (``None``: still proved at the search end); the loop
+        may still hold there (see ``observed``).
     search_end : float
-        The far end of the search.
+        The far end of the certificate search.
+    observed : dict or None
+        The observed failure (:func:`~.robustness_observed.observed_failure`, sampled
+        evidence), or ``None`` when not searched.
     """
 
     name: str
     certified: float | None
-    fails: float | None
+    not_certified: float | None
     search_end: float
     evaluations: int
     reason: str = ""
+    observed: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain values."""
-        return dataclasses.asdict(self)
+        """Plain values, with the unit."""
+        return {**dataclasses.asdict(self), "unit": UNITS[self.name]}
 
 
 def _holds(cert: BandCertificate) -> bool:
     return cert.holds
+
+
+def _certificate(delta: ApproachFunction, s: BandSettings, *, domain: tuple[float, float],
+                 limit: tuple[float, float],
+                 cache: dict[Any, BandCertificate]) -> BandCertificate:
+    """One band certificate, cached by its settings (the same settings are certified once)."""
+    key = (s, tuple(domain), tuple(limit))
+    if key not in cache:
+        cache[key] = certify_band(delta, s, domain=domain, limit=limit)
+    return cache[key]
 
 
 def margin_search(delta: ApproachFunction, base: BandSettings, name: str, *, end: float,
@@ -76,20 +101,17 @@ def margin_search(delta: ApproachFunction, base: BandSettings, name: str, *, end
     """Bisect ``name`` between its value in ``base`` and ``end`` on band certificates."""
 
     def cert(value: float) -> BandCertificate:
-        s = dataclasses.replace(base, **{name: value})
-        key = (name, value)
-        if key not in cache:
-            cache[key] = certify_band(delta, s, domain=domain, limit=limit)
-        return cache[key]
+        return _certificate(delta, with_value(base, name, value), domain=domain, limit=limit,
+                            cache=cache)
 
-    start = float(getattr(base, name))
+    start = float(base.speed[1] if name == "speed" else getattr(base, name))
     evaluations = 1
     if not _holds(cert(start)):
-        return Margin(name=name, certified=None, fails=start, search_end=end,
+        return Margin(name=name, certified=None, not_certified=start, search_end=end,
                       evaluations=evaluations, reason=cert(start).detail)
     evaluations += 1
     if _holds(cert(end)):
-        return Margin(name=name, certified=end, fails=None, search_end=end,
+        return Margin(name=name, certified=end, not_certified=None, search_end=end,
                       evaluations=evaluations, reason="holds at the search end")
     good, bad = start, end
     for _ in range(steps):
@@ -99,14 +121,21 @@ def margin_search(delta: ApproachFunction, base: BandSettings, name: str, *, end
             good = mid
         else:
             bad = mid
-    return Margin(name=name, certified=good, fails=bad, search_end=end,
+    return Margin(name=name, certified=good, not_certified=bad, search_end=end,
                   evaluations=evaluations, reason=cert(bad).detail)
 
 
 def sampled_evidence(delta: ApproachFunction, settings: BandSettings, *,
                      domain: tuple[float, float], sample: int, seed: int,
-                     noise_model: str = "worst") -> dict[str, Any]:
-    """Batch simulation at ``settings`` from ``sample`` seeded starts of ``domain``."""
+                     noise_model: str = "worst",
+                     memo: dict[Any, dict[str, Any]] | None = None) -> dict[str, Any]:
+    """Batch simulation at ``settings`` from ``sample`` seeded starts of ``domain``.
+
+    ``memo`` (optional) keeps the results of one study: the same settings are simulated once.
+    """
+    key = (settings, tuple(domain), sample, seed, noise_model)
+    if memo is not None and key in memo:
+        return memo[key]
     rng = np.random.default_rng(seed)
     states = np.column_stack([rng.uniform(-domain[0], domain[0], sample),
                               rng.uniform(-domain[1], domain[1], sample)])
@@ -115,7 +144,7 @@ def sampled_evidence(delta: ApproachFunction, settings: BandSettings, *,
                         noise_model=noise_model, curvature=settings.curvature, seed=seed,
                         params=settings.params)
     run = simulate_disturbed(delta, states, dist)
-    return {"status": "sampled evidence", "starts": sample, "seed": seed,
+    out = {"status": "sampled evidence", "starts": sample, "seed": seed,
             "noise_model": noise_model, "duration_s": run.steps / settings.rate,
             "tail_s": run.tail_steps / settings.rate,
             "band": {"l": float(run.band[:, 0].max()), "theta": float(run.band[:, 1].max()),
@@ -123,21 +152,22 @@ def sampled_evidence(delta: ApproachFunction, settings: BandSettings, *,
             "switches_per_s": float(run.switch_rate_s.mean()),
             "switches_per_m": float(run.switch_rate_m.mean()),
             "brake_commands_per_s": float(run.brake_rate_s.mean())}
+    if memo is not None:
+        memo[key] = out
+    return out
 
 
 def band_curve(delta: ApproachFunction, base: BandSettings, name: str,
                values: tuple[float, ...], *, domain: tuple[float, float],
                limit: tuple[float, float], sample: int, seed: int,
-               cache: dict[Any, BandCertificate]) -> list[dict[str, Any]]:
+               cache: dict[Any, BandCertificate],
+               memo: dict[Any, dict[str, Any]] | None = None) -> list[dict[str, Any]]:
     """Certified and simulated band at each value of ``name`` (the figure's points)."""
     rows = []
     for value in values:
         s = dataclasses.replace(base, **{name: value})
-        key = (name, value)
-        if key not in cache:
-            cache[key] = certify_band(delta, s, domain=domain, limit=limit)
-        c = cache[key]
-        sim = sampled_evidence(delta, s, domain=domain, sample=sample, seed=seed)
+        c = _certificate(delta, s, domain=domain, limit=limit, cache=cache)
+        sim = sampled_evidence(delta, s, domain=domain, sample=sample, seed=seed, memo=memo)
         rows.append({name: value, "status": c.status.value, "certified_l": c.b_l,
                      "certified_theta": c.b_theta, "simulated_l": sim["band"]["l"],
                      "simulated_theta": sim["band"]["theta"]})
@@ -148,7 +178,8 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
                domain: tuple[float, float] = DEFAULT_DOMAIN,
                band_limit: float = 0.02,
                margins: tuple[str, ...] = MARGINS, bisection_steps: int = 3,
-               curves: bool = True, sample: int = 200, seed: int = 0) -> RobustnessReport:
+               curves: bool = True, sample: int = 200, seed: int = 0,
+               observed: bool = True) -> RobustnessReport:
     r"""The robustness study of ``delta`` at ``settings`` (see the module docstring).
 
     Parameters
@@ -162,13 +193,15 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
     band_limit : float
         Lateral band limit in m: a band wider than this (or ``|theta| > 0.35`` rad) fails.
     margins : tuple of str
-        Which margins to search (subset of ``delay``, ``noise_l``, ``noise_theta``, ``rate``).
+        Which margins to search (subset of :data:`MARGINS`).
     bisection_steps : int
-        Halvings of each margin bracket.
+        Halvings of each margin bracket (certificates and observed failure alike).
     curves : bool
         Compute the band-vs-rate and band-vs-delay points of the figure.
     sample, seed : int
         Batch size and seed of the sampled evidence.
+    observed : bool
+        Search the observed failure beside each margin (adversarial simulation).
     """
     t0 = time.perf_counter()
     delta = as_approach_function(delta)
@@ -186,38 +219,54 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
         raise InvalidArgument("sample", sample, "an integer in [1, 10000]")
     limit = (band_limit / R, DEFAULT_LIMIT[1])
     cache: dict[Any, BandCertificate] = {}
-    cert = certify_band(delta, settings, domain=domain, limit=limit)
-    evidence = sampled_evidence(delta, settings, domain=domain, sample=sample, seed=seed)
+    memo: dict[Any, dict[str, Any]] = {}
+    cert = _certificate(delta, settings, domain=domain, limit=limit, cache=cache)
+    evidence = sampled_evidence(delta, settings, domain=domain, sample=sample, seed=seed,
+                                memo=memo)
+    curvature_cap = 0.49 / R
     ends = {"delay": min(0.08, (MAX_QUEUE - 2) / settings.rate),
-            "noise_l": 0.02, "noise_theta": 0.1, "rate": 10.0}
+            "noise_l": 0.02, "noise_theta": 0.1, "rate": 10.0,
+            "speed": max(2.0, settings.speed[1]), "curvature": curvature_cap}
+    # the adversary's search ends: well beyond the certificates' (the simulator has no queue cap)
+    far = {"delay": 0.4, "noise_l": 0.05, "noise_theta": 0.3, "rate": 2.0, "speed": 5.0,
+           "curvature": curvature_cap}
+    rng = np.random.default_rng(seed)
+    adversary_starts = np.column_stack([rng.uniform(-domain[0], domain[0], 4),
+                                        rng.uniform(-domain[1], domain[1], 4)])
     found = {}
     for name in margins:
-        found[name] = margin_search(delta, settings, name, end=ends[name],
-                                    steps=int(bisection_steps), domain=domain, limit=limit,
-                                    cache=cache)
+        m = margin_search(delta, settings, name, end=ends[name], steps=int(bisection_steps),
+                          domain=domain, limit=limit, cache=cache)
+        if observed:
+            origin = m.certified if m.certified is not None else (
+                settings.speed[1] if name == "speed" else float(getattr(settings, name)))
+            if (name == "rate") == (far[name] < origin):
+                m = dataclasses.replace(m, observed=observed_failure(
+                    delta, settings, name, start=origin, end=far[name], limit=limit,
+                    starts=adversary_starts, seed=seed, steps=int(bisection_steps)))
+        found[name] = m
     at_margin = {}
     for name, m in found.items():
         if m.certified is not None:
-            s = dataclasses.replace(settings, **{name: m.certified})
+            s = with_value(settings, name, m.certified)
             at_margin[name] = sampled_evidence(delta, s, domain=domain, sample=sample,
-                                               seed=seed)
+                                               seed=seed, memo=memo)
     rows: dict[str, list[dict[str, Any]]] = {}
     if curves:
         f = settings.rate
         rows["rate"] = band_curve(delta, settings, "rate",
                                   tuple(sorted({round(f * k, 6) for k in (0.4, 0.6, 1.0, 1.5)})),
                                   domain=domain, limit=limit, sample=sample, seed=seed,
-                                  cache=cache)
+                                  cache=cache, memo=memo)
         top = ends["delay"] * 0.6
         rows["delay"] = band_curve(delta, settings, "delay",
                                    tuple(round(settings.delay + top * k / 4, 6) for k in range(5)),
                                    domain=domain, limit=limit, sample=sample, seed=seed,
-                                   cache=cache)
+                                   cache=cache, memo=memo)
     return RobustnessReport(delta=delta.text, settings=settings.to_dict(),
                             certificate=cert.to_dict(), evidence=evidence,
                             margins={k: v.to_dict() for k, v in found.items()},
                             evidence_at_margins=at_margin, curves=rows,
                             band_limit_m=band_limit, domain=tuple(domain),
-                            certificates=len(cache) + 1,
+                            certificates=len(cache),
                             elapsed_s=time.perf_counter() - t0)
-

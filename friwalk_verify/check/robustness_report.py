@@ -6,7 +6,7 @@ import json
 from dataclasses import dataclass, field
 from typing import Any
 
-from friwalk_verify.outcomes import _plain
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, _plain
 
 __all__ = ["RobustnessReport"]
 
@@ -19,7 +19,9 @@ def _g(value: Any, digits: int = 4) -> str:
     return str(value)
 
 
-_UNITS = {"delay": "s", "noise_l": "m", "noise_theta": "rad", "rate": "Hz"}
+_UNITS = {"delay": "s", "noise_l": "m", "noise_theta": "rad", "rate": "Hz", "speed": "m/s",
+          "curvature": "1/m"}
+
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -58,6 +60,7 @@ class RobustnessReport:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready values (the machine truth)."""
         return _plain({
+            "schema_version": JSON_SCHEMA_VERSION,
             "delta": self.delta, "settings": self.settings, "status": self.status,
             "certificate": self.certificate, "evidence": self.evidence,
             "margins": self.margins, "evidence_at_margins": self.evidence_at_margins,
@@ -85,13 +88,17 @@ class RobustnessReport:
         if band:
             entry = c.get("entry_steps")
             lines += [
-                f"- at the samples: |l̃| <= {_g(band['l'])} ({_g(band['l_m'] * 100)} cm), "
-                f"|θ̃| <= {_g(band['theta'])} rad; between samples |l̃| <= "
-                f"{_g(band['l_between_samples'])}",
-                f"- invariant: one sample step maps B ({c['cells']} cells) into B",
-                f"- attraction from |l̃| <= {dom[0]:g}, |θ̃| <= {dom[1]:g} (any pending commands): "
+                f"- invariant: one sample step maps B ({c['cells']} cells, with the pending "
+                "commands) into B",
+                f"- attraction: every start with |l̃| <= {dom[0]:g}, |θ̃| <= {dom[1]:g} (any "
+                "pending commands) is in B "
                 + (f"within {entry} samples ({_g(c['entry_time_s'])} s)" if entry is not None
-                   else f"undecided ({c['detail']})"),
+                   else f"— undecided ({c['detail']})"),
+                f"- the band is B's extent: at the samples |l̃| <= {_g(band['l'])} "
+                f"({_g(band['l_m'] * 100)} cm), |θ̃| <= {_g(band['theta'])} rad; between samples "
+                f"|l̃| <= {_g(band['l_between_samples'])} "
+                f"({_g(band['l_between_samples'] * d['settings']['turning_radius_m'] * 100)} cm)"
+                "; the bounding box itself is not claimed invariant",
                 f"- method: {c['method']}"]
         else:
             lines.append(f"- {c['detail']}")
@@ -102,19 +109,32 @@ class RobustnessReport:
                   f"{_g(ev['switches_per_s'])} switches/s, {_g(ev['switches_per_m'])} "
                   f"switches/m, {_g(ev['brake_commands_per_s'])} brake lock commands/s.", ""]
         if d["margins"]:
-            lines += [f"## Margins (band proved at a; fails or undecided at b; band limit "
-                      f"{_g(d['band_limit_m'] * 100)} cm)", "",
-                      "| margin | proved at a | fails at b | evaluations | simulated band at a "
-                      "(l̃, θ̃) | switches/s at a |", "| --- | --- | --- | --- | --- | --- |"]
+            lines += [f"## Margins (band limit {_g(d['band_limit_m'] * 100)} cm, |θ̃| <= 0.35)",
+                      "", "Certified up to a (proved); not certified at b (the proof gives up: "
+                      "the loop may still hold). Observed failure: the smallest value at which "
+                      "an adversary (decision-edge and pumping noise, both full delay queues, "
+                      "speed switching, the path bending away) drove a simulated tail out of "
+                      "the band limit — sampled evidence.", "",
+                      "| margin | certified up to a | not certified at b | observed failure "
+                      "(sampled evidence) | simulated band at a (l̃, θ̃) |",
+                      "| --- | --- | --- | --- | --- |"]
             for name, m in d["margins"].items():
                 u = _UNITS[name]
                 at = d["evidence_at_margins"].get(name)
                 sim = (f"{_g(at['band']['l'])}, {_g(at['band']['theta'])}" if at else "—")
-                sw = _g(at["switches_per_s"]) if at else "—"
-                fails = (f"{_g(m['fails'])} {u}" if m["fails"] is not None
-                         else f"none up to {_g(m['search_end'])} {u}")
-                lines.append(f"| {name} | {_g(m['certified'])} {u} | {fails} | "
-                             f"{m['evaluations']} | {sim} | {sw} |")
+                cert = f"{_g(m['certified'])} {u}" if m["certified"] is not None else "none"
+                fails = (f"{_g(m['not_certified'])} {u}" if m["not_certified"] is not None
+                         else f"— (certified at the search end {_g(m['search_end'])} {u})")
+                ob = m.get("observed")
+                if ob is None:
+                    seen = "not searched"
+                elif ob["failure"] is None:
+                    seen = f"none up to {_g(ob['search_end'])} {u}"
+                else:
+                    b = ob["band_at_failure"]
+                    seen = (f"{_g(ob['failure'])} {u} (holds at {_g(ob['holds_at'])}; "
+                            f"|l̃| {_g(b['l'])}, |θ̃| {_g(b['theta'])})")
+                lines.append(f"| {name} | {cert} | {fails} | {seen} | {sim} |")
             lines.append("")
         for name, rows in d["curves"].items():
             lines += [f"Band versus {name}:", "", f"| {name} | status | certified l̃ | "

@@ -1,14 +1,21 @@
 r"""The certified-band properties of a project file: ``band_within``, ``tolerates_delay``,
-``min_rate`` (issue 15).
+``min_rate`` (issue 15), ``tolerates_speed``, ``tolerates_curvature`` (issue 20).
 
 Each calls :func:`friwalk_verify.certify.band.search.certify_band` (interval-certified, so a
 pass is **proved**; a band that cannot be certified is a failure, reported *inconclusive*):
 
-* ``band_within = {max = B, rate = f}``: the band at ``f`` Hz is proved and its lateral width
-  ``b_l R <= B`` m;
+* ``band_within = {max = B, rate = f}``: the band at ``f`` Hz is proved and its lateral extent
+  *between samples* ``b_l_between R <= B`` m (the at-sample extent ``b_l R`` is smaller);
 * ``tolerates_delay = {min = d, rate = f, band_limit = L}``: with input delay ``d`` s the band
   is proved within ``|l| <= L`` m;
-* ``min_rate = {max = f, band_limit = L}``: at ``f`` Hz the band is proved within ``L`` m.
+* ``min_rate = {max = f, band_limit = L}``: at ``f`` Hz the band is proved within ``L`` m;
+* ``tolerates_speed = {min = v, rate = f, band_limit = L}``: for every walking speed in
+  ``[|params.speed|, v]`` m/s (free within a sample) the band is proved within ``L`` m;
+* ``tolerates_curvature = {min = K, rate = f, band_limit = L}``: on every path with curvature
+  ``|c| <= K`` 1/m (beyond the candidate's own bound) the band is proved within ``L`` m.
+
+A proved band means: the certified set B is invariant and every start of the certificate's
+domain (any pending commands) is in B within N samples; the widths are B's extent.
 
 The walker's speed is ``|params.speed|``; a candidate's curvature bound enters as the set-valued
 path curvature of the certificate.
@@ -38,25 +45,36 @@ def evaluate(name: str, candidate: Candidate, req: Requirement,
     v = abs(params.speed)
     rate = req.bound if name == "min_rate" else req.sample_rate
     delay = req.bound if name == "tolerates_delay" else 0.0
-    settings = BandSettings(rate=rate, speed=(v, v), delay=delay,
-                            curvature=candidate.curvature or 0.0, params=params)
+    top = max(v, req.bound) if name == "tolerates_speed" else v
+    curvature = candidate.curvature or 0.0
+    if name == "tolerates_curvature":
+        curvature = max(curvature, req.bound)
+    settings = BandSettings(rate=rate, speed=(min(v, top), top), delay=delay,
+                            curvature=curvature, params=params)
     limit_m = req.band_limit if name != "band_within" else min(0.15, max(req.bound * 2, 0.02))
     assert limit_m is not None
     cert = certify_band(candidate.delta, settings, limit=(limit_m / R, DEFAULT_LIMIT[1]))
     proved = cert.status is Status.PROVED
     width = cert.b_l * R if cert.b_l is not None else None
+    between = cert.b_l_between * R if cert.b_l_between is not None else None
     if name == "band_within":
-        passed = proved and width is not None and width <= req.bound
-        measured: Any = width if proved else "not certified"
-        text = f"{width:.4g}" if proved and width is not None else "not certified"
+        passed = proved and between is not None and between <= req.bound
+        measured: Any = between if proved else "not certified"
+        text = (f"{between:.4g} between samples" if proved and between is not None
+                else "not certified")
     else:
         passed = proved
         measured = "certified" if proved else "not certified"
-        text = measured + (f" (|l| <= {width:.3g} m)" if proved and width is not None else "")
-    detail = (f"{rate:g} Hz, delay {delay:g} s, speed {v:g} m/s: band |l| <= "
-              f"{'n/a' if width is None else format(width, '.4g')} m, |theta| <= "
-              f"{'n/a' if cert.b_theta is None else format(cert.b_theta, '.4g')} rad, entry "
-              f"within {cert.entry_steps} samples; {cert.detail}")
+        text = measured + (f" (|l| <= {between:.3g} m)" if proved and between is not None
+                           else "")
+    promise = (f"B is invariant and every start enters B within {cert.entry_steps} samples; "
+               "B's extent: ") if proved else "band: "
+    detail = (f"{rate:g} Hz, delay {delay:g} s, speed {settings.speed[0]:g}-{top:g} m/s, "
+              f"curvature {curvature:g} 1/m: {promise}|l| <= "
+              f"{'n/a' if width is None else format(width, '.4g')} m at the samples, "
+              f"{'n/a' if between is None else format(between, '.4g')} m between samples, "
+              f"|theta| <= {'n/a' if cert.b_theta is None else format(cert.b_theta, '.4g')} "
+              f"rad; {cert.detail}")
     return {"measured": measured, "measured_text": text, "passed": bool(passed), "error": False,
             "status": Status.PROVED if proved else Status.INCONCLUSIVE, "method": _METHOD,
             "detail": detail}

@@ -22,8 +22,10 @@ A project keeps its configuration either in ``friwalk.toml`` (top level) or in t
     require.converged_fraction = { min = 0.99, samples = 64, seed = 1 }
     require.switching_rate = { max = 40.0, sample_rate = 50.0, samples = 8 }
     require.length_ratio = { max = 2.0, samples = 16, timeout = 60 }
-    require.band_within = { max = 0.005, rate = 50.0 }       # certified band |l| <= 5 mm
+    require.band_within = { max = 0.006, rate = 50.0 }       # band |l| <= 6 mm between samples
     require.tolerates_delay = { min = 0.04, rate = 50.0, band_limit = 0.02 }  # s
+    require.tolerates_speed = { min = 1.0, rate = 50.0, band_limit = 0.02 }   # m/s
+    require.tolerates_curvature = { min = 0.5, rate = 50.0, band_limit = 0.02 }  # 1/m
     require.min_rate = { max = 20.0, band_limit = 0.02 }     # band certified at 20 Hz
     timeout = 120                  # optional: seconds per property (a table's own wins)
 
@@ -160,7 +162,9 @@ class _Checker:
             if word not in value:
                 raise self.fail(path, dict(value), f"a table with the bound '{word}'")
         at = path + (word,) if isinstance(value, Mapping) else path
-        if name in LOWER_BOUNDED:  # a margin, a fraction or a delay in s, all in [0, 1]
+        if name == "tolerates_speed":  # a top walking speed in m/s
+            bound = self.number(at, spec[word], low=0.0, strict_low=True, high=5.0)
+        elif name in LOWER_BOUNDED:  # a margin, a fraction, a delay in s or a curvature in 1/m
             bound = self.number(at, spec[word], low=0.0, high=1.0)
         else:
             bound = self.number(at, spec[word], low=0.0, strict_low=True)

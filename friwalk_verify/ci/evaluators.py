@@ -241,4 +241,6 @@ EVALUATORS: Mapping[str, Callable[[PropertyContext, Requirement], PropertyResult
     "band_within": lambda ctx, req: _band(ctx, req, "band_within"),
     "tolerates_delay": lambda ctx, req: _band(ctx, req, "tolerates_delay"),
     "min_rate": lambda ctx, req: _band(ctx, req, "min_rate"),
+    "tolerates_speed": lambda ctx, req: _band(ctx, req, "tolerates_speed"),
+    "tolerates_curvature": lambda ctx, req: _band(ctx, req, "tolerates_curvature"),
 }

@@ -30,16 +30,21 @@ PROPERTIES: Final[tuple[str, ...]] = (
     "band_within",
     "tolerates_delay",
     "min_rate",
+    "tolerates_speed",
+    "tolerates_curvature",
 )
 #: Properties required as ``true`` / ``false`` (no bound).
 BOOLEAN_PROPERTIES: Final = ("verified", "feasible")
 #: Properties whose bound is a minimum (the others' is a maximum).
-LOWER_BOUNDED: Final = ("turn_demand_margin", "converged_fraction", "tolerates_delay")
+LOWER_BOUNDED: Final = ("turn_demand_margin", "converged_fraction", "tolerates_delay",
+                        "tolerates_speed", "tolerates_curvature")
 #: Band properties (certified, friwalk_verify.certify.band.certificate): extra keys they accept.
 BAND_KEYS: Final[dict[str, tuple[str, ...]]] = {
     "band_within": ("rate",),
     "tolerates_delay": ("rate", "band_limit"),
     "min_rate": ("band_limit",),
+    "tolerates_speed": ("rate", "band_limit"),
+    "tolerates_curvature": ("rate", "band_limit"),
 }
 #: Properties measured on sampled initial states (``samples``, ``seed``, ranges).
 SAMPLED_PROPERTIES: Final = ("converged_fraction", "switching_rate", "length_ratio")
@@ -65,7 +70,10 @@ class Requirement:
         to convergence over the minimum length, ``optimal.dubins_line``); ``band_within``: a
         maximum certified lateral band in m at ``sample_rate``; ``tolerates_delay``: a delay in
         s at which the band must be certified; ``min_rate``: a rate in Hz at which the band
-        must be certified (both within ``band_limit`` m).
+        must be certified; ``tolerates_speed``: a top walking speed in m/s up to which (from
+        the walker's speed) the band must be certified for every speed in the range, free
+        within a sample; ``tolerates_curvature``: a path curvature bound in 1/m at which the
+        band must be certified (all within ``band_limit`` m).
     samples, seed : int
         Sample size and seed of the sampled properties (``0`` / unused otherwise).
     sample_rate : float or None

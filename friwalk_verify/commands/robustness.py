@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 
 HELP = ("certified band of the sampled controller under delay, noise, speed and curvature, "
-        "and the certified delay/noise/rate margins")
+        "its certified margins and the observed failure beside each")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,9 +31,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="bound on the path curvature |c| in 1/m (default 0)")
     parser.add_argument("--band-limit", type=float, default=0.02, metavar="M",
                         help="lateral band beyond which the band fails, m (default 0.02)")
-    parser.add_argument("--margins", default="delay,noise_l,noise_theta,rate",
-                        help="margins to search, comma separated, or 'none' "
-                        "(default delay,noise_l,noise_theta,rate)")
+    parser.add_argument("--margins", default="delay,noise_l,noise_theta,rate,speed,curvature",
+                        help="margins to search, comma separated, or 'none'; speed is the top "
+                        "of the speed range (default delay,noise_l,noise_theta,rate,speed,"
+                        "curvature)")
+    parser.add_argument("--no-observed", action="store_true",
+                        help="skip the observed failure (adversarial simulation) beside each "
+                        "margin (default: search it)")
     parser.add_argument("--bisection-steps", type=int, default=3, metavar="K",
                         help="halvings of each margin bracket (default 3)")
     parser.add_argument("--no-curves", action="store_true",
@@ -69,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidArgument("seed", args.seed, "a non-negative integer")
     report = robustness(args.expression, settings, band_limit=args.band_limit, margins=names,
                         bisection_steps=args.bisection_steps, curves=not args.no_curves,
-                        sample=args.sample, seed=args.seed)
+                        sample=args.sample, seed=args.seed, observed=not args.no_observed)
     if args.report:
         from friwalk_verify.check.robustness_plot import write_robustness_report
 

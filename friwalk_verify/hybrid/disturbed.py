@@ -34,6 +34,7 @@ import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, wrap_angle
 from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.law import equivalent_control, heading_error, held_demand
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import frenet_rhs
@@ -164,7 +165,7 @@ def simulate_disturbed(delta: ApproachFunction, states: np.ndarray, dist: Distur
     if ys is not None:
         ys[:, 0, 0], ys[:, 0, 1] = l, th
     for k in range(steps):
-        e_true = wrap_angle(th + delta.value(l))
+        e_true = wrap_angle(th + compiled(delta).value(l))
         if dist.noise_model == "worst":
             sgn = np.where(e_true > 0, -1.0, 1.0)
             lm, thm = l + sgn * nl, th + sgn * nth

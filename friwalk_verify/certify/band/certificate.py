@@ -14,12 +14,16 @@ the pending-command queue) with
   ``B`` within ``N`` steps.  ``D`` is covered by boxes that are pushed forward exactly (heading
   on the lattice, ``l`` as outward-rounded float intervals, no re-gridding), splitting into both
   branches where the decision is undecided; boxes of the same heading cell and queue whose ``l``
-  intervals overlap are replaced by their union (exact).  A box is done when it lies inside
+  intervals overlap are replaced by their union (a box's ``l`` interval only ever grows, so
+  this is sound).  A box is done when it lies inside
   ``B``; the largest step count is ``N``.  Boxes that leave the grid or outlive the step budget
   are reported as the undecided set.
 
-The band is reported as the bounding box ``|l| <= b_l``, ``|theta| <= b_theta`` of ``B`` at the
-sample instants, and ``b_l_between`` bounds ``|l|`` between samples.
+**What the band promises.**  ``B`` is invariant and every start of ``D`` enters ``B`` within
+``N`` samples.  The reported numbers are ``B``'s extent: at the sample instants
+``|l| <= b_l``, ``|theta| <= b_theta`` (the bounding box of ``B``), and between samples
+``|l| <= b_l_between``.  The bounding box itself is *not* claimed invariant (a start in the
+box but outside ``B`` may leave the box before it enters ``B``); only ``B`` is.
 """
 
 from __future__ import annotations
@@ -30,9 +34,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from friwalk_verify.certify.band.step_map import CODE, BandSettings, StepTables
+from friwalk_verify.certify.band.visited import Visited, sorted_unique
 from friwalk_verify.outcomes import Status
 
 __all__ = ["BandCertificate", "closure", "attraction", "RangeTable", "decide"]
+
+#: The promise of a proved band certificate, in words (text, JSON and ``ci`` say the same).
+PROMISE = ("B is invariant (one sample step maps B into B) and every start of the domain, with "
+           "any pending commands, is in B within {N} samples; the band is B's extent: at the "
+           "samples |l~| <= {b_l:.4g}, |theta~| <= {b_theta:.4g} rad, between samples "
+           "|l~| <= {between:.4g}; the bounding box itself is not claimed invariant")
 
 _DOWN = -np.inf
 _UP = np.inf
@@ -141,8 +152,11 @@ def closure(t: StepTables, seed: tuple[np.ndarray, np.ndarray, np.ndarray], *,
     j_min, j_max = t.n_theta - limit[1], t.n_theta + limit[1]
     rt = RangeTable(t.delta_lo, t.delta_hi)
     edges = (np.arange(I + 1) - t.n_l) * t.w_l
-    visited = np.unique((seed[0] * J + seed[1]) * I + seed[2])
-    frontier = visited
+    seen = Visited(t, (i_min, i_max), (j_min, j_max))
+    if ((seed[2] < i_min).any() or (seed[2] >= i_max).any() or (seed[1] < j_min).any()
+            or (seed[1] >= j_max).any()):
+        return None, "the forward closure leaves the band limit"
+    frontier = seen.add(sorted_unique((seed[0] * J + seed[1]) * I + seed[2]))
     while len(frontier):
         ii = frontier % I
         jj = (frontier // I) % J
@@ -164,33 +178,41 @@ def closure(t: StepTables, seed: tuple[np.ndarray, np.ndarray, np.ndarray], *,
                 return None, "the forward closure leaves the band limit"
             qq, j2, i2 = _expand(nq, jlo, jhi, ilo, ihi)
             new.append((qq * J + j2) * I + i2)
-        keys = np.unique(np.concatenate(new)) if new else np.zeros(0, np.int64)
-        frontier = np.setdiff1d(keys, visited, assume_unique=True)
-        visited = np.union1d(visited, frontier)
-        if len(visited) > max_cells:
+        keys = np.concatenate(new) if new else np.zeros(0, np.int64)
+        frontier = seen.add(keys)
+        if seen.count > max_cells:
             return None, f"the forward closure exceeds {max_cells} cells"
-    return visited, ""
+    return seen.keys(), ""
 
 
-def _merge(q: np.ndarray, jj: np.ndarray, lo: np.ndarray,
+def _merge(t: StepTables, q: np.ndarray, jj: np.ndarray, lo: np.ndarray,
            hi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Union of overlapping ``l`` intervals within each ``(q, jj)`` group (exact)."""
-    order = np.lexsort((lo, jj, q))
-    q, jj, lo, hi = q[order], jj[order], lo[order], hi[order]
-    group = np.concatenate([[True], (q[1:] != q[:-1]) | (jj[1:] != jj[:-1])])
+    """Union of overlapping ``l`` intervals within each ``(q, jj)`` group (a superset: sound).
+
+    The boxes are sorted by one integer key, the group and the ``l`` cell of ``lo`` (one
+    ``argsort`` instead of a three-key ``lexsort``); a sweep with the running maximum of ``hi``
+    joins each box to the previous component when its ``lo`` is below that maximum, and each
+    component becomes ``[min lo, max hi]``, a superset of its boxes.  Within one ``l`` cell the
+    order of ``lo`` is not sorted, so two boxes may be joined across a gap inside that cell:
+    the union then touches no cell that its boxes do not.
+    """
+    I = 2 * t.n_l
+    cell = np.clip(np.floor(lo / t.w_l).astype(np.int64) + t.n_l + 1, 0, I + 1)
+    g = q * (2 * t.n_theta) + jj
+    order = np.argsort(g * (I + 2) + cell)
+    q, jj, lo, hi, g = q[order], jj[order], lo[order], hi[order], g[order]
+    group = np.concatenate([[True], g[1:] != g[:-1]])
     gid = np.cumsum(group) - 1
-    run = hi.copy()
-    s = 1
-    while s < len(run):  # segmented prefix maximum (Hillis-Steele)
-        same = gid[s:] == gid[:-s]
-        run[s:] = np.where(same, np.maximum(run[s:], run[:-s]), run[s:])
-        s *= 2
+    # segmented running maximum of hi as one running maximum of hi + 4 gid (|hi| < 2); lo is
+    # offset alike, so a rounding of the offsets can only join boxes (a superset: sound)
+    off = 4.0 * gid
+    run = np.maximum.accumulate(hi + off)
     start = group.copy()
-    start[1:] |= lo[1:] > run[:-1]
-    sid = np.cumsum(start) - 1
-    new_hi = np.full(int(sid[-1]) + 1, -np.inf) if len(sid) else np.zeros(0)
-    np.maximum.at(new_hi, sid, hi)
-    return q[start], jj[start], lo[start], new_hi
+    start[1:] |= (lo[1:] + off[1:]) > run[:-1]
+    idx = np.flatnonzero(start)
+    if not len(idx):
+        return q, jj, lo, hi
+    return q[idx], jj[idx], np.minimum.reduceat(lo, idx), np.maximum.reduceat(hi, idx)
 
 
 def _chop(q: np.ndarray, jj: np.ndarray, lo: np.ndarray, hi: np.ndarray,
@@ -287,7 +309,7 @@ def attraction(t: StepTables, band: np.ndarray, domain: tuple[float, float], *,
                 parts.append((nq[sel], j0[sel] + t.shift_lo[c][sel] + s, nlo[sel], nhi[sel]))
         q, jj, lo, hi = (np.concatenate([p[k] for p in parts]) for k in range(4))
         if len(q) > 1.3 * merged:  # union of overlapping boxes when their number has grown
-            q, jj, lo, hi = _merge(q, jj, lo, hi)
+            q, jj, lo, hi = _merge(t, q, jj, lo, hi)
             merged = len(q)
         pieces += len(q)
         if len(q) > max_boxes:
@@ -311,9 +333,11 @@ class BandCertificate:
     status : Status
         ``PROVED`` when ``B`` is invariant and attracts the domain; else ``INCONCLUSIVE``.
     b_l, b_theta : float or None
-        Bounding box of ``B`` at the sample instants (``|l_tilde| <= b_l``, rad).
+        Extent of ``B`` at the sample instants (``|l_tilde| <= b_l``, rad): its bounding box,
+        which is not itself claimed invariant.
     b_l_between : float or None
-        Bound of ``|l_tilde|`` between samples.
+        Extent of ``B`` between samples: ``|l_tilde| <= b_l_between`` along every trajectory
+        from ``B`` (the number ``band_within`` checks).
     entry_steps : int or None
         Every start of ``domain`` is in ``B`` after at most this many samples.
     cells : int
@@ -349,6 +373,14 @@ class BandCertificate:
         """Entry-time bound in seconds (``entry_steps / rate``)."""
         return None if self.entry_steps is None else self.entry_steps / self.settings.rate
 
+    @property
+    def promise(self) -> str:
+        """What a proved certificate promises, in words (empty unless proved)."""
+        if not self.holds or self.b_l is None:
+            return ""
+        return PROMISE.format(N=self.entry_steps, b_l=self.b_l, b_theta=self.b_theta,
+                              between=self.b_l_between)
+
     def to_dict(self) -> dict[str, object]:
         """JSON-ready values; lengths also in metres."""
         R = self.settings.params.turning_radius
@@ -358,7 +390,11 @@ class BandCertificate:
             "domain": {"l": self.domain[0], "theta": self.domain[1]},
             "band": None if self.b_l is None else {
                 "l": self.b_l, "theta": self.b_theta, "l_m": self.b_l * R,
-                "l_between_samples": self.b_l_between},
+                "l_between_samples": self.b_l_between,
+                "l_between_samples_m": (None if self.b_l_between is None
+                                        else self.b_l_between * R),
+                "meaning": "extent of the invariant set B (not itself invariant)"},
+            "promise": self.promise,
             "entry_steps": self.entry_steps, "entry_time_s": self.entry_time,
             "cells": self.cells, "grid": self.grid, "undecided": self.undecided,
         }

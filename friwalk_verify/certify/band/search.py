@@ -47,9 +47,12 @@ def _seed(delta: Any, settings: BandSettings) -> np.ndarray:
     th0 = np.linspace(-0.3, 0.3, 17)
     L, TH = (a.ravel().copy() for a in np.meshgrid(l0, th0))
     queue = np.ones((settings.queue_length + 1, L.size))
+    # delta tabled once and interpolated: the seed is only a hint (B is invariant whatever it is)
+    grid = np.linspace(-1.0, 1.0, 8193)
+    table = delta.value(grid)
     tail = []
     for k in range(steps):
-        e = TH + delta.value(L)
+        e = TH + np.interp(L, grid, table)
         u = np.where(e > 0, -1.0, 1.0)
         queue = np.roll(queue, 1, axis=0)
         queue[0] = u
