@@ -29,8 +29,8 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.certify.band.certificate import BandCertificate
-from friwalk_verify.certify.band.step_map import MAX_QUEUE, BandSettings
 from friwalk_verify.certify.band.search import DEFAULT_DOMAIN, DEFAULT_LIMIT, certify_band
+from friwalk_verify.certify.band.step_map import MAX_QUEUE, BandSettings
 from friwalk_verify.check.robustness_observed import observed_failure, with_value
 from friwalk_verify.check.robustness_report import RobustnessReport
 from friwalk_verify.errors import InvalidArgument, check_finite
