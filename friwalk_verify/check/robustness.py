@@ -224,9 +224,9 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
     evidence = sampled_evidence(delta, settings, domain=domain, sample=sample, seed=seed,
                                 memo=memo)
     curvature_cap = 0.49 / R
-    ends = {"delay": min(0.08, (MAX_QUEUE - 2) / settings.rate),
+    ends = {"delay": min(0.075, (MAX_QUEUE - 2) / settings.rate),
             "noise_l": 0.02, "noise_theta": 0.1, "rate": 10.0,
-            "speed": max(2.0, settings.speed[1]), "curvature": curvature_cap}
+            "speed": max(2.0, settings.speed[1]), "curvature": min(1.0, curvature_cap)}
     # the adversary's search ends: well beyond the certificates' (the simulator has no queue cap)
     far = {"delay": 0.4, "noise_l": 0.05, "noise_theta": 0.3, "rate": 2.0, "speed": 5.0,
            "curvature": curvature_cap}

@@ -38,7 +38,12 @@ def _delta_function(expr: Any) -> Any:
 
 
 def _seed(delta: Any, settings: BandSettings) -> np.ndarray:
-    """Tail states ``(l, theta)`` of the nominal sampled law from a few starts (floats)."""
+    """Tail states ``(l, theta, q)`` of the nominal sampled law from a few starts (floats).
+
+    ``q`` is the queue code of the pending commands the run really has at that sample (digit
+    ``t`` the command decided ``t + 1`` samples earlier, :data:`~.step_map.CODE`): seeding with
+    the queues a trajectory produces, not every queue, keeps the closure near the true band.
+    """
     h = settings.h[1]
     m, rho = settings.delay_split
     rho_f = float(rho)
@@ -61,7 +66,9 @@ def _seed(delta: Any, settings: BandSettings) -> np.ndarray:
             L = L + 2 * np.sin(s / 2) * np.sin(TH + uu * s / 2)
             TH = TH + uu * s
         if k >= steps - 200:
-            tail.append(np.column_stack([L, TH]))
+            q = sum((queue[t] > 0).astype(np.int64) << (2 * t)
+                    for t in range(settings.queue_length))
+            tail.append(np.column_stack([L, TH, q + np.zeros_like(L)]))
     pts = np.concatenate(tail)
     return pts[np.all(np.isfinite(pts), axis=1) & (np.abs(pts[:, 0]) < 0.2)
                & (np.abs(pts[:, 1]) < 0.5)]
@@ -119,19 +126,16 @@ def certify_band(delta: Any, settings: BandSettings | None = None, *,
             "n_theta": tables.n_theta, "queue": settings.queue_length}
     lim = (int(math.floor(limit[0] / tables.w_l)), int(math.floor(limit[1] / tables.w_theta)))
     pts = _seed(delta, settings)
-    nq = settings.queue_length
-    Q = 1 << nq  # seed queues of Turn Right / Turn Left commands (two bits each)
-    qcodes = np.array([sum(((k >> t) & 1) << (2 * t) for t in range(nq)) for k in range(Q)])
     ii = np.floor(pts[:, 0] / tables.w_l).astype(np.int64) + tables.n_l
     jj = np.floor(pts[:, 1] / tables.w_theta).astype(np.int64) + tables.n_theta
-    qs = np.repeat(qcodes, len(ii))
+    qs = pts[:, 2].astype(np.int64)
     base = dict(settings=settings, domain=tuple(domain), grid=grid)
     if not len(ii):
         return BandCertificate(status=Status.INCONCLUSIVE, b_l=None, b_theta=None,
                                b_l_between=None, entry_steps=None, cells=0,
                                detail="the nominal law has no tail inside the band limit",
                                **base)  # type: ignore[arg-type]
-    band, why = closure(tables, (qs, np.tile(jj, Q), np.tile(ii, Q)), limit=lim)
+    band, why = closure(tables, (qs, jj, ii), limit=lim)
     if band is None:
         return BandCertificate(status=Status.INCONCLUSIVE, b_l=None, b_theta=None,
                                b_l_between=None, entry_steps=None, cells=0,
