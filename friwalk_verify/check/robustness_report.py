@@ -133,7 +133,7 @@ class RobustnessReport:
                 else:
                     b = ob["band_at_failure"]
                     seen = (f"{_g(ob['failure'])} {u} (holds at {_g(ob['holds_at'])}; "
-                            f"|l̃| {_g(b['l'])}, |θ̃| {_g(b['theta'])})")
+                            f"l̃ {_g(b['l'])}, θ̃ {_g(b['theta'])})")
                 lines.append(f"| {name} | {cert} | {fails} | {seen} | {sim} |")
             lines.append("")
         for name, rows in d["curves"].items():

@@ -43,9 +43,14 @@ project file keys (friwalk.toml at the top level, or [tool.friwalk-verify] in py
     require.switching_rate = {{ max, sample_rate, samples, seed, l_range, theta_range }}
                                             brake switches per second at sample_rate Hz
     require.length_ratio = {{ max, samples, seed, l_range, theta_range }}
-    require.band_within = {{ max, rate }}   certified ultimate band |l| <= max (m) at rate Hz
-    require.tolerates_delay = {{ min, rate, band_limit }}   largest certified input delay (s)
-    require.min_rate = {{ max, band_limit }}   lowest rate (Hz) with a certified band
+    require.band_within = {{ max, rate }}   certified band |l| <= max (m) at rate Hz, also
+                                            between samples
+    require.tolerates_delay = {{ min, rate, band_limit }}   band certified with this delay (s)
+    require.min_rate = {{ max, band_limit }}   band certified at this rate (Hz)
+    require.tolerates_speed = {{ min, rate, band_limit }}   band certified for every speed up
+                                            to min (m/s), free within a sample
+    require.tolerates_curvature = {{ min, rate, band_limit }}   band certified on every path
+                                            with |c| <= min (1/m)
   (l_range defaults to domain, theta_range to [-pi, pi], sample_rate to 50 Hz)
 
 exit status: 0 every required property holds (or an expected failure failed), 1 a property
