@@ -13,7 +13,7 @@ PROJECT = """
 name = "paper"
 delta = "pi/2*tanh(l)"
 require.band_within = {{ max = {band}, rate = 50.0 }}
-require.tolerates_delay = {{ min = {delay}, rate = 50.0, band_limit = 0.02 }}
+require.tolerates_delay = {{ min = {delay}, rate = 50.0, band_limit = {limit} }}
 require.min_rate = {{ max = {rate}, band_limit = 0.02 }}
 """
 
@@ -26,10 +26,12 @@ def _run(**kw):
 
 @pytest.mark.slow
 def test_band_properties_pass_and_fail_on_certificates():
-    good = _run(band=0.006, delay=0.03, rate=20.0)
+    good = _run(band=0.006, delay=0.03, rate=20.0, limit=0.02)
     assert all(p.passed and p.status is Status.PROVED for p in good.values())
-    assert 0.004 < good["band_within"].measured <= 0.006  # 0.3 m * b_l, b_l ~ 0.0156
-    bad = _run(band=0.002, delay=0.09, rate=8.0)
+    # 0.3 m * b_l_between, ~ 0.0175 (the between-samples extent, issue 20)
+    assert 0.004 < good["band_within"].measured <= 0.006
+    # 0.09 s is certified within 2 cm since issue 20 (12 mm), not within 5 mm
+    bad = _run(band=0.002, delay=0.09, rate=8.0, limit=0.005)
     assert not any(p.passed for p in bad.values())
     assert not any(p.error for p in bad.values())
     assert bad["band_within"].status is Status.PROVED  # certified, but wider than 2 mm

@@ -7,7 +7,8 @@ the state, guards), :mod:`.path_following` (state-dependent ``delta(l)``, slidin
 :mod:`.exact` and :mod:`.sampled` (the two semantics; :mod:`.arc_event` locates an exact
 arc's first guard crossing, :mod:`.fast_delta` compiles ``delta`` for the hot loops;
 :mod:`.trace` turns their records into
-plottable traces), :mod:`.curved` (Cartesian walker on a
+plottable traces), :mod:`.disturbed` (the sampled law under set-valued disturbances) and
+:mod:`.adversary` (those disturbances played against it), :mod:`.curved` (Cartesian walker on a
 :class:`~friwalk_verify.model.paths.Path`); initial states come from
 :mod:`friwalk_verify.model.sampling`.
 The verbs live in :mod:`.simulation`, their results in :mod:`.trajectory`, the request
@@ -27,6 +28,7 @@ _EXPORTS = by_module({
         "ApproachPlan", "RULES", "check_rule", "plan_approach", "plan_segments",
     ),
     ".curved": ("CurvedRun", "PathTrajectory", "curved_sampled", "summarise"),
+    ".adversary": ("AdversaryRun", "adversarial_band", "POLICIES"),
     ".disturbed": ("Disturbances", "DisturbedRun", "simulate_disturbed"),
     ".exact": ("ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GRID"),
     ".handover": ("handover_point",),
