@@ -39,7 +39,8 @@ def with_value(base: BandSettings, name: str, value: float) -> BandSettings:
     """``base`` with margin ``name`` set to ``value`` (``speed``: the top of the range)."""
     if name == "speed":
         return dataclasses.replace(base, speed=(min(base.speed[0], value), value))
-    return dataclasses.replace(base, **{name: value})
+    changes: dict[str, Any] = {name: value}
+    return dataclasses.replace(base, **changes)
 
 
 def _disturbances(s: BandSettings, name: str, value: float, seed: int) -> Disturbances:
