@@ -12,6 +12,7 @@ from friwalk_verify.certify.band.search import certify_band
 from friwalk_verify.certify.band.step_map import BandSettings
 from friwalk_verify.check.robustness import margin_search, robustness
 from friwalk_verify.cli import main
+from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.outcomes import Status
 
@@ -110,3 +111,16 @@ def test_observed_failure_lies_beyond_the_certified_margin():
     assert ob["band_at_failure"]["l"] > LIMIT[0] or ob["band_at_failure"]["theta"] > LIMIT[1]
     cert = certify_band(PAPER, BandSettings(noise_l=0.005), domain=DOMAIN, limit=LIMIT)
     assert cert.status is Status.PROVED
+
+
+@pytest.mark.slow
+def test_forked_workers_give_the_same_report():
+    kw = dict(domain=DOMAIN, margins=("noise_theta", "rate"), bisection_steps=1, curves=False,
+              sample=20)
+    one = robustness(PAPER, workers=1, **kw).to_dict()
+    two = robustness(PAPER, workers=2, **kw).to_dict()
+    one.pop("elapsed_s"), two.pop("elapsed_s")
+    assert one == two
+    assert one["margins"]["rate"]["observed"]["status"] == "sampled evidence"
+    with pytest.raises(InvalidArgument):
+        robustness(PAPER, workers=0, **kw)

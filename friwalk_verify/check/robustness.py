@@ -22,7 +22,9 @@ evidence**: band, switches per second and per metre, brake lock commands per sec
 from __future__ import annotations
 
 import dataclasses
+import multiprocessing as mp
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -179,7 +181,7 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
                band_limit: float = 0.02,
                margins: tuple[str, ...] = MARGINS, bisection_steps: int = 3,
                curves: bool = True, sample: int = 200, seed: int = 0,
-               observed: bool = True) -> RobustnessReport:
+               observed: bool = True, workers: int = 1) -> RobustnessReport:
     r"""The robustness study of ``delta`` at ``settings`` (see the module docstring).
 
     Parameters
@@ -202,6 +204,9 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
         Batch size and seed of the sampled evidence.
     observed : bool
         Search the observed failure beside each margin (adversarial simulation).
+    workers : int
+        Processes for the margins and curves (forked; ``1``: this process).  The report does
+        not depend on it (each part is deterministic), only the wall time does.
     """
     t0 = time.perf_counter()
     delta = as_approach_function(delta)
@@ -217,6 +222,8 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
         raise InvalidArgument("bisection_steps", bisection_steps, "an integer in [0, 12]")
     if isinstance(sample, bool) or not 1 <= int(sample) <= 10_000:
         raise InvalidArgument("sample", sample, "an integer in [1, 10000]")
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 64:
+        raise InvalidArgument("workers", workers, "an integer in [1, 64]")
     limit = (band_limit / R, DEFAULT_LIMIT[1])
     cache: dict[Any, BandCertificate] = {}
     memo: dict[Any, dict[str, Any]] = {}
@@ -231,42 +238,97 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
     far = {"delay": 0.4, "noise_l": 0.05, "noise_theta": 0.3, "rate": 2.0, "speed": 5.0,
            "curvature": curvature_cap}
     rng = np.random.default_rng(seed)
-    adversary_starts = np.column_stack([rng.uniform(-domain[0], domain[0], 4),
-                                        rng.uniform(-domain[1], domain[1], 4)])
-    found = {}
-    for name in margins:
-        m = margin_search(delta, settings, name, end=ends[name], steps=int(bisection_steps),
-                          domain=domain, limit=limit, cache=cache)
-        if observed:
-            origin = m.certified if m.certified is not None else (
-                settings.speed[1] if name == "speed" else float(getattr(settings, name)))
-            if (name == "rate") == (far[name] < origin):
-                m = dataclasses.replace(m, observed=observed_failure(
-                    delta, settings, name, start=origin, end=far[name], limit=limit,
-                    starts=adversary_starts, seed=seed, steps=int(bisection_steps)))
-        found[name] = m
-    at_margin = {}
-    for name, m in found.items():
-        if m.certified is not None:
-            s = with_value(settings, name, m.certified)
-            at_margin[name] = sampled_evidence(delta, s, domain=domain, sample=sample,
-                                               seed=seed, memo=memo)
-    rows: dict[str, list[dict[str, Any]]] = {}
-    if curves:
-        f = settings.rate
-        rows["rate"] = band_curve(delta, settings, "rate",
-                                  tuple(sorted({round(f * k, 6) for k in (0.4, 0.6, 1.0, 1.5)})),
-                                  domain=domain, limit=limit, sample=sample, seed=seed,
-                                  cache=cache, memo=memo)
-        top = ends["delay"] * 0.6
-        rows["delay"] = band_curve(delta, settings, "delay",
-                                   tuple(round(settings.delay + top * k / 4, 6) for k in range(5)),
-                                   domain=domain, limit=limit, sample=sample, seed=seed,
-                                   cache=cache, memo=memo)
+    study = _Study(delta=delta, settings=settings, domain=tuple(domain), limit=limit,
+                   steps=int(bisection_steps), sample=int(sample), seed=seed,
+                   observed=observed, ends=ends, far=far,
+                   starts=np.column_stack([rng.uniform(-domain[0], domain[0], 4),
+                                           rng.uniform(-domain[1], domain[1], 4)]))
+    parts = [("margin", name) for name in margins] + (
+        [("curve", "rate"), ("curve", "delay")] if curves else [])
+    outs = _run_parts(study, parts, cache, memo, int(workers))
+    found = {name: out[0] for (kind, name), out in zip(parts, outs, strict=True)
+             if kind == "margin"}
+    at_margin = {name: out[1] for (kind, name), out in zip(parts, outs, strict=True)
+                 if kind == "margin" and out[1] is not None}
+    rows = {name: out[0] for (kind, name), out in zip(parts, outs, strict=True)
+            if kind == "curve"}
+    keys = set(cache).union(*(out[2] for out in outs))
     return RobustnessReport(delta=delta.text, settings=settings.to_dict(),
                             certificate=cert.to_dict(), evidence=evidence,
                             margins={k: v.to_dict() for k, v in found.items()},
                             evidence_at_margins=at_margin, curves=rows,
                             band_limit_m=band_limit, domain=tuple(domain),
-                            certificates=len(cache),
+                            certificates=len(keys),
                             elapsed_s=time.perf_counter() - t0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _Study:
+    """The fixed inputs of one study's parts (a margin with its observed failure, a curve)."""
+
+    delta: ApproachFunction
+    settings: BandSettings
+    domain: tuple[float, float]
+    limit: tuple[float, float]
+    steps: int
+    sample: int
+    seed: int
+    observed: bool
+    ends: dict[str, float]
+    far: dict[str, float]
+    starts: np.ndarray
+
+
+def _part(st: _Study, kind: str, name: str, cache: dict[Any, BandCertificate],
+          memo: dict[Any, dict[str, Any]]) -> tuple[Any, Any, set[Any]]:
+    """One part: ``(Margin, evidence at it, keys)`` or ``(curve rows, None, keys)``."""
+    s0 = st.settings
+    kw: dict[str, Any] = {"domain": st.domain, "limit": st.limit}
+    if kind == "curve":
+        if name == "rate":
+            values = tuple(sorted({round(s0.rate * k, 6) for k in (0.4, 0.6, 1.0, 1.5)}))
+        else:
+            top = st.ends["delay"] * 0.6
+            values = tuple(round(s0.delay + top * k / 4, 6) for k in range(5))
+        rows = band_curve(st.delta, s0, name, values, sample=st.sample, seed=st.seed,
+                          cache=cache, memo=memo, **kw)
+        return rows, None, set(cache)
+    m = margin_search(st.delta, s0, name, end=st.ends[name], steps=st.steps, cache=cache, **kw)
+    if st.observed:
+        origin = m.certified if m.certified is not None else (
+            s0.speed[1] if name == "speed" else float(getattr(s0, name)))
+        if (name == "rate") == (st.far[name] < origin):
+            m = dataclasses.replace(m, observed=observed_failure(
+                st.delta, s0, name, start=origin, end=st.far[name], limit=st.limit,
+                starts=st.starts, seed=st.seed, steps=st.steps))
+    at = None
+    if m.certified is not None:
+        at = sampled_evidence(st.delta, with_value(s0, name, m.certified), domain=st.domain,
+                              sample=st.sample, seed=st.seed, memo=memo)
+    return m, at, set(cache)
+
+
+#: The study and its caches as a forked worker inherits them (set just before the fork).
+_FORKED: tuple[Any, ...] | None = None
+
+
+def _forked_part(index: int) -> tuple[Any, Any, set[Any]]:
+    assert _FORKED is not None
+    st, parts, cache, memo = _FORKED
+    return _part(st, *parts[index], dict(cache), dict(memo))
+
+
+def _run_parts(st: _Study, parts: list[tuple[str, str]], cache: dict[Any, BandCertificate],
+               memo: dict[Any, dict[str, Any]], workers: int) -> list[tuple[Any, Any, set[Any]]]:
+    """The parts in order, in this process or in ``workers`` forked ones (same results: each
+    part is deterministic and shares only the caches of the settings certified before)."""
+    if workers == 1 or len(parts) < 2 or "fork" not in mp.get_all_start_methods():
+        return [_part(st, kind, name, cache, memo) for kind, name in parts]
+    global _FORKED
+    _FORKED = (st, parts, cache, memo)
+    try:
+        with ProcessPoolExecutor(max_workers=workers,
+                                 mp_context=mp.get_context("fork")) as pool:
+            return list(pool.map(_forked_part, range(len(parts))))
+    finally:
+        _FORKED = None

@@ -43,6 +43,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-curves", action="store_true",
                         help="skip the band-vs-rate and band-vs-delay points "
                         "(default: compute them)")
+    parser.add_argument("--workers", type=int, default=2, metavar="N",
+                        help="processes for the margins and curves; the output does not depend "
+                        "on it (default 2)")
     parser.add_argument("--sample", type=int, default=200,
                         help="simulated starts per setting (default 200)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulations (default 0)")
@@ -73,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidArgument("seed", args.seed, "a non-negative integer")
     report = robustness(args.expression, settings, band_limit=args.band_limit, margins=names,
                         bisection_steps=args.bisection_steps, curves=not args.no_curves,
-                        sample=args.sample, seed=args.seed, observed=not args.no_observed)
+                        sample=args.sample, seed=args.seed, observed=not args.no_observed,
+                        workers=args.workers)
     if args.report:
         from friwalk_verify.check.robustness_plot import write_robustness_report
 
