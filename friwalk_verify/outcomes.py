@@ -57,7 +57,7 @@ JSON_SCHEMA_VERSION = "1"
 
 #: Names of the JSON Schemas shipped in ``friwalk_verify/schemas/NAME.json``: the outputs of
 #: ``check --json``, ``ci --json FILE`` and ``simulate --json``.
-SCHEMA_NAMES = ("check", "ci", "design", "simulate")
+SCHEMA_NAMES = ("check", "ci", "design", "robustness", "simulate")
 
 
 def json_schema(name: str) -> str:

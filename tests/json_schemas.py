@@ -1,7 +1,8 @@
 """Validate JSON outputs against the schemas shipped in the package (``friwalk_verify/schemas/``).
 
-``tests/conftest.py`` wraps every producer of the ``check``, ``simulate`` and ``ci`` JSON
-(``VerificationReport.to_dict``, ``ProjectResult.to_dict``, ``commands.simulate.emit_json``) so
+``tests/conftest.py`` wraps every producer of the ``check``, ``simulate``, ``ci`` and
+``robustness`` JSON (``VerificationReport.to_dict``, ``ProjectResult.to_dict``,
+``commands.simulate.emit_json``, ``RobustnessReport.to_dict``) so
 that each JSON the test suite produces in-process is validated; ``tests/test_json_schema.py``
 validates the CLI's own output too.
 """
@@ -14,7 +15,7 @@ from typing import Any
 
 from friwalk_verify.outcomes import json_schema
 
-KINDS = ("check", "simulate", "ci", "design")
+KINDS = ("check", "simulate", "ci", "design", "robustness")
 
 
 @functools.cache
