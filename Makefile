@@ -11,7 +11,7 @@ $(PY):
 
 $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,docs]'
+	$(PY) -m pip install --quiet -e '.[test,docs,dev]'
 	touch $(STAMP)
 
 ## demo: create .venv, install, and verify the paper's approach function
@@ -63,8 +63,8 @@ docs-figures: $(STAMP)
 	cp build/docs-figures/*.png docs/figures/
 	rm -f docs/figures/simulate-plane.png docs/figures/simulate-errors.png
 
+## lint: ruff over the code, tests, benchmarks and tools, and mypy over the package (the dev extra)
 lint: $(STAMP)
-	$(PY) -m pip install --quiet ruff mypy
 	$(PY) -m ruff check friwalk_verify tests benchmarks tools
 	$(PY) -m mypy friwalk_verify
 

@@ -8,6 +8,8 @@ The layout of the package is described in ``docs/architecture.md``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import lazy_exports
 
 __version__ = "0.1.0"
@@ -21,3 +23,13 @@ _EXPORTS = {
 
 __all__ = ["verify", "simulate", "simulate_batch", "sweep"]
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .check.verify import (
+        verify as verify,
+    )
+    from .hybrid.simulation import simulate as simulate
+    from .hybrid.simulation import simulate_batch as simulate_batch
+    from .sweep.run import (
+        sweep as sweep,
+    )

@@ -16,8 +16,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from friwalk_verify.certify.band.step_map import BandSettings
 from friwalk_verify.certify.band.search import certify_band
+from friwalk_verify.certify.band.step_map import BandSettings
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.disturbed import Disturbances, simulate_disturbed
 from friwalk_verify.model.approach_function import ApproachFunction

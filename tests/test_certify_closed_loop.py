@@ -15,8 +15,8 @@ import sympy
 
 from friwalk_verify.certify.closed_loop.arcs import ArcFunctions, first_landing
 from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
-from friwalk_verify.certify.closed_loop.refute import retrace_periodic
 from friwalk_verify.certify.closed_loop.manifold import partition_manifold, sliding_time_bound
+from friwalk_verify.certify.closed_loop.refute import retrace_periodic
 from friwalk_verify.model.approach_function import l_symbol
 from friwalk_verify.model.expression import parse_expression
 from friwalk_verify.outcomes import Status

@@ -13,11 +13,11 @@ import mpmath
 import pytest
 import sympy
 
-from friwalk_verify.certify.theorem import feasibility as feasibility_module
 from friwalk_verify.certify.interval.branch_and_bound import maximise, signed
 from friwalk_verify.certify.interval.counterexample import PointValue, evaluate_at
-from friwalk_verify.certify.theorem.feasibility import certify_feasibility
 from friwalk_verify.certify.interval.enclosure import RealFunction, box, compile_enclosure
+from friwalk_verify.certify.theorem import feasibility as feasibility_module
+from friwalk_verify.certify.theorem.feasibility import certify_feasibility
 from friwalk_verify.cli import main
 from friwalk_verify.model.expression import parse_expression
 from friwalk_verify.model.symbols import l_symbol

@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from friwalk_verify.certify.band.step_map import BandSettings
 from friwalk_verify.certify.band.search import certify_band
+from friwalk_verify.certify.band.step_map import BandSettings
 from friwalk_verify.check.robustness import margin_search, robustness
 from friwalk_verify.cli import main
 from friwalk_verify.model.approach_function import ApproachFunction

@@ -15,6 +15,8 @@ inside the modules that use them.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -31,3 +33,27 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .approach.plans import ApproachPlanCertificate as ApproachPlanCertificate
+    from .approach.plans import certify_approach_plans as certify_approach_plans
+    from .band.certificate import (
+        BandCertificate as BandCertificate,
+    )
+    from .band.search import (
+        certify_band as certify_band,
+    )
+    from .closed_loop.certificate import ClosedLoopCertificate as ClosedLoopCertificate
+    from .closed_loop.certificate import certify_closed_loop as certify_closed_loop
+    from .interval.branch_and_bound import SignCertificate as SignCertificate
+    from .interval.branch_and_bound import certify_sign as certify_sign
+    from .theorem.feasibility import FeasibilityCertificate as FeasibilityCertificate
+    from .theorem.feasibility import certify_feasibility as certify_feasibility
+    from .theorem.gain import GainCertificate as GainCertificate
+    from .theorem.gain import largest_feasible_gain as largest_feasible_gain
+    from .theorem.hypotheses import (
+        check_hypotheses as check_hypotheses,
+    )
+    from .theorem.lyapunov import (
+        certify_negative as certify_negative,
+    )

@@ -11,6 +11,8 @@ Layer 6. May import: the ground floor, ``model``, ``derivations``, ``certify``, 
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -25,3 +27,18 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .domain import check_curvature_on_domain as check_curvature_on_domain
+    from .domain import check_real_on_domain as check_real_on_domain
+    from .plot import plot_delta as plot_delta
+    from .plot import plot_phase_portrait as plot_phase_portrait
+    from .plot import plot_turn_demand as plot_turn_demand
+    from .plot import write_report as write_report
+    from .report import VerificationReport as VerificationReport
+    from .report import render_outcome_table as render_outcome_table
+    from .verify import STABILITY_OBLIGATIONS as STABILITY_OBLIGATIONS
+    from .verify import check_curves as check_curves
+    from .verify import check_phase_trajectories as check_phase_trajectories
+    from .verify import largest_feasible_gain as largest_feasible_gain
+    from .verify import verify as verify

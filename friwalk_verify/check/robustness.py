@@ -25,8 +25,8 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.certify.band.certificate import BandCertificate
-from friwalk_verify.certify.band.step_map import MAX_QUEUE, BandSettings
 from friwalk_verify.certify.band.search import DEFAULT_DOMAIN, DEFAULT_LIMIT, certify_band
+from friwalk_verify.certify.band.step_map import MAX_QUEUE, BandSettings
 from friwalk_verify.check.robustness_report import RobustnessReport
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.disturbed import Disturbances, simulate_disturbed
@@ -66,6 +66,12 @@ class Margin:
         return dataclasses.asdict(self)
 
 
+def _changed(settings: BandSettings, name: str, value: float) -> BandSettings:
+    """``settings`` with its field ``name`` set to ``value``."""
+    changes: dict[str, Any] = {name: value}
+    return dataclasses.replace(settings, **changes)
+
+
 def _holds(cert: BandCertificate) -> bool:
     return cert.holds
 
@@ -76,7 +82,7 @@ def margin_search(delta: ApproachFunction, base: BandSettings, name: str, *, end
     """Bisect ``name`` between its value in ``base`` and ``end`` on band certificates."""
 
     def cert(value: float) -> BandCertificate:
-        s = dataclasses.replace(base, **{name: value})
+        s = _changed(base, name, value)
         key = (name, value)
         if key not in cache:
             cache[key] = certify_band(delta, s, domain=domain, limit=limit)
@@ -132,7 +138,7 @@ def band_curve(delta: ApproachFunction, base: BandSettings, name: str,
     """Certified and simulated band at each value of ``name`` (the figure's points)."""
     rows = []
     for value in values:
-        s = dataclasses.replace(base, **{name: value})
+        s = _changed(base, name, value)
         key = (name, value)
         if key not in cache:
             cache[key] = certify_band(delta, s, domain=domain, limit=limit)
@@ -198,7 +204,7 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
     at_margin = {}
     for name, m in found.items():
         if m.certified is not None:
-            s = dataclasses.replace(settings, **{name: m.certified})
+            s = _changed(settings, name, m.certified)
             at_margin[name] = sampled_evidence(delta, s, domain=domain, sample=sample,
                                                seed=seed)
     rows: dict[str, list[dict[str, Any]]] = {}
@@ -217,7 +223,7 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
                             certificate=cert.to_dict(), evidence=evidence,
                             margins={k: v.to_dict() for k, v in found.items()},
                             evidence_at_margins=at_margin, curves=rows,
-                            band_limit_m=band_limit, domain=tuple(domain),
+                            band_limit_m=band_limit, domain=(domain[0], domain[1]),
                             certificates=len(cache) + 1,
                             elapsed_s=time.perf_counter() - t0)
 

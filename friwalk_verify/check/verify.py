@@ -2,8 +2,8 @@ r"""``verify``: one approach function δ(l̃) in, one ``VerificationReport`` out
 
 The verdict answers the user's question -- *from every start of the domain, does the walker
 reach the path and stay on it?* -- by the closed-loop certificate
-(:func:`friwalk_verify.certify.closed_loop.certificate.certify_closed_loop`, exact semantics, straight path,
-starts :math:`[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)`):
+(:func:`friwalk_verify.certify.closed_loop.certificate.certify_closed_loop`, exact semantics,
+straight path, starts :math:`[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)`):
 
 * ``"verified"`` when closed-loop convergence is *proved* on the domain;
 * ``"refuted"`` when a certified counterexample exists (an equilibrium off the path, a start
@@ -28,7 +28,8 @@ Examples
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import Any, ParamSpec, TypeVar
 
 import numpy as np
 
@@ -161,14 +162,18 @@ def largest_feasible_gain(
     return _gain_dict(af.expr, domain, kappa)
 
 
-def _quiet_numpy(func: Any) -> Any:
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def _quiet_numpy(func: Callable[_P, _R]) -> Callable[_P, _R]:
     """Run ``func`` with numpy's floating-point warnings off: a non-finite value (``1/l`` at
     0, ``log`` of a negative number) is data the certificates and the report handle, never a
     RuntimeWarning spilled to stderr."""
     import functools
 
     @functools.wraps(func)
-    def quiet(*args: Any, **kwargs: Any) -> Any:
+    def quiet(*args: _P.args, **kwargs: _P.kwargs) -> _R:
         with np.errstate(all="ignore"):
             return func(*args, **kwargs)
 
@@ -222,7 +227,11 @@ def verify(
     VerificationReport
     """
     from friwalk_verify.certify.theorem.feasibility import certify_feasibility
-    from friwalk_verify.certify.theorem.hypotheses import HYPOTHESES, PRINTED_HYPOTHESES, check_hypotheses
+    from friwalk_verify.certify.theorem.hypotheses import (
+        HYPOTHESES,
+        PRINTED_HYPOTHESES,
+        check_hypotheses,
+    )
     from friwalk_verify.certify.theorem.lyapunov import lyapunov_outcomes
 
     af = as_approach_function(delta)

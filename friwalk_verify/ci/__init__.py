@@ -15,6 +15,8 @@ Layer 8, beside ``figures`` and ``sweep``. May import: everything below it (grou
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -28,3 +30,22 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .config import ConfigError as ConfigError
+    from .config import find_project_file as find_project_file
+    from .config import load_project as load_project
+    from .config import loads_project as loads_project
+    from .junit import to_junit_xml as to_junit_xml
+    from .junit import write_junit as write_junit
+    from .project import PROPERTIES as PROPERTIES
+    from .project import Candidate as Candidate
+    from .project import ProjectConfig as ProjectConfig
+    from .project import Requirement as Requirement
+    from .properties import evaluate_candidate as evaluate_candidate
+    from .properties import evaluate_project as evaluate_project
+    from .results import CandidateResult as CandidateResult
+    from .results import ProjectResult as ProjectResult
+    from .results import PropertyResult as PropertyResult
+    from .toml_lines import KeyLines as KeyLines
+    from .toml_lines import dotted_key as dotted_key

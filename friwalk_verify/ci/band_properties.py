@@ -30,8 +30,8 @@ _METHOD = "friwalk_verify.certify.band.search.certify_band (interval-certified)"
 def evaluate(name: str, candidate: Candidate, req: Requirement,
              params: WalkerParameters) -> dict[str, Any]:
     """Keyword arguments of the ``PropertyResult`` of one band property."""
-    from friwalk_verify.certify.band.step_map import BandSettings
     from friwalk_verify.certify.band.search import DEFAULT_LIMIT, certify_band
+    from friwalk_verify.certify.band.step_map import BandSettings
 
     assert req.bound is not None and req.sample_rate is not None
     R = params.turning_radius

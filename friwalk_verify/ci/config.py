@@ -184,10 +184,10 @@ class _Checker:
         n = self.integer(path + ("samples",), spec.get("samples", samples), low=1,
                          high=_MAX_SAMPLES)
         s = self.integer(path + ("seed",), spec.get("seed", seed), low=0)
-        rate = None
+        sample_rate = None
         if name == "switching_rate":
-            rate = self.number(path + ("sample_rate",), spec.get("sample_rate", 50.0), low=0.0,
-                               strict_low=True, high=_MAX_SAMPLE_RATE)
+            sample_rate = self.number(path + ("sample_rate",), spec.get("sample_rate", 50.0),
+                                      low=0.0, strict_low=True, high=_MAX_SAMPLE_RATE)
         l_range = (self.interval(path + ("l_range",), spec["l_range"]) if "l_range" in spec
                    else domain)
         if max(abs(l_range[0]), abs(l_range[1])) > _MAX_SIM_L:  # the simulator's limit
@@ -196,7 +196,7 @@ class _Checker:
                             "property (give l_range, or a smaller domain)")
         theta_range = (self.interval(path + ("theta_range",), spec["theta_range"])
                        if "theta_range" in spec else (-math.pi, math.pi))
-        return Requirement(name=name, bound=bound, samples=n, seed=s, sample_rate=rate,
+        return Requirement(name=name, bound=bound, samples=n, seed=s, sample_rate=sample_rate,
                            l_range=l_range, theta_range=theta_range, line=line,
                            timeout=timeout)
 

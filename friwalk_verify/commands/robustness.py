@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
 
         check_directory_target("--report", args.report)
     speed = tuple(args.speed_range) if args.speed_range else (0.5, 0.5)
-    settings = BandSettings(rate=args.rate, speed=speed, delay=args.delay,  # type: ignore[arg-type]
+    settings = BandSettings(rate=args.rate, speed=speed, delay=args.delay,
                             noise_l=args.noise_l, noise_theta=args.noise_theta,
                             curvature=args.curvature)
     names = () if args.margins.strip() == "none" else tuple(

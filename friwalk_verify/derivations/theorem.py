@@ -238,8 +238,8 @@ def derive() -> Obligation:
             r"where $V$ can increase (e.4); departures from infeasible parts of the manifold "
             r"(the proof's third paragraph, which also uses smoothness and oddness of $\delta$ "
             r"that are not hypotheses).",
-            r"Decided by certificate in `h-closed-loop.md` (certify/closed_loop/certificate.py): h.1 "
-            r"refutes the statement over H1-H4 ($2.5\tanh(5\tilde l)$ satisfies them and its "
+            r"Decided by certificate in `h-closed-loop.md` (certify/closed_loop/certificate.py): "
+            r"h.1 refutes the statement over H1-H4 ($2.5\tanh(5\tilde l)$ satisfies them and its "
             r"closed loop has a periodic orbit); h.2 proves convergence for the paper's "
             r"$\delta$ on $[-10, 10] \times [-\pi, \pi)$; h.3 states the corrected theorem.",
         ),

@@ -20,6 +20,8 @@ lazily.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -57,3 +59,64 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .approach_automaton import RULES as RULES
+    from .approach_automaton import ApproachPlan as ApproachPlan
+    from .approach_automaton import check_rule as check_rule
+    from .approach_automaton import plan_approach as plan_approach
+    from .approach_automaton import plan_segments as plan_segments
+    from .curved import CurvedRun as CurvedRun
+    from .curved import PathTrajectory as PathTrajectory
+    from .curved import curved_sampled as curved_sampled
+    from .curved import summarise as summarise
+    from .disturbed import Disturbances as Disturbances
+    from .disturbed import DisturbedRun as DisturbedRun
+    from .disturbed import simulate_disturbed as simulate_disturbed
+    from .exact import ARC_GRID as ARC_GRID
+    from .exact import ExactBatch as ExactBatch
+    from .exact import Segment as Segment
+    from .exact import approach_exact as approach_exact
+    from .exact import following_exact as following_exact
+    from .handover import (
+        handover_point as handover_point,
+    )
+    from .law import ARC_REGION as ARC_REGION
+    from .law import LAW_NAME as LAW_NAME
+    from .law import arc_guard_value as arc_guard_value
+    from .law import crossing_demand as crossing_demand
+    from .law import equivalent_control as equivalent_control
+    from .law import heading_error as heading_error
+    from .law import held_demand as held_demand
+    from .modes import PAPER_ORDER as PAPER_ORDER
+    from .modes import Mode as Mode
+    from .modes import is_paper_subsequence as is_paper_subsequence
+    from .path_following import (
+        ManifoldTable as ManifoldTable,
+    )
+    from .plot import plot_errors as plot_errors
+    from .plot import plot_path_trajectory as plot_path_trajectory
+    from .plot import plot_phase_portrait as plot_phase_portrait
+    from .plot import plot_plane as plot_plane
+    from .plot import write_simulation_figures as write_simulation_figures
+    from .reversal import mirror_action as mirror_action
+    from .reversal import mirror_states as mirror_states
+    from .sampled import BAND_LIMIT_FACTOR as BAND_LIMIT_FACTOR
+    from .sampled import REALISATIONS as REALISATIONS
+    from .sampled import SampledBatch as SampledBatch
+    from .sampled import approach_policy as approach_policy
+    from .sampled import following_policy as following_policy
+    from .sampled import sampled_run as sampled_run
+    from .simulation import DEFAULT_BALL as DEFAULT_BALL
+    from .simulation import BatchResult as BatchResult
+    from .simulation import Trajectory as Trajectory
+    from .simulation import simulate as simulate
+    from .simulation import simulate_batch as simulate_batch
+    from .simulation import simulate_path as simulate_path
+    from .trace import trace_exact as trace_exact
+    from .trace import trace_sampled as trace_sampled
+    from .uncooperative import BEHAVIOURS as BEHAVIOURS
+    from .uncooperative import UncooperativeRow as UncooperativeRow
+    from .uncooperative import UncooperativeStudy as UncooperativeStudy
+    from .uncooperative import uncooperative_policy as uncooperative_policy
+    from .uncooperative import uncooperative_study as uncooperative_study

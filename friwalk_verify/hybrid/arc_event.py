@@ -23,8 +23,8 @@ must stay in ``[-pi, 0)``; the arc ends at the first ``tau`` in ``(0, 2 pi]`` wh
      ``(a + pi) / (D - 1)`` reaches ``A`` (never, if ``D <= 1``); a margin of ``1e-9`` in
      ``a`` covers rounding.  ``D`` is an interval (python-flint ``arb``)
      enclosure of ``|delta'|`` on boxes of width ``1/4``
-     (:func:`~friwalk_verify.certify.interval.branch_and_bound.abs_max`), cached per ``delta``; where
-     there is none (an unbounded or unsupported slope) the scan visits every point.
+     (:func:`~friwalk_verify.certify.interval.branch_and_bound.abs_max`), cached per ``delta``;
+     where there is none (an unbounded or unsupported slope) the scan visits every point.
 
    A grid cell can hide a pair of crossings closer than ``2 pi / ARC_GRID`` (a graze); both
    scans miss it alike (the independent ``solve_ivp`` cross-check in the tests guards it).
@@ -77,7 +77,7 @@ def _guard(value, l0, c0, us0, base, u, j) -> np.ndarray:
 
 
 def scan_blocks(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: np.ndarray,
-                u: np.ndarray, base: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                u: np.ndarray, base: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The first grid index ``k`` where ``a`` is outside ``[-pi, 0)``, whether it is ``A``, and
     ``a`` there.
 
@@ -155,7 +155,7 @@ def slope_bounds(delta: ApproachFunction, centre: np.ndarray) -> np.ndarray:
 
 def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: np.ndarray,
                    u: np.ndarray, base: np.ndarray,
-                   a0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                   a0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bracket of :func:`scan_blocks`, visiting only points that may fire (module doc)."""
     value = compiled(delta).value
     n = len(l0)

@@ -188,10 +188,10 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
         parts = [following_exact(states[a:a + ROWS], delta, ball=ball,
                                  max_time=budget[a:a + ROWS], max_events=max_events,
                                  record=record, table=table) for a in range(0, n, ROWS)]
-        segs = None if not record else [s for p in parts for s in (p.segments or [])]
+        joined = None if not record else [s for p in parts for s in (p.segments or [])]
         return ExactBatch(**{k: np.concatenate([getattr(p, k) for p in parts]) for k in
                              ("converged", "time", "switches", "final", "zeno")},
-                          segments=segs)
+                          segments=joined)
     l = states[:, 0].astype(float).copy()
     th = wrap_angle(states[:, 1])
     t = np.zeros(n)

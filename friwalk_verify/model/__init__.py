@@ -13,6 +13,8 @@ Layer 1. May import: the ground floor (``conventions``, ``errors``, ``outcomes``
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -31,3 +33,31 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .approach_function import (
+        ApproachFunction as ApproachFunction,
+    )
+    from .boundary_functions import sigma_left as sigma_left
+    from .boundary_functions import sigma_negative as sigma_negative
+    from .boundary_functions import sigma_positive as sigma_positive
+    from .boundary_functions import sigma_right as sigma_right
+    from .canned import PAPER_DELTA_TEXT as PAPER_DELTA_TEXT
+    from .canned import PAPER_START_POSE as PAPER_START_POSE
+    from .canned import paper_delta as paper_delta
+    from .expression import FUNCTIONS as FUNCTIONS
+    from .expression import MAX_CONSTANT_DIGITS as MAX_CONSTANT_DIGITS
+    from .expression import MAX_DEPTH as MAX_DEPTH
+    from .expression import MAX_EXPONENT as MAX_EXPONENT
+    from .expression import MAX_LENGTH as MAX_LENGTH
+    from .expression import parse_expression as parse_expression
+    from .kinematics import arc_flow as arc_flow
+    from .kinematics import frenet_rhs as frenet_rhs
+    from .kinematics import turn_demand_on_manifold as turn_demand_on_manifold
+    from .sampling import DESIGNS as DESIGNS
+    from .sampling import sample_initial_states as sample_initial_states
+    from .symbols import delta_symbol as delta_symbol
+    from .symbols import l_symbol as l_symbol
+    from .symbols import theta_symbol as theta_symbol
+    from .turn_demand import max_turn_demand as max_turn_demand
+    from .turn_demand import worst_turn_demand as worst_turn_demand

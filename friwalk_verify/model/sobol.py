@@ -40,8 +40,8 @@ def scrambled_sobol(m: int, seed: Any) -> np.ndarray:
     ltm[:, np.arange(_BITS), np.arange(_BITS)] = 1
     j = np.arange(_BITS)
     mj = np.ones(_BITS, dtype=np.int64)
-    for k in range(1, _BITS):
-        mj[k] = (2 * mj[k - 1]) ^ mj[k - 1]
+    for i in range(1, _BITS):
+        mj[i] = (2 * mj[i - 1]) ^ mj[i - 1]
     sv = np.stack([one << (_BITS - 1 - j), mj << (_BITS - 1 - j)])
     pos = _BITS - 1 - j
     v = np.empty_like(sv)

@@ -18,6 +18,8 @@ Layer 7. May import: everything below it (ground floor up to ``check``); not ``f
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -35,3 +37,31 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .approach_length import (
+        hybrid_approach_path as hybrid_approach_path,
+    )
+    from .compare import Comparison as Comparison
+    from .compare import DeltaRow as DeltaRow
+    from .compare import compare_approach as compare_approach
+    from .dubins_line import DubinsLinePath as DubinsLinePath
+    from .dubins_line import candidate_paths as candidate_paths
+    from .dubins_line import check_state as check_state
+    from .dubins_line import dubins_to_line as dubins_to_line
+    from .ocp import solve_approach_ocp as solve_approach_ocp
+    from .ocp import warm_start_pieces as warm_start_pieces
+    from .ocp_check import OCP_TOLERANCE as OCP_TOLERANCE
+    from .ocp_check import OcpCrossCheck as OcpCrossCheck
+    from .ocp_check import ocp_cross_check as ocp_cross_check
+    from .ocp_curved import CurvedOptimalApproach as CurvedOptimalApproach
+    from .ocp_curved import solve_curved_approach_ocp as solve_curved_approach_ocp
+    from .ocp_result import OcpSettings as OcpSettings
+    from .ocp_result import OptimalApproach as OptimalApproach
+    from .ocp_result import exact_rollout as exact_rollout
+    from .plot import plot_approach_paths as plot_approach_paths
+    from .plot import plot_ratio_vs_delta as plot_ratio_vs_delta
+    from .synthesis import delta_text as delta_text
+    from .synthesis import synthesize_delta as synthesize_delta
+    from .synthesis_result import SynthesisResult as SynthesisResult
+    from .synthesis_result import SynthesisSettings as SynthesisSettings

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import sys
 import types
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from friwalk_verify._lazy import by_module, lazy_exports
 
@@ -39,6 +39,33 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .chunk import ChunkResult as ChunkResult
+    from .chunk import run_check as run_check
+    from .chunk import run_chunk as run_chunk
+    from .config import SweepConfig as SweepConfig
+    from .config import load_sweep as load_sweep
+    from .config import loads_sweep as loads_sweep
+    from .config import substitute as substitute
+    from .engine import SweepFailed as SweepFailed
+    from .engine import execute as execute
+    from .engine import open_client as open_client
+    from .plan import Cell as Cell
+    from .plan import ChunkTask as ChunkTask
+    from .plan import block_states as block_states
+    from .plan import cells as cells
+    from .plan import tasks as tasks
+    from .plot import plot_sweep as plot_sweep
+    from .plot import write_figures as write_figures
+    from .result import (
+        SweepResult as SweepResult,
+    )
+    from .run import sweep as sweep
+    from .run import write_outputs as write_outputs
+    from .store import (
+        ChunkStore as ChunkStore,
+    )
 
 
 class _CallableWing(types.ModuleType):

@@ -41,6 +41,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import re
 import tomllib
 from collections.abc import Mapping
@@ -350,7 +351,7 @@ def loads_sweep(text: str, *, source: str = "<string>") -> SweepConfig:
     return _Checker(source, KeyLines(text)).sweep(data)
 
 
-def load_sweep(path: str | Path) -> SweepConfig:
+def load_sweep(path: str | os.PathLike[str]) -> SweepConfig:
     """Read and validate a sweep file (see :func:`loads_sweep`)."""
     p = Path(path)
     try:

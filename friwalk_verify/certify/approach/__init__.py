@@ -10,6 +10,8 @@ Sub-wing of ``certify`` (layer 3). May import: the ground floor, ``model``, ``de
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -20,3 +22,13 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .cells import (
+        point_plans as point_plans,
+    )
+    from .endpoints import (
+        endpoint_identities as endpoint_identities,
+    )
+    from .plans import ApproachPlanCertificate as ApproachPlanCertificate
+    from .plans import certify_approach_plans as certify_approach_plans

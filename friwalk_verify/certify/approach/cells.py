@@ -84,6 +84,7 @@ def _lengths(plan: str, s: dict[str, arb], th: tuple[arb, arb], c: Angle
              ) -> tuple[arb, arb] | None:
     """``(lower, upper)`` of the plan's length on a cell (``None`` if the cell is empty);
     ``th`` is the box's ``theta`` range as exact end points."""
+    star: arb | None
     if plan == "light":
         r = _clip(s["R"], 0, None)
         p = _clip(s["P"], None, 0)

@@ -236,7 +236,8 @@ def certify_approach_plans(approach_angle: float, domain: tuple[float, float] = 
         if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
             raise InvalidArgument(name, value, "a positive finite number")
     c = Angle(delta)
-    evaluated, heap, undecided, refutation = 0, [], [], None
+    evaluated, undecided, refutation = 0, [], None
+    heap: list[tuple[float, Box]] = []
     best_low, worst_state = -math.inf, (math.nan, math.nan)
     pending = _initial(lo, hi, *grid, delta)
     split_cells: dict[Box, tuple[int, frozenset[str], float]] = {}

@@ -10,6 +10,8 @@ Sub-wing of ``certify`` (layer 3). May import: the ground floor, ``model``, ``de
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -21,3 +23,20 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .certificate import BandCertificate as BandCertificate
+    from .certificate import RangeTable as RangeTable
+    from .certificate import attraction as attraction
+    from .certificate import closure as closure
+    from .certificate import decide as decide
+    from .search import DEFAULT_DOMAIN as DEFAULT_DOMAIN
+    from .search import DEFAULT_LIMIT as DEFAULT_LIMIT
+    from .search import certify_band as certify_band
+    from .step_map import CODE as CODE
+    from .step_map import MAX_QUEUE as MAX_QUEUE
+    from .step_map import BandSettings as BandSettings
+    from .step_map import StepTables as StepTables
+    from .step_map import build_tables as build_tables
+    from .step_map import down as down
+    from .step_map import up as up

@@ -278,13 +278,13 @@ def attraction(t: StepTables, band: np.ndarray, domain: tuple[float, float], *,
         for u, ok in ((-1, minus), (1, plus), (0, zero)):
             if not ok.any():
                 continue
-            c, nq = _commands(t, q[ok], u)
+            c, new_q = _commands(t, q[ok], u)
             j0 = jj[ok]
             nlo = np.nextafter(lo[ok] + t.dl_lo[c, j0], _DOWN)
             nhi = np.nextafter(hi[ok] + t.dl_hi[c, j0], _UP)
             for s in range(int((t.shift_hi - t.shift_lo).max()) + 1):
                 sel = t.shift_lo[c] + s <= t.shift_hi[c]
-                parts.append((nq[sel], j0[sel] + t.shift_lo[c][sel] + s, nlo[sel], nhi[sel]))
+                parts.append((new_q[sel], j0[sel] + t.shift_lo[c][sel] + s, nlo[sel], nhi[sel]))
         q, jj, lo, hi = (np.concatenate([p[k] for p in parts]) for k in range(4))
         if len(q) > 1.3 * merged:  # union of overlapping boxes when their number has grown
             q, jj, lo, hi = _merge(q, jj, lo, hi)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -106,10 +106,10 @@ def certify_band(delta: Any, settings: BandSettings | None = None, *,
     th_ext = min(max(domain[1] + 0.5, limit[1]), math.pi / 2 - 2 * h_hi - 0.01)
     if th_ext < domain[1] + 0.1:
         return BandCertificate(status=Status.INCONCLUSIVE, settings=settings,
-                               domain=tuple(domain), grid={}, b_l=None, b_theta=None,
+                               domain=(domain[0], domain[1]), grid={}, b_l=None, b_theta=None,
                                b_l_between=None, entry_steps=None, cells=0,
                                detail=f"the step h = {h_hi:.4g} is too long for the grid "
-                               "(|theta| + 2h < pi/2 is needed)")  # type: ignore[arg-type]
+                               "(|theta| + 2h < pi/2 is needed)")
     tables = build_tables(fn, settings, l_extent=l_ext, theta_extent=th_ext,
                           l_cells_per_h=128 * resolution, theta_cells_per_h=16 * resolution)
     grid = {"w_l": tables.w_l, "w_theta": tables.w_theta, "n_l": tables.n_l,
@@ -140,7 +140,7 @@ def certify_band(delta: Any, settings: BandSettings | None = None, *,
                              stall=int(math.ceil(2.0 / h_hi)), near=near)
     stalled = info.pop("stalled", None)
     if stalled is not None:  # absorb the slow boxes near the band: B := closure(B u boxes)
-        sq, sj, si = stalled
+        sq, sj, si = cast("tuple[np.ndarray, np.ndarray, np.ndarray]", stalled)
         old = (band // (I * J), (band // I) % J, band % I)
         seed2 = tuple(np.concatenate([o, n]) for o, n in zip(old, (sq, sj, si), strict=True))
         band, why = closure(tables, seed2, limit=lim)  # type: ignore[arg-type]

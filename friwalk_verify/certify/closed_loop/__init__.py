@@ -14,6 +14,8 @@ Sub-wing of ``certify`` (layer 3). May import: the ground floor, ``model``, ``de
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -26,3 +28,17 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .arcs import (
+        first_landing as first_landing,
+    )
+    from .certificate import ClosedLoopCertificate as ClosedLoopCertificate
+    from .certificate import certify_closed_loop as certify_closed_loop
+    from .certificate import not_decided as not_decided
+    from .certificate import reach_region as reach_region
+    from .manifold import ManifoldPartition as ManifoldPartition
+    from .manifold import partition_manifold as partition_manifold
+    from .obligation import (
+        closed_loop_obligation as closed_loop_obligation,
+    )

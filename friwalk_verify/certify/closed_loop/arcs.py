@@ -33,9 +33,9 @@ from dataclasses import dataclass
 import sympy
 from flint import arb
 
+from friwalk_verify.certify.interval.arithmetic import _UNARY, _add, _mul
 from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, Unsupported, box
-from friwalk_verify.certify.interval.arithmetic import _UNARY, _add, _mul
 
 __all__ = ["ArcFunctions", "Landing", "first_landing"]
 

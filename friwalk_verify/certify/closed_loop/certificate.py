@@ -44,13 +44,13 @@ import sympy
 
 from friwalk_verify.certify.closed_loop.arcs import ArcFunctions
 from friwalk_verify.certify.closed_loop.cover import TWO_PI, Cover, Cycle, decide_box
-from friwalk_verify.certify.closed_loop.refute import find_counterexample
-from friwalk_verify.certify.interval.enclosure import Unsupported
 from friwalk_verify.certify.closed_loop.manifold import (
     SidedFunction,
     partition_manifold,
     sliding_time_bound,
 )
+from friwalk_verify.certify.closed_loop.refute import find_counterexample
+from friwalk_verify.certify.interval.enclosure import Unsupported
 from friwalk_verify.outcomes import Outcome, Status, _plain
 
 __all__ = ["ClosedLoopCertificate", "certify_closed_loop", "not_decided", "reach_region", "METHOD",

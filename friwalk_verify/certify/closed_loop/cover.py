@@ -1,8 +1,9 @@
 r"""The box cover of the closed-loop certificate: follow every start box to the basin.
 
-Each box of starts is enclosed arc by arc (:func:`~friwalk_verify.certify.closed_loop.arcs.first_landing`);
-its landing is split by :func:`~friwalk_verify.certify.closed_loop.events.landing_groups` and each
-continuation followed in turn: crossings of :math:`M` and of the anti-manifold flip the turn,
+Each box of starts is enclosed arc by arc
+(:func:`~friwalk_verify.certify.closed_loop.arcs.first_landing`); its landing is split by
+:func:`~friwalk_verify.certify.closed_loop.events.landing_groups` and each continuation
+followed in turn: crossings of :math:`M` and of the anti-manifold flip the turn,
 sliding runs end at exit sets that are left tangentially.  A chain of events that returns,
 deterministically, to an exit set it has left is a periodic orbit (:class:`Cycle`).
 """
@@ -15,7 +16,6 @@ from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 from friwalk_verify.certify.closed_loop.arcs import ArcFunctions, first_landing
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.closed_loop.events import (
     CROSS_PIECE,
     excursion_returns,
@@ -26,6 +26,7 @@ from friwalk_verify.certify.closed_loop.events import (
     split_excursions,
 )
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition
+from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 
 __all__ = ["Cover", "Trail", "Cycle", "decide_box", "TWO_PI"]
 

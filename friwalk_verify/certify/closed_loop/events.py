@@ -13,8 +13,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition, sliding_time_over
+from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 
 __all__ = [
     "landing_groups", "excursion_returns", "near_basin", "split_excursions", "possible_arrivals",
@@ -185,7 +185,8 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
 
 
 def near_basin(part: ManifoldPartition, a: float, b: float) -> bool:
-    """``[a, b]`` starts within 0.1 of the basin's edge on its side."""
+    """``[a, b]`` starts within 0.1 of the basin's edge on its side (the basin is known)."""
+    assert part.basin is not None
     lo, hi = part.basin
     return (a > 0.0 and a - hi < 0.1) or (b < 0.0 and lo - b < 0.1)
 

@@ -110,8 +110,8 @@ def _h3() -> Any:
         r"(with 0 in it), every start in $[\tilde l_{lo}, \tilde l_{hi}] \times [-\pi, \pi)$ "
         r"converges.",
         status=Status.ARGUED,
-        method="human argument (the lemma of certify/closed_loop/certificate.py); machine-checked per "
-        "delta by certify_closed_loop",
+        method="human argument (the lemma of certify/closed_loop/certificate.py); "
+        "machine-checked per delta by certify_closed_loop",
         steps=(
             r"Off the manifold the law turns at the limit: a circle of radius $R$, along which "
             r"$c = \tilde\theta + \delta(\tilde l)$ loses $2\pi$ per revolution and $\tilde l$ "
@@ -138,8 +138,8 @@ def closed_loop_obligation() -> Any:
         r"closed-loop certificate instead of left open.",
         steps=(r"Exact (Filippov) semantics of the one path-following law; straight path.",),
         results=(_h1(), _h2(), _h3()),
-        method="interval arithmetic certificates (certify/closed_loop/certificate.py); second routes: "
-        "floating-point replay of the periodic orbit, simulation (tests)",
+        method="interval arithmetic certificates (certify/closed_loop/certificate.py); "
+        "second routes: floating-point replay of the periodic orbit, simulation (tests)",
     )
 
 

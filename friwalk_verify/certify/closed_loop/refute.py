@@ -24,9 +24,13 @@ from typing import Any
 
 import sympy
 
+from friwalk_verify.certify.closed_loop.manifold import (
+    ManifoldPartition,
+    SidedFunction,
+    sliding_time_over,
+)
 from friwalk_verify.certify.interval.branch_and_bound import _down, _up
 from friwalk_verify.certify.interval.enclosure import RealFunction
-from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition, SidedFunction, sliding_time_over
 
 __all__ = ["find_counterexample"]
 

@@ -15,6 +15,8 @@ Sub-wing of ``certify`` (layer 3), the lowest. May import: the ground floor, ``m
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -36,3 +38,33 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .branch_and_bound import MAX_PRECISION as MAX_PRECISION
+    from .branch_and_bound import Maximum as Maximum
+    from .branch_and_bound import Objective as Objective
+    from .branch_and_bound import SignCertificate as SignCertificate
+    from .branch_and_bound import abs_max as abs_max
+    from .branch_and_bound import certify_sign as certify_sign
+    from .branch_and_bound import maximise as maximise
+    from .branch_and_bound import signed as signed
+    from .counterexample import CONFIRMATION as CONFIRMATION
+    from .counterexample import DIGITS as DIGITS
+    from .counterexample import PointValue as PointValue
+    from .counterexample import evaluate_at as evaluate_at
+    from .counterexample import exact_number as exact_number
+    from .counterexample import undefined_at as undefined_at
+    from .enclosure import UNDEFINED as UNDEFINED
+    from .enclosure import Interval as Interval
+    from .enclosure import RealFunction as RealFunction
+    from .enclosure import Unsupported as Unsupported
+    from .enclosure import box as box
+    from .enclosure import compile_enclosure as compile_enclosure
+    from .enclosure import working_precision as working_precision
+    from .level_set import LevelSet as LevelSet
+    from .level_set import level_set as level_set
+    from .origin import PIECEWISE as PIECEWISE
+    from .origin import OriginSign as OriginSign
+    from .origin import sign_near_origin as sign_near_origin
+    from .sides import Side as Side
+    from .sides import sides_of as sides_of

@@ -8,8 +8,8 @@ bounds, not estimates).  On top of it:
   of a certified lower bound (attained at a reported point);
 * :func:`certify_sign` proves ``g < 0`` (or ``g <= 0``) on an interval, or refutes it with a
   point where the interval value certifies the opposite, or says why it could not decide;
-* :func:`~friwalk_verify.certify.interval.level_set.level_set` (its own module) covers an interval with
-  boxes certified ``g <= c`` or ``g > c`` and reads off where ``g > c``.
+* :func:`~friwalk_verify.certify.interval.level_set.level_set` (its own module) covers an
+  interval with boxes certified ``g <= c`` or ``g > c`` and reads off where ``g > c``.
 
 Where 53 bits cannot decide (cancellation such as ``1 - tanh(30)**2``), a box is re-evaluated at
 doubled precision, up to :data:`MAX_PRECISION` bits, before it is split.

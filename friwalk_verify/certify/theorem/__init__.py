@@ -12,6 +12,8 @@ Sub-wing of ``certify`` (layer 3). May import: the ground floor, ``model``, ``de
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
@@ -26,3 +28,22 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .claims import METHOD as METHOD
+    from .claims import ORIGIN_METHOD as ORIGIN_METHOD
+    from .claims import scope_text as scope_text
+    from .claims import strict_sign_claim as strict_sign_claim
+    from .claims import weak_sign_claim as weak_sign_claim
+    from .feasibility import FeasibilityCertificate as FeasibilityCertificate
+    from .feasibility import TurnDemand as TurnDemand
+    from .feasibility import certify_feasibility as certify_feasibility
+    from .feasibility import turn_demand_functions as turn_demand_functions
+    from .gain import GainCertificate as GainCertificate
+    from .gain import largest_feasible_gain as largest_feasible_gain
+    from .hypotheses import HYPOTHESES as HYPOTHESES
+    from .hypotheses import PRINTED_HYPOTHESES as PRINTED_HYPOTHESES
+    from .hypotheses import check_hypotheses as check_hypotheses
+    from .lyapunov import certify_negative as certify_negative
+    from .lyapunov import implied_by_hypotheses as implied_by_hypotheses
+    from .lyapunov import lyapunov_outcomes as lyapunov_outcomes

@@ -17,8 +17,8 @@ import sympy
 
 from friwalk_verify.certify.interval.branch_and_bound import Maximum
 from friwalk_verify.certify.interval.counterexample import exact_number
-from friwalk_verify.certify.theorem.feasibility import METHOD, TurnDemand, turn_demand_functions
 from friwalk_verify.certify.interval.enclosure import Unsupported
+from friwalk_verify.certify.theorem.feasibility import METHOD, TurnDemand, turn_demand_functions
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["GainCertificate", "largest_feasible_gain"]

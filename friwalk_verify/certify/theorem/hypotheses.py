@@ -31,7 +31,6 @@ from friwalk_verify.certify.interval.branch_and_bound import (
     abs_max,
     maximise,
 )
-from friwalk_verify.certify.theorem.claims import strict_sign_claim, weak_sign_claim
 from friwalk_verify.certify.interval.counterexample import CONFIRMATION, evaluate_at, undefined_at
 from friwalk_verify.certify.interval.enclosure import (
     Interval,
@@ -41,6 +40,7 @@ from friwalk_verify.certify.interval.enclosure import (
     compile_enclosure,
 )
 from friwalk_verify.certify.interval.sides import Side, sides_of
+from friwalk_verify.certify.theorem.claims import strict_sign_claim, weak_sign_claim
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["HYPOTHESES", "PRINTED_HYPOTHESES", "check_hypotheses"]
