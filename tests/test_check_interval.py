@@ -142,7 +142,9 @@ def test_certified_turn_demand_bound_is_never_below_dense_samples(expr) -> None:
 
     delta = sympy.atan(expr)  # any real expression, squashed into (-pi/2, pi/2)
     cert = certify_feasibility(delta, (-3.0, 3.0))
-    u = sympy.lambdify(L, sympy.diff(delta, L) * sympy.sin(delta), "numpy")
+    # DiracDelta terms of a kink's derivative vanish at every sample point but the kink itself
+    zero = {"DiracDelta": lambda x, *k: 0.0 * x}
+    u = sympy.lambdify(L, sympy.diff(delta, L) * sympy.sin(delta), [zero, "numpy"])
     xs = np.linspace(-3.0, 3.0, 20_001)
     with np.errstate(all="ignore"):
         values = np.abs(np.broadcast_to(u(xs), xs.shape))
