@@ -33,6 +33,7 @@ __all__ = [
     "EXIT_INTERNAL_ERROR",
     "EXIT_INTERRUPTED",
     "JSON_SCHEMA_VERSION",
+    "json_ready",
 ]
 
 #: Exit status: success, verified, every required property holds.
@@ -121,14 +122,14 @@ class PropertyOutcome(enum.StrEnum):
     ERROR = "error"
 
 
-def _plain(value: Any) -> Any:
+def json_ready(value: Any) -> Any:
     """Turn numpy scalars/arrays and nested containers into JSON-ready Python values."""
     if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): json_ready(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
+        return [json_ready(v) for v in value]
     if hasattr(value, "tolist"):
-        return _plain(value.tolist())
+        return json_ready(value.tolist())
     if isinstance(value, float) and not math.isfinite(value):
         return None  # JSON has no infinity or NaN: null (each field documents what it means)
     if isinstance(value, enum.Enum):
@@ -177,9 +178,9 @@ class Outcome:
         return {
             "status": self.status.value,
             "method": self.method,
-            "margin": _plain(self.margin),
-            "counterexample": _plain(self.counterexample),
+            "margin": json_ready(self.margin),
+            "counterexample": json_ready(self.counterexample),
             "detail": self.detail,
-            **({"extra": _plain(self.extra)} if self.extra else {}),
+            **({"extra": json_ready(self.extra)} if self.extra else {}),
             **({"scope": self.scope} if self.scope else {}),
         }

@@ -7,7 +7,11 @@
   those inside functions), and wings of one layer do not import each other, except the
   explicit sideways edges in :data:`SIDEWAYS`;
 * no module is over 400 lines, and ``import friwalk_verify.cli`` loads none of sympy, scipy,
-  matplotlib, casadi, cvxpy, dask.
+  matplotlib, casadi, cvxpy, dask;
+* ``certify`` is five sub-wings that import only lower ones;
+* no private name (``_x``) is imported from another module, across sub-wings or within one: what
+  a module needs of another is in that module's ``__all__``; and no two modules import each
+  other (at any depth).
 """
 
 from __future__ import annotations
@@ -222,3 +226,62 @@ def test_certify_sub_wings_import_downward(path: Path) -> None:
         assert CERTIFY_LEVEL[target] < CERTIFY_LEVEL[own], (
             f"{path.relative_to(PACKAGE)}:{line} imports certify.{target}, not below "
             f"certify.{own}")
+
+
+def _imported_names(path: Path) -> list[tuple[int, str, str]]:
+    """``(line, module, name)`` of every ``from friwalk_verify... import name`` in ``path``
+    (relative imports resolved; ``module`` may be a package whose submodule ``name`` is)."""
+    return _imported_names_in(path.read_text(), _module_name(path), path.name == "__init__.py")
+
+
+def _imported_names_in(source: str, name: str, is_package: bool) -> list[tuple[int, str, str]]:
+    package = name if is_package else name.rpartition(".")[0]
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom):
+            module = node.module or ""
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                module = ".".join(base + ([module] if module else []))
+            if module.split(".")[0] == "friwalk_verify":
+                out += [(node.lineno, module, a.name) for a in node.names]
+    return out
+
+
+def _is_private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_private_name_is_imported_across_modules(path: Path) -> None:
+    # what one module (or sub-wing) needs of another is that module's public internal API:
+    # the certify sub-wings, optimal/ocp*, check/robustness*, hybrid/dispatch included
+    own = _module_name(path)
+    for line, module, name in _imported_names(path):
+        assert module == own or not _is_private(name), (
+            f"{path.relative_to(PACKAGE)}:{line} imports the private {module}.{name}; make it "
+            "public in its module's __all__")
+
+
+def test_the_private_import_walk_sees_relative_and_nested_imports() -> None:
+    source = ("from friwalk_verify.certify.interval.arithmetic import add, _lo\n"
+              "def f():\n    from .arcs import _step_state\n"
+              "from ..interval import branch_and_bound\n")
+    got = _imported_names_in(source, "friwalk_verify.certify.closed_loop.events", False)
+    assert [(line, m, n) for line, m, n in got if _is_private(n)] == [
+        (1, "friwalk_verify.certify.interval.arithmetic", "_lo"),
+        (3, "friwalk_verify.certify.closed_loop.arcs", "_step_state")]
+    assert (4, "friwalk_verify.certify.interval", "branch_and_bound") in got
+
+
+def test_no_two_modules_import_each_other() -> None:
+    # a package __init__ re-exports its modules (lazily, or for type checkers): not a cycle
+    names = {_module_name(p): p for p in MODULES if p.name != "__init__.py"}
+    edges: dict[str, set[str]] = {}
+    for name, path in names.items():
+        targets = {f"{m}.{n}" if f"{m}.{n}" in names else m for _, m, n in _imported_names(path)}
+        targets |= {a.name for node in ast.walk(ast.parse(path.read_text()))
+                    if isinstance(node, ast.Import) for a in node.names}
+        edges[name] = {t for t in targets if t in names and t != name}
+    cycles = sorted((a, b) for a in edges for b in edges[a] if a < b and a in edges[b])
+    assert cycles == [], f"modules importing each other: {cycles}"

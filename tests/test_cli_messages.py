@@ -108,9 +108,9 @@ def test_verify_itself_raises_no_runtime_warning() -> None:
 
 
 def test_json_has_null_not_the_string_inf() -> None:
-    from friwalk_verify.outcomes import Outcome, Status, _plain
+    from friwalk_verify.outcomes import Outcome, Status, json_ready
 
-    assert _plain([math.inf, -math.inf, math.nan, 1.5]) == [None, None, None, 1.5]
+    assert json_ready([math.inf, -math.inf, math.nan, 1.5]) == [None, None, None, 1.5]
     o = Outcome(status=Status.REFUTED, method="m", margin=-math.inf, counterexample={"l": 0.0})
     assert json.loads(json.dumps(o.to_dict()))["margin"] is None
 

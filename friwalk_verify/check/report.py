@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Outcome, Verdict, _plain
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Outcome, Verdict, json_ready
 
 __all__ = ["VerificationReport", "counterexample_text", "render_outcome_table", "separated"]
 
@@ -166,7 +166,7 @@ class VerificationReport:
     def to_dict(self) -> dict[str, Any]:
         """The JSON object of ``friwalk-verify check --json``."""
         radius = float(self.parameters["turning_radius"])
-        return _plain(
+        return json_ready(
             {
                 "schema_version": JSON_SCHEMA_VERSION,
                 "expression": self.expression,

@@ -6,7 +6,7 @@ import json
 from dataclasses import dataclass, field
 from typing import Any
 
-from friwalk_verify.outcomes import _plain
+from friwalk_verify.outcomes import json_ready
 
 __all__ = ["RobustnessReport"]
 
@@ -57,7 +57,7 @@ class RobustnessReport:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready values (the machine truth)."""
-        return _plain({
+        return json_ready({
             "delta": self.delta, "settings": self.settings, "status": self.status,
             "certificate": self.certificate, "evidence": self.evidence,
             "margins": self.margins, "evidence_at_margins": self.evidence_at_margins,

@@ -90,7 +90,7 @@ _STYLE = {"A": ("-", 1.2), "B": ("-.", 1.2), "C": ("--", 2.2), "D": (":", 2.2),
 def plot_approach_portrait(result: ApproachPortrait, ax: Any = None) -> Any:
     """Draw Fig. ``PhasePortBicchi`` (line styles as in the paper's caption); returns the axes."""
     from friwalk_verify._plot import new_axes
-    from friwalk_verify.figures.turning import _plot_wrapped
+    from friwalk_verify.figures.turning import plot_wrapped
 
     ax = new_axes(ax)
     d = result.delta
@@ -99,7 +99,7 @@ def plot_approach_portrait(result: ApproachPortrait, ax: Any = None) -> Any:
     for label, tr in result.trajectories.items():
         style, width = _STYLE.get(label, ("-", 1.2))
         ys = np.asarray(tr.ys)
-        _plot_wrapped(ax, ys, color="k", ls=style, lw=width, label=label)
+        plot_wrapped(ax, ys, color="k", ls=style, lw=width, label=label)
         ax.plot(ys[0, 0], ys[0, 1], "o", color="k", ms=3)
         ax.annotate(label, (ys[0, 0], ys[0, 1]), textcoords="offset points", xytext=(4, 4))
     ax.plot([0.0], [0.0], "k*", ms=7)

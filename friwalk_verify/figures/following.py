@@ -75,13 +75,13 @@ def var_delta_portrait(
 def plot_var_delta(result: PhasePortrait, ax: Any = None) -> Any:
     """Draw Fig. ``VarDelta``; returns the axes."""
     from friwalk_verify._plot import new_axes
-    from friwalk_verify.figures.turning import _plot_wrapped
+    from friwalk_verify.figures.turning import plot_wrapped
 
     ax = new_axes(ax)
     ax.plot(result.manifold_l, result.manifold_theta, color="tab:green", lw=2.0,
             label=r"$\tilde\theta = -\delta(\tilde l)$")
     for i, run in enumerate(result.runs):
-        _plot_wrapped(ax, np.asarray(run.ys), color="k", lw=0.9,
+        plot_wrapped(ax, np.asarray(run.ys), color="k", lw=0.9,
                       label="trajectories" if i == 0 else None)
         ax.plot(run.ys[0, 0], run.ys[0, 1], "o", color="k", ms=2.5)
     ax.set_xlim(-6.0, 6.0)
@@ -151,7 +151,7 @@ def example_stab(
 def plot_example_stab(result: StabExample, ax: Any = None) -> tuple[Any, Any]:
     """Draw Fig. ``ExampleStab`` (a) Cartesian, (b) phase portrait; returns both axes."""
     from friwalk_verify._plot import new_axes
-    from friwalk_verify.figures.turning import _plot_wrapped
+    from friwalk_verify.figures.turning import plot_wrapped
 
     ax_xy, ax_ph = new_axes(ax, ncols=2)
     xy = result.cartesian
@@ -164,7 +164,7 @@ def plot_example_stab(result: StabExample, ax: Any = None) -> tuple[Any, Any]:
     ax_xy.legend(loc="upper right", fontsize=7)
     ax_ph.plot(result.manifold_l, result.manifold_theta, color="tab:green", lw=2.0,
                label=r"$\tilde\theta = -\delta(\tilde l)$")
-    _plot_wrapped(ax_ph, np.asarray(result.run.ys), color="k", label="trajectory")
+    plot_wrapped(ax_ph, np.asarray(result.run.ys), color="k", label="trajectory")
     ax_ph.set_xlabel(r"$\tilde l$")
     ax_ph.set_ylabel(r"$\tilde\theta$ (rad)")
     from friwalk_verify._plot import math_label

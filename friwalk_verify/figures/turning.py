@@ -24,7 +24,7 @@ import numpy as np
 from friwalk_verify.conventions import TURN_DEMAND, Action, approach_heading, wrap_angle
 from friwalk_verify.model.kinematics import arc_flow
 
-__all__ = ["TurningPortrait", "turning_portrait", "plot_turning_portrait"]
+__all__ = ["TurningPortrait", "turning_portrait", "plot_turning_portrait", "plot_wrapped"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -81,7 +81,7 @@ def turning_portrait(
                            delta=float(delta), straight=straight)
 
 
-def _plot_wrapped(ax: Any, curve: np.ndarray, **kw: Any) -> list[Any]:
+def plot_wrapped(ax: Any, curve: np.ndarray, **kw: Any) -> list[Any]:
     """Plot a (l, theta) curve, breaking it where theta wraps."""
     jumps = np.nonzero(np.abs(np.diff(curve[:, 1])) > math.pi)[0] + 1
     lines = []
@@ -97,9 +97,9 @@ def plot_turning_portrait(result: TurningPortrait, ax: Any = None) -> Any:
 
     ax = new_axes(ax)
     for i, curve in enumerate(result.right):
-        _plot_wrapped(ax, curve, color="tab:blue", label="Turn Right" if i == 0 else None)
+        plot_wrapped(ax, curve, color="tab:blue", label="Turn Right" if i == 0 else None)
     for i, curve in enumerate(result.left):
-        _plot_wrapped(ax, curve, color="tab:orange", label="Turn Left" if i == 0 else None)
+        plot_wrapped(ax, curve, color="tab:orange", label="Turn Left" if i == 0 else None)
     for k, seg in enumerate(result.straight):
         ax.plot(seg[:, 0], seg[:, 1], "k--",
                 label=rf"Straight, $\delta={result.delta:.2f}$" if k == 0 else None)

@@ -16,7 +16,9 @@ from friwalk_verify.conventions import WalkerParameters, normalise_step
 from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_finite
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
 
-__all__: list[str] = []
+__all__ = [
+    "check_max_time", "controller", "default_max_time", "engine_options", "rule_of", "run_batch",
+]
 
 _MODES = ("exact", "sampled")
 
@@ -46,8 +48,10 @@ def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float) -> N
                               f"steps in sampled mode: max_time <= {MAX_SAMPLED_STEPS * h:g} "
                               "at this rate and speed")
 
-def _controller(approach_angle: Any, delta: Any, handover: Any
-                ) -> tuple[float | None, ApproachFunction | None, float | None]:
+
+def controller(approach_angle: Any, delta: Any, handover: Any
+               ) -> tuple[float | None, ApproachFunction | None, float | None]:
+    """The validated ``(approach angle, approach function, hand-over distance)`` of a run."""
     if handover is not None:
         if approach_angle is None or delta is None:
             raise InvalidArgument("handover", handover,
@@ -65,7 +69,7 @@ def _controller(approach_angle: Any, delta: Any, handover: Any
     return angle, fn, d_h
 
 
-def _rule(approach_rule: Any, angle: float | None) -> str | None:
+def rule_of(approach_rule: Any, angle: float | None) -> str | None:
     """The validated approach rule, or ``None`` when no approach automaton runs."""
     from friwalk_verify.hybrid.approach_automaton import RULES
 
@@ -74,8 +78,9 @@ def _rule(approach_rule: Any, angle: float | None) -> str | None:
     return approach_rule if angle is not None else None
 
 
-def _options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball: Any
-             ) -> tuple[WalkerParameters, float, float]:
+def engine_options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball: Any
+                   ) -> tuple[WalkerParameters, float, float]:
+    """The validated ``(params, normalised step h, ball radius)`` of a run."""
     if mode not in _MODES:
         raise InvalidArgument("mode", mode, "'exact' or 'sampled'")
     params = WalkerParameters() if params is None else params
@@ -94,8 +99,8 @@ def _options(mode: str, params: WalkerParameters | None, sample_rate: Any, ball:
 
 # ----------------------------------------------------------------------------- engines
 
-def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events, window,
-         band_limit, record, rule="paper"):
+def run_batch(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events, window,
+              band_limit, record, rule="paper"):
     """Forward-motion batch run; returns (engine result, hand-over time offset or None)."""
     from friwalk_verify.hybrid import exact, sampled
 
@@ -148,7 +153,7 @@ def _run(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_events,
                                band_limit=band_limit, record=record), None
 
 
-def _check_max_time(max_time: Any) -> float:
+def check_max_time(max_time: Any) -> float:
     """A positive, finite time limit (normalised τ; seconds for ``simulate_path``)."""
     value = check_finite("max_time", max_time)
     if value <= 0:
@@ -156,7 +161,7 @@ def _check_max_time(max_time: Any) -> float:
     return value
 
 
-def _default_max_time(mode: str, states: np.ndarray, angle: float | None = None) -> float:
+def default_max_time(mode: str, states: np.ndarray, angle: float | None = None) -> float:
     """Exact: 200; sampled: ``40 + 2 max |l0|`` (enough for the transient plus the window).
 
     With the approach automaton in exact mode the limit is 200 plus the automaton's length

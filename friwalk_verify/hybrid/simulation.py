@@ -38,12 +38,12 @@ import numpy as np
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite, check_initial_states
 from friwalk_verify.hybrid.dispatch import (
-    _check_max_time,
-    _controller,
-    _default_max_time,
-    _options,
-    _rule,
-    _run,
+    check_max_time,
+    controller,
+    default_max_time,
+    engine_options,
+    rule_of,
+    run_batch,
 )
 from friwalk_verify.hybrid.trajectory import DEFAULT_BALL, BatchResult, Trajectory
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
@@ -100,15 +100,15 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     >>> [a.value for a in tr.segments], round(tr.length, 9)
     (['TURN_RIGHT', 'GO_STRAIGHT', 'TURN_LEFT'], 6.141592654)
     """
-    angle, fn, d_h = _controller(approach_angle, delta, handover)
-    rule = _rule(approach_rule, angle)
-    params, h, eps = _options(mode, params, sample_rate, ball)
+    angle, fn, d_h = controller(approach_angle, delta, handover)
+    rule = rule_of(approach_rule, angle)
+    params, h, eps = engine_options(mode, params, sample_rate, ball)
     l0, th0 = check_finite("l", l), check_finite("theta", theta)
     backward = params.speed < 0
     state = np.array([[-l0 if backward else l0, th0]])
-    tmax = _default_max_time(mode, state, angle) if max_time is None else _check_max_time(
+    tmax = default_max_time(mode, state, angle) if max_time is None else check_max_time(
         max_time)
-    res, hand = _run(state, angle, fn, d_h, mode, h, eps, tmax, max_events, window, band_limit,
+    res, hand = run_batch(state, angle, fn, d_h, mode, h, eps, tmax, max_events, window, band_limit,
                      True, rule or "paper")
     from friwalk_verify.hybrid.trace import trace_exact, trace_sampled
 
@@ -192,9 +192,9 @@ def simulate_batch(*, approach_angle: float | None = None,
     >>> b.n, b.converged_fraction
     (64, 1.0)
     """
-    angle, fn, d_h = _controller(approach_angle, delta, handover)
-    rule = _rule(approach_rule, angle)
-    params, h, eps = _options(mode, params, sample_rate, ball)
+    angle, fn, d_h = controller(approach_angle, delta, handover)
+    rule = rule_of(approach_rule, angle)
+    params, h, eps = engine_options(mode, params, sample_rate, ball)
     if (initial_states is None) == (sample is None):
         raise InvalidArgument("initial_states/sample", (initial_states, sample),
                               "exactly one of initial_states and sample")
@@ -209,9 +209,9 @@ def simulate_batch(*, approach_angle: float | None = None,
     run_states = states.copy()
     if backward:
         run_states[:, 0] = -run_states[:, 0]
-    tmax = _default_max_time(mode, run_states, angle) if max_time is None else _check_max_time(
+    tmax = default_max_time(mode, run_states, angle) if max_time is None else check_max_time(
         max_time)
-    res, hand = _run(run_states, angle, fn, d_h, mode, h, eps, tmax, max_events, window,
+    res, hand = run_batch(run_states, angle, fn, d_h, mode, h, eps, tmax, max_events, window,
                      band_limit, False, rule or "paper")
     time = res.time + (hand[0] if hand is not None and mode == "exact" else 0.0)
     final = res.final.copy()
@@ -231,7 +231,7 @@ def simulate_batch(*, approach_angle: float | None = None,
         switch_rate=res.switch_rate if mode == "sampled" else None,
         switch_rate_per_second=(res.switch_rate * _per_second(params) if mode == "sampled"
                                 else None),
-        zeno=getattr(res, "zeno", None), options=options, approach_rule=rule)
+        zeno=getattr(res, "zeno", None), options=options, approach_rule=rule, rerun=simulate)
 
 
 def _per_second(params: WalkerParameters) -> float:
@@ -255,7 +255,7 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
     from friwalk_verify.model.paths import Path, generic_path
 
     fn = as_approach_function(delta)
-    params, _, _ = _options("sampled", params, sample_rate, DEFAULT_BALL)
+    params, _, _ = engine_options("sampled", params, sample_rate, DEFAULT_BALL)
     if params.speed <= 0:
         raise InvalidArgument("params.speed", params.speed, "a forward speed (> 0) on a path")
     path = generic_path() if path is None else path
@@ -266,7 +266,7 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
         raise InvalidArgument("pose", pose, "(x, y, theta)")
     pose = (check_finite("pose", pose[0]), check_finite("pose", pose[1]),
             check_finite("pose", pose[2]))
-    tmax = path.length / params.speed + 20.0 if max_time is None else _check_max_time(
+    tmax = path.length / params.speed + 20.0 if max_time is None else check_max_time(
         max_time)
     run = curved_sampled(path, fn, np.array([pose], dtype=float), params=params,
                          sample_rate=float(sample_rate), max_time=tmax)

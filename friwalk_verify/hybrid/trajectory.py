@@ -7,6 +7,7 @@ Frozen records in normalised units (:mod:`friwalk_verify.conventions`); both ser
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -14,7 +15,7 @@ import numpy as np
 
 from friwalk_verify.conventions import Action
 from friwalk_verify.hybrid.modes import Mode
-from friwalk_verify.outcomes import Status, _plain
+from friwalk_verify.outcomes import Status, json_ready
 
 __all__ = ["Trajectory", "BatchResult", "DEFAULT_BALL", "MAX_COUNTEREXAMPLES"]
 
@@ -95,8 +96,8 @@ class Trajectory:
         """JSON-ready dictionary (the ``simulate --json`` object)."""
         out: dict[str, Any] = {
             "converged": bool(self.converged),
-            "time": _plain(float(self.time)),
-            "length": _plain(float(self.length)),
+            "time": json_ready(float(self.time)),
+            "length": json_ready(float(self.length)),
             "switches": int(self.switches),
             "segments": [a.value for a in self.segments],
             "modes": [m.value for m in self.modes],
@@ -142,13 +143,15 @@ class BatchResult:
     options: dict[str, Any] = field(default_factory=dict, repr=False)
     approach_rule: str | None = None
     status: Status = Status.SAMPLED
+    #: The single-run verb that made the batch (``simulate``; handed in by ``simulate_batch`` so
+    #: that this module does not import the simulation module that imports it).
+    rerun: Callable[..., Trajectory] | None = field(default=None, repr=False, compare=False)
 
     def trajectory(self, index: int) -> Trajectory:
         """Re-simulate one initial state with its full trajectory (same options)."""
-        from friwalk_verify.hybrid.simulation import simulate
-
+        assert self.rerun is not None, "a BatchResult made by simulate_batch"
         l, th = (float(x) for x in self.initial_states[index])
-        return simulate(l=l, theta=th, **self.options)
+        return self.rerun(l=l, theta=th, **self.options)
 
     def counterexample_trajectories(self, limit: int = 10) -> list[Trajectory]:
         """The trajectories of (up to ``limit``) non-converging initial states."""

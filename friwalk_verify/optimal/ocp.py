@@ -38,10 +38,16 @@ from friwalk_verify.optimal.ocp_result import OcpSettings, OptimalApproach, exac
 __all__ = [
     "solve_approach_ocp",
     "warm_start_pieces",
+    # the transcription pieces the curved-path OCP (ocp_curved.py) shares
+    "rk4_flow",
+    "shooting_defects",
+    "variable_bounds",
+    "unpack",
+    "ipopt_options",
 ]
 
 
-def _rk4_flow(rhs: Callable[[Any], Any], x: Any, u: Any, h: Any, substeps: int) -> Any:
+def rk4_flow(rhs: Callable[[Any], Any], x: Any, u: Any, h: Any, substeps: int) -> Any:
     """``flow(x, u, h)``: ``substeps`` classical RK4 steps of ``x' = rhs(x)`` over ``h``.
 
     ``u`` is held constant (a CasADi symbol inside ``rhs``); shared by the straight-path and
@@ -60,7 +66,7 @@ def _rk4_flow(rhs: Callable[[Any], Any], x: Any, u: Any, h: Any, substeps: int) 
     return ca.Function("flow", [x, u, h], [xk])
 
 
-def _shooting_defects(flow: Any, X: Any, U: Any, P: Any, per_phase: int) -> Any:
+def shooting_defects(flow: Any, X: Any, U: Any, P: Any, per_phase: int) -> Any:
     """Multiple-shooting continuity, ``flow`` over each interval minus the next node (a column).
 
     ``X`` holds the ``n + 1`` nodes as columns, ``U`` the ``n`` controls and ``P`` the phase
@@ -75,7 +81,7 @@ def _shooting_defects(flow: Any, X: Any, U: Any, P: Any, per_phase: int) -> Any:
     return ca.reshape(ends - X[:, 1:], dim * n, 1)
 
 
-def _ipopt_options(max_iter: int, tol: float, *, warm: bool) -> dict[str, Any]:
+def ipopt_options(max_iter: int, tol: float, *, warm: bool) -> dict[str, Any]:
     """Quiet IPOPT; a failure is returned (``error_on_fail`` off) and read from ``stats()``."""
     opts: dict[str, Any] = {
         "ipopt.print_level": 0,
@@ -90,7 +96,7 @@ def _ipopt_options(max_iter: int, tol: float, *, warm: bool) -> dict[str, Any]:
     return opts
 
 
-def _variable_bounds(
+def variable_bounds(
     dim: int, used: np.ndarray, phase_t0: np.ndarray, settings: OcpSettings
 ) -> tuple[np.ndarray, np.ndarray]:
     """Bounds of ``w = (X, U, P)``: nodes free, ``|u| <= 1`` and ``0 <= P <= t_max`` on the
@@ -104,7 +110,7 @@ def _variable_bounds(
     return lbw, ubw
 
 
-def _unpack(w: Any, dim: int, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def unpack(w: Any, dim: int, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Nodes ``(n + 1, dim)``, controls ``(n,)`` and phase durations of a solution ``w``."""
     w = np.asarray(w).ravel()
     ys = w[: dim * (n + 1)].reshape(n + 1, dim)
@@ -126,7 +132,7 @@ def _solver(
     def rhs(state: Any) -> Any:
         return ca.vertcat(ca.sin(state[1]), u)
 
-    flow = _rk4_flow(rhs, x, u, h, substeps)
+    flow = rk4_flow(rhs, x, u, h, substeps)
     n = phases * per_phase
     X = ca.SX.sym("X", 2, n + 1)
     U = ca.SX.sym("U", n)
@@ -134,13 +140,13 @@ def _solver(
     p = ca.SX.sym("p", 2)  # initial state
     g = ca.vertcat(
         X[:, 0] - p,
-        _shooting_defects(flow, X, U, P, per_phase),
+        shooting_defects(flow, X, U, P, per_phase),
         X[0, n],
         ca.sin(X[1, n] / 2),
     )
     w = ca.vertcat(ca.reshape(X, 2 * (n + 1), 1), U, P)
     nlp = {"x": w, "f": ca.sum1(P), "g": g, "p": p}
-    return ca.nlpsol("approach_ocp", "ipopt", nlp, _ipopt_options(max_iter, tol, warm=warm))
+    return ca.nlpsol("approach_ocp", "ipopt", nlp, ipopt_options(max_iter, tol, warm=warm))
 
 
 Pieces = Sequence[tuple[float, float]]
@@ -284,7 +290,7 @@ def _solve(
     warm = label != "cold"
     solver = _solver(phases, per_phase, settings.substeps, settings.max_iter, settings.tol, warm)
     w0 = np.concatenate([ys0.reshape(-1), controls0, phase_t0])
-    lbw, ubw = _variable_bounds(2, used, phase_t0, settings)
+    lbw, ubw = variable_bounds(2, used, phase_t0, settings)
     started = time.perf_counter()
     sol = solver(x0=w0, p=[l, theta], lbx=lbw, ubx=ubw, lbg=0.0, ubg=0.0)
     seconds = time.perf_counter() - started
@@ -292,7 +298,7 @@ def _solve(
     return_status = str(stats.get("return_status", "unknown"))
     iterations = int(stats.get("iter_count", -1))
 
-    ys, controls, phase_t = _unpack(sol["x"], 2, n)
+    ys, controls, phase_t = unpack(sol["x"], 2, n)
     durations = np.repeat(phase_t / per_phase, per_phase)
     rollout = exact_rollout(l, theta, controls, durations)
     if np.all(np.isfinite(rollout)):

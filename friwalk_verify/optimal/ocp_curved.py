@@ -34,11 +34,11 @@ from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.optimal.dubins_line import dubins_to_line
 from friwalk_verify.optimal.ocp import (
     OcpSettings,
-    _ipopt_options,
-    _rk4_flow,
-    _shooting_defects,
-    _unpack,
-    _variable_bounds,
+    ipopt_options,
+    rk4_flow,
+    shooting_defects,
+    unpack,
+    variable_bounds,
 )
 
 __all__ = ["CurvedOptimalApproach", "solve_curved_approach_ocp"]
@@ -126,7 +126,7 @@ def _build(path: Any, radius: float, settings: OcpSettings, tube_margin: float) 
         ds = ca.cos(z[2]) / (1 - kap * z[1])
         return ca.vertcat(ds, ca.sin(z[2]), u - kap * ds)
 
-    flow = _rk4_flow(rhs, x, u, h, m)
+    flow = rk4_flow(rhs, x, u, h, m)
     tube = ca.Function("tube", [x], [1 - _kappa_expr(x[0], path, radius) * x[1]])
 
     n = phases * per_phase
@@ -135,10 +135,10 @@ def _build(path: Any, radius: float, settings: OcpSettings, tube_margin: float) 
     P = ca.SX.sym("P", phases)
     p = ca.SX.sym("p", 3)
     tubes = tube.map(n + 1)(X)
-    g = ca.vertcat(X[:, 0] - p, _shooting_defects(flow, X, U, P, per_phase), X[1, n],
+    g = ca.vertcat(X[:, 0] - p, shooting_defects(flow, X, U, P, per_phase), X[1, n],
                    ca.sin(X[2, n] / 2), tubes.T)
     w = ca.vertcat(ca.reshape(X, 3 * (n + 1), 1), U, P)
-    opts = _ipopt_options(settings.max_iter, settings.tol, warm=True)
+    opts = ipopt_options(settings.max_iter, settings.tol, warm=True)
     solver = ca.nlpsol("curved_ocp", "ipopt", {"x": w, "f": ca.sum1(P), "g": g, "p": p}, opts)
     n_eq = 3 + 3 * n + 2
     lbg = np.concatenate([np.zeros(n_eq), np.full(n + 1, tube_margin)])
@@ -208,7 +208,7 @@ def solve_curved_approach_ocp(
     controls0, phase_t0, ys0, used = _guess(path, radius, start, settings)
     per_phase = settings.per_phase
     n = settings.phases * per_phase
-    lbw, ubw = _variable_bounds(3, used, phase_t0, settings)
+    lbw, ubw = variable_bounds(3, used, phase_t0, settings)
     lbw[3 * n], ubw[3 * n] = 0.0, path.length / radius  # final s on the path
     w0 = np.concatenate([ys0.reshape(-1), controls0, phase_t0])
     t0 = time.perf_counter()
@@ -216,7 +216,7 @@ def solve_curved_approach_ocp(
     seconds = time.perf_counter() - t0
     stats = solver.stats()
     return_status = str(stats.get("return_status", "unknown"))
-    ys, controls, phase_t = _unpack(sol["x"], 3, n)
+    ys, controls, phase_t = unpack(sol["x"], 3, n)
     g = np.asarray(sol["g"]).ravel()
     min_tube = float(np.min(g[-(n + 1):]))
     solved = return_status == "Solve_Succeeded"

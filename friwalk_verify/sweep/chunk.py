@@ -23,7 +23,7 @@ import numpy as np
 
 from friwalk_verify.sweep.plan import ChunkTask, block_states
 
-__all__ = ["ChunkResult", "run_chunk", "run_check", "ARRAYS"]
+__all__ = ["ChunkResult", "run_chunk", "run_check", "ARRAYS", "delta_of"]
 
 #: The per-run arrays of a chunk, each of shape ``(n,)``.
 ARRAYS = ("converged", "time", "switches", "band_l", "band_theta", "switch_rate")
@@ -91,7 +91,7 @@ class ChunkResult:
 
 
 @functools.lru_cache(maxsize=64)
-def _delta(text: str) -> Any:
+def delta_of(text: str) -> Any:
     from friwalk_verify.model.approach_function import ApproachFunction
 
     return ApproachFunction.parse(text)  # the allow-list parser; parsed once per worker
@@ -104,7 +104,7 @@ def run_chunk(task: ChunkTask) -> ChunkResult:
 
     states = block_states(task)
     sampled = task.mode == "sampled"
-    batch = simulate_batch(delta=_delta(task.delta), initial_states=states, mode=task.mode,
+    batch = simulate_batch(delta=delta_of(task.delta), initial_states=states, mode=task.mode,
                            params=WalkerParameters(**task.walker),
                            sample_rate=task.rate if sampled else 50.0, max_time=task.max_time)
     n = batch.n
@@ -129,7 +129,7 @@ def run_check(delta: str, domain: tuple[float, float], walker: dict[str, float]
     from friwalk_verify import verify
     from friwalk_verify.conventions import WalkerParameters
 
-    report = verify(_delta(delta), domain=domain, params=WalkerParameters(**walker),
+    report = verify(delta_of(delta), domain=domain, params=WalkerParameters(**walker),
                     simulation=False, gain=False)
     return {"delta": delta, "verdict": report.verdict, "feasible": bool(report.feasible),
             "turn_demand_bound": float(report.turn_demand_bound)}

@@ -40,7 +40,9 @@ from friwalk_verify.sweep.result import (
 )
 from friwalk_verify.sweep.store import ChunkStore
 
-__all__ = ["open_client", "execute", "SweepFailed", "DEFAULT_RETRIES", "MAX_WORKERS"]
+__all__ = [
+    "open_client", "execute", "SweepFailed", "DEFAULT_RETRIES", "MAX_WORKERS", "check_deltas",
+]
 
 #: Retries of a chunk whose task raised (a worker that dies is handled by the scheduler).
 DEFAULT_RETRIES = 2
@@ -101,7 +103,7 @@ def open_client(*, scheduler: str | None = None, workers: int | None = None,
         cluster.close()
 
 
-def _check_deltas(config: SweepConfig) -> list[str]:
+def check_deltas(config: SweepConfig) -> list[str]:
     """The distinct δ texts of the grid, in cell order."""
     return list(dict.fromkeys(c.delta for c in cells(config)))
 
@@ -210,7 +212,7 @@ def execute(config: SweepConfig, *, client: Any, out: str | Path | None = None,
     timeout = check_timeout("timeout", timeout)
     plan = tasks(config)
     by_index = {t.index: t for t in plan}
-    deltas = _check_deltas(config)
+    deltas = check_deltas(config)
     table = _Collector(config, {d: turn_demand_max(d, config.l_range) for d in deltas})
     store = ChunkStore(out, config) if out is not None else None
     if store is not None:

@@ -56,9 +56,9 @@ def _max(x: np.ndarray) -> float:
 def turn_demand_max(delta: str, l_range: tuple[float, float], n: int = 20_001) -> float:
     """``max |delta'(l) sin delta(l)|`` on ``n`` points of ``l_range`` (sampled evidence)."""
     from friwalk_verify.model.turn_demand import max_turn_demand
-    from friwalk_verify.sweep.chunk import _delta
+    from friwalk_verify.sweep.chunk import delta_of
 
-    return max_turn_demand(_delta(delta), l_range, n=n)[0]
+    return max_turn_demand(delta_of(delta), l_range, n=n)[0]
 
 
 def cell_row(cell: Cell, chunks: Sequence[ChunkResult], config: SweepConfig,

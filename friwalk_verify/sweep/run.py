@@ -41,12 +41,12 @@ def write_outputs(result: SweepResult, out: str | Path) -> tuple[Path, ...]:
 
 def _all_stored(config: SweepConfig, out: str | Path) -> bool:
     """Whether ``out`` holds a file for every chunk (and check) of ``config``."""
-    from friwalk_verify.sweep.engine import _check_deltas
+    from friwalk_verify.sweep.engine import check_deltas
     from friwalk_verify.sweep.plan import tasks
     from friwalk_verify.sweep.store import ChunkStore
 
     store = ChunkStore(out, config)
-    n_checks = len(_check_deltas(config)) if config.check else 0
+    n_checks = len(check_deltas(config)) if config.check else 0
     return all(store.chunk_path(t.index).is_file() for t in tasks(config)) and all(
         store.check_path(i).is_file() for i in range(n_checks))
 

@@ -33,15 +33,16 @@ from dataclasses import dataclass
 import sympy
 from flint import arb
 
-from friwalk_verify.certify.interval.arithmetic import _UNARY, _add, _mul
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.arithmetic import add, mul
+from friwalk_verify.certify.interval.branch_and_bound import down, up
 from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, Unsupported, box
+from friwalk_verify.certify.interval.functions import UNARY
 
-__all__ = ["ArcFunctions", "Landing", "first_landing"]
+__all__ = ["ArcFunctions", "Landing", "first_landing", "step_state", "second_derivative"]
 
-_SIN = _UNARY[sympy.sin]
-_PI_LO = _down(Interval.of_ball(arb.pi()))
-_PI_HI = _up(Interval.of_ball(arb.pi()))
+_SIN = UNARY[sympy.sin]
+_PI_LO = down(Interval.of_ball(arb.pi()))
+_PI_HI = up(Interval.of_ball(arb.pi()))
 
 
 @dataclass(frozen=True)
@@ -93,21 +94,21 @@ class Landing:
 
 
 def _hull(x: Interval) -> tuple[float, float]:
-    return _down(x), _up(x)
+    return down(x), up(x)
 
 
-def _step_state(
+def step_state(
     l0: Interval, th0: Interval, u: int, t: Interval
 ) -> tuple[Interval, Interval]:
     """Enclosures of ``(l(tau), theta(tau))`` for all starts in the box and ``tau`` in ``t``."""
-    ut = _mul(Interval.point(float(u)), t)
-    half = _mul(Interval.point(0.5), ut)
-    theta = _add(th0, ut)
-    l = _add(l0, _mul(Interval.point(2.0 * u), _mul(_SIN(_add(th0, half)), _SIN(half))))
+    ut = mul(Interval.point(float(u)), t)
+    half = mul(Interval.point(0.5), ut)
+    theta = add(th0, ut)
+    l = add(l0, mul(Interval.point(2.0 * u), mul(_SIN(add(th0, half)), _SIN(half))))
     return l, theta
 
 
-def _second_derivative(
+def second_derivative(
     fns: ArcFunctions, l_lo: float, l_hi: float, theta: Interval, slope: Interval, u: int
 ) -> tuple[float, float]:
     """Enclosure of
@@ -116,8 +117,8 @@ def _second_derivative(
         return -math.inf, math.inf
     second = fns.curvature.enclose(l_lo, l_hi)
     sin = _SIN(theta)
-    cos = _UNARY[sympy.cos](theta)
-    value = _add(_mul(second, _mul(sin, sin)), _mul(Interval.point(float(u)), _mul(slope, cos)))
+    cos = UNARY[sympy.cos](theta)
+    value = add(mul(second, mul(sin, sin)), mul(Interval.point(float(u)), mul(slope, cos)))
     lo, hi = _hull(value)
     return (lo, hi) if math.isfinite(lo) and math.isfinite(hi) else (-math.inf, math.inf)
 
@@ -185,7 +186,7 @@ def first_landing(
     finest = max(step / 128, 0.5 * ((l_box[1] - l_box[0]) + (theta_box[1] - theta_box[0])))
     while queue:
         t_a, t_b = queue.pop()
-        l, theta = _step_state(l0, th0, u, box(t_a, t_b))
+        l, theta = step_state(l0, th0, u, box(t_a, t_b))
         l_lo, l_hi = _hull(l)
         if not (math.isfinite(l_lo) and math.isfinite(l_hi)):
             return None
@@ -194,7 +195,7 @@ def first_landing(
         d = fns.delta.enclose(l_lo, l_hi)
         if not d.is_finite():
             return None
-        c_lo, c_hi = _hull(_add(theta, d))
+        c_lo, c_hi = _hull(add(theta, d))
         # toward the manifold: u = -1 means c decreases to 0 from above
         past = c_hi < 0.0 if u < 0 else c_lo > 0.0
         touches = c_lo <= 0.0 <= c_hi
@@ -235,7 +236,7 @@ def _rate(fns: ArcFunctions, l_lo: float, l_hi: float, theta: Interval, u: int
           ) -> tuple[float, float]:
     """Enclosure of :math:`c' = u + \\delta'(\\tilde l)\\sin\\tilde\\theta`."""
     dd = fns.slope.enclose(l_lo, l_hi)
-    lo, hi = _hull(_add(Interval.point(float(u)), _mul(dd, _SIN(theta))))
+    lo, hi = _hull(add(Interval.point(float(u)), mul(dd, _SIN(theta))))
     return (lo, hi) if math.isfinite(lo) and math.isfinite(hi) else (-math.inf, math.inf)
 
 
@@ -250,13 +251,13 @@ def _departure_window(
     """
     best, t = 0.0, step / 256
     while t <= 4.0:
-        l, theta = _step_state(l0, th0, u, box(0.0, t))
+        l, theta = step_state(l0, th0, u, box(0.0, t))
         l_lo, l_hi = _hull(l)
         if not (math.isfinite(l_lo) and math.isfinite(l_hi)):
             break
         if tangent:
             slope = fns.slope.enclose(l_lo, l_hi)
-            r_lo, r_hi = _second_derivative(fns, l_lo, l_hi, theta, slope, u)
+            r_lo, r_hi = second_derivative(fns, l_lo, l_hi, theta, slope, u)
         else:
             r_lo, r_hi = _rate(fns, l_lo, l_hi, theta, u)
         if not (r_hi < 0.0 if u > 0 else r_lo > 0.0):

@@ -51,7 +51,7 @@ from friwalk_verify.certify.closed_loop.manifold import (
 )
 from friwalk_verify.certify.closed_loop.refute import find_counterexample
 from friwalk_verify.certify.interval.enclosure import Unsupported
-from friwalk_verify.outcomes import Outcome, Status, _plain
+from friwalk_verify.outcomes import Outcome, Status, json_ready
 
 __all__ = ["ClosedLoopCertificate", "certify_closed_loop", "not_decided", "reach_region", "METHOD",
            "COVER_EVALUATIONS"]
@@ -148,10 +148,10 @@ class ClosedLoopCertificate:
             "boxes_undecided": self.boxes_undecided,
             "manifold_cells": self.manifold_cells,
             "basin": None if self.basin is None else list(self.basin),
-            "reaching_time_bound": _plain(self.reaching_time_bound),
-            "ball_time_bound": _plain(self.ball_time_bound),
+            "reaching_time_bound": json_ready(self.reaching_time_bound),
+            "ball_time_bound": json_ready(self.ball_time_bound),
             "switch_bound": self.switch_bound,
-            "counterexample": _plain(self.counterexample),
+            "counterexample": json_ready(self.counterexample),
             "undecided_boxes": [list(b) for b in self.undecided_boxes[:200]],
             "detail": self.detail,
             "elapsed": round(self.elapsed, 3),

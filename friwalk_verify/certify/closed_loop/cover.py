@@ -26,7 +26,7 @@ from friwalk_verify.certify.closed_loop.events import (
     split_excursions,
 )
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.branch_and_bound import down, up
 
 __all__ = ["Cover", "Trail", "Cycle", "decide_box", "TWO_PI"]
 
@@ -63,7 +63,7 @@ class Cover:
 def _arcs_of(cover: Cover, l_box: tuple[float, float], th_box: tuple[float, float]):
     """The arcs ``(u, theta shift)`` to enclose for a box, by the range of ``c = theta + delta``."""
     d = cover.fns.delta.enclose(*l_box)
-    c_lo, c_hi = th_box[0] + _down(d), th_box[1] + _up(d)
+    c_lo, c_hi = th_box[0] + down(d), th_box[1] + up(d)
     if not (math.isfinite(c_lo) and math.isfinite(c_hi)) or c_hi - c_lo >= math.pi:
         return None
     m = round(0.5 * (c_lo + c_hi) / TWO_PI)
@@ -163,7 +163,7 @@ def _follow(
             # at the basin's edge (|u_eq| = 1 inside): the walker slides into the basin, or
             # leaves tangentially (crossing there, or an exit point), turning towards sign(u_eq)
             s = cover.sin_delta.enclose(a, b)
-            inward = _down(s) > 0.0 if a > 0.0 else _up(s) < 0.0
+            inward = down(s) > 0.0 if a > 0.0 else up(s) < 0.0
             if inward and excursion_returns(cover, a, b):
                 continue  # no departure is possible there: it slides into the basin
             nxt = _leave(cover, (a, b), depth, exits, [
@@ -197,7 +197,7 @@ def _cross(cover: Cover, a: float, b: float, u: int, depth: int, exits, events,
         key = (width, i, u, depth, exits)
         if key not in cover.crossings:  # the whole grid cell, as a superset: cacheable
             d = cover.fns.delta.enclose(lo, hi)
-            cover.crossings[key] = _follow(cover, (lo, hi), (-_up(d), -_down(d)), u, depth, 1,
+            cover.crossings[key] = _follow(cover, (lo, hi), (-up(d), -down(d)), u, depth, 1,
                                            exits, events)
         got = cover.crossings[key]
         if got is None and width > CROSS_PIECE / 64:
@@ -221,7 +221,7 @@ def _anti(cover: Cover, a: float, b: float, u: int, depth: int, exits, events,
         lo, hi = max(a, i * width), min(b, (i + 1) * width)
         d = cover.fns.delta.enclose(lo, hi)
         base = -math.pi if u > 0 else math.pi
-        got = _follow(cover, (lo, hi), (base - _up(d), base - _down(d)), u, depth, 0, exits,
+        got = _follow(cover, (lo, hi), (base - up(d), base - down(d)), u, depth, 0, exits,
                       events)
         if got is None and width > CROSS_PIECE / 64:
             got = _anti(cover, lo, hi, u, depth, exits.uncertain(), events, width / 4)
@@ -238,16 +238,16 @@ def _leave(cover: Cover, exit_set, depth: int, exits, events):
     if exit_set in exits.seen:  # a loop of the over-approximation only: undecided
         return None
     demand = cover.turn_demand.enclose(*exit_set)
-    if _down(demand) > 0.0:  # |u_eq| = 1 on the exit set: the law turns towards sign(u_eq)
+    if down(demand) > 0.0:  # |u_eq| = 1 on the exit set: the law turns towards sign(u_eq)
         u_exit = +1
-    elif _up(demand) < 0.0:
+    elif up(demand) < 0.0:
         u_exit = -1
     else:
         return None
     key = (exit_set, u_exit)
     if key not in cover.exits:
         d = cover.fns.delta.enclose(*exit_set)
-        cover.exits[key] = _follow(cover, exit_set, (-_up(d), -_down(d)), u_exit, depth + 1, 2,
+        cover.exits[key] = _follow(cover, exit_set, (-up(d), -down(d)), u_exit, depth + 1, 2,
                                    Trail((*exits.seen, exit_set), (*exits.certain, exit_set)),
                                    events)
     return cover.exits[key]

@@ -14,7 +14,7 @@ import math
 from typing import Any
 
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition, sliding_time_over
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.branch_and_bound import down, up
 
 __all__ = [
     "landing_groups", "excursion_returns", "near_basin", "split_excursions", "possible_arrivals",
@@ -121,16 +121,16 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
     within ``2 m / g``, arriving from the side ``s c < 0``, which needs :math:`|u_{eq}| \\le 1`:
     not on a crossing cell, so in the basin or its edge, where sliding (towards the origin,
     certified by the sign of :math:`\\sin\\delta`) enters the basin."""
-    from friwalk_verify.certify.closed_loop.arcs import _second_derivative, _step_state
+    from friwalk_verify.certify.closed_loop.arcs import second_derivative, step_state
     from friwalk_verify.certify.interval.enclosure import Interval, box
 
     part, basin = cover.part, cover.part.basin
     if basin is None or a <= 0.0 <= b:
         return False
     demand = cover.turn_demand.enclose(a, b)
-    if _down(demand) > 0.0:
+    if down(demand) > 0.0:
         s = +1
-    elif _up(demand) < 0.0:
+    elif up(demand) < 0.0:
         s = -1
     else:
         return False
@@ -149,14 +149,14 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
     lo, hi = (basin[0], reach) if side > 0 else (reach, basin[1])
     if not (lo <= a and b <= hi):
         return False
-    m = max(0.0, _up(demand) - 1.0) if s > 0 else max(0.0, -1.0 - _down(demand))
+    m = max(0.0, up(demand) - 1.0) if s > 0 else max(0.0, -1.0 - down(demand))
     d = cover.fns.delta.enclose(a, b)
     l0, th0 = box(a, b), Interval(-d.hi, -d.lo)
     for window in (0.05, 0.1, 0.2, 0.4):
-        l, theta = _step_state(l0, th0, s, box(0.0, window))
-        l_lo, l_hi = _down(l), _up(l)
+        l, theta = step_state(l0, th0, s, box(0.0, window))
+        l_lo, l_hi = down(l), up(l)
         slope = cover.fns.slope.enclose(l_lo, l_hi)
-        g_lo, g_hi = _second_derivative(cover.fns, l_lo, l_hi, theta, slope, s)
+        g_lo, g_hi = second_derivative(cover.fns, l_lo, l_hi, theta, slope, s)
         g = g_lo if s > 0 else -g_hi
         if not g > 0.0:
             return False
@@ -165,8 +165,8 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
     else:
         return False
     if m > 0.0:
-        l, _ = _step_state(l0, th0, s, box(0.0, 2.0 * m / g))
-        l_lo, l_hi = _down(l), _up(l)
+        l, _ = step_state(l0, th0, s, box(0.0, 2.0 * m / g))
+        l_lo, l_hi = down(l), up(l)
     else:
         l_lo, l_hi = a, b
     back_lo, back_hi = min(a, l_lo), max(b, l_hi)
@@ -179,7 +179,7 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
         out_lo, out_hi = back_lo, min(back_hi, basin[0])
     if out_lo < out_hi:
         sd = cover.sin_delta.enclose(out_lo, out_hi)
-        if not (_down(sd) > 0.0 if side > 0 else _up(sd) < 0.0):
+        if not (down(sd) > 0.0 if side > 0 else up(sd) < 0.0):
             return False
     return True
 

@@ -31,7 +31,7 @@ from typing import Any
 
 import sympy
 
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.branch_and_bound import down, up
 from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, Unsupported
 
 __all__ = [
@@ -112,7 +112,7 @@ class SidedFunction:
 
     def enclose(self, a: float, b: float) -> Interval:
         """Enclosure over ``[a, b]`` (a hull of both sides when it contains 0)."""
-        from friwalk_verify.certify.interval.arithmetic import _make, _max, _min
+        from friwalk_verify.certify.interval.arithmetic import make_interval, max_of, min_of
 
         parts = []
         if b > 0.0:
@@ -123,7 +123,7 @@ class SidedFunction:
             return parts[0]
         if not all(p.is_finite() for p in parts):
             return parts[0] if not parts[0].is_finite() else parts[1]
-        return _make(_min([p.lo for p in parts]), _max([p.hi for p in parts]))
+        return make_interval(min_of([p.lo for p in parts]), max_of([p.hi for p in parts]))
 
     def point(self, x: float) -> Interval:
         """Enclosure at the point ``x`` (``x = 0``: the right-hand limit)."""
@@ -145,7 +145,7 @@ def _feasibility(fns: _Functions, a: float, b: float) -> str | None:
     """``"feasible"`` (|u_eq| < 1), ``"cross+"`` (u_eq > 1), ``"cross-"`` or ``None``
     (with a curvature bound: for every curvature in it)."""
     bounds = [fn.enclose(a, b) for fn in fns.turn_demands]
-    u_lo, u_hi = min(_down(u) for u in bounds), max(_up(u) for u in bounds)
+    u_lo, u_hi = min(down(u) for u in bounds), max(up(u) for u in bounds)
     if not (math.isfinite(u_lo) and math.isfinite(u_hi)):
         return None
     if u_lo > 1.0:
@@ -158,7 +158,7 @@ def _feasibility(fns: _Functions, a: float, b: float) -> str | None:
 def _direction(fns: _Functions, a: float, b: float) -> str | None:
     """``"in"`` (l sin δ > 0), ``"out"`` (l sin δ < 0) or ``None`` on ``[a, b]`` (0 not inside)."""
     s = fns.sin_delta.enclose(a, b)
-    s_lo, s_hi = _down(s), _up(s)
+    s_lo, s_hi = down(s), up(s)
     side = 1.0 if a + b > 0.0 else -1.0
     if (side > 0 and s_lo > 0.0) or (side < 0 and s_hi < 0.0):
         return "in"
@@ -268,7 +268,7 @@ def sliding_time_over(sin_delta: SidedFunction, cells) -> float:
     total = 0.0
     for c in cells:
         s = sin_delta.enclose(c.lo, c.hi)
-        low = min(abs(_down(s)), abs(_up(s))) if _down(s) * _up(s) > 0 else 0.0
+        low = min(abs(down(s)), abs(up(s))) if down(s) * up(s) > 0 else 0.0
         total += (c.hi - c.lo) / low if low > 0 else math.inf
     return total
 
@@ -291,7 +291,7 @@ def sliding_time_bound(expr: Any, var: Any, ball: float, edge: float) -> float:
             s = fn.enclose(a, b)
         except Unsupported:  # pragma: no cover - compiled already
             return math.inf
-        low = min(abs(_down(s)), abs(_up(s))) if _down(s) * _up(s) > 0 else 0.0
+        low = min(abs(down(s)), abs(up(s))) if down(s) * up(s) > 0 else 0.0
         if not low > 0.0:
             return math.inf
         total += (nxt - t) / low

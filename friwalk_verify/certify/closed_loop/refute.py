@@ -29,7 +29,7 @@ from friwalk_verify.certify.closed_loop.manifold import (
     SidedFunction,
     sliding_time_over,
 )
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.branch_and_bound import down, up
 from friwalk_verify.certify.interval.enclosure import RealFunction
 
 __all__ = ["find_counterexample"]
@@ -37,7 +37,7 @@ __all__ = ["find_counterexample"]
 
 def _sign(fn: RealFunction, x: float) -> int:
     value = fn.point(x)
-    lo, hi = _down(value), _up(value)
+    lo, hi = down(value), up(value)
     return 1 if lo > 0 else -1 if hi < 0 else 0
 
 
@@ -65,7 +65,7 @@ def _equilibrium(expr, var, part, domain, sin_delta, turn_demand) -> dict[str, A
                 break
             a, b, sa, sb = (mid, b, sm, sb) if sm == sa else (a, mid, sa, sm)
         u = turn_demand.enclose(a, b)
-        if not (-1.0 < _down(u) and _up(u) < 1.0):
+        if not (-1.0 < down(u) and up(u) < 1.0):
             continue
         if _mp_sign(expr, var, a) != sa or _mp_sign(expr, var, b) != sb:
             continue  # the independent evaluation disagrees: no counterexample
@@ -75,7 +75,7 @@ def _equilibrium(expr, var, part, domain, sin_delta, turn_demand) -> dict[str, A
             "kind": "equilibrium",
             "l": [a, b],
             "theta": theta,
-            "turn_demand": [_down(u), _up(u)],
+            "turn_demand": [down(u), up(u)],
             "detail": f"an equilibrium off the path: sin δ changes sign (certified) on "
             f"[{a:.17g}, {b:.17g}] in the domain, where |u_eq| < 1; the start (l, θ) = "
             f"(l*, -δ(l*)) ≈ ({l_star:.9g}, {theta:.9g}) slides nowhere and never converges",

@@ -1,6 +1,7 @@
 """The interval core of the certificates: python-flint ``arb`` enclosures and what is built on them.
 
 * :mod:`.arithmetic`: intervals with exact arb endpoints and their operations;
+* :mod:`.functions`: the elementary functions of intervals (the table ``UNARY``);
 * :mod:`.enclosure`: enclosures of sympy trees (natural extension ∩ mean-value form), including
   ``Abs``, ``sign``, ``Min``, ``Max`` and their piecewise derivatives;
 * :mod:`.branch_and_bound`: certified maxima, sign certificates;

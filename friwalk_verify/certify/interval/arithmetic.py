@@ -6,10 +6,8 @@ limit, never a value), so ``[1, +inf]`` means :math:`[1, \infty)`, and an interv
 number in it (``[+inf, +inf]``, the "value" of ``0**(-1/2)``) does not exist: it is
 :data:`UNDEFINED`.  That is what makes ``0 * [1, +inf] = [0, 0]`` sound, and what keeps a pole
 from becoming a bound.  Every operation computes its endpoints with ``arb`` balls and keeps the
-outer bound of each ball, so results are rigorous and exact endpoints stay exact.  Monotone
-functions are applied to the endpoints; ``sin``, ``cos`` and ``tan`` go through the ball hull.
-Functions evaluated outside their domain give :data:`UNDEFINED`.  The names starting with an
-underscore are private to :mod:`friwalk_verify.certify`.
+outer bound of each ball, so results are rigorous and exact endpoints stay exact.
+The elementary functions are in :mod:`.functions`.
 """
 
 from __future__ import annotations
@@ -18,10 +16,12 @@ from collections.abc import Callable
 from functools import reduce
 from typing import Any
 
-import sympy
 from flint import arb
 
-__all__ = ["Interval", "UNDEFINED", "box"]
+__all__ = [
+    "Interval", "UNDEFINED", "box", "add", "mul", "int_pow", "abs_interval", "make_interval",
+    "lower_of", "upper_of", "min_of", "max_of",
+]
 
 _ZERO = arb(0)
 _ONE = arb(1)
@@ -109,7 +109,7 @@ class Interval:
         return self.defined and bool(self.hi <= self._cmp(other))
 
     def __mul__(self, other: Any) -> Interval:
-        return _mul(self, other if isinstance(other, Interval) else Interval.point(other))
+        return mul(self, other if isinstance(other, Interval) else Interval.point(other))
 
     def __repr__(self) -> str:
         if not self.defined:
@@ -127,23 +127,27 @@ def box(lo: float, hi: float) -> Interval:
     return Interval(arb(lo), arb(hi))
 
 
-def _lo(ball: arb) -> arb:
+def lower_of(ball: arb) -> arb:
+    """The lower end of a ball (an exact ``arb`` point)."""
     return ball.lower()
 
 
-def _hi(ball: arb) -> arb:
+def upper_of(ball: arb) -> arb:
+    """The upper end of a ball (an exact ``arb`` point)."""
     return ball.upper()
 
 
-def _min(values: list[arb]) -> arb:
+def min_of(values: list[arb]) -> arb:
+    """The least of exact points."""
     return reduce(lambda a, b: a if a <= b else b, values)
 
 
-def _max(values: list[arb]) -> arb:
+def max_of(values: list[arb]) -> arb:
+    """The greatest of exact points."""
     return reduce(lambda a, b: a if a >= b else b, values)
 
 
-def _make(lo: arb, hi: arb) -> Interval:
+def make_interval(lo: arb, hi: arb) -> Interval:
     """An interval from endpoint balls' outer bounds; undefined if anything is NaN, or if no
     real number lies in it (``lo = +inf`` or ``hi = -inf``: a pole, not a value)."""
     if lo.is_nan() or hi.is_nan() or not bool(lo <= hi):
@@ -153,10 +157,11 @@ def _make(lo: arb, hi: arb) -> Interval:
     return Interval(lo, hi)
 
 
-def _add(x: Interval, y: Interval) -> Interval:
+def add(x: Interval, y: Interval) -> Interval:
+    """``x + y``, rounded outward."""
     if not (x.defined and y.defined):
         return UNDEFINED
-    return _make(_lo(x.lo + y.lo), _hi(x.hi + y.hi))
+    return make_interval(lower_of(x.lo + y.lo), upper_of(x.hi + y.hi))
 
 
 def _neg(x: Interval) -> Interval:
@@ -166,221 +171,53 @@ def _neg(x: Interval) -> Interval:
 def _times(a: arb, b: arb) -> arb:
     # 0 * inf = 0 here: an infinite end is an open limit, never a member of the interval, so
     # every product of real members with the exact 0 is 0.  (A point "value" inf cannot reach
-    # this line: an interval with no real member is UNDEFINED, see ``_make``.)
+    # this line: an interval with no real member is UNDEFINED, see ``make_interval``.)
     if a.is_zero() or b.is_zero():
         return _ZERO
     return a * b
 
 
-def _mul(x: Interval, y: Interval) -> Interval:
+def mul(x: Interval, y: Interval) -> Interval:
+    """``x * y`` from the four corner products, rounded outward (``0 * inf = 0``)."""
     if not (x.defined and y.defined):
         return UNDEFINED
     corners = [_times(a, b) for a in (x.lo, x.hi) for b in (y.lo, y.hi)]
     if any(c.is_nan() for c in corners):
         return UNDEFINED
-    return _make(_min([_lo(c) for c in corners]), _max([_hi(c) for c in corners]))
+    return make_interval(min_of([lower_of(c) for c in corners]),
+                         max_of([upper_of(c) for c in corners]))
 
 
 def _recip(x: Interval) -> Interval:
     if not x.defined:
         return UNDEFINED
     if x.lo > 0 or x.hi < 0:
-        return _make(_lo(_ONE / x.hi), _hi(_ONE / x.lo))
+        return make_interval(lower_of(_ONE / x.hi), upper_of(_ONE / x.lo))
     if x.lo.is_zero() and x.hi > 0:
-        return _make(_lo(_ONE / x.hi), _INF)
+        return make_interval(lower_of(_ONE / x.hi), _INF)
     if x.hi.is_zero() and x.lo < 0:
-        return _make(_NINF, _hi(_ONE / x.lo))
+        return make_interval(_NINF, upper_of(_ONE / x.lo))
     return UNDEFINED
 
 
-def _abs(x: Interval) -> Interval:
+def abs_interval(x: Interval) -> Interval:
+    """``|x|``."""
     if not x.defined:
         return UNDEFINED
     if x.lo >= 0:
         return x
     if x.hi <= 0:
         return _neg(x)
-    return Interval(_ZERO, _max([-x.lo, x.hi]))
+    return Interval(_ZERO, max_of([-x.lo, x.hi]))
 
 
-def _int_pow(x: Interval, n: int) -> Interval:
+def int_pow(x: Interval, n: int) -> Interval:
+    """``x**n`` for an integer ``n`` (a negative one through the reciprocal)."""
     if n == 0:
         return Interval(_ONE, _ONE) if x.defined else UNDEFINED
     if n < 0:
-        return _recip(_int_pow(x, -n))
-    base = _abs(x) if n % 2 == 0 else x
+        return _recip(int_pow(x, -n))
+    base = abs_interval(x) if n % 2 == 0 else x
     if not base.is_finite():
         return UNDEFINED
-    return _make(_lo(base.lo**n), _hi(base.hi**n))
-
-
-def _monotone(f: Callable[[arb], arb], increasing: bool = True) -> Callable[[Interval], Interval]:
-    def apply(x: Interval) -> Interval:
-        if not x.is_finite():
-            return UNDEFINED
-        try:
-            a, b = f(x.lo), f(x.hi)
-        except (ValueError, ArithmeticError):  # pragma: no cover - flint returns NaN instead
-            return UNDEFINED
-        if not (a.is_finite() and b.is_finite()):
-            return UNDEFINED
-        return _make(_lo(a), _hi(b)) if increasing else _make(_lo(b), _hi(a))
-
-    return apply
-
-
-def _ball(f: Callable[[arb], arb]) -> Callable[[Interval], Interval]:
-    """Non-monotone functions (sin, cos, tan): evaluate on the ball hull of the interval."""
-
-    def apply(x: Interval) -> Interval:
-        if not x.is_finite():
-            return UNDEFINED
-        return Interval.of_ball(f(arb.union(x.lo, x.hi)))
-
-    return apply
-
-
-def _in_domain(lo: arb | None, hi: arb | None, *, open_ends: bool = False):
-    def check(x: Interval) -> bool:
-        if not x.is_finite():
-            return False
-        ok_lo = lo is None or (x.lo > lo if open_ends else x.lo >= lo)
-        ok_hi = hi is None or (x.hi < hi if open_ends else x.hi <= hi)
-        return bool(ok_lo) and bool(ok_hi)
-
-    return check
-
-
-def _restricted(
-    f: Callable[[Interval], Interval], inside: Callable[[Interval], bool]
-) -> Callable[[Interval], Interval]:
-    return lambda x: f(x) if inside(x) else UNDEFINED
-
-
-def _log(x: Interval) -> Interval:
-    if not x.is_finite() or not x.lo > 0:
-        return UNDEFINED
-    return _make(_lo(x.lo.log()), _hi(x.hi.log()))
-
-
-def _sech(x: Interval) -> Interval:
-    a = _abs(x)
-    if not a.is_finite():
-        return UNDEFINED
-    return _make(_lo(a.hi.sech()), _hi(a.lo.sech()))
-
-
-def _cosh(x: Interval) -> Interval:
-    a = _abs(x)
-    if not a.is_finite():
-        return UNDEFINED
-    return _make(_lo(a.lo.cosh()), _hi(a.hi.cosh()))
-
-
-def _real_power(x: Interval, e: arb) -> Interval:
-    """``x**e`` for a non-integer constant ``e``: real only on ``x >= 0``."""
-    if not x.defined or not x.lo >= 0:
-        return UNDEFINED
-
-    def power(t: arb) -> arb:
-        if t.is_zero():
-            return _ZERO if e > 0 else _INF
-        if not t.is_finite():
-            return _INF if e > 0 else _ZERO
-        return (e * t.log()).exp()
-
-    a, b = power(x.lo), power(x.hi)
-    if a.is_nan() or b.is_nan():
-        return UNDEFINED
-    if e > 0:
-        return _make(_lo(a) if a.is_finite() else a, _hi(b) if b.is_finite() else b)
-    if e < 0:
-        return _make(_lo(b) if b.is_finite() else b, _hi(a) if a.is_finite() else a)
-    return UNDEFINED
-
-
-def _sign(x: Interval) -> Interval:
-    if not x.defined:
-        return UNDEFINED
-    lo = -1 if x.lo < 0 else (0 if x.lo.is_zero() else 1)
-    hi = 1 if x.hi > 0 else (0 if x.hi.is_zero() else -1)
-    return Interval(arb(lo), arb(hi))
-
-
-def _heaviside(x: Interval, at_zero: Interval) -> Interval:
-    if not (x.defined and at_zero.defined):
-        return UNDEFINED
-    if x > 0:
-        return Interval(_ONE, _ONE)
-    if x < 0:
-        return Interval(_ZERO, _ZERO)
-    if x.is_zero():
-        return at_zero
-    lo = _ZERO if x.lo < 0 else at_zero.lo
-    hi = _ONE if x.hi > 0 else at_zero.hi
-    return Interval(_min([lo, at_zero.lo]), _max([hi, at_zero.hi]))
-
-
-def _dirac(x: Interval) -> Interval:
-    if x.defined and (x > 0 or x < 0):
-        return Interval(_ZERO, _ZERO)
-    return UNDEFINED
-
-
-def _atan2(y: Interval, x: Interval) -> Interval:
-    if not (x.is_finite() and y.is_finite()):
-        return UNDEFINED
-    if not (x > 0 or y > 0 or y < 0):  # the branch cut x <= 0, y = 0 (and the origin)
-        return UNDEFINED
-    return Interval.of_ball(arb.atan2(arb.union(y.lo, y.hi), arb.union(x.lo, x.hi)))
-
-
-def _clip_nonnegative(x: Interval) -> Interval:
-    if not x.defined or x.lo >= 0:
-        return x
-    if x.hi < 0:  # pragma: no cover - impossible for a provably non-negative node
-        return UNDEFINED
-    return Interval(_ZERO, x.hi)
-
-
-_UNARY: dict[type, Callable[[Interval], Interval]] = {
-    sympy.tanh: _monotone(lambda t: t.tanh()),
-    sympy.atan: _monotone(lambda t: t.atan()),
-    sympy.erf: _monotone(lambda t: t.erf()),
-    sympy.sinh: _monotone(lambda t: t.sinh()),
-    sympy.asinh: _monotone(lambda t: t.asinh()),
-    sympy.exp: _monotone(lambda t: t.exp()),
-    sympy.log: _log,
-    sympy.asin: _restricted(_monotone(lambda t: t.asin()), _in_domain(-_ONE, _ONE)),
-    sympy.acos: _restricted(_monotone(lambda t: t.acos(), False), _in_domain(-_ONE, _ONE)),
-    sympy.atanh: _restricted(
-        _monotone(lambda t: t.atanh()), _in_domain(-_ONE, _ONE, open_ends=True)
-    ),
-    sympy.cosh: _cosh,
-    sympy.sech: _sech,
-    sympy.sin: _ball(lambda t: t.sin()),
-    sympy.cos: _ball(lambda t: t.cos()),
-    sympy.tan: _ball(lambda t: t.tan()),
-    sympy.Abs: _abs,
-    sympy.sign: _sign,
-    sympy.re: lambda x: x,  # every enclosed value is real (a non-real one is UNDEFINED)
-    sympy.im: lambda x: Interval(_ZERO, _ZERO) if x.defined else UNDEFINED,
-}
-
-
-def _rational_power(b: Interval, exponent: Any) -> Interval:
-    """``b**(p/q)`` for a non-integer rational: monotone on ``b >= 0``, endpoints enclosed."""
-    if not b.defined or not b.lo >= 0:
-        return UNDEFINED
-    p, q = int(exponent.p), int(exponent.q)
-
-    def at(t: arb, outer: Callable[[arb], arb]) -> arb:
-        if t.is_zero():
-            return _ZERO if p > 0 else _INF
-        if not t.is_finite():
-            return _INF if p > 0 else _ZERO
-        return outer((t.root(q)) ** p) if p > 0 else outer(_ONE / (t.root(q) ** (-p)))
-
-    if p > 0:
-        return _make(at(b.lo, _lo), at(b.hi, _hi))
-    return _make(at(b.hi, _lo), at(b.lo, _hi))
+    return make_interval(lower_of(base.lo**n), upper_of(base.hi**n))

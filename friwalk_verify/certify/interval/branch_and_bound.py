@@ -35,6 +35,10 @@ __all__ = [
     "certify_sign",
     "SignCertificate",
     "MAX_PRECISION",
+    # the internal API of the interval core (the closed-loop sub-wing and level_set.py)
+    "down",
+    "up",
+    "split_point",
 ]
 
 MAX_PRECISION = 424
@@ -58,13 +62,15 @@ def _outward(end: arb, direction: float) -> float:
     return math.nextafter(value, direction)
 
 
-def _down(x: Interval) -> float:
+def down(x: Interval) -> float:
+    """A float ``<=`` every point of ``x`` (``-inf`` if ``x`` is undefined)."""
     if not x.defined:
         return -_INF
     return _outward(x.lo, -_INF)
 
 
-def _up(x: Interval) -> float:
+def up(x: Interval) -> float:
+    """A float ``>=`` every point of ``x`` (``+inf`` if ``x`` is undefined)."""
     if not x.defined:
         return _INF
     return _outward(x.hi, _INF)
@@ -82,7 +88,7 @@ def signed(fn: RealFunction, scale: int = 1) -> Objective:
         y = _eval(fn, lo, hi, prec)
         if not y.defined:
             return -_INF, _INF
-        a, b = _down(y), _up(y)
+        a, b = down(y), up(y)
         return (a, b) if scale > 0 else (-b, -a)
 
     return objective
@@ -97,7 +103,7 @@ def abs_max(fns: Sequence[RealFunction]) -> Objective:
             y = _eval(fn, lo, hi, prec)
             if not y.defined:
                 return 0.0, _INF
-            a, b = _down(y), _up(y)
+            a, b = down(y), up(y)
             high = max(high, abs(a), abs(b))
             low = max(low, 0.0 if a <= 0.0 <= b else min(abs(a), abs(b)))
         return low, high
@@ -105,7 +111,8 @@ def abs_max(fns: Sequence[RealFunction]) -> Objective:
     return objective
 
 
-def _split(lo: float, hi: float) -> float | None:
+def split_point(lo: float, hi: float) -> float | None:
+    """The midpoint of ``[lo, hi]``, or ``None`` where no float lies strictly between."""
     mid = 0.5 * (lo + hi)
     return mid if lo < mid < hi else None
 
@@ -196,7 +203,7 @@ def maximise(
         heapq.heappop(heap)
         if -neg_upper <= best_lower:
             continue
-        mid = _split(a, b)
+        mid = split_point(a, b)
         if mid is None or (b - a) <= 1e-12 * max(1.0, abs(a)):
             if prec >= MAX_PRECISION or not math.isfinite(neg_upper):
                 heapq.heappush(heap, (neg_upper, a, b, prec))
@@ -280,7 +287,7 @@ def certify_sign(
         if holds(upper):
             bound = max(bound, upper)
             continue
-        mid = _split(a, b)
+        mid = split_point(a, b)
         x = a if mid is None else mid
         p_low, p_up = objective(x, x, prec)
         boxes += 1

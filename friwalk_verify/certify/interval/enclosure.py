@@ -40,26 +40,28 @@ import sympy
 from flint import arb
 
 from friwalk_verify.certify.interval.arithmetic import (
-    _UNARY,
     UNDEFINED,
     Enclosure,
     Interval,
-    _add,
-    _atan2,
-    _clip_nonnegative,
-    _dirac,
-    _heaviside,
-    _hi,
-    _int_pow,
-    _lo,
-    _log,
-    _make,
-    _max,
-    _min,
-    _mul,
-    _rational_power,
-    _real_power,
+    add,
     box,
+    int_pow,
+    lower_of,
+    make_interval,
+    max_of,
+    min_of,
+    mul,
+    upper_of,
+)
+from friwalk_verify.certify.interval.functions import (
+    UNARY,
+    atan2,
+    clip_nonnegative,
+    dirac,
+    heaviside,
+    log,
+    rational_power,
+    real_exponent_power,
 )
 
 __all__ = [
@@ -155,7 +157,7 @@ def _compile(expr: Any, var: Any) -> Enclosure:
     fn = _compile_node(expr, var)
     if expr.is_Atom or expr.is_number or not _nonnegative(expr):
         return fn
-    return lambda x: _clip_nonnegative(fn(x))
+    return lambda x: clip_nonnegative(fn(x))
 
 
 def _compile_node(expr: Any, var: Any) -> Enclosure:
@@ -169,41 +171,41 @@ def _compile_node(expr: Any, var: Any) -> Enclosure:
         return lambda x: const()
     args = [_compile(a, var) for a in expr.args]
     if isinstance(expr, sympy.Add):
-        return lambda x: reduce(_add, (f(x) for f in args))
+        return lambda x: reduce(add, (f(x) for f in args))
     if isinstance(expr, sympy.Mul):
-        return lambda x: reduce(_mul, (f(x) for f in args))
+        return lambda x: reduce(mul, (f(x) for f in args))
     if isinstance(expr, sympy.Pow):
         base, exponent = expr.args
         b_fn = args[0]
         if exponent.has(var):
             e_fn, log_b = args[1], _compile(sympy.log(base), var)
-            exp_fn = _UNARY[sympy.exp]
-            return lambda x: exp_fn(_mul(e_fn(x), log_b(x)))
+            exp_fn = UNARY[sympy.exp]
+            return lambda x: exp_fn(mul(e_fn(x), log_b(x)))
         if exponent.is_Integer:
             n = int(exponent)
-            return lambda x: _int_pow(b_fn(x), n)
+            return lambda x: int_pow(b_fn(x), n)
         if exponent == sympy.Rational(1, 2):
 
             def sqrt(x: Interval) -> Interval:
                 b = b_fn(x)
                 if not b.defined or not b.lo >= 0 or not b.hi.is_finite():
                     return UNDEFINED
-                return _make(_lo(b.lo.sqrt()), _hi(b.hi.sqrt()))
+                return make_interval(lower_of(b.lo.sqrt()), upper_of(b.hi.sqrt()))
 
             return sqrt
         if exponent.is_Rational:
-            return lambda x: _rational_power(b_fn(x), exponent)
+            return lambda x: rational_power(b_fn(x), exponent)
         e_fn = args[1]
 
         def real_power(x: Interval) -> Interval:
             e = e_fn(x)
             if e.is_finite() and e.lo == e.hi:
-                return _real_power(b_fn(x), e.lo)
-            return _UNARY[sympy.exp](_mul(e, _log(b_fn(x))))  # irrational exponent, base > 0
+                return real_exponent_power(b_fn(x), e.lo)
+            return UNARY[sympy.exp](mul(e, log(b_fn(x))))  # irrational exponent, base > 0
 
         return real_power
     if isinstance(expr, sympy.Min | sympy.Max):
-        pick = _min if isinstance(expr, sympy.Min) else _max
+        pick = min_of if isinstance(expr, sympy.Min) else max_of
 
         def extremum(x: Interval) -> Interval:
             values = [f(x) for f in args]
@@ -216,16 +218,16 @@ def _compile_node(expr: Any, var: Any) -> Enclosure:
         a0 = args[0]
         if len(expr.args) > 1:
             h0 = args[1]
-            return lambda x: _heaviside(a0(x), h0(x))
+            return lambda x: heaviside(a0(x), h0(x))
         half = Interval.of_ball(arb(1) / 2)
-        return lambda x: _heaviside(a0(x), half)
+        return lambda x: heaviside(a0(x), half)
     if isinstance(expr, sympy.DiracDelta):
         a0 = args[0]
-        return lambda x: _dirac(a0(x))
+        return lambda x: dirac(a0(x))
     if isinstance(expr, sympy.atan2):
         y_fn, x_fn = args
-        return lambda x: _atan2(y_fn(x), x_fn(x))
-    for kind, unary in _UNARY.items():
+        return lambda x: atan2(y_fn(x), x_fn(x))
+    for kind, unary in UNARY.items():
         if isinstance(expr, kind) and len(args) == 1:
             return _apply(unary, args[0])
     raise Unsupported(f"{type(expr).__name__} in {sympy.sstr(expr)[:60]}")
@@ -299,10 +301,10 @@ class RealFunction:
         centre = self._f(Interval.point(m))
         if not centre.is_finite():
             return natural
-        offset = Interval(_lo(arb(lo) - m), _hi(arb(hi) - m))
-        mean_value = _add(centre, _mul(slope, offset))
+        offset = Interval(lower_of(arb(lo) - m), upper_of(arb(hi) - m))
+        mean_value = add(centre, mul(slope, offset))
         if not mean_value.is_finite():
             return natural
-        lo_end = _max([natural.lo, mean_value.lo])
-        hi_end = _min([natural.hi, mean_value.hi])
+        lo_end = max_of([natural.lo, mean_value.lo])
+        hi_end = min_of([natural.hi, mean_value.hi])
         return Interval(lo_end, hi_end) if lo_end <= hi_end else natural

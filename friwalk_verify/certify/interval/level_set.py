@@ -9,9 +9,10 @@ intervals is then *incomplete*, and says so.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-from friwalk_verify.certify.interval.branch_and_bound import _INF, MAX_PRECISION, Objective, _split
+from friwalk_verify.certify.interval.branch_and_bound import MAX_PRECISION, Objective, split_point
 
 __all__ = ["LevelSet", "level_set"]
 
@@ -71,11 +72,11 @@ def level_set(
         if low > level:
             labelled.append((a, b, "I"))
             continue
-        mid = _split(a, b)
+        mid = split_point(a, b)
         if mid is None or b - a <= resolution or boxes >= max_boxes:
             if prec < MAX_PRECISION and boxes < max_boxes and mid is not None:
                 p_low, p_up = objective(mid, mid, prec)
-                if p_low <= level < p_up < _INF:  # the point is undecided too: more bits
+                if p_low <= level < p_up < math.inf:  # the point is undecided too: more bits
                     stack.append((a, b, 2 * prec))
                     continue
             labelled.append((a, b, "U"))
