@@ -151,15 +151,30 @@ def write_text(path: str | os.PathLike[str], text: str) -> Path:
     return write_bytes(path, text.encode("utf-8"))
 
 
-def write_figure(fig: Any, path: str | os.PathLike[str], **savefig: Any) -> Path:
-    """Render a matplotlib figure in memory (format from the suffix) and :func:`write_bytes` it."""
+#: Metadata matplotlib would fill with the run's date and versions: left out, so that drawing
+#: a figure again gives the same bytes.
+FIGURE_METADATA: dict[str, dict[str, None]] = {
+    "png": {"Software": None},
+    "pdf": {"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
+}
+
+
+def figure_bytes(fig: Any, *, format: str = "png", dpi: float | None = None) -> bytes:
+    """A matplotlib figure rendered in memory without run-dependent metadata
+    (:data:`FIGURE_METADATA`): the same bytes on every run."""
     import io
 
-    target = Path(path)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format=savefig.pop("format", target.suffix.lstrip(".") or "png"),
-                **savefig)
-    return write_bytes(target, buffer.getvalue())
+    fig.savefig(buffer, format=format, dpi=dpi, metadata=FIGURE_METADATA.get(format))
+    return buffer.getvalue()
+
+
+def write_figure(fig: Any, path: str | os.PathLike[str], *, dpi: float | None = None) -> Path:
+    """The one figure writer: :func:`figure_bytes` (format from the suffix, default PNG),
+    written atomically by :func:`write_bytes`; returns the path."""
+    target = Path(path)
+    return write_bytes(target, figure_bytes(fig, format=target.suffix.lstrip(".") or "png",
+                                            dpi=dpi))
 
 
 def write_directory(

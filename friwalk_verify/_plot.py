@@ -1,4 +1,5 @@
-"""Writing figures with byte-identical output: fixed style, no timestamps, no tool versions."""
+"""Drawing figures with byte-identical output: a fixed style; the bytes are written by the one
+figure writer, :func:`friwalk_verify._atomic.write_figure` (no timestamps, no tool versions)."""
 
 from __future__ import annotations
 
@@ -7,8 +8,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["STYLE", "style", "new_axes", "figure_axes", "save", "png_bytes", "write_png",
-           "math_label"]
+__all__ = ["STYLE", "style", "new_axes", "figure_axes", "save", "png_bytes", "math_label"]
 
 #: The rc parameters every figure is drawn with (independent of the user's matplotlibrc).
 STYLE: dict[str, Any] = {
@@ -84,28 +84,23 @@ def figure_axes(ax: Any = None, *, size: tuple[float, float] = (6.0, 3.6)) -> An
 
 
 def png_bytes(fig: Any, *, dpi: float | None = None) -> bytes:
-    """The PNG of ``fig`` with no ``Software`` metadata (the same bytes on every run)."""
-    import io
+    """The PNG of ``fig`` with no ``Software`` metadata (the same bytes on every run), for a
+    report directory written as a unit (:func:`friwalk_verify._atomic.figure_bytes`)."""
+    from friwalk_verify._atomic import figure_bytes
 
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None})
-    return buffer.getvalue()
-
-
-def write_png(fig: Any, path: str | Path, *, dpi: float | None = None) -> Path:
-    """Write ``fig`` to ``path`` as a deterministic PNG (:func:`png_bytes`); returns the path."""
-    path = Path(path)
-    path.write_bytes(png_bytes(fig, dpi=dpi))
-    return path
+    return figure_bytes(fig, format="png", dpi=dpi)
 
 
 def save(plot: Callable[[], Any], out_dir: Path, name: str) -> tuple[Path, Path]:
     """Draw with ``plot()`` (returning any artist or axes) and write ``name.png``/``name.pdf``.
 
     PNG metadata drops the ``Software`` key; PDF metadata drops the dates, producer and creator,
-    so that regenerating a figure gives the same bytes.
+    so that regenerating a figure gives the same bytes; each file is written atomically
+    (:func:`friwalk_verify._atomic.write_figure`).
     """
     import matplotlib.pyplot as plt
+
+    from friwalk_verify._atomic import write_figure
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -114,10 +109,7 @@ def save(plot: Callable[[], Any], out_dir: Path, name: str) -> tuple[Path, Path]
         first = handles[0] if isinstance(handles, tuple | list) else handles
         fig = first.figure if hasattr(first, "figure") else plt.gcf()
         png, pdf = out_dir / f"{name}.png", out_dir / f"{name}.pdf"
-        write_png(fig, png)
-        fig.savefig(
-            pdf, format="pdf",
-            metadata={"CreationDate": None, "ModDate": None, "Producer": None, "Creator": None},
-        )
+        write_figure(fig, png)
+        write_figure(fig, pdf)
         plt.close(fig)
     return png, pdf

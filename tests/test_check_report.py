@@ -225,12 +225,12 @@ def test_phase_portrait_draws_the_undecided_boxes(paper_report, tmp_path: Path) 
     from matplotlib.figure import Figure
     from matplotlib.patches import Rectangle
 
-    from friwalk_verify.check.plot import plot_phase_portrait, write_report
+    from friwalk_verify.check.plot import plot_report_phase_portrait, write_report
     from friwalk_verify.check.verify import check_curves
 
     boxes = ((-2.5, -1.25, 0.5, 1.0), (3.0, 3.75, -3.0, -2.25))
     report = _inconclusive(paper_report, boxes)
-    ax = plot_phase_portrait(report, check_curves(report), None, Figure().subplots())
+    ax = plot_report_phase_portrait(report, check_curves(report), None, Figure().subplots())
     drawn = [(p.get_x(), p.get_x() + p.get_width(), p.get_y(), p.get_y() + p.get_height())
              for p in ax.patches if isinstance(p, Rectangle)]
     assert sorted(drawn) == sorted(boxes)
@@ -239,7 +239,7 @@ def test_phase_portrait_draws_the_undecided_boxes(paper_report, tmp_path: Path) 
     assert [t for t in legend if "undecided" in t] == [
         "undecided start boxes\n(closed-loop certificate; 2 of 3 drawn)"]
     # without undecided boxes nothing is shaded
-    plain = plot_phase_portrait(paper_report, check_curves(paper_report), None,
+    plain = plot_report_phase_portrait(paper_report, check_curves(paper_report), None,
                                 Figure().subplots())
     assert not [p for p in plain.patches if isinstance(p, Rectangle)]
     # check --report writes the figure of an inconclusive report

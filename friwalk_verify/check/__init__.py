@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 from friwalk_verify._lazy import by_module, lazy_exports
 
 _EXPORTS = by_module({
-    ".plot": ("plot_delta", "plot_turn_demand", "plot_phase_portrait", "write_report"),
+    ".plot": ("plot_delta", "plot_turn_demand", "plot_report_phase_portrait", "write_report"),
     ".report": ("VerificationReport", "render_outcome_table"),
     ".verify": (
         "verify", "largest_feasible_gain", "check_curves", "check_phase_trajectories",
@@ -32,7 +32,7 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .domain import check_curvature_on_domain as check_curvature_on_domain
     from .domain import check_real_on_domain as check_real_on_domain
     from .plot import plot_delta as plot_delta
-    from .plot import plot_phase_portrait as plot_phase_portrait
+    from .plot import plot_report_phase_portrait as plot_report_phase_portrait
     from .plot import plot_turn_demand as plot_turn_demand
     from .plot import write_report as write_report
     from .report import VerificationReport as VerificationReport

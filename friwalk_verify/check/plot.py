@@ -15,7 +15,7 @@ import numpy as np
 
 from friwalk_verify._plot import figure_axes, png_bytes
 
-__all__ = ["plot_delta", "plot_turn_demand", "plot_phase_portrait", "write_report"]
+__all__ = ["plot_delta", "plot_turn_demand", "plot_report_phase_portrait", "write_report"]
 
 
 def delta_title(report: Any) -> str:
@@ -67,7 +67,7 @@ def plot_turn_demand(report: Any, curves: Mapping[str, np.ndarray], ax: Any = No
     return ax
 
 
-def plot_phase_portrait(
+def plot_report_phase_portrait(
     report: Any,
     curves: Mapping[str, np.ndarray],
     trajectories: list[np.ndarray] | None = None,
@@ -164,7 +164,7 @@ def write_report(report: Any, out_dir: Path) -> dict[str, Path]:
         ("turn_demand", lambda ax: plot_turn_demand(report, curves, ax)),
         (
             "phase_portrait",
-            lambda ax: plot_phase_portrait(report, curves, trajectories, ax),
+            lambda ax: plot_report_phase_portrait(report, curves, trajectories, ax),
         ),
     ):
         fig = Figure(figsize=(7.6 if name == "phase_portrait" else 6.0, 3.8))

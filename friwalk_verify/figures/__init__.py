@@ -68,7 +68,7 @@ FIGURES: dict[str, FigureSpec] = {
                    plot="plot_example_stab"),
         FigureSpec(name="PathVehicle", module="path_run", compute="path_run",
                    plot="plot_path_vehicle"),
-        FigureSpec(name="Errors", module="path_run", compute="path_run", plot="plot_errors"),
+        FigureSpec(name="Errors", module="path_run", compute="path_run", plot="plot_path_errors"),
     )
 }
 

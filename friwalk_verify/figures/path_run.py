@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["PathRun", "path_run", "plot_path_vehicle", "plot_errors"]
+__all__ = ["PathRun", "path_run", "plot_path_vehicle", "plot_path_errors"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -123,7 +123,7 @@ def plot_path_vehicle(result: PathRun, ax: Any = None) -> Any:
     return ax
 
 
-def plot_errors(result: PathRun, ax: Any = None) -> tuple[Any, Any]:
+def plot_path_errors(result: PathRun, ax: Any = None) -> tuple[Any, Any]:
     """Draw Fig. ``Errors``: (a) ``l(t)``, (b) ``theta_tilde(t)``; returns both axes."""
     from friwalk_verify._plot import new_axes
 

@@ -39,7 +39,7 @@ _EXPORTS = by_module({
     ".modes": ("Mode", "PAPER_ORDER", "is_paper_subsequence"),
     ".path_following": ("ManifoldTable",),
     ".plot": (
-        "plot_plane", "plot_phase_portrait", "plot_errors", "plot_path_trajectory",
+        "plot_plane", "plot_run_phase_portrait", "plot_run_errors", "plot_path_trajectory",
         "write_simulation_figures",
     ),
     ".reversal": ("mirror_states", "mirror_action"),
@@ -94,10 +94,10 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .path_following import (
         ManifoldTable as ManifoldTable,
     )
-    from .plot import plot_errors as plot_errors
     from .plot import plot_path_trajectory as plot_path_trajectory
-    from .plot import plot_phase_portrait as plot_phase_portrait
     from .plot import plot_plane as plot_plane
+    from .plot import plot_run_errors as plot_run_errors
+    from .plot import plot_run_phase_portrait as plot_run_phase_portrait
     from .plot import write_simulation_figures as write_simulation_figures
     from .reversal import mirror_action as mirror_action
     from .reversal import mirror_states as mirror_states

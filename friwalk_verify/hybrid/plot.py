@@ -2,7 +2,8 @@
 
 Each ``plot_*`` takes a :class:`~friwalk_verify.hybrid.simulation.Trajectory`, draws on an optional
 ``ax`` and returns it; :func:`write_simulation_figures` writes deterministic PNGs
-(:func:`friwalk_verify._plot.write_png`).  Straight path along the ``x`` axis, normalised units.
+(:func:`friwalk_verify._atomic.write_figure`).  Straight path along the ``x`` axis, normalised
+units.
 """
 
 from __future__ import annotations
@@ -13,9 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify._plot import figure_axes, write_png
+from friwalk_verify._atomic import write_figure
+from friwalk_verify._plot import figure_axes
 
-__all__ = ["plot_plane", "plot_phase_portrait", "plot_errors", "plot_path_trajectory",
+__all__ = ["plot_plane", "plot_run_phase_portrait", "plot_run_errors", "plot_path_trajectory",
            "write_simulation_figures"]
 
 
@@ -42,8 +44,8 @@ def plot_plane(traj: Any, ax: Any = None) -> Any:
     return ax
 
 
-def plot_phase_portrait(traj: Any, ax: Any = None, *, approach_angle: float | None = None,
-                        delta: Any = None) -> Any:
+def plot_run_phase_portrait(traj: Any, ax: Any = None, *, approach_angle: float | None = None,
+                            delta: Any = None) -> Any:
     """``(l, theta)`` with the boundary functions (eq. ``Boundary``) or the manifold ``-delta``."""
     from friwalk_verify.model.boundary_functions import (
         sigma_left,
@@ -101,7 +103,7 @@ def plot_phase_portrait(traj: Any, ax: Any = None, *, approach_angle: float | No
     return ax
 
 
-def plot_errors(traj: Any, axes: Any = None) -> Any:
+def plot_run_errors(traj: Any, axes: Any = None) -> Any:
     """``l(t)`` and ``theta(t)`` against normalised time (two stacked axes)."""
     if axes is None:
         from matplotlib.figure import Figure
@@ -146,13 +148,13 @@ def write_simulation_figures(traj: Any, out_dir: str | Path, *, approach_angle: 
     out.mkdir(parents=True, exist_ok=True)
     files = []
     for name, draw in (("plane", lambda: plot_plane(traj)),
-                       ("phase", lambda: plot_phase_portrait(traj, approach_angle=approach_angle,
-                                                             delta=delta)),
-                       ("errors", lambda: plot_errors(traj))):
+                       ("phase", lambda: plot_run_phase_portrait(
+                           traj, approach_angle=approach_angle, delta=delta)),
+                       ("errors", lambda: plot_run_errors(traj))):
         handle = draw()
         fig = (handle[0] if isinstance(handle, np.ndarray) else handle).figure
         fig.tight_layout()
         path = out / f"{prefix}-{name}.png"
-        write_png(fig, path, dpi=110)
+        write_figure(fig, path, dpi=110)
         files.append(path)
     return files

@@ -77,26 +77,26 @@ def write_comparison_figures(comparison: Any, paths: Mapping[str, Any], out_dir:
 
     ``paths`` are the approach paths from the state ``example``
     (:func:`friwalk_verify.optimal.compare.example_paths`); PNGs are deterministic
-    (:func:`friwalk_verify._plot.write_png`, 120 dpi).
+    (:func:`friwalk_verify._atomic.write_figure`, 120 dpi).
     """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from friwalk_verify._plot import write_png
+    from friwalk_verify._atomic import write_figure
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     fig = plot_ratio_vs_delta(comparison)["ax"].figure
     fig.tight_layout()
-    ratio = write_png(fig, out / "optimal-ratio.png", dpi=120)
+    ratio = write_figure(fig, out / "optimal-ratio.png", dpi=120)
     plt.close(fig)
     handles = plot_approach_paths(paths)
     l0, th0 = example
     handles["ax"].set_title(f"from (l~, theta~) = ({l0:g}, {th0:g}); lengths in legend")
     fig = handles["ax"].figure
     fig.tight_layout()
-    approach = write_png(fig, out / "optimal-paths.png", dpi=120)
+    approach = write_figure(fig, out / "optimal-paths.png", dpi=120)
     plt.close(fig)
     return ratio, approach
