@@ -31,8 +31,8 @@ PACKAGE = Path(friwalk_verify.__file__).resolve().parent
 
 #: The unit of each top-level module or wing: the ground floor and the front are one unit each.
 UNIT = {
-    **dict.fromkeys(("conventions", "errors", "outcomes", "_plot", "_lazy", "_atomic", "budget"),
-                    "ground"),
+    **dict.fromkeys(("conventions", "errors", "outcomes", "_plot", "_lazy", "_atomic", "budget",
+                     "toml_config"), "ground"),
     **{wing: wing for wing in ("model", "derivations", "certify", "hybrid", "brakes", "check",
                                "optimal", "figures", "ci", "sweep", "testing")},
     **dict.fromkeys(("commands", "cli", "__main__", "__init__"), "front"),
@@ -55,9 +55,9 @@ LAYER = {
     "front": 10,
 }
 
-#: The only imports between different wings of one layer: ``sweep`` reads its TOML file with
-#: ``ci``'s key-line scanner.
-SIDEWAYS = {("sweep", "ci")}
+#: The imports between different wings of one layer: none (``ci`` and ``sweep`` read their TOML
+#: files with the ground floor's :mod:`friwalk_verify.toml_config`).
+SIDEWAYS: set[tuple[str, str]] = set()
 
 WINGS = sorted(p.parent.name for p in PACKAGE.glob("*/__init__.py"))
 MODULES = sorted(PACKAGE.rglob("*.py"))

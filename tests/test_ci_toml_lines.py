@@ -9,7 +9,7 @@ from typing import Any
 from hypothesis import given
 from hypothesis import strategies as st
 
-from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
+from friwalk_verify.toml_config import KeyLines, dotted_key
 
 
 def test_dotted_key_quotes_what_is_not_a_bare_key() -> None:

@@ -1,6 +1,7 @@
 """The ci wing: the project file, its property checks and their JUnit output.
 
-* :mod:`.toml_lines` -- key -> line numbers of a TOML file (for ``file:line`` errors);
+* :mod:`friwalk_verify.toml_config` (ground floor, shared with ``sweep``) -- key -> line numbers
+  of a TOML file and the checks that raise ``file:line`` errors;
 * :mod:`.project` -- the data model (candidates and their required properties);
 * :mod:`.config` -- the project file (``friwalk.toml`` or ``[tool.friwalk-verify]``) parsed and
   validated into it;
@@ -25,13 +26,15 @@ _EXPORTS = by_module({
     ".junit": ("to_junit_xml", "write_junit"),
     ".results": ("PropertyResult", "CandidateResult", "ProjectResult"),
     ".properties": ("evaluate_candidate", "evaluate_project"),
-    ".toml_lines": ("KeyLines", "dotted_key"),
+    "..toml_config": ("KeyLines", "dotted_key"),
 })
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from ..toml_config import KeyLines as KeyLines
+    from ..toml_config import dotted_key as dotted_key
     from .config import ConfigError as ConfigError
     from .config import find_project_file as find_project_file
     from .config import load_project as load_project
@@ -47,5 +50,3 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .results import CandidateResult as CandidateResult
     from .results import ProjectResult as ProjectResult
     from .results import PropertyResult as PropertyResult
-    from .toml_lines import KeyLines as KeyLines
-    from .toml_lines import dotted_key as dotted_key

@@ -30,7 +30,7 @@ A project keeps its configuration either in ``friwalk.toml`` (top level) or in t
 The file is read with :mod:`tomllib`; every unknown key and every bad value raises a
 :class:`ConfigError` (an :class:`~friwalk_verify.errors.InvalidArgument`) whose message names
 the file, the line, the key and the value.  :mod:`tomllib` gives no line numbers, so
-:class:`~friwalk_verify.ci.toml_lines.KeyLines` scans the text once more and maps every key
+:class:`~friwalk_verify.toml_config.KeyLines` scans the text once more and maps every key
 path to its line.
 """
 
@@ -59,10 +59,10 @@ from friwalk_verify.ci.project import (  # noqa: F401 (Candidate, ProjectConfig:
     ProjectConfig,
     Requirement,
 )
-from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.toml_config import KeyLines, TomlChecker
 
 __all__ = [
     "ConfigError",
@@ -80,55 +80,8 @@ _MAX_SIM_L: Final = 1e3  # as the simulator (hybrid.dispatch.MAX_ABS_L)
 _MAX_TIMEOUT: Final = 86_400.0  # s, as friwalk_verify.budget.MAX_TIMEOUT
 
 
-class _Checker:
+class _Checker(TomlChecker):
     """Turns the parsed mapping into the data model; every error carries file and line."""
-
-    def __init__(self, source: str, lines: KeyLines, root: tuple[Any, ...]) -> None:
-        self.source = source
-        self.lines = lines
-        self.root = root
-
-    def fail(self, path: tuple[Any, ...], value: Any, expected: str) -> ConfigError:
-        return ConfigError(
-            dotted_key(self.root + path), value, expected, file=self.source,
-            line=self.lines.line(self.root + path),
-        )
-
-    def table(self, path: tuple[Any, ...], value: Any, allowed: tuple[str, ...]) -> Mapping:
-        if not isinstance(value, Mapping):
-            raise self.fail(path, value, "a table")
-        for key in value:
-            if key not in allowed:
-                raise self.fail(path + (key,), value[key], f"a known key: {', '.join(allowed)}")
-        return value
-
-    def number(self, path: tuple[Any, ...], value: Any, *, low: float | None = None,
-               high: float | None = None, strict_low: bool = False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.fail(path, value, "a number")
-        if not math.isfinite(value):
-            raise self.fail(path, value, "a finite number")
-        if low is not None and (value < low or (strict_low and value == low)):
-            raise self.fail(path, value, f"a number {'>' if strict_low else '>='} {low:g}")
-        if high is not None and value > high:
-            raise self.fail(path, value, f"a number <= {high:g}")
-        return float(value)
-
-    def integer(self, path: tuple[Any, ...], value: Any, *, low: int,
-                high: int = 2**63 - 1) -> int:
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise self.fail(path, value, f"an integer in [{low}, {high}]" if high < 2**63 - 1
-                            else f"an integer >= {low}")
-        return int(value)
-
-    def interval(self, path: tuple[Any, ...], value: Any) -> tuple[float, float]:
-        if not isinstance(value, list) or len(value) != 2:
-            raise self.fail(path, value, "a pair [low, high]")
-        low = self.number(path + (0,), value[0])
-        high = self.number(path + (1,), value[1])
-        if not low < high:
-            raise self.fail(path, value, "a pair [low, high] with low < high")
-        return (low, high)
 
     def walker(self, value: Any) -> WalkerParameters:
         names = tuple(f.name for f in fields(WalkerParameters))

@@ -11,30 +11,12 @@ from __future__ import annotations
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Final
+from typing import Final
 
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.toml_config import ConfigError
 
 __all__ = ["ConfigError", "MAX_CONFIG_BYTES", "find_project_file", "read_project_text"]
-
-
-class ConfigError(InvalidArgument):
-    """A bad project file: names the file, the line, the key and the value.
-
-    Examples
-    --------
-    >>> str(ConfigError("walker.speed", 0.0, "a non-zero speed", file="friwalk.toml", line=4))
-    'friwalk.toml:4: walker.speed=0.0: expected a non-zero speed'
-    """
-
-    def __init__(
-        self, name: str, value: Any, expected: str, *, file: str, line: int | None
-    ) -> None:
-        super().__init__(name, value, expected)
-        self.file = file
-        self.line = line
-        where = f"{file}:{line}" if line is not None else f"{file}"
-        self.args = (f"{where}: {self.args[0]}",)
 
 
 #: Largest project file read (bytes): ``--config /dev/zero`` must not read without bound.

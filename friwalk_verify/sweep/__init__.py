@@ -14,8 +14,9 @@ The package object is itself callable, ``friwalk_verify.sweep(config, ...)`` bei
 
 Layer 8, beside ``ci`` and ``figures``.  May import: ground floor, ``model``, ``hybrid`` and
 ``check`` (through the public :func:`friwalk_verify.simulate_batch` and
-:func:`friwalk_verify.verify`), ``ci``'s TOML helpers; ``dask``/``distributed``, ``pyarrow``
-and matplotlib only inside functions.  Not ``figures``, ``testing`` or ``commands``.
+:func:`friwalk_verify.verify`); ``dask``/``distributed``, ``pyarrow`` and matplotlib only
+inside functions.  Not ``ci`` (the TOML reading both share is the ground floor's
+:mod:`friwalk_verify.toml_config`), ``figures``, ``testing`` or ``commands``.
 """
 
 from __future__ import annotations

@@ -33,7 +33,7 @@ written as a decimal number in parentheses, and the result goes through the allo
 
 A ``delay`` key in ``[controller]`` is refused: the sampled semantics
 (:mod:`friwalk_verify.hybrid.sampled`) has no actuation delay.  Every unknown key and bad value
-raises a :class:`~friwalk_verify.ci.config_file.ConfigError` naming file, line, key and value.
+raises a :class:`~friwalk_verify.toml_config.ConfigError` naming file, line, key and value.
 """
 
 from __future__ import annotations
@@ -49,10 +49,9 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Final
 
-from friwalk_verify.ci.config_file import ConfigError
-from friwalk_verify.ci.toml_lines import KeyLines, dotted_key
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.toml_config import ConfigError, KeyLines, TomlChecker
 
 __all__ = ["SweepConfig", "load_sweep", "loads_sweep", "substitute", "MAX_CELLS", "MAX_COUNT",
            "STAT_COLUMNS", "CHECK_COLUMNS"]
@@ -167,35 +166,8 @@ class SweepConfig:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-class _Checker:
-    def __init__(self, source: str, lines: KeyLines) -> None:
-        self.source, self.lines = source, lines
-
-    def fail(self, path: tuple[Any, ...], value: Any, expected: str) -> ConfigError:
-        return ConfigError(dotted_key(path), value, expected, file=self.source,
-                           line=self.lines.line(path))
-
-    def table(self, path: tuple[Any, ...], value: Any, allowed: tuple[str, ...]) -> Mapping:
-        if not isinstance(value, Mapping):
-            raise self.fail(path, value, "a table")
-        for key in value:
-            if key not in allowed:
-                raise self.fail(path + (key,), value[key], f"a known key: {', '.join(allowed)}")
-        return value
-
-    def number(self, path: tuple[Any, ...], value: Any, *, positive: bool = False,
-               nonzero: bool = False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.fail(path, value, "a number")
-        if not math.isfinite(value):
-            raise self.fail(path, value, "a finite number")
-        if positive and value <= 0:
-            raise self.fail(path, value, "a number > 0")
-        if nonzero and value == 0:
-            raise self.fail(path, value, "a non-zero number")
-        return float(value)
-
-    def values(self, path: tuple[Any, ...], value: Any, **kw: bool) -> tuple[float, ...]:
+class _Checker(TomlChecker):
+    def values(self, path: tuple[Any, ...], value: Any, **kw: Any) -> tuple[float, ...]:
         items = value if isinstance(value, list) else [value]
         if not items:
             raise self.fail(path, value, "a number or a non-empty list of numbers")
@@ -204,19 +176,6 @@ class _Checker:
         if len(set(out)) != len(out):
             raise self.fail(path, value, "distinct values")
         return out
-
-    def integer(self, path: tuple[Any, ...], value: Any, low: int, high: int) -> int:
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise self.fail(path, value, f"an integer in [{low}, {high}]")
-        return int(value)
-
-    def interval(self, path: tuple[Any, ...], value: Any) -> tuple[float, float]:
-        if not isinstance(value, list) or len(value) != 2:
-            raise self.fail(path, value, "a pair [low, high]")
-        low, high = self.number(path + (0,), value[0]), self.number(path + (1,), value[1])
-        if not low < high:
-            raise self.fail(path, value, "a pair [low, high] with low < high")
-        return (low, high)
 
     def parameters(self, template: str, value: Any) -> tuple[tuple[str, tuple[float, ...]], ...]:
         from friwalk_verify.model.expression import FUNCTIONS
@@ -279,11 +238,13 @@ class _Checker:
                                 "no rate in exact mode (the rate is of the sampled semantics)")
             rates: tuple[float, ...] = (math.nan,)
         else:
-            rates = self.values(("controller", "rate"), table.get("rate", 50.0), positive=True)
+            rates = self.values(("controller", "rate"), table.get("rate", 50.0), low=0.0,
+                                strict_low=True)
         speeds = self.values(("controller", "speed"), table.get("speed", 0.5), nonzero=True)
         max_time = None
         if "max_time" in table:
-            max_time = self.number(("controller", "max_time"), table["max_time"], positive=True)
+            max_time = self.number(("controller", "max_time"), table["max_time"], low=0.0,
+                                   strict_low=True)
         return mode, rates, speeds, max_time
 
     def sweep(self, data: Any) -> SweepConfig:
@@ -338,7 +299,7 @@ def loads_sweep(text: str, *, source: str = "<string>") -> SweepConfig:
     >>> loads_sweep('delta = "tanh(l)"\\n[controller]\\ndelay = 0.1\\n')
     Traceback (most recent call last):
     ...
-    friwalk_verify.ci.config_file.ConfigError: <string>:3: controller.delay=0.1: expected no ...
+    friwalk_verify.toml_config.ConfigError: <string>:3: controller.delay=0.1: expected no ...
     """
     try:
         data = tomllib.loads(text)

@@ -1,17 +1,43 @@
-"""Line numbers of the keys of a TOML text, which :mod:`tomllib` does not report.
+"""Reading TOML input files (``ci``'s project file, ``sweep``'s sweep file): errors with file,
+line, key and value (ground floor; imports only :mod:`friwalk_verify.errors`).
 
-:class:`KeyLines` scans an already valid TOML text once more and maps every key path (keys and
-array indices, as in the parsed document) to its 1-based line, so that
-:mod:`friwalk_verify.ci.config` can name the line of a bad key or value;
-:func:`dotted_key` writes such a path the way the messages show it.
+:mod:`tomllib` does not report where a key stands: :class:`KeyLines` scans the already valid
+text once more and maps every key path (keys and array indices, as in the parsed document) to its
+1-based line, and :func:`dotted_key` writes such a path the way the messages show it.
+:class:`TomlChecker` holds the checks both files share (a table of known keys, a bounded number
+or integer, a ``[low, high]`` pair); each raises :class:`ConfigError` naming the line.
 """
 
 from __future__ import annotations
 
+import math
 import re
+from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["KeyLines", "dotted_key"]
+from friwalk_verify.errors import InvalidArgument
+
+__all__ = ["ConfigError", "KeyLines", "dotted_key", "TomlChecker"]
+
+
+class ConfigError(InvalidArgument):
+    """A bad project file: names the file, the line, the key and the value.
+
+    Examples
+    --------
+    >>> str(ConfigError("walker.speed", 0.0, "a non-zero speed", file="friwalk.toml", line=4))
+    'friwalk.toml:4: walker.speed=0.0: expected a non-zero speed'
+    """
+
+    def __init__(
+        self, name: str, value: Any, expected: str, *, file: str, line: int | None
+    ) -> None:
+        super().__init__(name, value, expected)
+        self.file = file
+        self.line = line
+        where = f"{file}:{line}" if line is not None else f"{file}"
+        self.args = (f"{where}: {self.args[0]}",)
+
 
 _BARE = re.compile(r"[A-Za-z0-9_-]+")  # a bare TOML key
 
@@ -203,3 +229,76 @@ def dotted_key(path: tuple[Any, ...]) -> str:
             part = part if _BARE.fullmatch(part) else f'"{part}"'
             out += f".{part}" if out else part
     return out or "<top level>"
+
+
+class TomlChecker:
+    """The checks of a parsed TOML document shared by ``ci`` and ``sweep``.
+
+    ``source`` names the file in messages, ``lines`` gives their line, and ``root`` is the key
+    path of the checked table inside the document (``("tool", "friwalk-verify")`` in a
+    ``pyproject.toml``).  Every check returns the clean value or raises :class:`ConfigError`.
+
+    Examples
+    --------
+    >>> check = TomlChecker("f.toml", KeyLines("x = 0\\n"))
+    >>> check.number(("x",), 0, low=0.0, strict_low=True)
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.toml_config.ConfigError: f.toml:1: x=0: expected a number > 0
+    """
+
+    def __init__(self, source: str, lines: KeyLines, root: tuple[Any, ...] = ()) -> None:
+        self.source = source
+        self.lines = lines
+        self.root = root
+
+    def fail(self, path: tuple[Any, ...], value: Any, expected: str) -> ConfigError:
+        """The error for the value at ``path`` (below ``root``), with its file and line."""
+        return ConfigError(
+            dotted_key(self.root + path), value, expected, file=self.source,
+            line=self.lines.line(self.root + path),
+        )
+
+    def table(self, path: tuple[Any, ...], value: Any, allowed: tuple[str, ...]) -> Mapping:
+        """``value`` if it is a table whose keys are all in ``allowed``."""
+        if not isinstance(value, Mapping):
+            raise self.fail(path, value, "a table")
+        for key in value:
+            if key not in allowed:
+                raise self.fail(path + (key,), value[key], f"a known key: {', '.join(allowed)}")
+        return value
+
+    def number(self, path: tuple[Any, ...], value: Any, *, low: float | None = None,
+               high: float | None = None, strict_low: bool = False,
+               nonzero: bool = False) -> float:
+        """A finite number in ``[low, high]`` (``(low, high]`` with ``strict_low``), as float."""
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.fail(path, value, "a number")
+        if not math.isfinite(value):
+            raise self.fail(path, value, "a finite number")
+        if low is not None and (value < low or (strict_low and value == low)):
+            raise self.fail(path, value, f"a number {'>' if strict_low else '>='} {low:g}")
+        if high is not None and value > high:
+            raise self.fail(path, value, f"a number <= {high:g}")
+        if nonzero and value == 0:
+            raise self.fail(path, value, "a non-zero number")
+        return float(value)
+
+    def integer(self, path: tuple[Any, ...], value: Any, low: int,
+                high: int | None = None) -> int:
+        """An integer (not a bool) in ``[low, high]`` (no upper bound but int64's if ``None``)."""
+        top = 2**63 - 1 if high is None else high
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= top:
+            raise self.fail(path, value, f"an integer in [{low}, {high}]" if high is not None
+                            else f"an integer >= {low}")
+        return int(value)
+
+    def interval(self, path: tuple[Any, ...], value: Any) -> tuple[float, float]:
+        """A pair ``[low, high]`` of finite numbers with ``low < high``."""
+        if not isinstance(value, list) or len(value) != 2:
+            raise self.fail(path, value, "a pair [low, high]")
+        low = self.number(path + (0,), value[0])
+        high = self.number(path + (1,), value[1])
+        if not low < high:
+            raise self.fail(path, value, "a pair [low, high] with low < high")
+        return (low, high)
