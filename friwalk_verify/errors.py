@@ -6,9 +6,12 @@ and what was expected.  Outcomes of checks (a refuted hypothesis, an infeasible 
 did not converge) are *data*, never this exception.
 
 The validators (``check_*``: return the cleaned value or raise) live here once: a finite number
-(:func:`check_finite`), an interval (:func:`check_domain`), a constant approach angle
+(:func:`check_finite`), a bounded integer (:func:`check_integer`), a bounded real number
+(:func:`check_real`), an interval (:func:`check_domain`), a constant approach angle
 (:func:`check_approach_angle`), a curvature bound (:func:`check_curvature`) and a batch of
-initial states (:func:`check_initial_states`).  Ground floor: imports nothing of ours.
+initial states (:func:`check_initial_states`).  An approach function is checked by
+:func:`friwalk_verify.model.approach_function.check_approach_function` (it parses, a layer up).
+Ground floor: imports nothing of ours.
 """
 
 from __future__ import annotations
@@ -19,6 +22,8 @@ from typing import Any
 __all__ = [
     "InvalidArgument",
     "check_finite",
+    "check_integer",
+    "check_real",
     "check_domain",
     "check_approach_angle",
     "check_curvature",
@@ -79,6 +84,53 @@ def check_finite(name: str, value: Any) -> float:
     if not math.isfinite(as_float):
         raise InvalidArgument(name, value, "a finite number")
     return as_float
+
+
+def check_integer(name: str, value: Any, low: int, high: int | None = None, *,
+                  expected: str | None = None) -> int:
+    """An ``int`` (not a ``bool``) in ``[low, high]`` (``high=None``: no upper bound), else raise.
+
+    Examples
+    --------
+    >>> check_integer("sample", 10, 1, 100_000)
+    10
+    >>> check_integer("retries", True, 0, 10)
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: retries=True: expected an integer in [0, 10]
+    >>> check_integer("max_pieces", 0, 1)
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: max_pieces=0: expected an integer >= 1
+    """
+    if (isinstance(value, bool) or not isinstance(value, int) or value < low
+            or (high is not None and value > high)):
+        raise InvalidArgument(name, value, expected or (
+            f"an integer in [{low}, {high}]" if high is not None else f"an integer >= {low}"))
+    return value
+
+
+def check_real(name: str, value: Any, *, low: float | None = None, high: float | None = None,
+               open_low: bool = False, expected: str) -> float:
+    """A finite real number (not a ``bool``) in ``[low, high]`` (``(low, high]`` with
+    ``open_low``) as a float, else raise with ``expected``.
+
+    Examples
+    --------
+    >>> check_real("tol", 1e-3, low=0.0, open_low=True, expected="a positive finite number")
+    0.001
+    >>> check_real("tol", 0, low=0.0, open_low=True, expected="a positive finite number")
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: tol=0: expected a positive finite number
+    """
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise InvalidArgument(name, value, expected)
+    if low is not None and (value < low or (open_low and value == low)):
+        raise InvalidArgument(name, value, expected)
+    if high is not None and value > high:
+        raise InvalidArgument(name, value, expected)
+    return float(value)
 
 
 def check_domain(name: str, domain: Any, *, limit: float | None = None) -> tuple[float, float]:

@@ -8,7 +8,10 @@ The one outcome vocabulary of the package (ground floor; imports nothing of ours
 * :class:`Verdict` -- the verdict of ``verify`` on a whole δ (verified / refuted / inconclusive);
 * :class:`PropertyOutcome` -- a ``ci`` property under its candidate's expectation (passed /
   failed / xfailed / xpassed / error, pytest's words);
-* the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`).
+* the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`);
+* the one serialisation of results: :func:`json_ready` and :func:`to_dict` (the fields of a
+  frozen dataclass, enums by value, nested results by their own ``to_dict``), and the mixin
+  :class:`Serialised` that gives a result class its ``to_dict()``.
 
 Exceptions are for misuse and bugs only.
 """
@@ -17,9 +20,9 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import Any
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar
 
 __all__ = [
     "Status",
@@ -34,6 +37,8 @@ __all__ = [
     "EXIT_INTERRUPTED",
     "JSON_SCHEMA_VERSION",
     "json_ready",
+    "to_dict",
+    "Serialised",
 ]
 
 #: Exit status: success, verified, every required property holds.
@@ -123,11 +128,14 @@ class PropertyOutcome(enum.StrEnum):
 
 
 def json_ready(value: Any) -> Any:
-    """Turn numpy scalars/arrays and nested containers into JSON-ready Python values."""
+    """Turn numpy scalars/arrays, nested containers and results (anything with a ``to_dict``)
+    into JSON-ready Python values."""
     if isinstance(value, Mapping):
         return {str(k): json_ready(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
         return [json_ready(v) for v in value]
+    if callable(getattr(value, "to_dict", None)):
+        return json_ready(value.to_dict())
     if hasattr(value, "tolist"):
         return json_ready(value.tolist())
     if isinstance(value, float) and not math.isfinite(value):
@@ -135,6 +143,37 @@ def json_ready(value: Any) -> Any:
     if isinstance(value, enum.Enum):
         return value.value
     return value
+
+
+def to_dict(result: Any, names: Sequence[str] | None = None) -> dict[str, Any]:
+    """The JSON-ready dict of a dataclass: the fields ``names`` (default: every field, in
+    declaration order), each through :func:`json_ready`.
+
+    Examples
+    --------
+    >>> @dataclass(frozen=True)
+    ... class Claim:
+    ...     status: Status
+    ...     where: tuple[float, float]
+    ...     why: Outcome
+    >>> to_dict(Claim(Status.PROVED, (0.0, math.inf), Outcome(status=Status.PROVED, method="m")))
+    {'status': 'proved', 'where': [0.0, None], 'why': {'status': 'proved', 'method': 'm', ...}}
+    >>> to_dict(Claim(Status.REFUTED, (1.0, 2.0), None), ["where"])
+    {'where': [1.0, 2.0]}
+    """
+    keys = [f.name for f in fields(result)] if names is None else names
+    return {k: json_ready(getattr(result, k)) for k in keys}
+
+
+class Serialised:
+    """Mixin of a result dataclass: ``to_dict()`` is :func:`to_dict` of :attr:`JSON_FIELDS`."""
+
+    #: The fields serialised, in order (``None``: every field).
+    JSON_FIELDS: ClassVar[tuple[str, ...] | None] = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready (:func:`friwalk_verify.outcomes.to_dict` of :attr:`JSON_FIELDS`)."""
+        return to_dict(self, self.JSON_FIELDS)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -1,11 +1,13 @@
 """Reading TOML input files (``ci``'s project file, ``sweep``'s sweep file): errors with file,
-line, key and value (ground floor; imports only :mod:`friwalk_verify.errors`).
+line, key and value (ground floor; imports :mod:`friwalk_verify.errors` and
+:mod:`friwalk_verify.conventions`).
 
 :mod:`tomllib` does not report where a key stands: :class:`KeyLines` scans the already valid
 text once more and maps every key path (keys and array indices, as in the parsed document) to its
 1-based line, and :func:`dotted_key` writes such a path the way the messages show it.
 :class:`TomlChecker` holds the checks both files share (a table of known keys, a bounded number
-or integer, a ``[low, high]`` pair); each raises :class:`ConfigError` naming the line.
+or integer, a ``[low, high]`` pair, the ``[walker]`` table); each raises :class:`ConfigError`
+naming the line.
 """
 
 from __future__ import annotations
@@ -13,8 +15,10 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping
+from dataclasses import fields
 from typing import Any
 
+from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 
 __all__ = ["ConfigError", "KeyLines", "dotted_key", "TomlChecker"]
@@ -302,3 +306,13 @@ class TomlChecker:
         if not low < high:
             raise self.fail(path, value, "a pair [low, high] with low < high")
         return (low, high)
+
+    def walker(self, value: Any) -> WalkerParameters:
+        """The ``[walker]`` table: :class:`~friwalk_verify.conventions.WalkerParameters`."""
+        table = self.table(("walker",), value, tuple(f.name for f in fields(WalkerParameters)))
+        for key, item in table.items():
+            self.number(("walker", key), item)
+        try:
+            return WalkerParameters(**table)
+        except InvalidArgument as exc:
+            raise self.fail(("walker", exc.name), exc.value, exc.expected) from None

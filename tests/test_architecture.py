@@ -38,7 +38,7 @@ UNIT = {
     **dict.fromkeys(("commands", "cli", "__main__", "__init__"), "front"),
 }
 
-#: Layer of each unit, bottom to top (HELPERS.md, docs/architecture.md).
+#: Layer of each unit, bottom to top (docs/architecture.md).
 LAYER = {
     "ground": 0,
     "model": 1,

@@ -31,7 +31,7 @@ from friwalk_verify.brakes.record import DynamicState
 from friwalk_verify.brakes.rolling import body_velocity, hub_torques
 from friwalk_verify.conventions import TURN_DEMAND, brake_command, normalise_step, wrap_angle
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 
 __all__ = ["TrackingComparison", "closed_loop_comparison"]
 
@@ -133,7 +133,7 @@ def closed_loop_comparison(
     from friwalk_verify.model.canned import paper_delta
 
     p = model.params
-    fn = paper_delta() if delta is None else as_approach_function(delta)
+    fn = paper_delta() if delta is None else check_approach_function(delta)
     if not (isinstance(sample_rate, int | float) and sample_rate > 0.0):
         raise InvalidArgument("sample_rate", sample_rate, "a positive rate in Hz")
     if not (isinstance(length, int | float) and length > window > 0.0):

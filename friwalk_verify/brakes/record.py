@@ -8,12 +8,12 @@ r"""The state of the braked walker and the record of a run (:func:`.dynamics.adv
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from friwalk_verify.brakes.rolling import body_velocity
 from friwalk_verify.conventions import WalkerParameters
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["DynamicState", "DynamicRecord", "concatenate"]
 
@@ -32,7 +32,7 @@ class DynamicState:
 
 
 @dataclass(frozen=True, kw_only=True)
-class DynamicRecord:
+class DynamicRecord(Serialised):
     """A sampled run of the dynamic model.
 
     Attributes
@@ -47,6 +47,8 @@ class DynamicRecord:
         Whether each wheel is held.
     """
 
+    JSON_FIELDS = ("ts", "poses", "wheel_speeds", "held")
+
     ts: np.ndarray
     poses: np.ndarray
     wheel_speeds: np.ndarray
@@ -55,15 +57,6 @@ class DynamicRecord:
     def velocity(self, params: WalkerParameters) -> tuple[np.ndarray, np.ndarray]:
         """``(v, omega)`` at every sample."""
         return body_velocity(self.wheel_speeds, params)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready arrays."""
-        return {
-            "ts": self.ts.tolist(),
-            "poses": self.poses.tolist(),
-            "wheel_speeds": self.wheel_speeds.tolist(),
-            "held": self.held.tolist(),
-        }
 
 
 def concatenate(records: list[DynamicRecord]) -> DynamicRecord:

@@ -35,7 +35,7 @@ from friwalk_verify.brakes.manoeuvre import (
 )
 from friwalk_verify.brakes.push import ConstantPush, NoisyPush, WalkingPush, walking_force
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_integer
 from friwalk_verify.outcomes import Status
 
 __all__ = ["StudyRow", "AbstractionStudy", "default_pushes", "abstraction_study"]
@@ -256,10 +256,7 @@ def abstraction_study(
     ):
         raise InvalidArgument("brake_frictions", brake_frictions,
                               "1 to 100 numbers in (0, 1e4] N·m·s/rad")
-    if isinstance(bisection_steps, bool) or not isinstance(bisection_steps, int) or not (
-        1 <= bisection_steps <= 60
-    ):
-        raise InvalidArgument("bisection_steps", bisection_steps, "an integer in [1, 60]")
+    check_integer("bisection_steps", bisection_steps, 1, 60)
     if not (isinstance(tolerance, int | float) and 0.0 < tolerance < 1.0):
         raise InvalidArgument("tolerance", tolerance, "a number in (0, 1)")
     if not (isinstance(max_lock_time, int | float) and 0.0 < max_lock_time < duration):

@@ -34,7 +34,7 @@ def undecided(exhausted: BudgetExhausted | None) -> Outcome:
         status=Status.INCONCLUSIVE,
         method=METHOD,
         detail=f"not decided: the time budget of {exhausted.seconds:g} s ran out during "
-        f"{exhausted.stage} (raise --timeout to decide it)",
+        f"{exhausted.stage} (raise timeout= to decide it)",
     )
 
 

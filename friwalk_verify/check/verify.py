@@ -38,8 +38,8 @@ from friwalk_verify.check.domain import check_curvature_on_domain, check_real_on
 from friwalk_verify.check.report import VerificationReport
 from friwalk_verify.check.stages import run_stages, undecided
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
-from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain, check_integer
+from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 from friwalk_verify.model.expression_tree import check_derivative_cost
 from friwalk_verify.model.numeric import check_working_precision
 from friwalk_verify.model.turn_demand import max_turn_demand, worst_turn_demand
@@ -155,7 +155,7 @@ def largest_feasible_gain(
     Returns the certificate as a dictionary: ``status``, ``k_feasible`` (certified feasible),
     ``k_infeasible`` (certified infeasible), ``method``, ``detail``.
     """
-    af = as_approach_function(delta)
+    af = check_approach_function(delta)
     domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
     params = params or WalkerParameters()
     kappa = check_curvature_on_domain(check_curvature(curvature), domain, params)
@@ -234,17 +234,15 @@ def verify(
     )
     from friwalk_verify.certify.theorem.lyapunov import lyapunov_outcomes
 
-    af = as_approach_function(delta)
+    af = check_approach_function(delta)
     domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
     curvature = check_curvature(curvature)
     if params is None:
         params = WalkerParameters()
     elif not isinstance(params, WalkerParameters):
         raise InvalidArgument("params", params, "a WalkerParameters")
-    if isinstance(sample, bool) or not isinstance(sample, int) or not 1 <= sample <= 100_000:
-        raise InvalidArgument("sample", sample, "an integer in [1, 100000]")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
-        raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
+    check_integer("sample", sample, 1, 100_000)
+    check_integer("seed", seed, 0, 2**32 - 1, expected="an integer in [0, 2**32 - 1]")
     kappa = check_curvature_on_domain(curvature, domain, params)
     check_real_on_domain(af, domain)
     cover_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
@@ -354,7 +352,7 @@ def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.n
     Returns ``l``, ``delta``, ``u_eq`` (worst case over the curvature bound) on ``n`` points of
     the domain, and the Controlled-branch curves ``sigma_R``/``sigma_L`` as ``theta`` arrays.
     """
-    af = as_approach_function(report.expression)
+    af = check_approach_function(report.expression)
     lo, hi = report.domain
     l = np.linspace(lo, hi, n)
     kappa = float(normalise_curvature(report.curvature or 0.0, report.walker_parameters()))

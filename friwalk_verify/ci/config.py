@@ -40,7 +40,7 @@ import math
 import re
 import tomllib
 from collections.abc import Mapping
-from dataclasses import fields, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Final
 
@@ -82,16 +82,6 @@ _MAX_TIMEOUT: Final = 86_400.0  # s, as friwalk_verify.budget.MAX_TIMEOUT
 
 class _Checker(TomlChecker):
     """Turns the parsed mapping into the data model; every error carries file and line."""
-
-    def walker(self, value: Any) -> WalkerParameters:
-        names = tuple(f.name for f in fields(WalkerParameters))
-        table = self.table(("walker",), value, names)
-        for key, item in table.items():
-            self.number(("walker", key), item)
-        try:
-            return WalkerParameters(**table)
-        except InvalidArgument as exc:
-            raise self.fail(("walker", exc.name), exc.value, exc.expected) from None
 
     def requirement(self, path: tuple[Any, ...], name: str, value: Any, *, domain: tuple,
                     seed: int, samples: int) -> Requirement | None:

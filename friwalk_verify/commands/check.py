@@ -12,6 +12,23 @@ from collections.abc import Sequence
 
 SHOWN = 6  # infeasible intervals printed in the table (all of them are in --json)
 DEFAULT_TIMEOUT = 120.0  # seconds
+#: The library's messages name its parameters; the text output names this command's flags.
+FLAGS = {"timeout=": "--timeout", "closed_loop_timeout=": "--closed-loop-timeout"}
+
+
+def flags_for_parameters(text: str) -> str:
+    """``text`` with each parameter of :data:`FLAGS` (``timeout=``) named by its flag.
+
+    Examples
+    --------
+    >>> flags_for_parameters("ran out (raise timeout= to decide it; closed_loop_timeout= too)")
+    'ran out (raise --timeout to decide it; --closed-loop-timeout too)'
+    """
+    import re
+
+    for parameter, flag in FLAGS.items():
+        text = re.sub(rf"(?<![\w-]){re.escape(parameter)}", flag, text)
+    return text
 
 HELP = "verify an approach function delta(l~): theorem hypotheses, feasibility, Lyapunov"
 
@@ -200,7 +217,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``check``; returns the exit status."""
     from friwalk_verify._atomic import check_directory_target
     from friwalk_verify.check.verify import verify
-    from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
+    from friwalk_verify.outcomes import EXIT_REFUTED, Verdict
 
     if args.report:  # checked before the work, not after minutes of it
         check_directory_target("--report", args.report)
@@ -224,13 +241,10 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         sys.stdout.write(report.to_json() + "\n")
     else:
-        sys.stdout.write(_human(data) + "\n")
+        sys.stdout.write(flags_for_parameters(_human(data)) + "\n")
         if args.report:
             sys.stdout.write(f"report written to {args.report}\n")
-    if data["verdict"] == "refuted":
+    code = Verdict(report.verdict).exit_code  # 0 verified, 1 refuted, 3 inconclusive
+    if code != EXIT_REFUTED and args.require_feasible and not report.feasible:
         return EXIT_REFUTED
-    if args.require_feasible and not data["feasible"]:
-        return EXIT_REFUTED
-    if data["verdict"] == "inconclusive":
-        return EXIT_INCONCLUSIVE
-    return EXIT_OK
+    return code

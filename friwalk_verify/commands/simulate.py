@@ -171,9 +171,9 @@ def run(args: argparse.Namespace) -> int:
     out = traj.to_dict()
     if args.plot:
         from friwalk_verify.hybrid.plot import write_simulation_figures
-        from friwalk_verify.model.approach_function import as_approach_function
+        from friwalk_verify.model.approach_function import check_approach_function
 
-        fn = None if args.delta is None else as_approach_function(args.delta)
+        fn = None if args.delta is None else check_approach_function(args.delta)
         files = write_simulation_figures(traj, args.plot, approach_angle=args.approach_angle,
                                          delta=fn)
         out["plots"] = [str(f) for f in files]

@@ -24,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.outcomes import Serialised
+
 __all__ = ["ApproachPortrait", "approach_portrait", "plot_approach_portrait", "PAPER_STARTS"]
 
 _C2 = math.cos(2.0)
@@ -51,7 +53,7 @@ EXPECTED_SEGMENTS: dict[str, tuple[str, ...]] = {
 
 
 @dataclass(frozen=True, kw_only=True)
-class ApproachPortrait:
+class ApproachPortrait(Serialised):
     """Data of Fig. ``PhasePortBicchi``.
 
     Attributes
@@ -64,11 +66,6 @@ class ApproachPortrait:
 
     delta: float
     trajectories: dict[str, Any]
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready: each run's summary."""
-        return {"delta": self.delta,
-                "trajectories": {k: t.to_dict() for k, t in self.trajectories.items()}}
 
 
 def approach_portrait(

@@ -21,8 +21,9 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import approach_heading
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 from friwalk_verify.model.canned import PAPER_DELTA_TEXT
+from friwalk_verify.outcomes import Serialised
 
 __all__ = [
     "PhasePortrait",
@@ -41,17 +42,15 @@ VAR_DELTA_STARTS: tuple[tuple[float, float], ...] = tuple(
 
 
 @dataclass(frozen=True, kw_only=True)
-class PhasePortrait:
+class PhasePortrait(Serialised):
     """Data of Fig. ``VarDelta``: runs of the law for one delta plus the manifold curve."""
+
+    JSON_FIELDS = ("delta", "runs")
 
     delta: str
     runs: tuple[Any, ...]
     manifold_l: np.ndarray
     manifold_theta: np.ndarray
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summaries."""
-        return {"delta": self.delta, "runs": [r.to_dict() for r in self.runs]}
 
 
 def _manifold(fn: ApproachFunction, l_max: float) -> tuple[np.ndarray, np.ndarray]:
@@ -66,7 +65,7 @@ def var_delta_portrait(
     """Simulate the law from each start (exact semantics)."""
     from friwalk_verify.hybrid.simulation import simulate
 
-    fn = as_approach_function(delta)
+    fn = check_approach_function(delta)
     runs = tuple(simulate(delta=fn, l=l, theta=th) for l, th in starts)
     ml, mt = _manifold(fn, 5.0)
     return PhasePortrait(delta=fn.text, runs=runs, manifold_l=ml, manifold_theta=mt)
@@ -94,7 +93,7 @@ def plot_var_delta(result: PhasePortrait, ax: Any = None) -> Any:
 
 
 @dataclass(frozen=True, kw_only=True)
-class StabExample:
+class StabExample(Serialised):
     """Data of Fig. ``ExampleStab``.
 
     Attributes
@@ -113,6 +112,8 @@ class StabExample:
         ``R`` (m) used for the Cartesian view.
     """
 
+    JSON_FIELDS = ("delta", "run", "max_turn_demand")
+
     delta: str
     run: Any
     cartesian: np.ndarray
@@ -120,11 +121,6 @@ class StabExample:
     manifold_theta: np.ndarray
     max_turn_demand: float
     radius: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
-        return {"delta": self.delta, "run": self.run.to_dict(),
-                "max_turn_demand": self.max_turn_demand}
 
 
 def example_stab(
@@ -135,7 +131,7 @@ def example_stab(
     from friwalk_verify.hybrid.simulation import simulate
     from friwalk_verify.model.turn_demand import worst_turn_demand
 
-    fn = as_approach_function(delta)
+    fn = check_approach_function(delta)
     run = simulate(delta=fn, l=start[0], theta=start[1], points_per_segment=400)
     ts, ys = np.asarray(run.ts), np.asarray(run.ys)
     big_r = WalkerParameters().turning_radius

@@ -18,11 +18,13 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.outcomes import Serialised
+
 __all__ = ["PathRun", "path_run", "plot_path_vehicle", "plot_path_errors"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class PathRun:
+class PathRun(Serialised):
     """Data of Figs. ``PathVehicle`` and ``Errors``.
 
     Attributes
@@ -42,6 +44,8 @@ class PathRun:
     trajectory : PathTrajectory
         The simulator's result (band, switches, stop).
     """
+
+    JSON_FIELDS = ("delta", "start", "final_pose", "trajectory")
 
     delta: str
     start: tuple[float, float, float]
@@ -66,11 +70,6 @@ class PathRun:
                 f"{tr.switches} switches; stopped at t = {tr.stop_time} s; "
                 f"final pose = {tuple(round(v, 3) for v in self.final_pose)}")
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
-        return {"delta": self.delta, "start": list(self.start),
-                "final_pose": list(self.final_pose), "trajectory": self.trajectory.to_dict()}
-
 
 def path_run(
     *, delta: str = "pi/2*tanh(l)", pose: tuple[float, float, float] | None = None,
@@ -78,11 +77,11 @@ def path_run(
 ) -> PathRun:
     """Simulate the walker on the generic path (see the module docstring)."""
     from friwalk_verify.hybrid.simulation import simulate_path
-    from friwalk_verify.model.approach_function import as_approach_function
+    from friwalk_verify.model.approach_function import check_approach_function
     from friwalk_verify.model.canned import PAPER_START_POSE
     from friwalk_verify.model.paths import generic_path
 
-    fn = as_approach_function(delta)
+    fn = check_approach_function(delta)
     start = PAPER_START_POSE if pose is None else pose
     path = generic_path()
     tr = simulate_path(delta=fn, path=path, pose=start, sample_rate=sample_rate,

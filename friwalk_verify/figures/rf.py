@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import wrap_angle
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["FramesFigure", "frames_figure", "project_on_circle", "plot_frames"]
 
@@ -36,7 +37,7 @@ def project_on_circle(x: float, y: float, theta: float, radius: float) -> tuple[
 
 
 @dataclass(frozen=True, kw_only=True)
-class FramesFigure:
+class FramesFigure(Serialised):
     """Data of Fig. ``rf``.
 
     Attributes
@@ -53,6 +54,8 @@ class FramesFigure:
         Frenet coordinates of the walker.
     """
 
+    JSON_FIELDS = ("radius", "pose", "foot", "s", "l", "theta_d", "theta_tilde")
+
     path: np.ndarray
     radius: float
     pose: tuple[float, float, float]
@@ -61,12 +64,6 @@ class FramesFigure:
     l: float
     theta_d: float
     theta_tilde: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
-        return {"radius": self.radius, "pose": list(self.pose), "foot": list(self.foot),
-                "s": self.s, "l": self.l, "theta_d": self.theta_d,
-                "theta_tilde": self.theta_tilde}
 
 
 def frames_figure(

@@ -14,7 +14,7 @@ import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, normalise_step
 from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_finite
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 
 __all__ = [
     "check_max_time", "controller", "default_max_time", "engine_options", "rule_of", "run_batch",
@@ -65,7 +65,7 @@ def controller(approach_angle: Any, delta: Any, handover: Any
     else:
         d_h = None
     angle = None if approach_angle is None else check_approach_angle(approach_angle)
-    fn = None if delta is None else as_approach_function(delta)
+    fn = None if delta is None else check_approach_function(delta)
     return angle, fn, d_h
 
 

@@ -46,7 +46,7 @@ from friwalk_verify.hybrid.dispatch import (
     run_batch,
 )
 from friwalk_verify.hybrid.trajectory import DEFAULT_BALL, BatchResult, Trajectory
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 
 __all__ = ["Trajectory", "BatchResult", "simulate", "simulate_batch", "simulate_path",
            "DEFAULT_BALL"]
@@ -254,7 +254,7 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
     from friwalk_verify.model.canned import PAPER_START_POSE
     from friwalk_verify.model.paths import Path, generic_path
 
-    fn = as_approach_function(delta)
+    fn = check_approach_function(delta)
     params, _, _ = engine_options("sampled", params, sample_rate, DEFAULT_BALL)
     if params.speed <= 0:
         raise InvalidArgument("params.speed", params.speed, "a forward speed (> 0) on a path")

@@ -31,8 +31,8 @@ import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, normalise_step
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
-from friwalk_verify.outcomes import Status
+from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
+from friwalk_verify.outcomes import Serialised, Status
 
 __all__ = ["UncooperativeRow", "UncooperativeStudy", "uncooperative_policy",
            "uncooperative_study", "BEHAVIOURS"]
@@ -106,8 +106,10 @@ class UncooperativeRow:
 
 
 @dataclass(frozen=True, kw_only=True)
-class UncooperativeStudy:
+class UncooperativeStudy(Serialised):
     """How convergence degrades with an uncooperative user (sampled evidence)."""
+
+    JSON_FIELDS = ("status", "delta", "n", "seed", "sample_rate", "stop_fraction", "rows")
 
     delta: str
     n: int
@@ -123,12 +125,6 @@ class UncooperativeStudy:
             if r.behaviour == behaviour and r.level == level:
                 return r
         raise InvalidArgument("level", (behaviour, level), "a behaviour/level of the study")
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
-        return {"status": self.status.value, "delta": self.delta, "n": self.n,
-                "seed": self.seed, "sample_rate": self.sample_rate,
-                "stop_fraction": self.stop_fraction, "rows": [r.to_dict() for r in self.rows]}
 
     def to_markdown(self) -> str:
         """A table rendered from :meth:`to_dict`."""
@@ -189,7 +185,7 @@ def uncooperative_study(
     from friwalk_verify.model.canned import paper_delta
     from friwalk_verify.model.sampling import sample_initial_states
 
-    fn = paper_delta() if delta is None else as_approach_function(delta)
+    fn = paper_delta() if delta is None else check_approach_function(delta)
     params = params or WalkerParameters()
     if any(not (isinstance(p, int | float) and 0.0 <= p <= 1.0) for p in probabilities):
         raise InvalidArgument("probabilities", probabilities, "numbers in [0, 1]")

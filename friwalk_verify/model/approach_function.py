@@ -20,7 +20,7 @@ from friwalk_verify.model.symbols import l_symbol
 if TYPE_CHECKING:
     pass
 
-__all__ = ["ApproachFunction"]
+__all__ = ["ApproachFunction", "check_approach_function", "as_approach_function"]
 
 
 @dataclass(frozen=True)
@@ -88,10 +88,26 @@ class ApproachFunction:
         return np.broadcast_to(np.asarray(self._slope(l), dtype=float), l.shape).copy()
 
 
-def as_approach_function(delta: ApproachFunction | str | Any) -> ApproachFunction:
-    """Accept an :class:`ApproachFunction`, user text, or a trusted sympy expression."""
+def check_approach_function(delta: ApproachFunction | str | Any, *,
+                            name: str = "delta") -> ApproachFunction:
+    """The approach function of user input, checked once at the boundary.
+
+    Accepts an :class:`ApproachFunction` (returned as is), expression text (the allow-list
+    parser: no eval, no sympify) or a trusted sympy expression (checked against the allow-list
+    of trees); anything else raises :class:`~friwalk_verify.errors.InvalidArgument` naming
+    ``name``.
+
+    Examples
+    --------
+    >>> check_approach_function("pi/2*tanh(l)").text
+    'pi*tanh(l)/2'
+    """
     if isinstance(delta, ApproachFunction):
         return delta
     if isinstance(delta, str):
         return ApproachFunction.parse(delta)
-    return ApproachFunction.from_sympy(delta)
+    return ApproachFunction.from_sympy(delta, name=name)
+
+
+#: The former name of :func:`check_approach_function` (kept while other branches still use it).
+as_approach_function = check_approach_function

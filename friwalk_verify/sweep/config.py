@@ -45,7 +45,7 @@ import os
 import re
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Final
 
@@ -211,15 +211,6 @@ class _Checker(TomlChecker):
             if not expr.free_symbols:
                 raise self.fail(("delta",), template, "an expression that depends on l")
         return template
-
-    def walker(self, value: Any) -> WalkerParameters:
-        table = self.table(("walker",), value, tuple(f.name for f in fields(WalkerParameters)))
-        for key, item in table.items():
-            self.number(("walker", key), item)
-        try:
-            return WalkerParameters(**table)
-        except InvalidArgument as exc:
-            raise self.fail(("walker", exc.name), exc.value, exc.expected) from None
 
     def controller(self, value: Any) -> tuple[str, tuple[float, ...], tuple[float, ...],
                                               float | None]:

@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from friwalk_verify.budget import check_timeout
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_integer
 from friwalk_verify.sweep.chunk import ChunkResult, run_check, run_chunk
 from friwalk_verify.sweep.config import SweepConfig
 from friwalk_verify.sweep.plan import ChunkTask, cells, n_blocks, tasks
@@ -55,10 +55,7 @@ class SweepFailed(RuntimeError):
 
 def check_workers(workers: Any) -> int:
     """``workers`` as an integer in ``[1, MAX_WORKERS]`` or :class:`InvalidArgument`."""
-    if isinstance(workers, bool) or not isinstance(workers, int) or not \
-            1 <= workers <= MAX_WORKERS:
-        raise InvalidArgument("workers", workers, f"an integer in [1, {MAX_WORKERS}]")
-    return workers
+    return check_integer("workers", workers, 1, MAX_WORKERS)
 
 
 @contextmanager

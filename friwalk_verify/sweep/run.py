@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from friwalk_verify.budget import check_timeout
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_integer
 from friwalk_verify.sweep.config import SweepConfig, load_sweep
 from friwalk_verify.sweep.engine import DEFAULT_RETRIES, execute, open_client
 from friwalk_verify.sweep.result import SweepResult
@@ -91,8 +91,7 @@ def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None
     elif not isinstance(config, SweepConfig):
         raise InvalidArgument("config", config, "a SweepConfig or the path of a sweep file")
     check_timeout("timeout", timeout)
-    if isinstance(retries, bool) or not isinstance(retries, int) or not 0 <= retries <= 10:
-        raise InvalidArgument("retries", retries, "an integer in [0, 10]")
+    check_integer("retries", retries, 0, 10)
     if client is not None and (scheduler is not None or workers is not None):
         raise InvalidArgument("client", client, "no scheduler or workers beside a client")
     if client is None and out is not None and _all_stored(config, out):

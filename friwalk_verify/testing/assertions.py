@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.model.approach_function import as_approach_function
+from friwalk_verify.model.approach_function import check_approach_function
 
 __all__ = [
     "assert_delta_verified",
@@ -27,7 +27,7 @@ def _verify(delta: Any, domain: tuple[float, float], curvature: Any, params: Any
             seed: int) -> Any:
     from friwalk_verify.check.verify import verify
 
-    return verify(as_approach_function(delta), domain=domain, curvature=curvature, params=params,
+    return verify(check_approach_function(delta), domain=domain, curvature=curvature, params=params,
                   simulation=False, seed=seed, gain=False)
 
 

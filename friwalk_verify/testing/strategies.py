@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from hypothesis import strategies as st
 
-from friwalk_verify.errors import InvalidArgument, check_domain
+from friwalk_verify.errors import InvalidArgument, check_domain, check_integer
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.symbols import l_symbol
 
@@ -166,8 +166,7 @@ def paths(
     continuous : bool
         Insert clothoids between pieces of different curvature.
     """
-    if isinstance(max_pieces, bool) or not isinstance(max_pieces, int) or max_pieces < 1:
-        raise InvalidArgument("max_pieces", max_pieces, "an integer >= 1")
+    check_integer("max_pieces", max_pieces, 1)
     if not (isinstance(max_curvature, int | float) and 0.0 < max_curvature < math.inf):
         raise InvalidArgument("max_curvature", max_curvature, "a positive number (1/m)")
     from friwalk_verify.model.paths import Arc, Clothoid, Line, Path

@@ -41,6 +41,8 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.outcomes import Serialised
+
 __all__ = ["PLANS", "EXTRA_PLANS", "EndpointIdentity", "endpoint_identities", "plan_segments_of"]
 
 #: The six plans of the paper's partition, in the order of :mod:`.approach_plans`.
@@ -51,7 +53,7 @@ EXTRA_PLANS = ("C_L-", "C_R-")
 
 
 @dataclass(frozen=True, kw_only=True)
-class EndpointIdentity:
+class EndpointIdentity(Serialised):
     """One plan's end state, proved symbolically and checked numerically.
 
     Attributes
@@ -72,11 +74,6 @@ class EndpointIdentity:
     segments: int
     symbolic: bool
     residual: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary."""
-        return {"plan": self.plan, "segments": self.segments, "symbolic": self.symbolic,
-                "residual": self.residual}
 
 
 def _sigmas(l: Any, c: Any, cd: Any) -> dict[str, Any]:

@@ -54,7 +54,7 @@ from friwalk_verify.certify.approach.cells import (
     sign_cells,
 )
 from friwalk_verify.certify.approach.endpoints import PLANS, endpoint_identities
-from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_domain
+from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_domain, check_real
 from friwalk_verify.outcomes import Outcome, Status
 
 __all__ = ["ApproachPlanCertificate", "certify_approach_plans", "point_plans", "METHOD"]
@@ -233,8 +233,7 @@ def certify_approach_plans(approach_angle: float, domain: tuple[float, float] = 
             isinstance(g, int) and not isinstance(g, bool) and 1 <= g <= 10_000 for g in grid)):
         raise InvalidArgument("grid", grid, "a pair of integers in [1, 10000]")
     for name, value in (("tol", tol), ("min_width", min_width)):
-        if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-            raise InvalidArgument(name, value, "a positive finite number")
+        check_real(name, value, low=0.0, open_low=True, expected="a positive finite number")
     c = Angle(delta)
     evaluated, undecided, refutation = 0, [], None
     heap: list[tuple[float, Box]] = []
