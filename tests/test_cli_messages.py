@@ -40,7 +40,7 @@ def _subparsers() -> dict[str, argparse.ArgumentParser]:
 def test_the_non_convergence_warning_counts_every_failed_start_not_the_listed_ones(
         monkeypatch: pytest.MonkeyPatch) -> None:
     from friwalk_verify.check import verify as verify_module
-    from friwalk_verify.commands.check import _human
+    from friwalk_verify.check.text_report import render_text
     from friwalk_verify.hybrid import simulation
 
     class Batch:
@@ -54,7 +54,7 @@ def test_the_non_convergence_warning_counts_every_failed_start_not_the_listed_on
     assert len(sim["counterexamples"]) == 20 and sim["not_converged"] == 200
     report = verify_module.verify("pi/2*tanh(l)", simulation=False, gain=False)
     data = {**report.to_dict(), "simulation": sim}
-    text = _human(data)
+    text = render_text(data)
     assert "warning: 200 of 200 simulated starts did not converge" in text
 
 
@@ -167,11 +167,11 @@ def test_the_gain_bracket_prints_two_different_numbers() -> None:
 
 
 def test_terminal_counterexamples_are_points_and_values_not_proof_terms() -> None:
+    from friwalk_verify.check.text_report import render_text
     from friwalk_verify.check.verify import verify
-    from friwalk_verify.commands.check import _human
 
     data = verify("-pi/2*tanh(l)", simulation=False).to_dict()
-    text = _human(data)
+    text = render_text(data)
     assert "g^(" not in text and "xi" not in text
     (sign,) = [ln for ln in text.splitlines() if "hypotheses.sign" in ln]
     assert "fails at l = -0.5, delta = 0.725892" in sign

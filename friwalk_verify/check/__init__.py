@@ -2,6 +2,7 @@
 
 * :mod:`.verify` -- :func:`verify`: certificates in, one :class:`VerificationReport` out;
 * :mod:`.report` -- the report object, JSON (the machine truth) and Markdown rendered from it;
+* :mod:`.text_report` -- the text report of ``check``, rendered from the same JSON;
 * :mod:`.domain` -- a δ and a curvature bound checked against the domain, in the user's units;
 * :mod:`.plot` -- the figures of ``check --report`` (they take a report, compute nothing).
 
@@ -18,6 +19,7 @@ from friwalk_verify._lazy import by_module, lazy_exports
 _EXPORTS = by_module({
     ".plot": ("plot_delta", "plot_turn_demand", "plot_report_phase_portrait", "write_report"),
     ".report": ("VerificationReport", "render_outcome_table"),
+    ".text_report": ("render_text",),
     ".verify": (
         "verify", "largest_feasible_gain", "check_curves", "check_phase_trajectories",
         "STABILITY_OBLIGATIONS",
@@ -37,6 +39,7 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .plot import write_report as write_report
     from .report import VerificationReport as VerificationReport
     from .report import render_outcome_table as render_outcome_table
+    from .text_report import render_text as render_text
     from .verify import STABILITY_OBLIGATIONS as STABILITY_OBLIGATIONS
     from .verify import check_curves as check_curves
     from .verify import check_phase_trajectories as check_phase_trajectories

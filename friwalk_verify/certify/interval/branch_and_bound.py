@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from flint import arb
 
 from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, working_precision
+from friwalk_verify.outcomes import Status
 
 __all__ = [
     "Objective",
@@ -234,21 +235,21 @@ class SignCertificate:
 
     Attributes
     ----------
-    status : str
-        ``"proved"``, ``"refuted"`` or ``"inconclusive"``.
+    status : Status
+        ``PROVED``, ``REFUTED`` or ``INCONCLUSIVE``.
     bound : float
         The largest certified upper bound of ``g`` over the boxes that were decided.
     counterexample : float or None
-        For ``"refuted"``: a point where ``g >= 0`` (strict claim) or ``g > 0`` is certified.
+        For ``REFUTED``: a point where ``g >= 0`` (strict claim) or ``g > 0`` is certified.
     value : tuple of float or None
         The certified enclosure ``(lower, upper)`` of ``g`` at the counterexample.
     undecided : tuple of (float, float)
-        Boxes that could not be decided (for ``"inconclusive"``).
+        Boxes that could not be decided (for ``INCONCLUSIVE``).
     boxes : int
         Number of boxes evaluated.
     """
 
-    status: str
+    status: Status
     bound: float
     counterexample: float | None = None
     value: tuple[float, float] | None = None
@@ -293,7 +294,8 @@ def certify_sign(
         boxes += 1
         if fails(p_low) and math.isfinite(p_up):  # a finite point value, never a pole
             return SignCertificate(
-                status="refuted", bound=bound, counterexample=x, value=(p_low, p_up), boxes=boxes
+                status=Status.REFUTED, bound=bound, counterexample=x, value=(p_low, p_up),
+                boxes=boxes,
             )
         if not holds(p_up) and math.isfinite(p_low):
             if prec < MAX_PRECISION:
@@ -317,6 +319,6 @@ def certify_sign(
         continue
     if undecided:
         return SignCertificate(
-            status="inconclusive", bound=bound, undecided=tuple(undecided[:10]), boxes=boxes
+            status=Status.INCONCLUSIVE, bound=bound, undecided=tuple(undecided[:10]), boxes=boxes
         )
-    return SignCertificate(status="proved", bound=bound, boxes=boxes)
+    return SignCertificate(status=Status.PROVED, bound=bound, boxes=boxes)

@@ -192,7 +192,7 @@ def strict_sign_claim(
         if a >= b:
             continue
         cert = certify_sign(signed(fn, -want), a, b, strict=True)
-        if cert.status == "refuted":
+        if cert.status is Status.REFUTED:
             t = cert.counterexample
             assert t is not None
             return _refuted_at(
@@ -204,7 +204,7 @@ def strict_sign_claim(
                 f"{what}: wrong sign at l = {side.to_l(t):.9g}",
                 strict=True,
             )
-        if cert.status == "inconclusive":
+        if cert.status is Status.INCONCLUSIVE:
             exact = _exact_refutation(g, fn, side, cert.undecided, want)
             if exact is not None:
                 t, value = exact
@@ -254,7 +254,7 @@ def weak_sign_claim(
         except Unsupported as exc:
             return Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=f"{what}: {exc}")
         cert = certify_sign(signed(fn, -want), side.t_lo, side.t_hi, strict=False)
-        if cert.status == "refuted":
+        if cert.status is Status.REFUTED:
             t = cert.counterexample
             assert t is not None
             if t == 0.0:
@@ -272,7 +272,7 @@ def weak_sign_claim(
                 f"{what}: fails at l = {side.to_l(t):.9g}",
                 strict=False,
             )
-        if cert.status == "inconclusive":
+        if cert.status is Status.INCONCLUSIVE:
             where = _undecided_boxes(side, cert.undecided)
             return Outcome(
                 status=Status.INCONCLUSIVE, method=METHOD, detail=f"{what}: undecided near {where}"
