@@ -8,7 +8,10 @@ The one outcome vocabulary of the package (ground floor; imports nothing of ours
 * :class:`Verdict` -- the verdict of ``verify`` on a whole δ (verified / refuted / inconclusive);
 * :class:`PropertyOutcome` -- a ``ci`` property under its candidate's expectation (passed /
   failed / xfailed / xpassed / error, pytest's words);
-* the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`).
+* the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`);
+* the one serialisation of results: :func:`json_ready` and :func:`to_dict` (the fields of a
+  frozen dataclass, enums by value, nested results by their own ``to_dict``), and the mixin
+  :class:`Serialised` that gives a result class its ``to_dict()``.
 
 Exceptions are for misuse and bugs only.
 """
@@ -17,9 +20,9 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass, field
-from typing import Any
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, fields
+from typing import Any, ClassVar
 
 __all__ = [
     "Status",
@@ -35,6 +38,9 @@ __all__ = [
     "JSON_SCHEMA_VERSION",
     "SCHEMA_NAMES",
     "json_schema",
+    "json_ready",
+    "to_dict",
+    "Serialised",
 ]
 
 #: Exit status: success, verified, every required property holds.
@@ -155,19 +161,53 @@ class PropertyOutcome(enum.StrEnum):
     ERROR = "error"
 
 
-def _plain(value: Any) -> Any:
-    """Turn numpy scalars/arrays and nested containers into JSON-ready Python values."""
+def json_ready(value: Any) -> Any:
+    """Turn numpy scalars/arrays, nested containers and results (anything with a ``to_dict``)
+    into JSON-ready Python values."""
     if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): json_ready(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
+        return [json_ready(v) for v in value]
+    if callable(getattr(value, "to_dict", None)):
+        return json_ready(value.to_dict())
     if hasattr(value, "tolist"):
-        return _plain(value.tolist())
+        return json_ready(value.tolist())
     if isinstance(value, float) and not math.isfinite(value):
         return None  # JSON has no infinity or NaN: null (each field documents what it means)
     if isinstance(value, enum.Enum):
         return value.value
     return value
+
+
+def to_dict(result: Any, names: Sequence[str] | None = None) -> dict[str, Any]:
+    """The JSON-ready dict of a dataclass: the fields ``names`` (default: every field, in
+    declaration order), each through :func:`json_ready`.
+
+    Examples
+    --------
+    >>> @dataclass(frozen=True)
+    ... class Claim:
+    ...     status: Status
+    ...     where: tuple[float, float]
+    ...     why: Outcome
+    >>> to_dict(Claim(Status.PROVED, (0.0, math.inf), Outcome(status=Status.PROVED, method="m")))
+    {'status': 'proved', 'where': [0.0, None], 'why': {'status': 'proved', 'method': 'm', ...}}
+    >>> to_dict(Claim(Status.REFUTED, (1.0, 2.0), None), ["where"])
+    {'where': [1.0, 2.0]}
+    """
+    keys = [f.name for f in fields(result)] if names is None else names
+    return {k: json_ready(getattr(result, k)) for k in keys}
+
+
+class Serialised:
+    """Mixin of a result dataclass: ``to_dict()`` is :func:`to_dict` of :attr:`JSON_FIELDS`."""
+
+    #: The fields serialised, in order (``None``: every field).
+    JSON_FIELDS: ClassVar[tuple[str, ...] | None] = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready (:func:`friwalk_verify.outcomes.to_dict` of :attr:`JSON_FIELDS`)."""
+        return to_dict(self, self.JSON_FIELDS)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -211,9 +251,9 @@ class Outcome:
         return {
             "status": self.status.value,
             "method": self.method,
-            "margin": _plain(self.margin),
-            "counterexample": _plain(self.counterexample),
+            "margin": json_ready(self.margin),
+            "counterexample": json_ready(self.counterexample),
             "detail": self.detail,
-            **({"extra": _plain(self.extra)} if self.extra else {}),
+            **({"extra": json_ready(self.extra)} if self.extra else {}),
             **({"scope": self.scope} if self.scope else {}),
         }

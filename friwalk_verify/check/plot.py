@@ -3,7 +3,7 @@
 Each ``plot_*`` takes the report (and sampled curves from
 :func:`friwalk_verify.check.verify.check_curves`), draws on an optional ``ax`` and returns it.
 Titles name the δ and the outcome in words; PNG, PDF or SVG output is deterministic
-(:func:`friwalk_verify._plot.figure_bytes`).
+(:func:`friwalk_verify._atomic.figure_bytes`).
 """
 
 from __future__ import annotations
@@ -14,9 +14,10 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify._plot import figure_axes, figure_bytes
+from friwalk_verify._atomic import figure_bytes
+from friwalk_verify._plot import figure_axes
 
-__all__ = ["plot_delta", "plot_turn_demand", "plot_phase_portrait", "write_report"]
+__all__ = ["plot_delta", "plot_turn_demand", "plot_report_phase_portrait", "write_report"]
 
 
 def delta_title(report: Any) -> str:
@@ -91,7 +92,7 @@ def plot_turn_demand(report: Any, curves: Mapping[str, np.ndarray], ax: Any = No
     return ax
 
 
-def plot_phase_portrait(
+def plot_report_phase_portrait(
     report: Any,
     curves: Mapping[str, np.ndarray],
     trajectories: list[np.ndarray] | None = None,
@@ -204,7 +205,7 @@ def write_report(report: Any, out_dir: Path, *, format: str = "png") -> dict[str
         ("turn_demand", lambda ax: plot_turn_demand(report, curves, ax)),
         (
             "phase_portrait",
-            lambda ax: plot_phase_portrait(report, curves, trajectories, ax),
+            lambda ax: plot_report_phase_portrait(report, curves, trajectories, ax),
         ),
     ):
         fig = Figure(figsize=(7.6 if name == "phase_portrait" else 6.0, 3.8))

@@ -83,6 +83,12 @@ class Margin:
         return {**dataclasses.asdict(self), "unit": UNITS[self.name]}
 
 
+def _changed(settings: BandSettings, name: str, value: float) -> BandSettings:
+    """``settings`` with its field ``name`` set to ``value``."""
+    changes: dict[str, Any] = {name: value}
+    return dataclasses.replace(settings, **changes)
+
+
 def _holds(cert: BandCertificate) -> bool:
     return cert.holds
 

@@ -6,7 +6,7 @@ import json
 from dataclasses import dataclass, field
 from typing import Any
 
-from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, _plain
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, json_ready
 
 __all__ = ["RobustnessReport"]
 
@@ -59,7 +59,7 @@ class RobustnessReport:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready values (the machine truth)."""
-        return _plain({
+        return json_ready({
             "schema_version": JSON_SCHEMA_VERSION,
             "delta": self.delta, "settings": self.settings, "status": self.status,
             "certificate": self.certificate, "evidence": self.evidence,

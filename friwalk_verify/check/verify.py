@@ -28,7 +28,8 @@ Examples
 from __future__ import annotations
 
 import math
-from typing import Any
+from collections.abc import Callable
+from typing import Any, ParamSpec, TypeVar
 
 import numpy as np
 
@@ -38,8 +39,8 @@ from friwalk_verify.check.gain import DOMAIN_LIMIT, gain_dict, largest_feasible_
 from friwalk_verify.check.report import VerificationReport
 from friwalk_verify.check.stages import run_stages, undecided
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
-from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain
-from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain, check_integer
+from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 from friwalk_verify.model.expression_tree import check_derivative_cost
 from friwalk_verify.model.numeric import check_working_precision
 from friwalk_verify.model.turn_demand import max_turn_demand, worst_turn_demand
@@ -134,14 +135,18 @@ def _cross_checked(
     return replace(cert, outcome=outcome)
 
 
-def _quiet_numpy(func: Any) -> Any:
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+def _quiet_numpy(func: Callable[_P, _R]) -> Callable[_P, _R]:
     """Run ``func`` with numpy's floating-point warnings off: a non-finite value (``1/l`` at
     0, ``log`` of a negative number) is data the certificates and the report handle, never a
     RuntimeWarning spilled to stderr."""
     import functools
 
     @functools.wraps(func)
-    def quiet(*args: Any, **kwargs: Any) -> Any:
+    def quiet(*args: _P.args, **kwargs: _P.kwargs) -> _R:
         with np.errstate(all="ignore"):
             return func(*args, **kwargs)
 
@@ -219,17 +224,15 @@ def verify(
     )
     from friwalk_verify.certify.theorem.lyapunov import lyapunov_outcomes
 
-    af = as_approach_function(delta)
+    af = check_approach_function(delta)
     domain = check_domain("domain", domain, limit=_DOMAIN_LIMIT)
     curvature = check_curvature(curvature)
     if params is None:
         params = WalkerParameters()
     elif not isinstance(params, WalkerParameters):
         raise InvalidArgument("params", params, "a WalkerParameters")
-    if isinstance(sample, bool) or not isinstance(sample, int) or not 1 <= sample <= 100_000:
-        raise InvalidArgument("sample", sample, "an integer in [1, 100000]")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**32:
-        raise InvalidArgument("seed", seed, "an integer in [0, 2**32 - 1]")
+    check_integer("sample", sample, 1, 100_000)
+    check_integer("seed", seed, 0, 2**32 - 1, expected="an integer in [0, 2**32 - 1]")
     kappa = check_curvature_on_domain(curvature, domain, params)
     check_real_on_domain(af, domain)
     from friwalk_verify.certify.closed_loop.result import EFFORT, MAX_EFFORT
@@ -359,7 +362,7 @@ def check_curves(report: VerificationReport, *, n: int = 2001) -> dict[str, np.n
     Returns ``l``, ``delta``, ``u_eq`` (worst case over the curvature bound) on ``n`` points of
     the domain, and the Controlled-branch curves ``sigma_R``/``sigma_L`` as ``theta`` arrays.
     """
-    af = as_approach_function(report.expression)
+    af = check_approach_function(report.expression)
     lo, hi = report.domain
     l = np.linspace(lo, hi, n)
     kappa = float(normalise_curvature(report.curvature or 0.0, report.walker_parameters()))

@@ -24,6 +24,8 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.outcomes import Serialised
+
 __all__ = ["ApproachPortrait", "approach_portrait", "plot_approach_portrait", "PAPER_STARTS"]
 
 _C2 = math.cos(2.0)
@@ -51,7 +53,7 @@ EXPECTED_SEGMENTS: dict[str, tuple[str, ...]] = {
 
 
 @dataclass(frozen=True, kw_only=True)
-class ApproachPortrait:
+class ApproachPortrait(Serialised):
     """Data of Fig. ``PhasePortBicchi``.
 
     Attributes
@@ -64,11 +66,6 @@ class ApproachPortrait:
 
     delta: float
     trajectories: dict[str, Any]
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready: each run's summary."""
-        return {"delta": self.delta,
-                "trajectories": {k: t.to_dict() for k, t in self.trajectories.items()}}
 
 
 def approach_portrait(
@@ -90,7 +87,7 @@ _STYLE = {"A": ("-", 1.2), "B": ("-.", 1.2), "C": ("--", 2.2), "D": (":", 2.2),
 def plot_approach_portrait(result: ApproachPortrait, ax: Any = None) -> Any:
     """Draw Fig. ``PhasePortBicchi`` (line styles as in the paper's caption); returns the axes."""
     from friwalk_verify._plot import new_axes
-    from friwalk_verify.figures.turning import _plot_wrapped
+    from friwalk_verify.figures.turning import plot_wrapped
 
     ax = new_axes(ax)
     d = result.delta
@@ -99,7 +96,7 @@ def plot_approach_portrait(result: ApproachPortrait, ax: Any = None) -> Any:
     for label, tr in result.trajectories.items():
         style, width = _STYLE.get(label, ("-", 1.2))
         ys = np.asarray(tr.ys)
-        _plot_wrapped(ax, ys, color="k", ls=style, lw=width, label=label)
+        plot_wrapped(ax, ys, color="k", ls=style, lw=width, label=label)
         ax.plot(ys[0, 0], ys[0, 1], "o", color="k", ms=3)
         ax.annotate(label, (ys[0, 0], ys[0, 1]), textcoords="offset points", xytext=(4, 4))
     ax.plot([0.0], [0.0], "k*", ms=7)

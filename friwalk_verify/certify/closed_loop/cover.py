@@ -49,7 +49,7 @@ from friwalk_verify.certify.closed_loop.events import (
     split_excursions,
 )
 from friwalk_verify.certify.closed_loop.manifold import ManifoldPartition
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.branch_and_bound import down, up
 
 __all__ = ["Cover", "Cycle", "Refine", "node_interval", "successors", "solve", "exit_node",
            "TWO_PI", "FINEST"]
@@ -190,7 +190,7 @@ def successors(cover: Cover, hit: Any, u: int, thin: bool = False
             # at the basin's edge (|u_eq| = 1 inside): the walker slides into the basin, or
             # leaves tangentially (crossing there, or an exit point), turning towards sign(u_eq)
             s = cover.sin_delta.enclose(a, b)
-            inward = _down(s) > 0.0 if a > 0.0 else _up(s) < 0.0
+            inward = down(s) > 0.0 if a > 0.0 else up(s) < 0.0
             if inward and excursion_returns(cover, a, b):
                 continue  # no departure is possible there: it slides into the basin
             node = exit_node(cover, (a, b)) if inward else None
@@ -212,9 +212,9 @@ def exit_node(cover: Cover, exit_set: tuple[float, float]):
     """The node leaving ``exit_set`` tangentially, turning with the certified sign of
     :math:`u_{eq}` there (``None`` when the sign is not certified)."""
     demand = cover.turn_demand.enclose(*exit_set)
-    if _down(demand) > 0.0:  # |u_eq| = 1 on the exit set: the law turns towards sign(u_eq)
+    if down(demand) > 0.0:  # |u_eq| = 1 on the exit set: the law turns towards sign(u_eq)
         return ("exit", exit_set[0], exit_set[1], +1)
-    if _up(demand) < 0.0:
+    if up(demand) < 0.0:
         return ("exit", exit_set[0], exit_set[1], -1)
     return None
 
@@ -230,17 +230,17 @@ def _expand(cover: Cover, node: Any):
     if kind == "exit":
         lo, hi, u = node[1], node[2], node[3]
         d = cover.fns.delta.enclose(lo, hi)
-        hit = first_landing(cover.fns, (lo, hi), (-_up(d), -_down(d)), u, region=cover.region,
+        hit = first_landing(cover.fns, (lo, hi), (-up(d), -down(d)), u, region=cover.region,
                             leaving_manifold=True, tangent=True)
     else:
         u, width = node[1], node[2]
         lo, hi = (node[3], node[4]) if width == 0.0 else (node[3] * width, (node[3] + 1) * width)
         d = cover.fns.delta.enclose(lo, hi)
         if kind == "cross":
-            th = (-_up(d), -_down(d))
+            th = (-up(d), -down(d))
         else:  # after the anti-manifold c continues from -pi (u = +1) or +pi (u = -1)
             base = -math.pi if u > 0 else math.pi
-            th = (base - _up(d), base - _down(d))
+            th = (base - up(d), base - down(d))
         hit = first_landing(cover.fns, (lo, hi), th, u, region=cover.region,
                             leaving_manifold=kind == "cross", graze=width <= FINEST)
     thin = kind == "exit" or node[2] == 0.0

@@ -20,7 +20,7 @@ from friwalk_verify.certify.closed_loop.cover import (
     successors,
 )
 from friwalk_verify.certify.closed_loop.events import landing_groups, slide_time
-from friwalk_verify.certify.interval.branch_and_bound import _down, _up
+from friwalk_verify.certify.interval.branch_and_bound import down, up
 
 __all__ = ["revolution_successors", "decide_column", "decide_box"]
 
@@ -28,7 +28,7 @@ __all__ = ["revolution_successors", "decide_column", "decide_box"]
 def _arcs_of(cover: Cover, l_box: tuple[float, float], th_box: tuple[float, float]):
     """The arcs ``(u, theta shift)`` to enclose for a box, by the range of ``c = theta + delta``."""
     d = cover.fns.delta.enclose(*l_box)
-    c_lo, c_hi = th_box[0] + _down(d), th_box[1] + _up(d)
+    c_lo, c_hi = th_box[0] + down(d), th_box[1] + up(d)
     if not (math.isfinite(c_lo) and math.isfinite(c_hi)) or c_hi - c_lo >= math.pi:
         return None
     m = round(0.5 * (c_lo + c_hi) / TWO_PI)

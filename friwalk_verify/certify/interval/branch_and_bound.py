@@ -8,8 +8,8 @@ bounds, not estimates).  On top of it:
   of a certified lower bound (attained at a reported point);
 * :func:`certify_sign` proves ``g < 0`` (or ``g <= 0``) on an interval, or refutes it with a
   point where the interval value certifies the opposite, or says why it could not decide;
-* :func:`~friwalk_verify.certify.interval.level_set.level_set` (its own module) covers an interval with
-  boxes certified ``g <= c`` or ``g > c`` and reads off where ``g > c``.
+* :func:`~friwalk_verify.certify.interval.level_set.level_set` (its own module) covers an
+  interval with boxes certified ``g <= c`` or ``g > c`` and reads off where ``g > c``.
 
 Where 53 bits cannot decide (cancellation such as ``1 - tanh(30)**2``), a box is re-evaluated at
 doubled precision, up to :data:`MAX_PRECISION` bits, before it is split.
@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from flint import arb
 
 from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, working_precision
+from friwalk_verify.outcomes import Status
 
 __all__ = [
     "Objective",
@@ -35,6 +36,10 @@ __all__ = [
     "certify_sign",
     "SignCertificate",
     "MAX_PRECISION",
+    # the internal API of the interval core (the closed-loop sub-wing and level_set.py)
+    "down",
+    "up",
+    "split_point",
 ]
 
 MAX_PRECISION = 424
@@ -58,13 +63,15 @@ def _outward(end: arb, direction: float) -> float:
     return math.nextafter(value, direction)
 
 
-def _down(x: Interval) -> float:
+def down(x: Interval) -> float:
+    """A float ``<=`` every point of ``x`` (``-inf`` if ``x`` is undefined)."""
     if not x.defined:
         return -_INF
     return _outward(x.lo, -_INF)
 
 
-def _up(x: Interval) -> float:
+def up(x: Interval) -> float:
+    """A float ``>=`` every point of ``x`` (``+inf`` if ``x`` is undefined)."""
     if not x.defined:
         return _INF
     return _outward(x.hi, _INF)
@@ -82,7 +89,7 @@ def signed(fn: RealFunction, scale: int = 1) -> Objective:
         y = _eval(fn, lo, hi, prec)
         if not y.defined:
             return -_INF, _INF
-        a, b = _down(y), _up(y)
+        a, b = down(y), up(y)
         return (a, b) if scale > 0 else (-b, -a)
 
     return objective
@@ -97,7 +104,7 @@ def abs_max(fns: Sequence[RealFunction]) -> Objective:
             y = _eval(fn, lo, hi, prec)
             if not y.defined:
                 return 0.0, _INF
-            a, b = _down(y), _up(y)
+            a, b = down(y), up(y)
             high = max(high, abs(a), abs(b))
             low = max(low, 0.0 if a <= 0.0 <= b else min(abs(a), abs(b)))
         return low, high
@@ -105,7 +112,8 @@ def abs_max(fns: Sequence[RealFunction]) -> Objective:
     return objective
 
 
-def _split(lo: float, hi: float) -> float | None:
+def split_point(lo: float, hi: float) -> float | None:
+    """The midpoint of ``[lo, hi]``, or ``None`` where no float lies strictly between."""
     mid = 0.5 * (lo + hi)
     return mid if lo < mid < hi else None
 
@@ -196,7 +204,7 @@ def maximise(
         heapq.heappop(heap)
         if -neg_upper <= best_lower:
             continue
-        mid = _split(a, b)
+        mid = split_point(a, b)
         if mid is None or (b - a) <= 1e-12 * max(1.0, abs(a)):
             if prec >= MAX_PRECISION or not math.isfinite(neg_upper):
                 heapq.heappush(heap, (neg_upper, a, b, prec))
@@ -227,21 +235,21 @@ class SignCertificate:
 
     Attributes
     ----------
-    status : str
-        ``"proved"``, ``"refuted"`` or ``"inconclusive"``.
+    status : Status
+        ``PROVED``, ``REFUTED`` or ``INCONCLUSIVE``.
     bound : float
         The largest certified upper bound of ``g`` over the boxes that were decided.
     counterexample : float or None
-        For ``"refuted"``: a point where ``g >= 0`` (strict claim) or ``g > 0`` is certified.
+        For ``REFUTED``: a point where ``g >= 0`` (strict claim) or ``g > 0`` is certified.
     value : tuple of float or None
         The certified enclosure ``(lower, upper)`` of ``g`` at the counterexample.
     undecided : tuple of (float, float)
-        Boxes that could not be decided (for ``"inconclusive"``).
+        Boxes that could not be decided (for ``INCONCLUSIVE``).
     boxes : int
         Number of boxes evaluated.
     """
 
-    status: str
+    status: Status
     bound: float
     counterexample: float | None = None
     value: tuple[float, float] | None = None
@@ -280,13 +288,14 @@ def certify_sign(
         if holds(upper):
             bound = max(bound, upper)
             continue
-        mid = _split(a, b)
+        mid = split_point(a, b)
         x = a if mid is None else mid
         p_low, p_up = objective(x, x, prec)
         boxes += 1
         if fails(p_low) and math.isfinite(p_up):  # a finite point value, never a pole
             return SignCertificate(
-                status="refuted", bound=bound, counterexample=x, value=(p_low, p_up), boxes=boxes
+                status=Status.REFUTED, bound=bound, counterexample=x, value=(p_low, p_up),
+                boxes=boxes,
             )
         if not holds(p_up) and math.isfinite(p_low):
             if prec < MAX_PRECISION:
@@ -310,6 +319,6 @@ def certify_sign(
         continue
     if undecided:
         return SignCertificate(
-            status="inconclusive", bound=bound, undecided=tuple(undecided[:10]), boxes=boxes
+            status=Status.INCONCLUSIVE, bound=bound, undecided=tuple(undecided[:10]), boxes=boxes
         )
-    return SignCertificate(status="proved", bound=bound, boxes=boxes)
+    return SignCertificate(status=Status.PROVED, bound=bound, boxes=boxes)
