@@ -233,7 +233,7 @@ def test_an_equilibrium_inside_the_origin_cell_is_found_and_marked_stable() -> N
 
 
 @pytest.mark.slow
-def test_a_periodic_orbit_through_the_domain_refutes_even_when_its_exit_points_lie_outside() -> None:
+def test_a_periodic_orbit_through_the_domain_refutes_though_its_exit_points_lie_outside() -> None:
     from friwalk_verify import simulate
 
     expr, _, _ = _numeric("2.5*tanh(5*l)")

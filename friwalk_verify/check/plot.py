@@ -141,8 +141,9 @@ def phase_limits(report: Any, trajectories: list[np.ndarray] | None) -> tuple[fl
     points = [np.asarray(ys, dtype=float)[:, 0] for ys in trajectories or [] if len(ys)]
     boxes = (getattr(report, "closed_loop", None) or {}).get("undecided_boxes") or []
     points += [np.asarray([b[0], b[1]], dtype=float) for b in boxes]  # shaded: in view too
-    finite = np.concatenate(points)[np.isfinite(np.concatenate(points))] if points else []
-    if len(finite) == 0:
+    finite = (np.concatenate(points)[np.isfinite(np.concatenate(points))] if points
+              else np.empty(0))
+    if finite.size == 0:
         return lo, hi
     a, b = min(float(finite.min()), -1.0), max(float(finite.max()), 1.0)
     pad = 0.1 * (b - a)

@@ -173,7 +173,7 @@ def band_curve(delta: ApproachFunction, base: BandSettings, name: str,
     """Certified and simulated band at each value of ``name`` (the figure's points)."""
     rows = []
     for value in values:
-        s = dataclasses.replace(base, **{name: value})
+        s = with_value(base, name, value)
         c = _certificate(delta, s, domain=domain, limit=limit, cache=cache)
         sim = sampled_evidence(delta, s, domain=domain, sample=sample, seed=seed, memo=memo)
         rows.append({name: value, "status": c.status.value, "certified_l": c.b_l,
@@ -244,7 +244,7 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
     far = {"delay": 0.4, "noise_l": 0.05, "noise_theta": 0.3, "rate": 2.0, "speed": 5.0,
            "curvature": curvature_cap}
     rng = np.random.default_rng(seed)
-    study = _Study(delta=delta, settings=settings, domain=tuple(domain), limit=limit,
+    study = _Study(delta=delta, settings=settings, domain=(domain[0], domain[1]), limit=limit,
                    steps=int(bisection_steps), sample=int(sample), seed=seed,
                    observed=observed, ends=ends, far=far,
                    starts=np.column_stack([rng.uniform(-domain[0], domain[0], 4),
@@ -263,7 +263,7 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
                             certificate=cert.to_dict(), evidence=evidence,
                             margins={k: v.to_dict() for k, v in found.items()},
                             evidence_at_margins=at_margin, curves=rows,
-                            band_limit_m=band_limit, domain=tuple(domain),
+                            band_limit_m=band_limit, domain=(domain[0], domain[1]),
                             certificates=len(keys),
                             elapsed_s=time.perf_counter() - t0)
 
@@ -321,7 +321,8 @@ _FORKED: tuple[Any, ...] | None = None
 def _forked_part(index: int) -> tuple[Any, Any, set[Any]]:
     assert _FORKED is not None
     st, parts, cache, memo = _FORKED
-    return _part(st, *parts[index], dict(cache), dict(memo))
+    kind, name = parts[index]
+    return _part(st, kind, name, dict(cache), dict(memo))
 
 
 def _run_parts(st: _Study, parts: list[tuple[str, str]], cache: dict[Any, BandCertificate],

@@ -160,7 +160,6 @@ def _single_text(out: dict, end: float, limit: float | None = None) -> str:
 def run(args: argparse.Namespace) -> int:
     """Parse, call :func:`simulate` or :func:`simulate_batch`, print the result."""
     from friwalk_verify._atomic import check_directory_target
-    from friwalk_verify._format import human
     from friwalk_verify.conventions import WalkerParameters
     from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.hybrid.simulation import simulate, simulate_batch

@@ -34,9 +34,9 @@ import sympy
 from flint import arb
 
 from friwalk_verify.certify.interval.arithmetic import add, mul
-from friwalk_verify.certify.interval.functions import UNARY
 from friwalk_verify.certify.interval.branch_and_bound import down, up
 from friwalk_verify.certify.interval.enclosure import Interval, RealFunction, Unsupported, box
+from friwalk_verify.certify.interval.functions import UNARY
 
 __all__ = ["ArcFunctions", "Landing", "first_landing", "step_state", "second_derivative"]
 

@@ -260,7 +260,8 @@ def certify_closed_loop(
                 progress(i + 1, nl)
     except Cycle as cycle:
         counter = _periodic_counterexample(expr, var, cycle, (lo, hi))
-        work = {"evaluations": cover.evaluations, "reasons": dict(cover.failures)}
+        work: dict[str, Any] = {"evaluations": cover.evaluations,
+                                "reasons": dict(cover.failures)}
         if counter is None:
             return ClosedLoopCertificate(
                 status=Status.INCONCLUSIVE, manifold_cells=cells, basin=part.basin,

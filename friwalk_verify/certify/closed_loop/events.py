@@ -190,6 +190,7 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
 
 def near_basin(part: ManifoldPartition, a: float, b: float) -> bool:
     """``[a, b]`` starts within 0.1 of the basin's edge on its side."""
+    assert part.basin is not None
     lo, hi = part.basin
     return (a > 0.0 and a - hi < 0.1) or (b < 0.0 and lo - b < 0.1)
 

@@ -119,7 +119,7 @@ def decide_box(cover: Cover, l_box, th_box, level: int) -> None:
                 break
             worst_time = max(worst_time, extra + got[0])
             worst_switches = max(worst_switches, got[1])
-        if results is None:
+        if results is None or hit is None:
             break
         results.append((hit.time + worst_time, 1 + worst_switches))
     if results is not None:
