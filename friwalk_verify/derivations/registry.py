@@ -69,6 +69,8 @@ EXPECTED_STATUS: dict[str, Status] = {
     "h-closed-loop/h.1": R,  # paper: H1-H4 give asymptotic stability (2.5 tanh(5 l) cycles)
     "h-closed-loop/h.2": P,
     "h-closed-loop/h.3": Status.ARGUED,
+    "h-closed-loop/h.4": Status.ARGUED,
+    "h-closed-loop/h.5": Status.PROVED,
 }
 
 #: Recorded summary status of each obligation.
