@@ -28,11 +28,8 @@ __all__ = ["verify", "simulate", "simulate_batch", "sweep", "design"]
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .check.verify import (
-        verify as verify,
-    )
+    from .check.verify import verify as verify
+    from .design.run import design as design
     from .hybrid.simulation import simulate as simulate
     from .hybrid.simulation import simulate_batch as simulate_batch
-    from .sweep.run import (
-        sweep as sweep,
-    )
+    from .sweep.run import sweep as sweep

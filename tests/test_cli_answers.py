@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import inspect
+import math
 import re
 
 import pytest
@@ -146,7 +147,7 @@ def test_simulate_names_segments_and_modes_as_its_json_does(
     lines = capsys.readouterr().out.splitlines()
     assert lines[1] == "segments: " + " -> ".join(data["segments"])
     assert lines[2] == "modes: TURNING -> SLIDING"
-    assert lines[0].startswith("converged: yes  time = length = 10.2295  switches: 1")
+    assert lines[0].startswith("converged: yes  time = length = 10.22948768  switches: 1")
 
 
 def test_a_run_that_does_not_converge_says_why_it_stopped(
@@ -174,11 +175,16 @@ def test_derive_check_outside_the_checkout_says_what_it_needs(
 def test_a_run_that_slides_away_says_it_stopped_before_the_time_limit(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    # -pi/2*tanh(l) slides away from the path (check refutes it: "leaves region"); the run ends
-    # at the end of the simulated range, long before the default limit of 200
-    argv = ["simulate", "--delta", "-pi/2*tanh(l)", "--l", "1", "--theta", "0"]
+    # pi/2*tanh(l - 0.5) + 0.3 has an equilibrium of its sliding motion at
+    # l* = 0.5 + atanh(-0.6/pi) (check refutes it): the run slides there and ends, long before
+    # the default limit of 200
+    argv = ["simulate", "--delta", "pi/2*tanh(l - 0.5) + 0.3", "--l", "2", "--theta", "0"]
     assert cli.main(argv) == outcomes.EXIT_REFUTED
-    head = capsys.readouterr().out.splitlines()[0]
+    out = capsys.readouterr().out.splitlines()
+    head = out[0]
     assert re.fullmatch(r"converged: no  stopped at tau = [0-9.]+, before the time limit 200: "
                         r"the sliding motion ends away from the path .*", head), head
     assert "time limit tau" not in head
+    final = next(line for line in out if line.startswith("final: "))
+    assert float(final.split("l = ")[1].split(",")[0]) == pytest.approx(
+        0.5 + math.atanh(-0.6 / math.pi), abs=1e-3)

@@ -111,7 +111,8 @@ def test_argued_results_are_counted_apart_and_never_as_proved(obligations) -> No
     from friwalk_verify.derivations.obligation import Result, summarise
 
     argued = {f"{ob.id}/{r.id}" for ob in obligations for r in ob.argued}
-    assert argued == {"g-theorem-1/g.1", "g-theorem-1/g.6", "h-closed-loop/h.3"}
+    assert argued == {"g-theorem-1/g.1", "g-theorem-1/g.6", "h-closed-loop/h.3",
+                      "h-closed-loop/h.4"}
     for ob in obligations:
         for r in ob.argued:
             assert r.steps and r.why and "machine" in r.why + r.method

@@ -14,7 +14,8 @@ PAGES = {"derive": "guide/derivations.md", "check": "guide/check.md",
          "simulate": "guide/simulate.md", "optimal": "guide/optimal.md",
          "compare": "guide/optimal.md", "synthesize": "guide/optimal.md",
          "figures": "guide/figures.md", "brakes": "guide/brakes.md", "ci": "guide/ci.md",
-         "sweep": "guide/sweep.md", "robustness": "guide/robustness.md", "schema": "schema.md"}
+         "sweep": "guide/sweep.md", "robustness": "guide/robustness.md", "schema": "schema.md",
+         "design": "guide/design.md"}
 
 
 def test_the_readme_is_short_and_links_every_page() -> None:

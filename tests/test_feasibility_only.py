@@ -24,7 +24,7 @@ class CoverRan(Exception):
 
 @pytest.fixture
 def no_cover(monkeypatch: pytest.MonkeyPatch) -> None:
-    import friwalk_verify.certify.closed_loop as closed_loop
+    import friwalk_verify.certify.closed_loop.certificate as closed_loop
 
     def refuse(*args: object, **kwargs: object) -> None:
         raise CoverRan("the closed-loop certificate ran")

@@ -58,7 +58,7 @@ def test_schema_refuses_an_unknown_name_with_one_line(capsys: pytest.CaptureFixt
     assert exc.value.code == EXIT_INPUT_ERROR
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "invalid choice: 'chek'" in err and "'check'" in err
-    with pytest.raises(ValueError, match="expected one of check, ci, simulate"):
+    with pytest.raises(ValueError, match="expected one of check, ci, design, robustness, simulate"):
         json_schema("../pyproject")
 
 
@@ -68,7 +68,7 @@ def test_schema_help_lists_the_names_and_exit_statuses(
     with pytest.raises(SystemExit):
         cli.main(["schema", "--help"])
     out = " ".join(capsys.readouterr().out.split())
-    assert "schema names: check, ci, simulate" in out
+    assert "schema names: check, ci, design, robustness, simulate" in out
     assert "exit status: 0 printed, 2 input error" in out
 
 

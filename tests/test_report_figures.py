@@ -48,14 +48,14 @@ def test_check_format_needs_report_and_names_the_formats(
 def test_titles_name_the_delta_and_the_outcome_in_words(paper_report) -> None:
     from matplotlib.figure import Figure
 
-    from friwalk_verify.check.plot import plot_delta, plot_phase_portrait, plot_turn_demand
+    from friwalk_verify.check.plot import plot_delta, plot_report_phase_portrait, plot_turn_demand
     from friwalk_verify.check.verify import check_curves
 
     curves = check_curves(paper_report)
     delta = r"$\delta(\tilde{l}) = \frac{\pi \tanh{\left(\tilde{l} \right)}}{2}$"
     titles = [plot(paper_report, curves, ax=Figure().subplots()).get_title()
               for plot in (plot_delta, plot_turn_demand)]
-    titles.append(plot_phase_portrait(paper_report, curves, None, Figure().subplots())
+    titles.append(plot_report_phase_portrait(paper_report, curves, None, Figure().subplots())
                   .get_title())
     assert all(delta in t for t in titles), titles
     assert titles[0].endswith("verdict verified: convergence proved")
@@ -80,7 +80,7 @@ def test_an_infeasible_refuted_design_says_so_in_its_titles() -> None:
 def test_the_phase_portrait_fits_its_starts_not_the_whole_domain(paper_report) -> None:
     from matplotlib.figure import Figure
 
-    from friwalk_verify.check.plot import phase_limits, plot_phase_portrait
+    from friwalk_verify.check.plot import phase_limits, plot_report_phase_portrait
     from friwalk_verify.check.verify import check_curves, check_phase_trajectories
 
     trajectories = check_phase_trajectories(paper_report)
@@ -90,7 +90,7 @@ def test_the_phase_portrait_fits_its_starts_not_the_whole_domain(paper_report) -
     assert lo <= ls.min() and ls.max() <= hi  # every point in view
     assert -10 < lo and hi < 10  # the domain is [-10, 10]; the starts are not spread over it
     assert hi - lo <= 1.2 * max(ls.max() - ls.min(), 2.0) + 1e-9  # a margin, not more
-    ax = plot_phase_portrait(paper_report, check_curves(paper_report), trajectories,
+    ax = plot_report_phase_portrait(paper_report, check_curves(paper_report), trajectories,
                              Figure().subplots())
     assert ax.get_xlim() == pytest.approx((lo, hi))
     # no trajectories: the domain; undecided boxes beyond the starts widen the view

@@ -60,7 +60,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a delta certified the same way, for comparison "
                         "(default pi/2*tanh(l); 'none' for none)")
     parser.add_argument("--effort", type=int, default=None, metavar="N",
-                        help="work budget of the closed-loop box cover per member (default 100)")
+                        help="work budget of the closed-loop certificate's box cover per member, in "
+                        "arc enclosures, as check --effort (default 100)")
     parser.add_argument("--all-bands", action="store_true",
                         help="certify the band of every proved member (default: only of those "
                         "that could be chosen)")
@@ -72,10 +73,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        help="worker processes of the local cluster (default: the cores)")
     where.add_argument("--in-process", action="store_true",
                        help="no cluster: certify here, one member after the other (small "
-                       "searches)")
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
+                       "searches; default: a local cluster)")
+    parser.add_argument("--json", action="store_true",
+                        help="print one JSON object (default: the text summary)")
     parser.add_argument("--report", metavar="DIR", default=None,
-                        help="write design.json, design.md, design.png and friwalk.toml to DIR")
+                        help="write design.json, design.md, design.png and friwalk.toml to DIR "
+                        "(default: none)")
 
 
 def parse_param(text: str) -> tuple[str, tuple[str, str]]:

@@ -6,11 +6,12 @@ import argparse
 
 from friwalk_verify.outcomes import SCHEMA_NAMES
 
-HELP = "print the JSON Schema of the --json output of check, ci or simulate"
+HELP = "print the JSON Schema of the --json output of check, ci, design, robustness or simulate"
 
 EPILOG = f"""\
-schema names: {', '.join(SCHEMA_NAMES)} (the outputs of check --json, ci --json FILE and
-  simulate --json; draft 2020-12, the files friwalk_verify/schemas/NAME.json of the package)
+schema names: {', '.join(SCHEMA_NAMES)} (the outputs of check --json, ci --json FILE,
+  design --json, robustness --json and simulate --json; draft 2020-12, the files
+  friwalk_verify/schemas/NAME.json of the package)
 e.g. friwalk-verify schema check > check.schema.json
 
 exit status: 0 printed, 2 input error (an unknown NAME)."""

@@ -17,6 +17,8 @@ Not ``testing`` or ``commands``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import sys
 import types
 from typing import Any
@@ -34,6 +36,23 @@ _EXPORTS = by_module({
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
+
+if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
+    from .evaluate import band_task as band_task
+    from .evaluate import closed_loop_task as closed_loop_task
+    from .evaluate import gain_task as gain_task
+    from .families import FAMILIES as FAMILIES
+    from .families import Family as Family
+    from .families import Parameter as Parameter
+    from .families import family as family
+    from .plot import plot_design as plot_design
+    from .plot import write_design_figure as write_design_figure
+    from .requirements import DesignRequirements as DesignRequirements
+    from .result import DesignResult as DesignResult
+    from .result import Member as Member
+    from .result import OBJECTIVES as OBJECTIVES
+    from .run import design as design
+    from .run import make_family as make_family
 
 
 class _CallableWing(types.ModuleType):

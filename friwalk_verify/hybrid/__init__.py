@@ -63,8 +63,11 @@ __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .approach_automaton import RULES as RULES
+    from .adversary import AdversaryRun as AdversaryRun
+    from .adversary import POLICIES as POLICIES
+    from .adversary import adversarial_band as adversarial_band
     from .approach_automaton import ApproachPlan as ApproachPlan
+    from .approach_automaton import RULES as RULES
     from .approach_automaton import check_rule as check_rule
     from .approach_automaton import plan_approach as plan_approach
     from .approach_automaton import plan_segments as plan_segments
@@ -80,9 +83,7 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .exact import Segment as Segment
     from .exact import approach_exact as approach_exact
     from .exact import following_exact as following_exact
-    from .handover import (
-        handover_point as handover_point,
-    )
+    from .handover import handover_point as handover_point
     from .law import ARC_REGION as ARC_REGION
     from .law import LAW_NAME as LAW_NAME
     from .law import arc_guard_value as arc_guard_value
@@ -90,12 +91,10 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .law import equivalent_control as equivalent_control
     from .law import heading_error as heading_error
     from .law import held_demand as held_demand
-    from .modes import PAPER_ORDER as PAPER_ORDER
     from .modes import Mode as Mode
+    from .modes import PAPER_ORDER as PAPER_ORDER
     from .modes import is_paper_subsequence as is_paper_subsequence
-    from .path_following import (
-        ManifoldTable as ManifoldTable,
-    )
+    from .path_following import ManifoldTable as ManifoldTable
     from .plot import plot_path_trajectory as plot_path_trajectory
     from .plot import plot_plane as plot_plane
     from .plot import plot_run_errors as plot_run_errors
@@ -104,13 +103,15 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .reversal import mirror_action as mirror_action
     from .reversal import mirror_states as mirror_states
     from .sampled import BAND_LIMIT_FACTOR as BAND_LIMIT_FACTOR
+    from .sampled import EQUILIBRIUM_GRID as EQUILIBRIUM_GRID
     from .sampled import REALISATIONS as REALISATIONS
     from .sampled import SampledBatch as SampledBatch
     from .sampled import approach_policy as approach_policy
     from .sampled import following_policy as following_policy
+    from .sampled import path_band_limit as path_band_limit
     from .sampled import sampled_run as sampled_run
-    from .simulation import DEFAULT_BALL as DEFAULT_BALL
     from .simulation import BatchResult as BatchResult
+    from .simulation import DEFAULT_BALL as DEFAULT_BALL
     from .simulation import Trajectory as Trajectory
     from .simulation import simulate as simulate
     from .simulation import simulate_batch as simulate_batch

@@ -37,7 +37,7 @@ import numpy as np
 
 from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.hybrid.disturbed import Disturbances, _arc
+from friwalk_verify.hybrid.disturbed import Disturbances, arc_step
 from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.model.approach_function import ApproachFunction
 
@@ -127,7 +127,7 @@ def _run(delta: ApproachFunction, l: np.ndarray, th: np.ndarray, queue0: np.ndar
             if K:
                 kappa = np.where(rand, rng.choice((-K, K), n),
                                  -K * np.where(l >= 0, 1.0, -1.0))
-            l, th = _arc(l, th, uu, f * h, kappa)
+            l, th = arc_step(l, th, uu, f * h, kappa)
             if late:
                 np.maximum(band_l, np.abs(l), out=band_l)
                 np.maximum(band_th, np.abs(wrap_angle(th)), out=band_th)

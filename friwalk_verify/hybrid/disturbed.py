@@ -39,7 +39,7 @@ from friwalk_verify.hybrid.law import equivalent_control, heading_error, held_de
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import frenet_rhs
 
-__all__ = ["Disturbances", "DisturbedRun", "simulate_disturbed"]
+__all__ = ["Disturbances", "DisturbedRun", "simulate_disturbed", "arc_step"]
 
 _NOISE_MODELS = ("worst", "random")
 
@@ -113,8 +113,8 @@ class DisturbedRun:
     ys: np.ndarray | None = field(default=None, repr=False)
 
 
-def _arc(l: np.ndarray, th: np.ndarray, u: np.ndarray, s: np.ndarray,
-         kappa: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+def arc_step(l: np.ndarray, th: np.ndarray, u: np.ndarray, s: np.ndarray,
+             kappa: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
     """Advance by a normalised time ``s`` with demand ``u`` (closed form, or RK4 with curvature)."""
     if kappa is None:
         return l + 2 * np.sin(s / 2) * np.sin(th + u * s / 2), th + u * s
@@ -185,7 +185,7 @@ def simulate_disturbed(delta: ApproachFunction, states: np.ndarray, dist: Distur
             if late:
                 switches += (uu != prev) & ~np.isnan(prev) & (s > 0)
             prev = np.where(s > 0, uu, prev)
-            l, th = _arc(l, th, uu, s, kappa)
+            l, th = arc_step(l, th, uu, s, kappa)
         th = wrap_angle(th)
         if late:
             metres += v * T

@@ -31,7 +31,7 @@ from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.law import equivalent_control, heading_error
 from friwalk_verify.model.approach_function import ApproachFunction
 
-__all__ = ["heading_error", "equivalent_control", "ManifoldTable"]
+__all__ = ["heading_error", "equivalent_control", "ManifoldTable", "sign_change_roots"]
 
 #: Gauss-Legendre rules on [0, 1] by number of nodes: 12 everywhere, unless a lower order
 #: of ``_ORDERS`` agrees with it to ``_AGREE`` (relative) on the cell and on both halves.
@@ -104,8 +104,8 @@ class ManifoldTable:
         value = compiled(delta).value
         sin_d = lambda x: np.sin(value(x))  # noqa: E731
         excess = lambda x: np.abs(equivalent_control(delta, x)) - 1.0  # noqa: E731
-        equilibria = _roots(sin_d, base)
-        leaves = _roots(excess, base)
+        equilibria = sign_change_roots(sin_d, base)
+        leaves = sign_change_roots(excess, base)
         low, high = _ball_edges(delta, ball)
         near = np.geomspace(1e-13, 0.05, 240)
         extra = [equilibria, leaves] + [q + sgn * near for q in equilibria if q != 0.0
@@ -285,7 +285,7 @@ def _orders(sin_d, a: np.ndarray, b: np.ndarray, full: np.ndarray) -> np.ndarray
     return orders
 
 
-def _roots(f, grid: np.ndarray) -> np.ndarray:
+def sign_change_roots(f, grid: np.ndarray) -> np.ndarray:
     """Every sign change of ``f`` between grid nodes, bisected to adjacent floats.
 
     A node where ``f`` is exactly 0 is a root.  Two roots inside one cell cancel and are not

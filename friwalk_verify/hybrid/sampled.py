@@ -162,13 +162,13 @@ def path_band_limit(delta: ApproachFunction, limit: float, *, ball: float) -> fl
     0.0967
     """
     from friwalk_verify.hybrid.fast_delta import compiled
-    from friwalk_verify.hybrid.path_following import _roots
+    from friwalk_verify.hybrid.path_following import sign_change_roots
 
     value = compiled(delta).value
     grid = np.unique(np.concatenate([np.linspace(-2.0 * limit, 2.0 * limit, EQUILIBRIUM_GRID),
                                      [0.0]]))
     with np.errstate(invalid="ignore"):
-        roots = _roots(lambda x: np.sin(value(x)), grid)
+        roots = sign_change_roots(lambda x: np.sin(value(x)), grid)
     if roots.size == 0:
         return float(limit)
     d = np.maximum(np.abs(roots), np.abs(wrap_angle(-value(roots))))
