@@ -5,18 +5,19 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["closed_loop_lines"]
+__all__ = ["closed_loop_lines", "fmt_value"]
 
 
-def _fmt(value: Any) -> str:  # as in check.report
+def fmt_value(value: Any) -> str:
+    """A value of the report for people: floats to 9 digits, ``None`` as a dash."""
     if value is None:
         return "—"
     if isinstance(value, float):
         return f"{value:.9g}"
     if isinstance(value, Mapping):
-        return ", ".join(f"{k}={_fmt(v)}" for k, v in value.items())
+        return ", ".join(f"{k}={fmt_value(v)}" for k, v in value.items())
     if isinstance(value, list | tuple):
-        return "[" + ", ".join(_fmt(v) for v in value) + "]"
+        return "[" + ", ".join(fmt_value(v) for v in value) + "]"
     return str(value)
 
 
@@ -37,8 +38,8 @@ def closed_loop_lines(closed: Mapping[str, Any] | None) -> list[str]:
     ]
     if closed.get("reaching_time_bound") is not None:
         lines.append(
-            f"* reaching the manifold: τ ≤ {_fmt(closed['reaching_time_bound'])}; the ball "
-            f"|l̃| ≤ {closed['ball']:g} on it: τ ≤ {_fmt(closed['ball_time_bound'])}; "
+            f"* reaching the manifold: τ ≤ {fmt_value(closed['reaching_time_bound'])}; the ball "
+            f"|l̃| ≤ {closed['ball']:g} on it: τ ≤ {fmt_value(closed['ball_time_bound'])}; "
             f"switches ≤ {closed['switch_bound']}"
         )
     if "effort" in closed:
@@ -48,11 +49,11 @@ def closed_loop_lines(closed: Mapping[str, Any] | None) -> list[str]:
     counter = closed.get("counterexample")
     if counter:
         robust = f", {counter['stability']}" if counter.get("stability") else ""
-        lines.append(f"* counterexample ({counter['kind']}{robust}): l̃ = {_fmt(counter['l'])}, "
-                     f"θ̃ = {_fmt(counter['theta'])}")
+        lines.append(f"* counterexample ({counter['kind']}{robust}): "
+                     f"l̃ = {fmt_value(counter['l'])}, θ̃ = {fmt_value(counter['theta'])}")
         for other in counter.get("others") or ():
             lines.append(f"* also an equilibrium ({other['stability']}) at l̃ in "
-                         f"{_fmt(other['l'])}")
+                         f"{fmt_value(other['l'])}")
     if closed.get("status") == "inconclusive" and closed.get("proved_subdomain"):
         a, b = closed["proved_subdomain"]
         lines.append(f"* proved on the subdomain l̃ ∈ [{a:.6g}, {b:.6g}] (every start there "

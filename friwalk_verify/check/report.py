@@ -12,22 +12,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from friwalk_verify.check.closed_loop_text import closed_loop_lines
+from friwalk_verify.check.closed_loop_text import fmt_value as _fmt
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Outcome, Verdict, json_ready
 
 __all__ = ["VerificationReport", "counterexample_text", "render_outcome_table", "separated"]
-
-
-def _fmt(value: Any) -> str:
-    if value is None:
-        return "—"
-    if isinstance(value, float):
-        return f"{value:.9g}"
-    if isinstance(value, Mapping):
-        return ", ".join(f"{k}={_fmt(v)}" for k, v in value.items())
-    if isinstance(value, list | tuple):
-        return "[" + ", ".join(_fmt(v) for v in value) + "]"
-    return str(value)
 
 
 def separated(a: float, b: float, *, digits: int = 7) -> tuple[str, str]:

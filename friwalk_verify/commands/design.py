@@ -60,8 +60,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a delta certified the same way, for comparison "
                         "(default pi/2*tanh(l); 'none' for none)")
     parser.add_argument("--effort", type=int, default=None, metavar="N",
-                        help="work budget of the closed-loop certificate's box cover per member, in "
-                        "arc enclosures, as check --effort (default 100)")
+                        help="work budget of the closed-loop certificate's box cover per "
+                        "member, in arc enclosures, as check --effort (default 100)")
     parser.add_argument("--all-bands", action="store_true",
                         help="certify the band of every proved member (default: only of those "
                         "that could be chosen)")

@@ -17,11 +17,9 @@ Not ``testing`` or ``commands``.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import sys
 import types
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from friwalk_verify._lazy import by_module, lazy_exports
 
@@ -48,9 +46,9 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .plot import plot_design as plot_design
     from .plot import write_design_figure as write_design_figure
     from .requirements import DesignRequirements as DesignRequirements
+    from .result import OBJECTIVES as OBJECTIVES
     from .result import DesignResult as DesignResult
     from .result import Member as Member
-    from .result import OBJECTIVES as OBJECTIVES
     from .run import design as design
     from .run import make_family as make_family
 

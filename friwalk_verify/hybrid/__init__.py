@@ -63,11 +63,11 @@ __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .adversary import AdversaryRun as AdversaryRun
     from .adversary import POLICIES as POLICIES
+    from .adversary import AdversaryRun as AdversaryRun
     from .adversary import adversarial_band as adversarial_band
-    from .approach_automaton import ApproachPlan as ApproachPlan
     from .approach_automaton import RULES as RULES
+    from .approach_automaton import ApproachPlan as ApproachPlan
     from .approach_automaton import check_rule as check_rule
     from .approach_automaton import plan_approach as plan_approach
     from .approach_automaton import plan_segments as plan_segments
@@ -91,8 +91,8 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .law import equivalent_control as equivalent_control
     from .law import heading_error as heading_error
     from .law import held_demand as held_demand
-    from .modes import Mode as Mode
     from .modes import PAPER_ORDER as PAPER_ORDER
+    from .modes import Mode as Mode
     from .modes import is_paper_subsequence as is_paper_subsequence
     from .path_following import ManifoldTable as ManifoldTable
     from .plot import plot_path_trajectory as plot_path_trajectory
@@ -110,8 +110,8 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .sampled import following_policy as following_policy
     from .sampled import path_band_limit as path_band_limit
     from .sampled import sampled_run as sampled_run
-    from .simulation import BatchResult as BatchResult
     from .simulation import DEFAULT_BALL as DEFAULT_BALL
+    from .simulation import BatchResult as BatchResult
     from .simulation import Trajectory as Trajectory
     from .simulation import simulate as simulate
     from .simulation import simulate_batch as simulate_batch

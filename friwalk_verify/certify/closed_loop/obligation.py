@@ -38,6 +38,13 @@ def _fmt(x: float) -> str:
     return f"{x:.9g}"
 
 
+def _bounds(cert: Any, reached: str, on: str) -> str:
+    """The certificate's bounds as a step of a result (LaTeX)."""
+    return (f"Bounds: reaching {reached} $\\tau \\le {_fmt(cert.reaching_time_bound or 0)}$; "
+            f"the ball $|\\tilde l| \\le {cert.ball:g}${on} "
+            f"$\\tau \\le {_fmt(cert.ball_time_bound or 0)}$; switches $\\le {cert.switch_bound}$")
+
+
 def _h1() -> Any:
     from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
     from friwalk_verify.certify.theorem.hypotheses import HYPOTHESES, check_hypotheses
@@ -95,9 +102,7 @@ def _h2() -> Any:
         method=cert.method,
         steps=(
             cert.detail + ".",
-            f"Bounds: reaching the manifold $\\tau \\le {_fmt(cert.reaching_time_bound or 0)}$; "
-            f"the ball $|\\tilde l| \\le {cert.ball:g}$ on it "
-            f"$\\tau \\le {_fmt(cert.ball_time_bound or 0)}$; switches $\\le {cert.switch_bound}$.",
+            _bounds(cert, "the manifold", " on it") + ".",
         ),
         why="" if proved else cert.detail,
     )
@@ -241,10 +246,8 @@ def _h5() -> Any:
         method=cert.method,
         steps=(
             cert.detail + ".",
-            f"Bounds: reaching the basin $\\tau \\le {_fmt(cert.reaching_time_bound or 0)}$; "
-            f"the ball $|\\tilde l| \\le {cert.ball:g}$ "
-            f"$\\tau \\le {_fmt(cert.ball_time_bound or 0)}$; switches $\\le {cert.switch_bound}$; "
-            f"work {cert.evaluations} arc enclosures (effort {cert.effort}).",
+            _bounds(cert, "the basin", "")
+            + f"; work {cert.evaluations} arc enclosures (effort {cert.effort}).",
         ),
         why="" if proved else cert.detail,
     )
