@@ -91,6 +91,9 @@ def run(law: ScalarLaw, l0: float, th0: float, *, ball: float = 1e-4, max_time: 
         if t >= max_time:
             return Run(False, "time", t, segment, l, peak)
         if sliding:
+            if max(abs(l), abs(float(value(l)))) <= ball:  # landed inside the ball
+                return Run(True, "ball", t, segment, l, peak)
+
             def ball_event(_t, y):  # on M θ = -δ(l): the ball max(|l|, |θ|) <= ball
                 return max(abs(y[0]), abs(float(value(y[0])))) - ball
 
