@@ -173,9 +173,17 @@ def find_counterexample(
 
     sin_delta = SidedFunction(sympy.sin(expr), var)
     turn_demand = SidedFunction(turn_demand_expression(expr), var)
-    return _equilibrium(expr, var, part, domain, sin_delta, turn_demand) or _leaves(
-        expr, var, part, domain, sin_delta
-    )
+    equilibrium = _equilibrium(expr, var, part, domain, sin_delta, turn_demand)
+    if equilibrium is not None and equilibrium.get("stability") == "stable":
+        return equilibrium
+    # an unstable equilibrium is a counterexample that a floating-point replay may drift off:
+    # a start that slides out of the region, where there is one, is the robust one to name
+    leaves = _leaves(expr, var, part, domain, sin_delta)
+    if leaves is not None and equilibrium is not None:
+        others = [{"l": equilibrium["l"], "stability": equilibrium["stability"]},
+                  *equilibrium.get("others", ())]
+        return {**leaves, "others": others}
+    return equilibrium or leaves
 
 
 def retrace_periodic(expr: Any, var: Any, exit_set: tuple[float, float], *, events: int = 24
