@@ -120,7 +120,10 @@ def _equilibrium(expr, var, part, domain, sin_delta, turn_demand) -> dict[str, A
     return {**best, "others": others} if others else best
 
 
-def _leaves(expr, var, part, domain, sin_delta) -> dict[str, Any] | None:
+def _leaves(expr, var, part, domain, sin_delta, *, away: bool = False) -> dict[str, Any] | None:
+    """A start that slides out of the region; with ``away``, a cell edge of the run halfway
+    to the domain's end rather than its inner end (next to an unstable equilibrium there, where
+    sliding is slow and a floating-point replay lingers)."""
     lo, hi = domain
     cells = part.cells
     for side in (+1, -1):
@@ -135,6 +138,14 @@ def _leaves(expr, var, part, domain, sin_delta) -> dict[str, Any] | None:
         start = first.lo if side > 0 else first.hi
         if not (lo <= start <= hi) or start == 0.0:
             continue
+        if away:  # a cell edge of the run about halfway to the end of the domain
+            end = hi if side > 0 else lo
+            edges = [c.lo if side > 0 else c.hi for c in run[k:]]
+            edges = [e for e in edges if lo <= e <= hi]
+            target = 0.5 * (start + end)
+            pick = min(edges, key=lambda e: (abs(e - target), e))
+            k += edges.index(pick) if pick in edges else 0
+            start = pick
         if _mp_sign(expr, var, start) != -side or _sign(sin_delta, start) != -side:
             continue
         total = sliding_time_over(sin_delta, run[k:])
@@ -178,7 +189,7 @@ def find_counterexample(
         return equilibrium
     # an unstable equilibrium is a counterexample that a floating-point replay may drift off:
     # a start that slides out of the region, where there is one, is the robust one to name
-    leaves = _leaves(expr, var, part, domain, sin_delta)
+    leaves = _leaves(expr, var, part, domain, sin_delta, away=equilibrium is not None)
     if leaves is not None and equilibrium is not None:
         others = [{"l": equilibrium["l"], "stability": equilibrium["stability"]},
                   *equilibrium.get("others", ())]
