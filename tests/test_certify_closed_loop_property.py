@@ -24,7 +24,7 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import HealthCheck, assume, event, example, given, settings
 from hypothesis import strategies as st
 
 from benchmarks.filippov_reference import ScalarLaw, run, slide
@@ -103,6 +103,11 @@ def test_verdicts_on_designs_with_infeasible_stretches_agree_with_an_independent
     @settings(max_examples=15, derandomize=True, deadline=None, database=None,
               suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
     @given(text=designs())
+    # two designs of the families whose verdicts are known, so that both branches of the second
+    # route run whatever is drawn: proved (the transition graph, 710 arc enclosures on this
+    # domain) and refuted (a periodic orbit through the exit points +-0.35080)
+    @example(text="pi/2*tanh(1.25*l)")
+    @example(text="2.5*tanh(5*l)")
     def check(text: str) -> None:
         expr = parse_expression(text)
         assume(_has_infeasible_stretch(expr, reach_region(DOMAIN)))
