@@ -44,8 +44,9 @@ def output_directory(flag: str, given: str | None, default: str) -> Path:
 class _Bar:
     """A tqdm bar on stderr driven by ``update(done, total)`` calls (display only)."""
 
-    def __init__(self, desc: str) -> None:
+    def __init__(self, desc: str | None, *, unit: str = "column") -> None:
         self._desc = desc
+        self._unit = unit
         self._bar: Any = None
 
     def update(self, done: int, total: int) -> None:
@@ -53,8 +54,9 @@ class _Bar:
         if self._bar is None:
             from tqdm import tqdm
 
-            self._bar = tqdm(total=total, desc=self._desc, unit="column", file=sys.stderr,
+            self._bar = tqdm(total=total, desc=self._desc, unit=self._unit, file=sys.stderr,
                              leave=False)
+        self._bar.total = total
         self._bar.n = done
         self._bar.refresh()
 
@@ -64,6 +66,10 @@ class _Bar:
             self._bar.close()
 
 
-def progress_bar(desc: str) -> _Bar | None:
-    """A progress bar on stderr when stderr is a terminal, else ``None`` (nothing printed)."""
-    return _Bar(desc) if sys.stderr.isatty() else None
+def progress_bar(desc: str | None, *, unit: str = "column", show: bool | None = None
+                 ) -> _Bar | None:
+    """A progress bar on stderr (``None``, nothing printed, unless ``show``; by default when
+    stderr is a terminal)."""
+    if show is None:
+        show = sys.stderr.isatty()
+    return _Bar(desc, unit=unit) if show else None

@@ -63,17 +63,10 @@ def run(args: argparse.Namespace) -> int:
     from friwalk_verify.sweep.run import sweep
 
     config = load_sweep(args.config)
-    bar = None
-    progress = None
-    if _show_progress(args):
-        from tqdm import tqdm
+    from friwalk_verify.commands._output import progress_bar
 
-        bar = tqdm(total=None, unit="chunk", file=sys.stderr, leave=False)
-
-        def progress(done: int, total: int) -> None:
-            bar.total = total
-            bar.n = done
-            bar.refresh()
+    bar = progress_bar(None, unit="chunk", show=_show_progress(args))
+    progress = bar.update if bar is not None else None
 
     try:
         result = sweep(config, scheduler=args.scheduler, workers=args.workers, out=args.out,

@@ -121,8 +121,7 @@ class Refine(Exception):
 def _refine(cover: Cover, node: Any) -> None:
     """Replace ``node``'s successors by its four sub-cells and forget every undecided result
     (it may have come from the cycle that the refinement breaks)."""
-    kind, u, width, i = node[:4]
-    cover.edges[node] = ([((kind, u, width / 4, 4 * i + k), 0.0) for k in range(4)], 0.0, True)
+    cover.edges[node] = ([(n, 0.0) for n in _subcells(node)], 0.0, True)
     cover.solved = {n: r for n, r in cover.solved.items() if r is not None}
     cover.refined += 1
 
@@ -234,7 +233,7 @@ def _expand(cover: Cover, node: Any):
                             leaving_manifold=True, tangent=True)
     else:
         u, width = node[1], node[2]
-        lo, hi = (node[3], node[4]) if width == 0.0 else (node[3] * width, (node[3] + 1) * width)
+        lo, hi = node_interval(node)
         d = cover.fns.delta.enclose(lo, hi)
         if kind == "cross":
             th = (-up(d), -down(d))
@@ -255,8 +254,7 @@ def _expand(cover: Cover, node: Any):
         if node[2] == 0.0:  # a thin set that failed: its grid cells, refined as they need
             result = ([(n, 0.0) for n in _cells(kind, u, lo, hi)], 0.0, True)
         elif node[2] > FINEST:  # refine the cell
-            width, i = node[2] / 4, node[3]
-            result = ([((kind, u, width, 4 * i + k), 0.0) for k in range(4)], 0.0, True)
+            result = ([(n, 0.0) for n in _subcells(node)], 0.0, True)
     cover.edges[node] = result
     return result
 
@@ -309,8 +307,14 @@ def _solve(cover: Cover, node: Any, stack: list[Any], index: dict[Any, int]):
     return result
 
 
+def _subcells(node: Any) -> list[Any]:
+    """The four grid cells of a quarter of the width that make up the grid cell ``node``."""
+    kind, u, width, i = node[:4]
+    return [(kind, u, width / 4, 4 * i + k) for k in range(4)]
+
+
 def node_interval(node: Any) -> tuple[float, float]:
-    """The range of :math:`\tilde l` of a node."""
+    """The range of :math:`\\tilde l` of a node."""
     if node[0] == "exit":
         return node[1], node[2]
     if node[2] == 0.0:
@@ -323,6 +327,5 @@ def _describe(node: Any) -> str:
         return (f"leaves M tangentially from the exit set l in [{node[1]:.9g}, {node[2]:.9g}] "
                 f"turning u={node[3]:+d}")
     where = "M" if node[0] == "cross" else "the anti-manifold"
-    lo, hi = (node[3], node[4]) if node[2] == 0.0 else (node[3] * node[2],
-                                                          (node[3] + 1) * node[2])
+    lo, hi = node_interval(node)
     return f"leaves {where} at l in [{lo:.9g}, {hi:.9g}] turning u={node[1]:+d}"
