@@ -24,6 +24,7 @@ inf
 from __future__ import annotations
 
 import contextlib
+import gc
 import math
 import signal
 import threading
@@ -121,13 +122,40 @@ class Budget:
         return Budget(seconds=self.seconds, deadline=time.monotonic() + share * self.remaining())
 
 
+#: Functions where an exception cannot propagate to the block (it is reported as "unraisable"
+#: and lost) or would leave the interpreter half-done (a module half imported).
+_UNSAFE_FUNCTIONS = frozenset({"__del__", "unraisable_hook", "_remove", "__call__"})
+
+
+def _safe_point(frame: Any) -> bool:
+    """Whether an exception raised in ``frame`` reaches the backstopped block intact.
+
+    Not in a finaliser (``__del__``, a ``weakref`` callback), not in a garbage-collector
+    callback (``gc.callbacks``: Hypothesis installs one), not in ``sys.unraisablehook``
+    and not inside the import machinery (a module half executed would stay broken).  The walk
+    is over the whole stack, once per signal.
+    """
+    in_gc = {getattr(cb, "__code__", None) for cb in gc.callbacks}
+    while frame is not None:
+        code = frame.f_code
+        if code in in_gc or code.co_filename.startswith("<frozen importlib"):
+            return False
+        if code.co_name in _UNSAFE_FUNCTIONS and (
+            code.co_name != "__call__" or code.co_filename.endswith("weakref.py")
+        ):
+            return False
+        frame = frame.f_back
+    return True
+
+
 @contextlib.contextmanager
 def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
     """Raise :class:`BudgetExhausted` in the main thread at ``deadline + grace`` (``SIGALRM``).
 
-    The timer re-fires every :data:`REFIRE` seconds until the block is left: an exception raised
-    where Python can only report it (a garbage-collector callback, a ``__del__``) is lost, and
-    the next one ends the block.  A no-op for an unlimited budget, outside the main thread or
+    The timer re-fires every :data:`REFIRE` seconds until the block is left.  A signal that lands
+    where an exception could not propagate intact (a garbage-collector callback, a ``__del__``,
+    the import machinery: :func:`_safe_point`) raises nothing, and a later one ends the block;
+    one still lost (a C-level callback) is followed by the next.  A no-op for an unlimited budget, outside the main thread or
     where ``setitimer`` is missing.
     Backstops nest: an inner one never extends an outer deadline, and on exit the outer timer
     and handler are restored.
@@ -142,6 +170,8 @@ def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
         return
 
     def _expire(signum: int, frame: Any) -> None:
+        if not _safe_point(frame):
+            return  # the next signal, REFIRE seconds later, tries again
         raise BudgetExhausted("a computation that does not check the budget", budget.seconds)
 
     started = time.monotonic()

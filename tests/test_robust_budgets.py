@@ -265,3 +265,40 @@ def test_a_lost_backstop_signal_fires_again() -> None:
                 raise
     assert swallowed == 2
     assert time.monotonic() - t0 < 3.0
+
+
+def test_the_backstop_does_not_raise_inside_a_finaliser_a_gc_callback_or_an_import(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Where an exception would be reported as unraisable (and lost) or would leave a module half
+    imported, the backstop's signal handler waits for the next signal (budget._safe_point)."""
+    import gc
+    import sys
+
+    from friwalk_verify.budget import _safe_point
+
+    seen: dict[str, bool] = {}
+
+    class Finalised:
+        def __del__(self) -> None:
+            seen["__del__"] = _safe_point(sys._getframe())
+
+    def on_gc(phase: str, info: dict[str, int]) -> None:
+        if phase == "start" and "gc" not in seen:
+            seen["gc"] = _safe_point(sys._getframe())
+
+    Finalised()  # collected at once (no reference kept)
+    gc.callbacks.append(on_gc)
+    try:
+        gc.collect()
+    finally:
+        gc.callbacks.remove(on_gc)
+    seen["plain"] = _safe_point(sys._getframe())
+    (tmp_path / "half_imported.py").write_text(
+        "import sys\nfrom friwalk_verify.budget import _safe_point\n"
+        "SAFE = _safe_point(sys._getframe())\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import half_imported  # type: ignore[import-not-found]
+
+    seen["import"] = half_imported.SAFE
+    assert seen == {"__del__": False, "gc": False, "plain": True, "import": False}

@@ -27,7 +27,8 @@ from friwalk_verify.model.approach_function import ApproachFunction, l_symbol
 from friwalk_verify.model.expression_tree import ALLOWED_FUNCTIONS
 
 #: Hypothesis installs a garbage-collector callback (it times gc); a backstop signal that lands
-#: inside it cannot propagate and Python reports it as "unraisable".  The backstop re-fires
+#: there raises nothing (budget._safe_point) and a later one ends the run.  One lost where the
+#: handler cannot tell (a C-level callback) is reported as "unraisable"; the backstop re-fires
 #: (budget.REFIRE) and ends the run, which is what these tests assert (within the budget).
 pytestmark = pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
 
