@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from benchmarks.baseline_solve_ivp import exact_time
+from benchmarks.baseline_solve_ivp import ScalarDelta, exact_time
 from friwalk_verify.hybrid.simulation import simulate, simulate_batch
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.canned import paper_delta
@@ -18,8 +18,10 @@ def ivp_time(delta, l0, th0):
 
     The benchmark's ``solve_ivp`` baseline, tightened (``rtol=1e-11``, ``atol=1e-13``) and with
     the ball found on the dense output, so that a crossing inside one step is not missed.
+    δ and δ' are ``math`` functions lambdified from the expression (``ScalarDelta``), not the
+    package's evaluator: the route shares no numerics with the engine it judges.
     """
-    return exact_time(delta, l0, th0, rtol=1e-11, atol=1e-13, scan_ball=True)
+    return exact_time(ScalarDelta(delta), l0, th0, rtol=1e-11, atol=1e-13, scan_ball=True)
 
 
 def test_paper_delta_converges_from_ten_thousand_states():
