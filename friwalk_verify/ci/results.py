@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from friwalk_verify.outcomes import PropertyOutcome, Status
+from friwalk_verify.outcomes import PropertyOutcome, Serialised, Status
 
 __all__ = ["PropertyResult", "CandidateResult", "ProjectResult"]
 
@@ -72,7 +72,7 @@ class PropertyResult:
 
 
 @dataclass(frozen=True, kw_only=True)
-class CandidateResult:
+class CandidateResult(Serialised):
     """All properties of one candidate, and its verdict under ``expect``.
 
     ``ok`` is ``True`` when no property errored and either ``expect == "pass"`` and every
@@ -85,21 +85,15 @@ class CandidateResult:
     delta: str
     properties: tuple[PropertyResult, ...]
 
+    #: The ``ci --json`` object of a candidate (properties by their ``to_dict``).
+    JSON_FIELDS = ("name", "delta", "expect", "ok", "properties")
+
     @property
     def ok(self) -> bool:
         if any(p.error for p in self.properties):
             return False
         failed = any(not p.passed for p in self.properties)
         return failed if self.expect == "fail" else not failed
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "delta": self.delta,
-            "expect": self.expect,
-            "ok": self.ok,
-            "properties": [p.to_dict() for p in self.properties],
-        }
 
 
 @dataclass(frozen=True, kw_only=True)

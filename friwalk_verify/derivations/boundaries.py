@@ -117,16 +117,17 @@ def derive() -> Obligation:
     )
     origin = {l: 0, th: 0}
     ok_origin = all(printed[k].subs(origin) == 0 for k in ("sigma_R", "sigma_L"))
-    d2 = Result(
+    d2 = Result.from_witness(
+        holds=ok_origin,
+        refuted=not ok_origin,
         id="d.2",
         title=r"$\sigma_R$ and $\sigma_L$ pass through the origin",
         statement=r"$\sigma_R(0, 0) = \sigma_L(0, 0) = 0$: the Controlled branches "
         r"$\sigma_R = 0$, $\tilde\theta \in (0, \pi)$ (Turn Right) and $\sigma_L = 0$, "
         r"$\tilde\theta \in (-\pi, 0)$ (Turn Left) end at the origin.",
-        status=Status.PROVED if ok_origin else Status.REFUTED,
         method="sympy: exact substitution",
         steps=(),
-        counterexample=() if ok_origin else (("point", "(0, 0)"),),
+        counterexample=(("point", "(0, 0)"),),
     )
     corners = corner_points()
     checks = []
@@ -181,14 +182,14 @@ def derive() -> Obligation:
     theta_constant = sympy.simplify(theta_rate) == 0
     on_turn_left_branch = bool(sympy.Interval.open(-sympy.pi, 0).contains(delta_fig))
     printed_ok = not theta_constant or (bool(rate.is_negative) and on_turn_left_branch)
-    d5 = Result(
+    d5 = Result.from_witness(
+        # two necessary conditions: failing one refutes, passing both proves nothing
+        refuted=not printed_ok,
         id="d.5",
         title="The paper's approach line of trajectory E",
         statement=r"As printed (Sec. Hybrid Solution): Turn Right “until it is oriented "
         r"towards the path, with $\tilde\theta = \delta$”, then Go Straight, then a final "
         r"Turn Left (Controlled state), for $\delta = \pi/3$.",
-        # two necessary conditions: failing one refutes, passing both proves nothing
-        status=Status.INCONCLUSIVE if printed_ok else Status.REFUTED,
         method="sympy: eq. kin with u = 0 (theta' = 0, l' = sin(theta)) on the straight "
         "segment, and membership of theta = delta in the Turn Left Controlled branch "
         "(sigma_L = 0, theta in (-pi, 0))",
@@ -205,16 +206,13 @@ def derive() -> Obligation:
             r"is consistent: straight at $-\delta$ from $\tilde l > 0$, onto "
             r"$\sigma_L = 0$ at $(1 - \cos\delta, -\delta)$ (d.3), then Turn Left.",
         ),
-        counterexample=()
-        if printed_ok
-        else (
+        counterexample=(
             ("delta", "pi/3"),
             ("state on the straight segment", f"l_tilde = {num(l_e)}, theta_tilde = pi/3"),
             ("d l_tilde / d tau", f"{sympy.sstr(rate)} = {num(rate)} > 0 (moving away)"),
             ("theta_tilde at the end of the segment", "pi/3, outside (-pi, 0) of sigma_L = 0"),
         ),
-        why="both necessary conditions hold; they do not prove the printed sequence"
-        if printed_ok else "",
+        why="both necessary conditions hold; they do not prove the printed sequence",
         paper_statement=True,
     )
     return Obligation(

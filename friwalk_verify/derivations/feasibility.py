@@ -193,30 +193,28 @@ def derive() -> Any:
     straight_part = (sympy.diff(paper, l) * sympy.sin(paper)).subs(l, pt["l"])
     u_curved = turn_demand_expression(paper, pt["kappa"]).subs(l, pt["l"])
     sufficient = not (bool(abs(straight_part) <= 1) and bool(abs(u_curved) > 1))
-    f3 = Result(
+    f3 = Result.from_witness(
+        # no counterexample at one state proves nothing: then the claim stays undecided
+        refuted=not sufficient,
         id="f.3",
         title="On a curved path the paper's condition is not sufficient",
         statement=r"As printed (proof of `th:StabProof`): if $|\dot\delta| \le v/R$ the "
         r"vehicle remains on the manifold; on a path of curvature $c(s)$ (the paper's "
         r"problem includes arcs and clothoids) the condition is "
         r"$\bigl|\delta'\sin\delta + \kappa\cos\delta/(1 - \kappa\tilde l)\bigr| \le 1$.",
-        # no counterexample at one state proves nothing: then the claim stays undecided
-        status=Status.INCONCLUSIVE if sufficient else Status.REFUTED,
         method="f.1 evaluated exactly for the paper's delta on a path with |kappa| < 1",
         steps=(
             r"$\omega = \dot{\tilde\theta} + c\gamma$, so $|\omega| \le v/R$ is "
             r"$|u_{eq}| \le 1$ with the curvature term of f.1, not $|\dot\delta| \le v/R$.",
         ),
-        counterexample=()
-        if sufficient
-        else (
+        counterexample=(
             ("delta", "pi/2 tanh(l_tilde)"),
             ("kappa, l_tilde", f"{pt['kappa']}, {pt['l']}"),
             ("|R delta_dot / v| = |delta' sin delta|", num(abs(straight_part))),
             ("u_eq (curved)", num(u_curved)),
         ),
         why="the witness state is not a counterexample; one state cannot prove "
-        "sufficiency" if sufficient else "",
+        "sufficiency",
         paper_statement=True,
     )
     # f.4: the paper's example is feasible on a straight path (symbolic bound)

@@ -15,7 +15,6 @@ import sympy
 from friwalk_verify.derivations.obligation import Obligation, Result
 from friwalk_verify.derivations.symbols import normalised_rhs
 from friwalk_verify.derivations.tools import eq_tex, is_identity, num
-from friwalk_verify.outcomes import Status
 
 __all__ = ["derive", "omega_tilde_rate", "OMEGA_COUNTEREXAMPLE"]
 
@@ -188,14 +187,13 @@ def derive() -> Obligation:
     same = is_identity(paper, derived)
     # a failed simplify is not a refutation: the witness state must separate the lines
     separated = abs(derived_val - paper_val) > 1e-9
-    status_a4 = (Status.PROVED if same
-                 else Status.REFUTED if separated else Status.INCONCLUSIVE)
-    r4 = Result(
+    r4 = Result.from_witness(
+        holds=same,
+        refuted=separated,
         id="a.4",
         title=r"The paper's $\dot{\tilde\omega}$ line of `kin`",
         statement=r"As printed: $\dot{\tilde\omega} = \dfrac{N}{J} - c(s)\,\ddot s "
         r"- c'(s)\,\gamma$.",
-        status=status_a4,
         method="sympy: difference with the derived line (a.3), evaluated at a clothoid state",
         steps=(
             "$$"
@@ -204,16 +202,13 @@ def derive() -> Obligation:
             r"non-zero whenever $c' \neq 0$ and $\gamma \notin \{0, 1\}$; the printed term "
             r"$c'\gamma$ has units $\mathrm{m^{-1}s^{-1}}$, not $\mathrm{s^{-2}}$.",
         ),
-        counterexample=()
-        if status_a4 is not Status.REFUTED
-        else (
+        counterexample=(
             ("state (SI)", ", ".join(f"{k} = {num(v_)}" for k, v_ in sorted(point.items()))),
             ("gamma", num(gamma_val)),
             ("derived omega_tilde_dot", num(derived_val)),
             ("printed omega_tilde_dot", num(paper_val)),
         ),
-        why="" if status_a4 is not Status.INCONCLUSIVE
-        else "simplify did not decide, and the witness state does not separate the lines",
+        why="simplify did not decide, and the witness state does not separate the lines",
         paper_statement=True,
     )
     # normalised model

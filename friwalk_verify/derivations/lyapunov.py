@@ -163,7 +163,6 @@ def derive() -> Any:
     from friwalk_verify.derivations.obligation import Obligation, Result
     from friwalk_verify.derivations.signs import branch_vdot_negative
     from friwalk_verify.derivations.tools import is_identity, num, tex
-    from friwalk_verify.outcomes import Status
 
     l, th = l_symbol(), theta_symbol()
     half = sympy.Rational(1, 2)
@@ -240,13 +239,13 @@ def derive() -> Any:
     pt = {l: 2, th: half}
     vt = lyapunov_derivative(TURN_DEMAND[Action.TURN_RIGHT]).subs(pt)
     increases = bool(vt > 0)
-    e4 = Result(
+    e4 = Result.from_witness(
+        refuted=increases,
         id="e.4",
         title="The paper's Lyapunov argument does not cover the approach (Turning) phase",
         statement=r"As printed (proof of `th:StabProof`): $\dot V$ negative definite in the "
         r"Controlled state and on the manifold “proves the convergence towards the origin from "
         r"any initial condition”.",
-        status=Status.REFUTED if increases else Status.INCONCLUSIVE,
         method="exact evaluation of V' along Turn Right at a state of the Turning state",
         steps=(
             r"At $(\tilde l, \tilde\theta) = (2, 1/2)$ the walker is left of the path heading "
@@ -260,7 +259,7 @@ def derive() -> Any:
         ),
         counterexample=(("state", "l_tilde = 2, theta_tilde = 1/2, action TURN_RIGHT"),
                         ("V_dot", f"2 sin(1/2) - 1/2 = {num(vt)}")),
-        why="" if increases else "the witness did not increase V",
+        why="the witness did not increase V",
         paper_statement=True,
     )
     # e.5: on the manifold theta = -delta(l), generic delta, any curvature
@@ -288,14 +287,14 @@ def derive() -> Any:
     vplus = manifold_lyapunov_derivative(-dgen).subs(dgen, paper).doit()
     v_at = vplus.subs(l, l1)
     printed_ok = bool(v_at < 0)
-    e6 = Result(
+    e6 = Result.from_witness(
+        # V' < 0 at one point cannot prove negative definiteness: then it stays undecided
+        refuted=not printed_ok,
         id="e.6",
         title=r"V on the manifold as printed, $\tilde\theta = +\delta(\tilde l)$",
         statement=r"As printed: $\dot V$ is negative definite “whenever "
         r"$\tilde\theta = \delta(\tilde l)$”, for the paper's "
         r"$\delta = \tfrac{\pi}{2}\tanh\tilde l$.",
-        # V' < 0 at one point cannot prove negative definiteness: then it stays undecided
-        status=Status.INCONCLUSIVE if printed_ok else Status.REFUTED,
         method="e.5 with delta -> -delta, evaluated exactly at l_tilde = 1",
         steps=(
             r"On $\tilde\theta = +\delta$: $\dot V = \sin\delta\,(\tilde l + \delta\delta')$;",
@@ -303,14 +302,12 @@ def derive() -> Any:
             r"With the conventions' reading $\tilde\theta = -\delta(\tilde l)$ the claim holds "
             r"(g.4).",
         ),
-        counterexample=()
-        if printed_ok
-        else (
+        counterexample=(
             ("state", "l_tilde = 1, theta_tilde = +pi/2 tanh(1)"),
             ("V_dot", num(v_at)),
         ),
         why="the witness l_tilde = 1 has V' < 0; one point cannot prove negative "
-        "definiteness" if printed_ok else "",
+        "definiteness",
         paper_statement=True,
     )
     return Obligation(

@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
-from friwalk_verify.outcomes import Status
+from friwalk_verify.outcomes import Serialised, Status, to_dict
 
 __all__ = ["Result", "Obligation", "summarise", "STATUS_ORDER"]
 
@@ -87,19 +87,43 @@ class Result:
         return cls(status=Status.PROVED if holds else Status.INCONCLUSIVE,
                    why="" if holds else why, **fields)
 
+    @classmethod
+    def from_witness(
+        cls,
+        *,
+        refuted: Any,
+        counterexample: tuple[tuple[str, str], ...],
+        why: str = "",
+        holds: Any = False,
+        **fields: Any,
+    ) -> Result:
+        """A statement (usually the paper's) checked at a witness point.
+
+        ``PROVED`` when ``holds`` (an identity settled it); else ``REFUTED`` with the
+        ``counterexample`` when the witness ``refuted`` it; else ``INCONCLUSIVE`` with ``why``
+        (one point that does not refute a statement cannot prove it).  The counterexample is
+        kept only for a refutation and ``why`` only for an inconclusive result.
+
+        Examples
+        --------
+        >>> text = dict(id="x.1", title="t", statement="s", method="m", why="one point")
+        >>> [Result.from_witness(refuted=r, counterexample=(("l", "1"),), **text).status.value
+        ...  for r in (True, False)]
+        ['refuted', 'inconclusive']
+        >>> r = Result.from_witness(holds=True, refuted=True, counterexample=(("l", "1"),), **text)
+        >>> r.status.value, r.counterexample, r.why
+        ('proved', (), '')
+        """
+        holds = bool(holds)
+        refuted = not holds and bool(refuted)
+        status = (Status.PROVED if holds else Status.REFUTED if refuted else Status.INCONCLUSIVE)
+        return cls(status=status, counterexample=counterexample if refuted else (),
+                   why=why if status is Status.INCONCLUSIVE else "", **fields)
+
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (``status`` is the enum's string value)."""
-        return {
-            "id": self.id,
-            "title": self.title,
-            "statement": self.statement,
-            "status": self.status.value,
-            "method": self.method,
-            "steps": list(self.steps),
-            "counterexample": {k: v for k, v in self.counterexample},
-            "why": self.why,
-            "paper_statement": self.paper_statement,
-        }
+        """JSON-ready dictionary (``status`` is the enum's string value; the counterexample a
+        ``{name: value}`` object)."""
+        return {**to_dict(self), "counterexample": dict(self.counterexample)}
 
     def __post_init__(self) -> None:
         if self.status is Status.REFUTED and not self.counterexample:
@@ -133,7 +157,7 @@ def summarise(statuses: Iterable[Status]) -> Status:
 
 
 @dataclass(frozen=True, kw_only=True)
-class Obligation:
+class Obligation(Serialised):
     r"""A named obligation (issue 2, item 3): statement, derivation, verdicts.
 
     Attributes
@@ -162,6 +186,9 @@ class Obligation:
     results: tuple[Result, ...]
     method: str
 
+    #: The JSON object: the fields and the summary :attr:`status` (results by their ``to_dict``).
+    JSON_FIELDS = ("id", "title", "label", "statement", "status", "method", "steps", "results")
+
     def __post_init__(self) -> None:
         ids = [r.id for r in self.results]
         if len(set(ids)) != len(ids):
@@ -189,19 +216,6 @@ class Obligation:
     def argued(self) -> tuple[Result, ...]:
         """The results that rest on a human argument, not on a machine check."""
         return tuple(r for r in self.results if r.status is Status.ARGUED)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary, with the summary status and every result."""
-        return {
-            "id": self.id,
-            "title": self.title,
-            "label": self.label,
-            "statement": self.statement,
-            "status": self.status.value,
-            "method": self.method,
-            "steps": list(self.steps),
-            "results": [r.to_dict() for r in self.results],
-        }
 
     def result(self, result_id: str) -> Result:
         """The result with id ``result_id`` (``KeyError`` if absent)."""

@@ -107,13 +107,13 @@ def derive() -> Obligation:
     )
     # g.2: the paper's example against the printed hypotheses
     p3_at_1 = (-slope).subs(l, 1)
-    g2 = Result(
+    g2 = Result.from_witness(
+        # one exact point can refute P3, never prove P1-P4: no witness leaves it undecided
+        refuted=bool(p3_at_1 < 0),
         id="g.2",
         title=r"The paper's example satisfies the printed hypotheses",
         statement=r"As printed: $\delta = \tfrac{\pi}{2}\tanh\tilde l$ satisfies P1-P4 (it is "
         r"the paper's “always feasible” example of the theorem).",
-        # one exact point can refute P3, never prove P1-P4: no witness leaves it undecided
-        status=Status.REFUTED if bool(p3_at_1 < 0) else Status.INCONCLUSIVE,
         method="sympy: exact evaluation of P3 at l_tilde = 1",
         steps=(rf"$-\operatorname{{sign}}(\tilde l)\,\delta'(\tilde l) = {tex(-slope)}$ for "
                r"$\tilde l > 0$: negative everywhere on $(0, \infty)$.",),
@@ -121,9 +121,8 @@ def derive() -> Obligation:
             ("l_tilde", "1"),
             ("-sign(l) d delta / d l",
              f"{sympy.sstr(p3_at_1)} = {num(p3_at_1)} < 0 (P3 fails)"),
-        ) if bool(p3_at_1 < 0) else (),
-        why="" if bool(p3_at_1 < 0) else "the witness l_tilde = 1 does not violate P3, and "
-        "one point cannot prove P1-P4",
+        ),
+        why="the witness l_tilde = 1 does not violate P3, and one point cannot prove P1-P4",
         paper_statement=True,
     )
     # g.3: corrected hypotheses hold for the example, and fail for its negation

@@ -13,7 +13,6 @@ import sympy
 from friwalk_verify.conventions import TURN_DEMAND, Action, WalkerParameters, brake_command
 from friwalk_verify.derivations.obligation import Obligation, Result
 from friwalk_verify.derivations.tools import eq_tex, is_identity, num
-from friwalk_verify.outcomes import Status
 
 __all__ = ["derive", "wheel_kinematics", "wheel_torques_to_body"]
 
@@ -132,14 +131,13 @@ def derive() -> Obligation:
     omega_right = float(omega_of["right"].subs({v: p.speed, d: p.axle_length}))
     # a failed simplify is not a refutation: the default walker must separate the values
     separated = abs(omega_right - p.speed / p.turning_radius) > 1e-9
-    status_b3 = (Status.PROVED if printed_holds
-                 else Status.REFUTED if separated else Status.INCONCLUSIVE)
-    b3 = Result(
+    b3 = Result.from_witness(
+        holds=printed_holds,
+        refuted=separated,
         id="b.3",
         title=r"The paper's “in all the cases of active braking system, $\omega = v/R$”",
         statement=r"As printed (Sec. Braking System): with either brake fully active, "
         r"$\omega = v/R$.",
-        status=status_b3,
         method="b.2 compared with the printed sentence, evaluated at the default parameters",
         steps=(
             r"By b.2 the sign of $\omega$ depends on the braked wheel: $\omega = \mp v/R$, "
@@ -147,16 +145,13 @@ def derive() -> Obligation:
             r"$\tilde\omega = -v/R$ for Turn Right, which agrees with b.2, not with the "
             "printed sentence.",
         ),
-        counterexample=()
-        if status_b3 is not Status.REFUTED
-        else (
+        counterexample=(
             ("brake", "right wheel locked (Turn Right)"),
             ("v (m/s), R (m)", f"{num(p.speed)}, {num(p.turning_radius)}"),
             ("derived omega (rad/s)", num(omega_right)),
             ("printed v/R (rad/s)", num(p.speed / p.turning_radius)),
         ),
-        why="" if status_b3 is not Status.INCONCLUSIVE
-        else "simplify did not decide, and the default walker does not separate the values",
+        why="simplify did not decide, and the default walker does not separate the values",
         paper_statement=True,
     )
     force, moment = wheel_torques_to_body()

@@ -64,13 +64,13 @@ def _h1() -> Any:
         f"Closed-loop certificate: {cert.status.value}. {cert.detail}",
     ]
     steps += [f"Event: {event}." for event in counter.get("events", ())]
-    return Result(
+    return Result.from_witness(
+        refuted=refuted,
         id="h.1",
         title="Theorem th:StabProof as stated: H1-H4 give asymptotic stability",
         statement=r"As printed (with the corrected hypotheses H1-H4 and no feasibility "
         r"condition): every $\delta$ satisfying them makes the origin of the hybrid closed "
         r"loop asymptotically stable.",
-        status=Status.REFUTED if refuted else Status.INCONCLUSIVE,
         method="interval arithmetic (python-flint arb): hypotheses certified, then a certified "
         "periodic orbit of the closed loop (arc enclosures, exit points of sliding), replayed "
         "in floating point",
@@ -79,8 +79,8 @@ def _h1() -> Any:
             ("delta", WITNESS),
             ("exit point l", _fmt(counter.get("l", math.nan))),
             ("theta", _fmt(counter.get("theta", math.nan))),
-        ) if refuted else (),
-        why="" if refuted else "the witness was not decided",
+        ),
+        why="the witness was not decided",
         paper_statement=True,
     )
 
