@@ -122,6 +122,11 @@ def test_the_wheel_installs_and_its_check_output_fits_its_own_schema(tmp_path: P
 
     shipped = {n for n in zipfile.ZipFile(wheel).namelist() if n.endswith(".json")}
     assert shipped == {f"friwalk_verify/schemas/{n}.json" for n in SCHEMA_NAMES}
+    # the prose catalogues of the obligations (derivations.prose), read by `derive`
+    catalogues = {n for n in zipfile.ZipFile(wheel).namelist() if n.endswith(".toml")}
+    assert catalogues == {p.relative_to(ROOT).as_posix()
+                          for p in (ROOT / "friwalk_verify").rglob("statements/*.toml")}
+    assert len(catalogues) == 8
 
     env_dir = tmp_path / "venv"
     venv.EnvBuilder(with_pip=False).create(env_dir)

@@ -7,6 +7,11 @@ Every result the toolkit relies on is *derived* here with sympy from the Cartesi
 
 Importing this package is cheap: sympy is imported by the submodules only.
 
+The fixed prose of each obligation (titles, statements, methods, reasons, the arguments of the
+argued results) is its catalogue ``statements/<id>.toml``; the deriving module decides the
+results and supplies what it computes, and :mod:`friwalk_verify.derivations.prose` joins the two
+(one rule each for an identity, a witness and a status decided by the code).
+
 Entry points
 ------------
 * :func:`derive_all` -- every obligation, in id order;

@@ -20,7 +20,8 @@ import sympy
 
 from friwalk_verify.conventions import TURN_DEMAND, Action
 from friwalk_verify.derivations.manoeuvres import first_integral, lie_derivative
-from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.obligation import Obligation
+from friwalk_verify.derivations.prose import prose
 from friwalk_verify.derivations.symbols import normalised_rhs
 from friwalk_verify.derivations.tools import is_identity, num, tex
 from friwalk_verify.model import boundary_functions as numeric
@@ -92,6 +93,7 @@ _NUMERIC = {
 
 def derive() -> Obligation:
     """Derive and decide the obligation ``d-boundaries``."""
+    text = prose("d-boundaries")
     l, th, d = l_symbol(), theta_symbol(), delta_symbol()
     printed = paper_boundaries()
     derived = derived_boundaries()
@@ -100,33 +102,20 @@ def derive() -> Obligation:
         sympy.simplify(lie_derivative(printed[k], TURN_DEMAND[a])) == 0
         for k, a in CONSERVED_BY.items()
     )
-    d1 = Result.from_identity(
-        id="d.1",
-        title="Each boundary function is constant along its manoeuvre",
-        statement=r"$\sigma_R$, $\sigma_P$ are constant along Turn Right and $\sigma_L$, "
-        r"$\sigma_N$ along Turn Left; built from the first integrals of c.1 and the anchor "
-        r"points, they coincide with eq. `Boundary` as printed.",
+    d1 = text.identity(
+        "d.1",
         holds=ok_eq and ok_cons,
-        method="sympy: first integrals shifted to their anchor points, simplify(derived - "
-        "printed) == 0, Lie derivatives == 0",
         steps=tuple(
             rf"$\{k} = {tex(derived[k])}$, constant along {CONSERVED_BY[k].name}."
             for k in sorted(derived)
         ),
-        why="an identity did not simplify",
     )
     origin = {l: 0, th: 0}
     ok_origin = all(printed[k].subs(origin) == 0 for k in ("sigma_R", "sigma_L"))
-    d2 = Result.from_witness(
+    d2 = text.witness(
+        "d.2",
         holds=ok_origin,
         refuted=not ok_origin,
-        id="d.2",
-        title=r"$\sigma_R$ and $\sigma_L$ pass through the origin",
-        statement=r"$\sigma_R(0, 0) = \sigma_L(0, 0) = 0$: the Controlled branches "
-        r"$\sigma_R = 0$, $\tilde\theta \in (0, \pi)$ (Turn Right) and $\sigma_L = 0$, "
-        r"$\tilde\theta \in (-\pi, 0)$ (Turn Left) end at the origin.",
-        method="sympy: exact substitution",
-        steps=(),
         counterexample=(("point", "(0, 0)"),),
     )
     corners = corner_points()
@@ -136,20 +125,14 @@ def derive() -> Obligation:
         for sign in (1, -1):
             checks.append(sympy.simplify(printed[k].subs({l: lc, th: sign * d})) == 0)
     ok_corner = all(checks) and is_identity(corners["right"][0], sympy.cos(d) - 1)
-    d3 = Result.from_identity(
-        id="d.3",
-        title=r"$\sigma_N$ and $\sigma_P$ pass through the corner points",
-        statement=r"The approach line meets $\sigma_R = 0$ at $(\cos\delta - 1, \delta)$ and "
-        r"$\sigma_L = 0$ at $(1 - \cos\delta, -\delta)$; $\sigma_N$ vanishes at "
-        r"$(\cos\delta - 1, \pm\delta)$ and $\sigma_P$ at $(1 - \cos\delta, \pm\delta)$.",
+    d3 = text.identity(
+        "d.3",
         holds=ok_corner,
-        method="sympy: solve sigma = 0 on the approach line, exact substitution",
         steps=(
             rf"right corner: $\tilde l = {tex(corners['right'][0])}$ at "
             rf"$\tilde\theta = \delta$; left corner: $\tilde l = {tex(corners['left'][0])}$ "
             r"at $\tilde\theta = -\delta$.",
         ),
-        why="a corner identity did not simplify",
     )
     # numeric implementation against the derived functions (deterministic grid)
     grid_l = np.linspace(-3.0, 3.0, 7)
@@ -160,16 +143,12 @@ def derive() -> Obligation:
         f = sympy.lambdify((l, th, d), expr, "math")
         for lv, tv, dv in itertools.product(grid_l, grid_t, grid_d):
             worst = max(worst, abs(float(_NUMERIC[k](lv, tv, dv)) - f(lv, tv, dv)))
-    d4 = Result(
-        id="d.4",
-        title="`friwalk_verify.model.boundary_functions` implements the derived functions",
-        statement=r"The numeric $\sigma_R, \sigma_L, \sigma_N, \sigma_P$ agree with d.1.",
+    d4 = text.result(
+        "d.4",
         status=Status.SAMPLED if worst < 1e-12 else Status.REFUTED,
-        method="evaluation on a 7 x 9 x 4 grid of (l, theta, delta)",
         steps=("largest absolute difference "
                + ("below 1e-12." if worst < 1e-12 else f"{num(worst, 3)}."),),
         counterexample=() if worst < 1e-12 else (("largest difference", num(worst)),),
-        why="a finite grid of points, not a proof (the functions are typed independently)",
     )
     # trajectory E as printed: turn right until theta = +delta, go straight, turn left
     # Decided by sympy from the model (eq. kin, straight path): on Go Straight (u = 0) theta
@@ -182,48 +161,15 @@ def derive() -> Obligation:
     theta_constant = sympy.simplify(theta_rate) == 0
     on_turn_left_branch = bool(sympy.Interval.open(-sympy.pi, 0).contains(delta_fig))
     printed_ok = not theta_constant or (bool(rate.is_negative) and on_turn_left_branch)
-    d5 = Result.from_witness(
+    d5 = text.witness(
+        "d.5",
         # two necessary conditions: failing one refutes, passing both proves nothing
         refuted=not printed_ok,
-        id="d.5",
-        title="The paper's approach line of trajectory E",
-        statement=r"As printed (Sec. Hybrid Solution): Turn Right “until it is oriented "
-        r"towards the path, with $\tilde\theta = \delta$”, then Go Straight, then a final "
-        r"Turn Left (Controlled state), for $\delta = \pi/3$.",
-        method="sympy: eq. kin with u = 0 (theta' = 0, l' = sin(theta)) on the straight "
-        "segment, and membership of theta = delta in the Turn Left Controlled branch "
-        "(sigma_L = 0, theta in (-pi, 0))",
-        steps=(
-            r"A final Turn Left into the origin rides $\sigma_L = 0$, "
-            r"$\tilde\theta \in (-\pi, 0)$, where $\tilde l = 1 - \cos\tilde\theta > 0$; a "
-            r"Go Straight at $\tilde\theta = \delta > 0$ cannot end on it.",
-            r"On the left of the path ($\tilde l > 0$) a straight segment at "
-            r"$\tilde\theta = +\delta$ moves away: $\tilde l' = \sin\delta > 0$; on the "
-            r"right ($\tilde l < 0$) it approaches, but then the final Controlled manoeuvre is "
-            r"the Turn Right branch $\sigma_R = 0$, $\tilde\theta \in (0, \pi)$, not a Turn "
-            r"Left. Either way the printed sequence is inconsistent.",
-            r"With the conventions ($\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta$) E "
-            r"is consistent: straight at $-\delta$ from $\tilde l > 0$, onto "
-            r"$\sigma_L = 0$ at $(1 - \cos\delta, -\delta)$ (d.3), then Turn Left.",
-        ),
         counterexample=(
             ("delta", "pi/3"),
             ("state on the straight segment", f"l_tilde = {num(l_e)}, theta_tilde = pi/3"),
             ("d l_tilde / d tau", f"{sympy.sstr(rate)} = {num(rate)} > 0 (moving away)"),
             ("theta_tilde at the end of the segment", "pi/3, outside (-pi, 0) of sigma_L = 0"),
         ),
-        why="both necessary conditions hold; they do not prove the printed sequence",
-        paper_statement=True,
     )
-    return Obligation(
-        id="d-boundaries",
-        title="Boundary functions of the approach automaton",
-        label="eq:Boundary",
-        statement=r"$\sigma_R$, $\sigma_L$, $\sigma_N$, $\sigma_P$ for a constant approach "
-        r"angle $\delta \in (0, \pi)$: invariance, anchor points, numeric implementation, "
-        r"and the approach line.",
-        steps=(r"Approach line: $\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta$.",),
-        results=(d1, d2, d3, d4, d5),
-        method="sympy (symbolic); second route: sigma evaluated along scipy-integrated "
-        "manoeuvres and at Hypothesis points (tests/test_derivations_boundaries.py)",
-    )
+    return text.obligation(results=(d1, d2, d3, d4, d5))

@@ -135,9 +135,11 @@ def paper_maximum() -> dict[str, float]:
 
 def derive() -> Any:
     """Derive and decide the obligation ``f-feasibility``."""
-    from friwalk_verify.derivations.obligation import Obligation, Result
+    from friwalk_verify.derivations.prose import prose
     from friwalk_verify.derivations.tools import is_identity, num, tex
     from friwalk_verify.outcomes import Status
+
+    text = prose("f-feasibility")
 
     l = l_symbol()
     kappa = kappa_symbol()
@@ -145,21 +147,15 @@ def derive() -> Any:
     dp = sympy.diff(d, l)
     u_eq = generic_turn_demand(kappa)
     ok_f1 = is_identity(u_eq, dp * sympy.sin(d) + kappa * sympy.cos(d) / (1 - kappa * l))
-    f1 = Result.from_identity(
-        id="f.1",
-        title="Equivalent control on the approach manifold",
-        statement=r"Staying on $\tilde\theta = -\delta(\tilde l)$ requires "
-        r"$u_{eq} = \delta'\sin\delta + \dfrac{\kappa\cos\delta}{1 - \kappa\tilde l}$; the "
-        r"manifold is feasible where $|u_{eq}| \le 1$.",
+    f1 = text.identity(
+        "f.1",
         holds=ok_f1,
-        method="sympy: invariance condition d/dtau (theta + delta(l)) = 0, affine in u, solved",
         steps=(
             r"$\frac{d}{d\tau}(\tilde\theta + \delta) = u - "
             r"\frac{\kappa\cos\tilde\theta}{1 - \kappa\tilde l} + \delta'\sin\tilde\theta = 0$ "
             r"at $\tilde\theta = -\delta$:",
             rf"$$u_{{eq}} = {tex(u_eq)}$$",
         ),
-        why="simplify did not reach the closed form",
     )
     # f.2: the paper's |delta_dot| <= v/R on a straight path
     t_, v, R = sympy.Symbol("t", real=True), sympy.Symbol("v", positive=True), sympy.Symbol(
@@ -171,20 +167,14 @@ def derive() -> Any:
     on_manifold = delta_dot.subs(theta, -d)
     ratio = sympy.simplify(on_manifold * R / v)
     ok_f2 = is_identity(ratio, -generic_turn_demand(0))
-    f2 = Result.from_identity(
-        id="f.2",
-        title=r"The paper's $|\dot\delta| \le v/R$ in terms of $\tilde l$ (straight path)",
-        statement=r"On a straight path, on the manifold, $\tfrac{R}{v}\dot\delta = "
-        r"-\delta'(\tilde l)\sin\delta(\tilde l) = -u_{eq}$: the paper's condition is "
-        r"$|\delta'\sin\delta| \le 1$, i.e. exactly $|u_{eq}| \le 1$.",
+    f2 = text.identity(
+        "f.2",
         holds=ok_f2,
-        method="sympy: chain rule d delta/dt = delta'(l) (v/R) sin(theta) at theta = -delta",
         steps=(
             rf"$$\tfrac{{R}}{{v}}\dot\delta = {tex(ratio)}$$",
             r"The paper's gloss “instantaneous curvatures that are less than $R$” should read "
             r"radii of curvature not less than $R$ (curvature at most $1/R$).",
         ),
-        why="simplify did not reach the closed form",
     )
     del t_
     # f.3: curvature: the paper's condition is not sufficient
@@ -193,29 +183,16 @@ def derive() -> Any:
     straight_part = (sympy.diff(paper, l) * sympy.sin(paper)).subs(l, pt["l"])
     u_curved = turn_demand_expression(paper, pt["kappa"]).subs(l, pt["l"])
     sufficient = not (bool(abs(straight_part) <= 1) and bool(abs(u_curved) > 1))
-    f3 = Result.from_witness(
+    f3 = text.witness(
+        "f.3",
         # no counterexample at one state proves nothing: then the claim stays undecided
         refuted=not sufficient,
-        id="f.3",
-        title="On a curved path the paper's condition is not sufficient",
-        statement=r"As printed (proof of `th:StabProof`): if $|\dot\delta| \le v/R$ the "
-        r"vehicle remains on the manifold; on a path of curvature $c(s)$ (the paper's "
-        r"problem includes arcs and clothoids) the condition is "
-        r"$\bigl|\delta'\sin\delta + \kappa\cos\delta/(1 - \kappa\tilde l)\bigr| \le 1$.",
-        method="f.1 evaluated exactly for the paper's delta on a path with |kappa| < 1",
-        steps=(
-            r"$\omega = \dot{\tilde\theta} + c\gamma$, so $|\omega| \le v/R$ is "
-            r"$|u_{eq}| \le 1$ with the curvature term of f.1, not $|\dot\delta| \le v/R$.",
-        ),
         counterexample=(
             ("delta", "pi/2 tanh(l_tilde)"),
             ("kappa, l_tilde", f"{pt['kappa']}, {pt['l']}"),
             ("|R delta_dot / v| = |delta' sin delta|", num(abs(straight_part))),
             ("u_eq (curved)", num(u_curved)),
         ),
-        why="the witness state is not a counterexample; one state cannot prove "
-        "sufficiency",
-        paper_statement=True,
     )
     # f.4: the paper's example is feasible on a straight path (symbolic bound)
     tt = sympy.Symbol("t", nonnegative=True)
@@ -231,14 +208,9 @@ def derive() -> Any:
         and is_identity(u_t, sympy.pi / 2 * (1 - tt**2) * sympy.sin(sympy.pi * tt / 2))
         and bool(bmax < 1)
     )
-    f4 = Result.from_identity(
-        id="f.4",
-        title=r"$\tfrac{\pi}{2}\tanh\tilde l$ is feasible on a straight path",
-        statement=r"For $\delta = \tfrac{\pi}{2}\tanh\tilde l$, "
-        r"$|u_{eq}| \le \pi^2/(6\sqrt 3) \approx 0.9497 < 1$ for all $\tilde l$.",
+    f4 = text.identity(
+        "f.4",
         holds=ok_f4,
-        method="sympy: t = tanh(l), oddness, sin(x) <= x, calculus on t(1 - t^2), exact "
-        "comparison",
         steps=(
             rf"With $t = \tanh\tilde l \in (-1, 1)$: $u_{{eq}} = {tex(u_t)}$, odd in $t$.",
             r"For $t \in [0, 1)$: $0 \le \sin(\pi t/2) \le \pi t/2$, so "
@@ -246,8 +218,6 @@ def derive() -> Any:
             rf"Its maximum on $[0, 1]$ (stationary point $t = {tex(crit[-1])}$) is "
             rf"${tex(bmax)} \approx {num(bmax)} < 1$.",
         ),
-        why="the bound could not be established",
-        paper_statement=True,
     )
     m = paper_maximum()
     k = sympy.Symbol("k", positive=True)
@@ -258,9 +228,8 @@ def derive() -> Any:
         and abs(m["u_root"] - m["u_grid"]) < 1e-9
         and abs(m["l_root"] - m["l_grid"]) < 1e-4
     )
-    f5 = Result(
-        id="f.5",
-        title="Largest turn demand of the paper's example",
+    f5 = text.result(
+        "f.5",
         statement=r"$\max|u_{eq}| \approx "
         + num(m["u_root"], 4)
         + r"$ at $|\tilde l| \approx "
@@ -269,8 +238,6 @@ def derive() -> Any:
         + num(m["k_max"], 5)
         + "$.",
         status=Status.SAMPLED if agree else Status.INCONCLUSIVE,
-        method="numeric: nsolve of du/dt = 0 (t = tanh l, 30 digits) and dense sampling "
-        "(600001 points on [0, 6]) agree",
         steps=(
             f"root: l_tilde = {num(m['l_root'], 8)}, u = {num(m['u_root'], 8)}; "
             f"grid: l_tilde = {num(m['l_grid'], 5)}, u = {num(m['u_grid'], 8)}.",
@@ -280,14 +247,4 @@ def derive() -> Any:
         why="two numeric routes, not an interval certificate (the bound of f.4 is the proof "
         "of feasibility)" if agree else "the two numeric routes disagree",
     )
-    return Obligation(
-        id="f-feasibility",
-        title="Feasibility of the approach manifold",
-        label="th:StabProof (|delta_dot| <= v/R)",
-        statement=r"The equivalent (sliding) control on $\tilde\theta = -\delta(\tilde l)$, the "
-        r"paper's feasibility condition in terms of $\tilde l$, and its curved-path form.",
-        steps=(),
-        results=(f1, f2, f3, f4, f5),
-        method="sympy (symbolic) and numeric root finding; second route: trajectories held on "
-        "the manifold by the derived control (tests/test_derivations_feasibility.py)",
-    )
+    return text.obligation(results=(f1, f2, f3, f4, f5))

@@ -12,7 +12,8 @@ from __future__ import annotations
 
 import sympy
 
-from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.obligation import Obligation
+from friwalk_verify.derivations.prose import prose
 from friwalk_verify.derivations.symbols import normalised_rhs
 from friwalk_verify.derivations.tools import eq_tex, is_identity, num
 
@@ -115,22 +116,16 @@ def omega_tilde_rate() -> tuple[sympy.Expr, dict[str, sympy.Symbol]]:
 
 def derive() -> Obligation:
     """Derive and decide the obligation ``a-frenet-model``."""
+    text = prose("a-frenet-model")
     s_dot, l_dot, det, sy = _cartesian_to_frenet()
     v, theta, c = sy["v"], sy["theta"], sy["c"]
     l = sympy.Symbol("l_SI", real=True)
     gamma_paper = v * sympy.cos(theta) / (1 - c * l)
     ok_s = is_identity(s_dot, gamma_paper)
     ok_l = is_identity(l_dot, v * sympy.sin(theta))
-    r1 = Result.from_identity(
-        id="a.1",
-        title="Frenet equations for s and l",
-        statement=(
-            r"$\dot s = \gamma = \dfrac{v\cos\tilde\theta}{1-c(s)\,l}$ and "
-            r"$\dot l = v\sin\tilde\theta$, with $\tilde\theta = \theta - \theta_d(s)$."
-        ),
+    r1 = text.identity(
+        "a.1",
         holds=ok_s and ok_l,
-        method="sympy: chain rule on p(t) = P(s(t)) + l(t) n(s(t)), linear solve, "
-        "simplify(lhs - rhs) == 0",
         steps=(
             r"$p = P(s) + l\,n(s)$, $P'(s) = (\cos\theta_d, \sin\theta_d)$, "
             r"$n = (-\sin\theta_d, \cos\theta_d)$, $\theta_d'(s) = c(s)$.",
@@ -138,40 +133,27 @@ def derive() -> Obligation:
             "$$" + eq_tex(r"\dot s", s_dot) + r",\qquad " + eq_tex(r"\dot l", l_dot) + "$$",
             r"and $\dot s - \gamma$, $\dot l - v\sin\tilde\theta$ simplify to $0$.",
         ),
-        why="simplify did not reach 0",
-        paper_statement=True,
     )
     ok_det = is_identity(det, 1 - c * l)
-    r2 = Result.from_identity(
-        id="a.2",
-        title="The change of coordinates is regular off the centres of curvature",
-        statement=r"$\det \partial p/\partial(s, l) = 1 - c(s)\,l$: the map "
-        r"$(s, l, \tilde\theta) \mapsto (x, y, \theta)$ is a local diffeomorphism iff "
-        r"$c(s)\,l \neq 1$ (the “$\Leftrightarrow$” of `kin`).",
+    r2 = text.identity(
+        "a.2",
         holds=ok_det,
-        method="sympy: Jacobian determinant, simplify",
         steps=("$$" + eq_tex(r"\det\frac{\partial p}{\partial(s,l)}", det) + "$$",),
-        why="simplify did not reach 1 - c l",
     )
     # heading error rate and the omega_tilde line
     rate, sym = omega_tilde_rate()
     derived = sym["N_over_J"] - sym["c"] * sym["s_ddot"] - sym["c_prime"] * sym["gamma"] ** 2
     paper = sym["N_over_J"] - sym["c"] * sym["s_ddot"] - sym["c_prime"] * sym["gamma"]
     ok_rate = is_identity(rate, derived)
-    r3 = Result.from_identity(
-        id="a.3",
-        title=r"Heading-error rate and its derivative",
-        statement=r"$\dot{\tilde\theta} = \omega - c(s)\,\gamma = \tilde\omega$ and "
-        r"$\dot{\tilde\omega} = \dfrac{N}{J} - c(s)\,\ddot s - c'(s)\,\gamma^2$.",
+    r3 = text.identity(
+        "a.3",
         holds=ok_rate,
-        method="sympy: d/dt of omega(t) - c(s(t)) s'(t), chain rule, simplify",
         steps=(
             r"$\dot{\tilde\theta} = \dot\theta - \theta_d'(s)\,\dot s = \omega - c(s)\gamma$.",
             r"$\frac{d}{dt}\bigl(\omega - c(s)\dot s\bigr) = \dot\omega - c'(s)\dot s^2 "
             r"- c(s)\ddot s$ with $\dot\omega = N/J$, $\dot s = \gamma$:",
             "$$" + eq_tex(r"\dot{\tilde\omega}", rate) + "$$",
         ),
-        why="simplify did not reach the closed form",
     )
     point = OMEGA_COUNTEREXAMPLE
     gamma_val = point["v"] * math_cos(point["theta_tilde"]) / (1 - point["c"] * point["l"])
@@ -187,14 +169,10 @@ def derive() -> Obligation:
     same = is_identity(paper, derived)
     # a failed simplify is not a refutation: the witness state must separate the lines
     separated = abs(derived_val - paper_val) > 1e-9
-    r4 = Result.from_witness(
+    r4 = text.witness(
+        "a.4",
         holds=same,
         refuted=separated,
-        id="a.4",
-        title=r"The paper's $\dot{\tilde\omega}$ line of `kin`",
-        statement=r"As printed: $\dot{\tilde\omega} = \dfrac{N}{J} - c(s)\,\ddot s "
-        r"- c'(s)\,\gamma$.",
-        method="sympy: difference with the derived line (a.3), evaluated at a clothoid state",
         steps=(
             "$$"
             + eq_tex(r"\text{printed} - \text{derived}", sympy.factor(paper - derived))
@@ -208,8 +186,6 @@ def derive() -> Obligation:
             ("derived omega_tilde_dot", num(derived_val)),
             ("printed omega_tilde_dot", num(paper_val)),
         ),
-        why="simplify did not decide, and the witness state does not separate the lines",
-        paper_statement=True,
     )
     # normalised model
     R = sympy.Symbol("R", positive=True)
@@ -225,38 +201,16 @@ def derive() -> Obligation:
         and is_identity(dth_dtau, ref_th)
         and is_identity(ds_dtau, sympy.cos(theta) / (1 - kappa * l_n))
     )
-    r5 = Result.from_identity(
-        id="a.5",
-        title="Normalised model",
-        statement=r"With $\tilde l = l/R$, $\tau = vt/R$, $\kappa = cR$, $u = \omega R/v$: "
-        r"$\tilde l' = \sin\tilde\theta$, "
-        r"$\tilde\theta' = u - \dfrac{\kappa\cos\tilde\theta}{1-\kappa\tilde l}$, "
-        r"$\tilde s' = \dfrac{\cos\tilde\theta}{1-\kappa\tilde l}$ "
-        r"(the model of `conventions` and `kinematics.frenet_rhs`).",
+    r5 = text.identity(
+        "a.5",
         holds=ok_n,
-        method="sympy: substitution of the scalings into a.1 and a.3, simplify",
         steps=(
             "$$" + eq_tex(r"\frac{d\tilde l}{d\tau}", sympy.simplify(dl_dtau)) + "$$",
             "$$" + eq_tex(r"\frac{d\tilde\theta}{d\tau}", u + sympy.cancel(dth_dtau - u)) + "$$",
             "$$" + eq_tex(r"\frac{d\tilde s}{d\tau}", sympy.simplify(ds_dtau)) + "$$",
         ),
-        why="simplify did not reach the normalised model",
     )
-    return Obligation(
-        id="a-frenet-model",
-        title="Frenet-frame model from the Cartesian unicycle",
-        label="eq:kin",
-        statement=r"The right-hand side of `kin` in path coordinates $(s, l, \tilde\theta)$, "
-        r"derived from $\dot x = v\cos\theta$, $\dot y = v\sin\theta$, $\dot\theta = \omega$, "
-        r"$\dot\omega = N/J$.",
-        steps=(
-            r"Conventions: $l > 0$ on the left of the direction of travel, "
-            r"$c = d\theta_d/ds > 0$ for a left turn, $\tilde\theta$ counter-clockwise.",
-        ),
-        results=(r1, r2, r3, r4, r5),
-        method="sympy (symbolic); second route: scipy integration of the Cartesian unicycle "
-        "around a circle and a clothoid (tests/test_derivations_frenet.py)",
-    )
+    return text.obligation(results=(r1, r2, r3, r4, r5))
 
 
 def math_cos(x: float) -> float:

@@ -160,9 +160,11 @@ def _value(expr: sympy.Expr, point: dict[sympy.Symbol, Any]) -> sympy.Expr:
 def derive() -> Any:
     """Derive and decide the obligation ``e-lyapunov``."""
     from friwalk_verify.conventions import TURN_DEMAND, Action
-    from friwalk_verify.derivations.obligation import Obligation, Result
+    from friwalk_verify.derivations.prose import prose
     from friwalk_verify.derivations.signs import branch_vdot_negative
     from friwalk_verify.derivations.tools import is_identity, num, tex
+
+    text = prose("e-lyapunov")
 
     l, th = l_symbol(), theta_symbol()
     half = sympy.Rational(1, 2)
@@ -183,38 +185,19 @@ def derive() -> Any:
             rf"$\dot V = {tex(vp)} \approx {num(vp)} > 0$, at $({tex(neg[0])}, {tex(neg[1])})$ "
             rf"$\dot V \approx {num(vn)} < 0$."
         )
-    e1 = Result.from_identity(
-        id="e.1",
-        title="V along each manoeuvre: closed form, not sign-definite",
-        statement=r"On a straight path $\dot V = \tilde l\sin\tilde\theta + u\,\tilde\theta$; "
-        r"for each of $u = -1, +1, 0$ it takes both signs.",
-        holds=ok_e1,
-        method="sympy: chain rule; exact values at witness points, signs by sympy comparison",
-        steps=tuple(rows),
-        why="a witness did not have the expected sign",
-    )
+    e1 = text.identity("e.1", holds=ok_e1, steps=tuple(rows))
     # e.2: Controlled branches
     branches = controlled_branch_lyapunov_derivatives()
     ok_e2 = branch_vdot_negative(branches["sigma_R"], th, +1) and branch_vdot_negative(
         branches["sigma_L"], th, -1
     )
-    e2 = Result.from_identity(
-        id="e.2",
-        title="V decreases on the Controlled branches",
-        statement=r"On $\sigma_R = 0$ with Turn Right, $\dot V = (\cos\tilde\theta - 1)"
-        r"\sin\tilde\theta - \tilde\theta < 0$ for $\tilde\theta \in (0, \pi)$; on "
-        r"$\sigma_L = 0$ with Turn Left, $\dot V = (1 - \cos\tilde\theta)\sin\tilde\theta + "
-        r"\tilde\theta < 0$ for $\tilde\theta \in (-\pi, 0)$ (the paper's claim for the "
-        r"Controlled state).",
+    e2 = text.identity(
+        "e.2",
         holds=ok_e2,
-        method="sympy: substitution of the branch; signs from cos <= 1, sin on the interval "
-        "(solveset) and sympy's assumption system",
         steps=(
             rf"$\sigma_R$: $\dot V = {tex(branches['sigma_R'])}$.",
             rf"$\sigma_L$: $\dot V = {tex(branches['sigma_L'])}$.",
         ),
-        why="the sign could not be decided",
-        paper_statement=True,
     )
     # e.3: Straight state on the approach line theta = -sign(l) delta
     d = delta_symbol()
@@ -223,30 +206,19 @@ def derive() -> Any:
     right = sympy.simplify(vd_s.subs({l: lp, th: -d}))
     left = sympy.simplify(vd_s.subs({l: -lp, th: d}))
     ok_e3 = is_identity(right, -lp * sympy.sin(d)) and is_identity(left, -lp * sympy.sin(d))
-    e3 = Result.from_identity(
-        id="e.3",
-        title="V decreases in the Straight state",
-        statement=r"On the approach line $\tilde\theta = -\operatorname{sign}(\tilde l)\,\delta$ "
-        r"with Go Straight, $\dot V = -|\tilde l|\sin\delta < 0$ for $\tilde l \neq 0$, "
-        r"$\delta \in (0, \pi)$.",
+    e3 = text.identity(
+        "e.3",
         holds=ok_e3,
-        method="sympy: substitution, simplify; sin(delta) > 0 on (0, pi)",
         steps=(rf"$\tilde l > 0$: $\dot V = {tex(right)}$; $\tilde l < 0$: "
                rf"$\dot V = {tex(left)}$ with $|\tilde l| = l_p$.",),
-        why="simplify did not reach the closed form",
     )
     # e.4: the Turning state: a point where V increases (paper's proof claims all cases)
     pt = {l: 2, th: half}
     vt = lyapunov_derivative(TURN_DEMAND[Action.TURN_RIGHT]).subs(pt)
     increases = bool(vt > 0)
-    e4 = Result.from_witness(
+    e4 = text.witness(
+        "e.4",
         refuted=increases,
-        id="e.4",
-        title="The paper's Lyapunov argument does not cover the approach (Turning) phase",
-        statement=r"As printed (proof of `th:StabProof`): $\dot V$ negative definite in the "
-        r"Controlled state and on the manifold “proves the convergence towards the origin from "
-        r"any initial condition”.",
-        method="exact evaluation of V' along Turn Right at a state of the Turning state",
         steps=(
             r"At $(\tilde l, \tilde\theta) = (2, 1/2)$ the walker is left of the path heading "
             r"away from it ($\tilde\theta > -\delta$ for every $\delta \in (0, \pi)$, and for "
@@ -259,8 +231,6 @@ def derive() -> Any:
         ),
         counterexample=(("state", "l_tilde = 2, theta_tilde = 1/2, action TURN_RIGHT"),
                         ("V_dot", f"2 sin(1/2) - 1/2 = {num(vt)}")),
-        why="the witness did not increase V",
-        paper_statement=True,
     )
     # e.5: on the manifold theta = -delta(l), generic delta, any curvature
     dgen = delta_function()
@@ -270,32 +240,17 @@ def derive() -> Any:
     ok_e5 = is_identity(vm, target) and is_identity(
         manifold_lyapunov_derivative(dgen, kappa), target
     )
-    e5 = Result.from_identity(
-        id="e.5",
-        title="V on the approach manifold",
-        statement=r"On $\tilde\theta = -\delta(\tilde l)$, held by the equivalent control "
-        r"(f.1), $\dot V = -\sin\delta\,(\tilde l + \delta\,\delta')$, for any curvature "
-        r"$\kappa$.",
-        holds=ok_e5,
-        method="sympy: u_eq of f.1 substituted into V', theta = -delta(l), simplify",
-        steps=(rf"$$\dot V = {tex(vm)}$$",),
-        why="simplify did not reach the closed form",
-    )
+    e5 = text.identity("e.5", holds=ok_e5, steps=(rf"$$\dot V = {tex(vm)}$$",))
     # e.6: as printed, theta = +delta(l): V' for the paper's example
     l1 = sympy.Integer(1)
     paper = paper_delta().expr
     vplus = manifold_lyapunov_derivative(-dgen).subs(dgen, paper).doit()
     v_at = vplus.subs(l, l1)
     printed_ok = bool(v_at < 0)
-    e6 = Result.from_witness(
+    e6 = text.witness(
+        "e.6",
         # V' < 0 at one point cannot prove negative definiteness: then it stays undecided
         refuted=not printed_ok,
-        id="e.6",
-        title=r"V on the manifold as printed, $\tilde\theta = +\delta(\tilde l)$",
-        statement=r"As printed: $\dot V$ is negative definite “whenever "
-        r"$\tilde\theta = \delta(\tilde l)$”, for the paper's "
-        r"$\delta = \tfrac{\pi}{2}\tanh\tilde l$.",
-        method="e.5 with delta -> -delta, evaluated exactly at l_tilde = 1",
         steps=(
             r"On $\tilde\theta = +\delta$: $\dot V = \sin\delta\,(\tilde l + \delta\delta')$;",
             rf"$$\dot V = {tex(vplus)}$$",
@@ -306,19 +261,5 @@ def derive() -> Any:
             ("state", "l_tilde = 1, theta_tilde = +pi/2 tanh(1)"),
             ("V_dot", num(v_at)),
         ),
-        why="the witness l_tilde = 1 has V' < 0; one point cannot prove negative "
-        "definiteness",
-        paper_statement=True,
     )
-    return Obligation(
-        id="e-lyapunov",
-        title="The Lyapunov function along the automaton",
-        label="eq: Lyapunov function, th:StabProof",
-        statement=r"$V = (\tilde l^2 + \tilde\theta^2)/2$: $\dot V$ in each manoeuvre, in the "
-        r"Straight and Turning states, on the Controlled branches and on the approach manifold.",
-        steps=(r"$\dot V = \tilde l\,\tilde l' + \tilde\theta\,\tilde\theta'$ along the "
-               r"normalised model (a.5).",),
-        results=(e1, e2, e3, e4, e5, e6),
-        method="sympy (symbolic); second route: V differentiated numerically along integrated "
-        "trajectories (tests/test_derivations_lyapunov.py)",
-    )
+    return text.obligation(results=(e1, e2, e3, e4, e5, e6))

@@ -12,7 +12,8 @@ from __future__ import annotations
 import sympy
 
 from friwalk_verify.conventions import TURN_DEMAND, Action
-from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.obligation import Obligation
+from friwalk_verify.derivations.prose import prose
 from friwalk_verify.derivations.symbols import normalised_rhs
 from friwalk_verify.derivations.tools import eq_tex, is_identity, tex
 from friwalk_verify.model.symbols import kappa_symbol, l_symbol, theta_symbol
@@ -58,6 +59,7 @@ def first_integral(action: Action) -> sympy.Expr:
 
 def derive() -> Obligation:
     """Derive and decide the obligation ``c-manoeuvres``."""
+    text = prose("c-manoeuvres")
     l, th = l_symbol(), theta_symbol()
     expected = {
         Action.TURN_RIGHT: l - sympy.cos(th),
@@ -74,16 +76,7 @@ def derive() -> Obligation:
             rf"{action.name} ($u = {_signed(TURN_DEMAND[action])}$): $H = {tex(h)}$, "
             rf"$\dot H = {tex(dh)}$."
         )
-    c1 = Result.from_identity(
-        id="c.1",
-        title="First integrals of the manoeuvres",
-        statement=r"Along Turn Right $\tilde l - \cos\tilde\theta$, along Turn Left "
-        r"$\tilde l + \cos\tilde\theta$ and along Go Straight $\tilde\theta$ are constant.",
-        holds=ok,
-        method="sympy: dsolve of dl/dtheta = sin(theta)/u, Lie derivative simplified to 0",
-        steps=tuple(steps),
-        why="a Lie derivative did not simplify to 0",
-    )
+    c1 = text.identity("c.1", holds=ok, steps=tuple(steps))
     # closed-form flow (kinematics.arc_flow)
     tau, l0, th0 = sympy.symbols("tau l_0 theta_0", real=True)
     ok_flow = True
@@ -101,41 +94,15 @@ def derive() -> Obligation:
         ok_flow = ok_flow and good
         flow_steps.append(rf"$u = {_signed(u)}$: $\tilde l(\tau) = {tex(l_t)}$, "
                           rf"$\tilde\theta(\tau) = {tex(th_t)}$.")
-    c2 = Result.from_identity(
-        id="c.2",
-        title="Closed-form flow of each manoeuvre (`kinematics.arc_flow`)",
-        statement=r"$\tilde\theta(\tau) = \tilde\theta_0 + u\tau$; "
-        r"$\tilde l(\tau) = \tilde l_0 - (\cos\tilde\theta(\tau) - \cos\tilde\theta_0)/u$ "
-        r"for $u = \pm 1$ and $\tilde l_0 + \tau\sin\tilde\theta_0$ for $u = 0$.",
-        holds=ok_flow,
-        method="sympy: substitution into the ODE and the initial condition, simplify",
-        steps=tuple(flow_steps),
-        why="the flow did not satisfy the ODE symbolically",
-    )
+    c2 = text.identity("c.2", holds=ok_flow, steps=tuple(flow_steps))
     kappa = kappa_symbol()
     drift = sympy.simplify(lie_derivative(l - sympy.cos(th), -1, kappa))
-    c3 = Result.from_identity(
-        id="c.3",
-        title="The first integrals are a straight-path property",
-        statement=r"On a path of curvature $\kappa \neq 0$, $\tilde l - \cos\tilde\theta$ is not "
-        r"constant along Turn Right (its rate is non-zero wherever "
-        r"$\sin\tilde\theta\cos\tilde\theta \neq 0$).",
+    c3 = text.identity(
+        "c.3",
         holds=is_identity(drift, -kappa * sympy.sin(th) * sympy.cos(th) / (1 - kappa * l)),
-        method="sympy: Lie derivative along the curved-path model, simplify",
         steps=("$$" + eq_tex(r"\frac{d}{d\tau}(\tilde l - \cos\tilde\theta)", drift) + "$$",),
-        why="the Lie derivative did not simplify to the closed form",
     )
-    return Obligation(
-        id="c-manoeuvres",
-        title="Manoeuvres in the phase plane",
-        label="fig:PhasePortTurning",
-        statement=r"The phase curves of Turn Right, Turn Left and Go Straight on a straight "
-        r"path, as first integrals and as closed-form flows.",
-        steps=(r"Straight path: $\tilde l' = \sin\tilde\theta$, $\tilde\theta' = u$.",),
-        results=(c1, c2, c3),
-        method="sympy (symbolic); second route: first integrals evaluated along "
-        "scipy-integrated manoeuvres (tests/test_derivations_manoeuvres.py)",
-    )
+    return text.obligation(results=(c1, c2, c3))
 
 
 def _signed(u: int) -> str:

@@ -19,7 +19,8 @@ from __future__ import annotations
 import sympy
 
 from friwalk_verify.derivations.lyapunov import manifold_lyapunov_derivative
-from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.obligation import Obligation
+from friwalk_verify.derivations.prose import prose
 from friwalk_verify.derivations.signs import manifold_vdot_negative_under_h2_h4, sin_sign_on
 from friwalk_verify.derivations.symbols import delta_function, normalised_rhs
 from friwalk_verify.derivations.tools import num, tex
@@ -75,46 +76,18 @@ def example_hypotheses(delta_expr: sympy.Expr) -> dict[str, bool | None]:
 
 def derive() -> Obligation:
     """Derive and decide the obligation ``g-theorem-1``."""
+    text = prose("g-theorem-1")
     l = l_symbol()
     paper = paper_delta().expr
     slope = sympy.diff(paper, l)
     # g.1: the printed hypotheses are inconsistent
-    g1 = Result(
-        id="g.1",
-        title="The printed hypotheses admit some delta",
-        statement=r"Implicit in `th:StabProof`: some $\delta$ satisfies P1-P4 (the theorem is "
-        r"not vacuous).",
-        status=Status.ARGUED,
-        method="human argument (continuity, mean value theorem), written below; not "
-        "machine-checked",
-        steps=(
-            r"P4: $\delta > 0$ on $(0, \infty)$ and $\delta < 0$ on $(-\infty, 0)$; with P1, "
-            r"$\delta(0) = \lim_{\tilde l \to 0^+}\delta \ge 0$ and "
-            r"$\delta(0) = \lim_{\tilde l \to 0^-}\delta \le 0$, so $\delta(0) = 0$.",
-            r"P3 at $\tilde l > 0$: $\delta' \le 0$. For $0 < \varepsilon < \tilde l$ the mean "
-            r"value theorem gives $\delta(\tilde l) - \delta(\varepsilon) = "
-            r"\delta'(\xi)(\tilde l - \varepsilon) \le 0$; letting $\varepsilon \to 0$, "
-            r"$\delta(\tilde l) \le \delta(0) = 0$, against P4.",
-            r"So P1-P4 are mutually inconsistent: “$-\operatorname{sign}(\tilde l)$” makes "
-            r"$|\delta|$ non-*increasing* in $|\tilde l|$, which no odd-signed continuous "
-            r"$\delta$ can be. The intended clause is $\operatorname{sign}(\tilde l)\,"
-            r"\partial\delta/\partial\tilde l \ge 0$ on each side, i.e. H3.",
-        ),
-        why="a statement about every continuous delta: the argument is deductive, and neither "
-        "sympy nor the interval certifier checks it (g.2 refutes P3 for the paper's own "
-        "example by machine)",
-        paper_statement=True,
-    )
+    g1 = text.result("g.1", status=Status.ARGUED)
     # g.2: the paper's example against the printed hypotheses
     p3_at_1 = (-slope).subs(l, 1)
-    g2 = Result.from_witness(
+    g2 = text.witness(
+        "g.2",
         # one exact point can refute P3, never prove P1-P4: no witness leaves it undecided
         refuted=bool(p3_at_1 < 0),
-        id="g.2",
-        title=r"The paper's example satisfies the printed hypotheses",
-        statement=r"As printed: $\delta = \tfrac{\pi}{2}\tanh\tilde l$ satisfies P1-P4 (it is "
-        r"the paper's “always feasible” example of the theorem).",
-        method="sympy: exact evaluation of P3 at l_tilde = 1",
         steps=(rf"$-\operatorname{{sign}}(\tilde l)\,\delta'(\tilde l) = {tex(-slope)}$ for "
                r"$\tilde l > 0$: negative everywhere on $(0, \infty)$.",),
         counterexample=(
@@ -122,28 +95,20 @@ def derive() -> Obligation:
             ("-sign(l) d delta / d l",
              f"{sympy.sstr(p3_at_1)} = {num(p3_at_1)} < 0 (P3 fails)"),
         ),
-        why="the witness l_tilde = 1 does not violate P3, and one point cannot prove P1-P4",
-        paper_statement=True,
     )
     # g.3: corrected hypotheses hold for the example, and fail for its negation
     verdict = example_hypotheses(paper)
     neg = example_hypotheses(-paper)
     ok_g3 = all(verdict.values()) and neg["sign"] is False
-    g3 = Result.from_identity(
-        id="g.3",
-        title="The corrected hypotheses are consistent: the paper's example satisfies them",
-        statement=r"$\tfrac{\pi}{2}\tanh\tilde l$ satisfies H1-H4 (`continuous`, `bounded`, "
-        r"`monotone`, `sign`); its negation violates H4.",
+    g3 = text.identity(
+        "g.3",
         holds=ok_g3,
-        method="sympy: continuous_domain, sign of delta' = pi/(2 cosh^2), signs of tanh at "
-        "positive/negative symbols, limits at +-oo",
         steps=(
             rf"$\delta' = {tex(sympy.simplify(slope.rewrite(sympy.cosh)))} > 0$; "
             r"$\lim_{\tilde l\to\pm\infty}\delta = \pm\pi/2$, so $|\delta| < \pi/2 < \pi$.",
             "decided: " + ", ".join(f"{k} = {v}" for k, v in verdict.items())
             + "; negation: " + ", ".join(f"{k} = {v}" for k, v in neg.items()) + ".",
         ),
-        why="a hypothesis could not be decided symbolically",
     )
     # g.4: H2-H4 imply V' < 0 on the manifold
     d = delta_function()
@@ -151,15 +116,9 @@ def derive() -> Obligation:
     ok_g4, sides = manifold_vdot_negative_under_h2_h4(vdot)
     v_ex = manifold_lyapunov_derivative(paper).subs(l, 1)
     ok_g4 = ok_g4 and sin_sign_on(0, sympy.pi) == 1 and bool(v_ex < 0)
-    g4 = Result.from_identity(
-        id="g.4",
-        title=r"H2-H4 imply $\dot V < 0$ on the manifold",
-        statement=r"If $|\delta| < \pi$, $\delta' \ge 0$ and $\tilde l\,\delta > 0$, then on "
-        r"$\tilde\theta = -\delta(\tilde l)$: $\dot V = -\sin\delta\,(\tilde l + \delta\delta') "
-        r"< 0$ for every $\tilde l \neq 0$ (any curvature, e.5).",
+    g4 = text.identity(
+        "g.4",
         holds=ok_g4,
-        method="sympy: e.5, then per side of l: sin(delta) signed by solveset on (0, pi) and "
-        "sin(-x) = -sin(x), delta delta' signed by H3-H4, product by the assumption system",
         steps=(
             r"$\tilde l > 0$: $\delta \in (0, \pi)$, $\sin\delta > 0$, $\delta\delta' \ge 0$: "
             rf"${tex(sides[1])} < 0$.",
@@ -167,22 +126,11 @@ def derive() -> Obligation:
             rf"${tex(sides[-1])} < 0$.",
             rf"Example at $\tilde l = 1$: $\dot V \approx {num(v_ex)} < 0$.",
         ),
-        why="a sign could not be decided",
     )
     # g.5: the negated example is destabilising on its manifold
     v_neg = manifold_lyapunov_derivative(-d)
     ok_g5, _ = manifold_vdot_negative_under_h2_h4(-v_neg)
-    g5 = Result.from_identity(
-        id="g.5",
-        title=r"The negation of an admissible $\delta$ is destabilising",
-        statement=r"If $\delta$ satisfies H2-H4, then on the manifold of $-\delta$ "
-        r"(i.e. $\tilde\theta = +\delta$) $\dot V > 0$ for $\tilde l \neq 0$; in particular "
-        r"for $-\tfrac{\pi}{2}\tanh\tilde l$.",
-        holds=ok_g5,
-        method="sympy: e.5 with delta -> -delta, sign decided as in g.4",
-        steps=(rf"$$\dot V = {tex(v_neg)}$$",),
-        why="a sign could not be decided",
-    )
+    g5 = text.identity("g.5", holds=ok_g5, steps=(rf"$$\dot V = {tex(v_neg)}$$",))
     # g.6: on the manifold, convergence needs only H1, H2, H4.  The sign step is decided by
     # sympy from the model (l' = sin(theta) at theta = -delta); the convergence step is a
     # human argument, so the result is ARGUED, never PROVED.
@@ -196,18 +144,9 @@ def derive() -> Obligation:
         s_side = sympy.Symbol("s_s", **s_kw)
         rate_side = half_sq_rate.subs(sympy.sin(d), s_side).subs(l, l_side)
         ok_g6 = ok_g6 and bool(rate_side.is_negative) and sin_sign_on(lo, hi) != 0
-    g6 = Result(
-        id="g.6",
-        title="On the manifold, H1, H2, H4 already give convergence",
-        statement=r"While the walker stays on $\tilde\theta = -\delta(\tilde l)$ (where it "
-        r"is feasible, f): $\tilde l' = -\sin\delta(\tilde l)$ "
-        r"and $\tfrac{d}{d\tau}\tfrac{\tilde l^2}{2} = -\tilde l\sin\delta(\tilde l) < 0$ for "
-        r"$\tilde l \neq 0$; so $\tilde l \to 0$ and $\tilde\theta = -\delta(\tilde l) \to 0$. "
-        r"H3 is needed only for the paper's $V$ to decrease (g.4).",
+    g6 = text.result(
+        "g.6",
         status=Status.ARGUED if ok_g6 else Status.INCONCLUSIVE,
-        method="sympy: l' = sin(theta) at theta = -delta(l) (eq. kin), and the sign of "
-        "d/dtau(l^2/2) = -l sin(delta) per side under H2, H4; the convergence step is a human "
-        "argument",
         steps=(
             rf"Decided by sympy: $\tfrac{{d}}{{d\tau}}\tfrac{{\tilde l^2}}{{2}} = "
             rf"{tex(half_sq_rate)}$, negative for $\tilde l \neq 0$ since $\sin\delta$ has the "
@@ -222,41 +161,11 @@ def derive() -> Obligation:
         if ok_g6
         else "a sign could not be decided",
     )
-    g7 = Result(
-        id="g.7",
-        title="Asymptotic stability of the hybrid closed loop",
-        statement=r"As printed: the origin of $(\tilde l, \tilde\theta)$ is asymptotically "
-        r"stable for the hybrid controller.",
-        status=Status.INCONCLUSIVE,
-        method="not decided by the derivations; decided by the closed-loop certificate in "
-        "h-closed-loop",
-        steps=(
-            r"Covered here: the Controlled branches (e.2), the Straight state (e.3), the "
-            r"manifold (g.4, g.6) and its feasibility (f).",
-            r"Not covered by symbolic identities: reaching the manifold from the Turning state, "
-            r"where $V$ can increase (e.4); departures from infeasible parts of the manifold "
-            r"(the proof's third paragraph, which also uses smoothness and oddness of $\delta$ "
-            r"that are not hypotheses).",
-            r"Decided by certificate in `h-closed-loop.md` (certify/closed_loop/certificate.py): "
-            r"h.1 refutes the statement over H1-H4 ($2.5\tanh(5\tilde l)$ satisfies them and its "
-            r"closed loop has a periodic orbit); h.2 proves convergence for the paper's "
-            r"$\delta$ on $[-10, 10] \times [-\pi, \pi)$; h.3 states the corrected theorem.",
-        ),
-        why="the derivations alone cannot decide the reaching phase; see h-closed-loop",
-        paper_statement=True,
-    )
-    return Obligation(
-        id="g-theorem-1",
-        title="Theorem 1 as printed, and the corrected hypotheses",
-        label="th:StabProof",
-        statement=r"The printed hypotheses checked for consistency and against the paper's "
-        r"example $\delta = \tfrac{\pi}{2}\tanh\tilde l$; the corrected hypotheses H1-H4 and "
-        r"what they prove.",
+    g7 = text.result("g.7", status=Status.INCONCLUSIVE)
+    return text.obligation(
         steps=tuple(f"{k}: {v}." for k, v in PRINTED_HYPOTHESES.items())
         + tuple(f"`{k}` {v}." for k, v in CORRECTED_HYPOTHESES.items())
         + (r"The walker is steered to $\tilde\theta = -\delta(\tilde l)$ "
            r"(`conventions.approach_heading`).",),
         results=(g1, g2, g3, g4, g5, g6, g7),
-        method="deduction and sympy; second route: sampled hypotheses and trajectories "
-        "(tests/test_derivations_theorem.py)",
     )

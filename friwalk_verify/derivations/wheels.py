@@ -11,7 +11,8 @@ from __future__ import annotations
 import sympy
 
 from friwalk_verify.conventions import TURN_DEMAND, Action, WalkerParameters, brake_command
-from friwalk_verify.derivations.obligation import Obligation, Result
+from friwalk_verify.derivations.obligation import Obligation
+from friwalk_verify.derivations.prose import prose
 from friwalk_verify.derivations.tools import eq_tex, is_identity, num
 
 __all__ = ["derive", "wheel_kinematics", "wheel_torques_to_body"]
@@ -59,25 +60,21 @@ def wheel_torques_to_body() -> tuple[sympy.Expr, sympy.Expr]:
 
 def derive() -> Obligation:
     """Derive and decide the obligation ``b-wheels-brakes``."""
+    text = prose("b-wheels-brakes")
     s = _symbols()
     r, d, v = s["r"], s["d"], s["v"]
     v_expr, w_expr = wheel_kinematics()
     ok_kin = is_identity(v_expr, r * (s["ar"] + s["al"]) / 2) and is_identity(
         w_expr, r * (s["ar"] - s["al"]) / d
     )
-    b1 = Result.from_identity(
-        id="b.1",
-        title="Speeds from wheel rates",
-        statement=r"$v = r(\dot\alpha_r + \dot\alpha_l)/2$, $\omega = r(\dot\alpha_r - "
-        r"\dot\alpha_l)/d$ (right wheel at body $y = -d/2$).",
+    b1 = text.identity(
+        "b.1",
         holds=ok_kin,
-        method="sympy: rigid-body velocity of the contact points, linear solve, simplify",
         steps=(
             r"Contact point velocities $v \pm \omega d/2$ (right $+$, left $-$) equal "
             r"$r\dot\alpha_{r,l}$:",
             "$$" + eq_tex("v", v_expr) + r",\qquad " + eq_tex(r"\omega", w_expr) + "$$",
         ),
-        why="simplify did not reach the closed form",
     )
     # locked wheels
     rows = []
@@ -114,16 +111,11 @@ def derive() -> Obligation:
         )
     both_v = v_expr.subs({s["ar"]: 0, s["al"]: 0})
     both_w = w_expr.subs({s["ar"]: 0, s["al"]: 0})
-    b2 = Result.from_identity(
-        id="b.2",
-        title="A locked wheel: circle of radius d/2 about it",
-        statement=r"Right wheel locked: $\omega = -v/R$ (clockwise for $v>0$); left wheel "
-        r"locked: $\omega = +v/R$; both locked: $v = \omega = 0$ (Stop); $R = d/2$.",
+    b2 = text.identity(
+        "b.2",
         holds=ok_lock and both_v == 0 and both_w == 0,
-        method="sympy: substitute the locked rate, zero-velocity point of the rigid body",
         steps=tuple(rows)
         + (rf"both locked: $v = {sympy.latex(both_v)}$, $\omega = {sympy.latex(both_w)}$.",),
-        why="a locked-wheel identity did not simplify",
     )
     p = WalkerParameters()
     printed = v / (d / 2)
@@ -131,28 +123,16 @@ def derive() -> Obligation:
     omega_right = float(omega_of["right"].subs({v: p.speed, d: p.axle_length}))
     # a failed simplify is not a refutation: the default walker must separate the values
     separated = abs(omega_right - p.speed / p.turning_radius) > 1e-9
-    b3 = Result.from_witness(
+    b3 = text.witness(
+        "b.3",
         holds=printed_holds,
         refuted=separated,
-        id="b.3",
-        title=r"The paper's “in all the cases of active braking system, $\omega = v/R$”",
-        statement=r"As printed (Sec. Braking System): with either brake fully active, "
-        r"$\omega = v/R$.",
-        method="b.2 compared with the printed sentence, evaluated at the default parameters",
-        steps=(
-            r"By b.2 the sign of $\omega$ depends on the braked wheel: $\omega = \mp v/R$, "
-            r"i.e. $|\omega| = |v|/R$. The paper's own manoeuvre table uses "
-            r"$\tilde\omega = -v/R$ for Turn Right, which agrees with b.2, not with the "
-            "printed sentence.",
-        ),
         counterexample=(
             ("brake", "right wheel locked (Turn Right)"),
             ("v (m/s), R (m)", f"{num(p.speed)}, {num(p.turning_radius)}"),
             ("derived omega (rad/s)", num(omega_right)),
             ("printed v/R (rad/s)", num(p.speed / p.turning_radius)),
         ),
-        why="simplify did not decide, and the default walker does not separate the values",
-        paper_statement=True,
     )
     force, moment = wheel_torques_to_body()
     ok_f2t = is_identity(force, (s["tr"] + s["tl"]) / r) and is_identity(
@@ -163,15 +143,9 @@ def derive() -> Obligation:
     jac = sympy.Matrix([[force.diff(s["tr"]), force.diff(s["tl"])],
                         [moment.diff(s["tr"]), moment.diff(s["tl"])]])
     det = sympy.simplify(jac.det())
-    b4 = Result.from_identity(
-        id="b.4",
-        title="Force and torque from the wheel torques (eq. `f2t`)",
-        statement=r"$F = (\tau_r + \tau_l)/r$ and $N = (\tau_r - \tau_l)\,d/(2r)$ under the "
-        r"conventions (right wheel at $y = -d/2$): the paper's signs are correct, and the "
-        r"map is invertible.",
+    b4 = text.identity(
+        "b.4",
         holds=ok_f2t and ok_power and det != 0,
-        method="sympy: sum of ground forces tau/r and their moments (cross products); second "
-        "derivation by power balance F v + N omega = tau_r alpha_r_dot + tau_l alpha_l_dot",
         steps=(
             "$$" + eq_tex("F", force) + r",\qquad " + eq_tex("N", moment) + "$$",
             r"Power balance with b.1: $Fv + N\omega - (\tau_r\dot\alpha_r + "
@@ -181,16 +155,5 @@ def derive() -> Obligation:
             r"contact point (the wheel's own inertia $J_w$ enters the wheel equation "
             r"$J_w\ddot\alpha = \tau$ separately).",
         ),
-        why="an f2t identity did not simplify",
     )
-    return Obligation(
-        id="b-wheels-brakes",
-        title="Wheels and brakes",
-        label="eq:f2t, eq:BangBangBrake",
-        statement=r"Rear wheels of radius $r$ at $\pm d/2$, pure rolling: body speeds from "
-        r"wheel rates, the circle of a locked wheel, and $F$, $N$ from the wheel torques.",
-        steps=(),
-        results=(b1, b2, b3, b4),
-        method="sympy (symbolic); second route: numeric rigid-body checks "
-        "(tests/test_derivations_wheels.py)",
-    )
+    return text.obligation(results=(b1, b2, b3, b4))
