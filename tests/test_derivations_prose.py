@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from friwalk_verify.derivations.prose import RESULT_KEYS, prose
+from friwalk_verify.derivations.prose import RESULT_KEYS, catalogue_text, prose
 from friwalk_verify.derivations.registry import EXPECTED_STATUS, OBLIGATION_IDS
 from friwalk_verify.outcomes import Status
 
@@ -39,9 +39,11 @@ def test_every_catalogue_belongs_to_an_obligation_and_names_its_recorded_results
                 if key == "paper_statement":
                     assert value is True, (oid, rid)  # absent means False
                 elif key == "steps":
-                    assert value and all(isinstance(s, str) and s for s in value), (oid, rid)
+                    assert value and all(isinstance(s, str) for s in value), (oid, rid)
+                    assert all(catalogue_text(value)), (oid, rid)
                 else:
-                    assert isinstance(value, str) and value == value.strip() and value, (oid, rid)
+                    assert isinstance(value, str) and catalogue_text(value), (oid, rid)
+                    assert "  " not in catalogue_text(value).replace(".  ", ". "), (oid, rid)
 
 
 def test_the_three_rules_take_the_catalogue_text_and_the_computed_parts() -> None:

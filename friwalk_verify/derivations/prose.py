@@ -15,7 +15,8 @@ A field given both by the catalogue and by the code, a result of the catalogue t
 does not build, or one that the code builds and the catalogue does not describe, is a wiring
 bug: it raises ``ValueError`` when the obligation is derived.  The catalogues are package data
 (``pyproject.toml``), read with :mod:`tomllib`; their text is Markdown with LaTeX, as in
-``proofs/``.
+``proofs/``, in TOML literal strings (backslashes as written), a long text wrapped over lines
+that are stripped and joined by one space (:func:`catalogue_text`).
 """
 
 from __future__ import annotations
@@ -30,16 +31,27 @@ from typing import Any
 
 from friwalk_verify.derivations.obligation import Obligation, Result
 
-__all__ = ["Prose", "prose"]
+__all__ = ["Prose", "prose", "catalogue_text"]
 
 #: The keys a catalogue may give an obligation and each of its results.
 OBLIGATION_KEYS = frozenset({"title", "label", "statement", "steps", "method", "results"})
 RESULT_KEYS = frozenset({"title", "statement", "method", "why", "steps", "paper_statement"})
 
 
-def _text(value: Any) -> Any:
-    """A catalogue value as the obligation types hold it (arrays of steps become tuples)."""
-    return tuple(value) if isinstance(value, list) else value
+def catalogue_text(value: Any) -> Any:
+    r"""A catalogue value as the obligation types hold it: a text written over several lines is
+    one line (each line stripped, joined by one space); an array of steps is a tuple.
+
+    Examples
+    --------
+    >>> catalogue_text("On a straight path\n  $u = 0$."), catalogue_text(["a", "b\nc"])
+    ('On a straight path $u = 0$.', ('a', 'b c'))
+    """
+    if isinstance(value, list):
+        return tuple(catalogue_text(v) for v in value)
+    if isinstance(value, str):
+        return " ".join(line.strip() for line in value.split("\n"))
+    return value
 
 
 @dataclass(frozen=True)
@@ -67,7 +79,7 @@ class Prose:
         both = sorted(set(text) & set(computed))
         if both:
             raise ValueError(f"{self.obligation_id}/{result_id}: {both} given twice")
-        return {"id": result_id, **{k: _text(v) for k, v in text.items()}, **computed}
+        return {"id": result_id, **{k: catalogue_text(v) for k, v in text.items()}, **computed}
 
     def identity(self, result_id: str, *, holds: Any, **computed: Any) -> Result:
         """:meth:`Result.from_identity` with this result's texts: proved when ``holds``."""
@@ -89,7 +101,7 @@ class Prose:
         if sorted(built) != sorted(self.results):
             raise ValueError(f"{self.obligation_id}: results {built} do not match the "
                              f"catalogue's {sorted(self.results)}")
-        own = {k: _text(v) for k, v in self.fields.items()}
+        own = {k: catalogue_text(v) for k, v in self.fields.items()}
         both = sorted(set(own) & set(computed))
         if both:
             raise ValueError(f"{self.obligation_id}: {both} given twice")
