@@ -145,6 +145,10 @@ def test_the_wheel_installs_and_its_check_output_fits_its_own_schema(tmp_path: P
                            cwd=work, capture_output=True, text=True, check=True).stdout.split()
     assert Path(where[0]).is_relative_to(env_dir), where  # the wheel's copy, not the checkout's
     assert where[1] == friwalk_verify.__version__  # the metadata read the one version
+    loaded = subprocess.run([str(py), "-c", "from friwalk_verify.derivations.prose import prose;"
+                             "print(prose('h-closed-loop', 'friwalk_verify.certify.closed_loop')"
+                             ".fields['label'])"], cwd=work, capture_output=True, text=True)
+    assert loaded.stdout.strip() == "th:StabProof", loaded.stderr  # a catalogue read from the wheel
 
     exe = str(env_dir / "bin" / "friwalk-verify")
     run = subprocess.run([exe, "check", "pi/2*tanh(l)", "--json", "--sample", "8"], cwd=work,
