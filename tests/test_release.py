@@ -122,6 +122,11 @@ def test_the_wheel_installs_and_its_check_output_fits_its_own_schema(tmp_path: P
 
     shipped = {n for n in zipfile.ZipFile(wheel).namelist() if n.endswith(".json")}
     assert shipped == {f"friwalk_verify/schemas/{n}.json" for n in SCHEMA_NAMES}
+    # the prose catalogues of the obligations (derivations.prose), read by `derive`
+    catalogues = {n for n in zipfile.ZipFile(wheel).namelist() if n.endswith(".toml")}
+    assert catalogues == {p.relative_to(ROOT).as_posix()
+                          for p in (ROOT / "friwalk_verify").rglob("statements/*.toml")}
+    assert len(catalogues) == 8
 
     env_dir = tmp_path / "venv"
     venv.EnvBuilder(with_pip=False).create(env_dir)
@@ -140,6 +145,10 @@ def test_the_wheel_installs_and_its_check_output_fits_its_own_schema(tmp_path: P
                            cwd=work, capture_output=True, text=True, check=True).stdout.split()
     assert Path(where[0]).is_relative_to(env_dir), where  # the wheel's copy, not the checkout's
     assert where[1] == friwalk_verify.__version__  # the metadata read the one version
+    loaded = subprocess.run([str(py), "-c", "from friwalk_verify.derivations.prose import prose;"
+                             "print(prose('h-closed-loop', 'friwalk_verify.certify.closed_loop')"
+                             ".fields['label'])"], cwd=work, capture_output=True, text=True)
+    assert loaded.stdout.strip() == "th:StabProof", loaded.stderr  # a catalogue read from the wheel
 
     exe = str(env_dir / "bin" / "friwalk-verify")
     run = subprocess.run([exe, "check", "pi/2*tanh(l)", "--json", "--sample", "8"], cwd=work,
