@@ -71,6 +71,23 @@ def _existing_ancestor(path: Path) -> Path:
     return Path(".")  # pragma: no cover - "." always exists
 
 
+def _check_target(name: str, path: str | os.PathLike[str], *, directory: bool) -> Path:
+    """The checks of :func:`check_file_target` (``directory=False``) and
+    :func:`check_directory_target` (``directory=True``): one shape, two kinds of target."""
+    if not isinstance(path, str | os.PathLike) or not str(path).strip():
+        raise InvalidArgument(name, path, "a directory path" if directory else "a file path")
+    p = Path(path)
+    if p.exists() and not (p.is_dir() if directory else p.is_file()):
+        raise InvalidArgument(name, str(path), "a directory (this exists and is not one)"
+                              if directory else "a regular file path (this is not a regular file)")
+    home = _existing_ancestor(p) if directory else p.parent
+    if not home.is_dir():
+        raise InvalidArgument(name, str(path), f"a directory ({home} is not one)"
+                              if directory else "a file in an existing directory")
+    _probe(name, path, home)
+    return p
+
+
 def check_file_target(name: str, path: str | os.PathLike[str]) -> Path:
     """Return ``path`` as a :class:`~pathlib.Path` if a regular file can be written there.
 
@@ -78,16 +95,7 @@ def check_file_target(name: str, path: str | os.PathLike[str]) -> Path:
     file (``/dev/full``, a directory or a FIFO are refused).  Raises
     :class:`~friwalk_verify.errors.InvalidArgument` naming ``name`` otherwise.
     """
-    if not isinstance(path, str | os.PathLike) or not str(path).strip():
-        raise InvalidArgument(name, path, "a file path")
-    p = Path(path)
-    if p.exists() and not p.is_file():
-        raise InvalidArgument(name, str(path), "a regular file path (this is not a regular file)")
-    parent = p.parent
-    if not parent.is_dir():
-        raise InvalidArgument(name, str(path), "a file in an existing directory")
-    _probe(name, path, parent)
-    return p
+    return _check_target(name, path, directory=False)
 
 
 def check_directory_target(name: str, path: str | os.PathLike[str]) -> Path:
@@ -97,16 +105,7 @@ def check_directory_target(name: str, path: str | os.PathLike[str]) -> Path:
     directory as its nearest ancestor (it is created).  Raises
     :class:`~friwalk_verify.errors.InvalidArgument` naming ``name`` otherwise.
     """
-    if not isinstance(path, str | os.PathLike) or not str(path).strip():
-        raise InvalidArgument(name, path, "a directory path")
-    p = Path(path)
-    if p.exists() and not p.is_dir():
-        raise InvalidArgument(name, str(path), "a directory (this exists and is not one)")
-    ancestor = _existing_ancestor(p)
-    if not ancestor.is_dir():
-        raise InvalidArgument(name, str(path), f"a directory ({ancestor} is not one)")
-    _probe(name, path, ancestor)
-    return p
+    return _check_target(name, path, directory=True)
 
 
 @contextlib.contextmanager
