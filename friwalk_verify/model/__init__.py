@@ -24,10 +24,8 @@ _EXPORTS = by_module({
     ".turn_demand": ("worst_turn_demand", "max_turn_demand"),
     ".boundary_functions": ("sigma_right", "sigma_left", "sigma_negative", "sigma_positive"),
     ".canned": ("PAPER_DELTA_TEXT", "paper_delta", "PAPER_START_POSE"),
-    ".expression": (
-        "parse_expression", "FUNCTIONS", "MAX_LENGTH", "MAX_DEPTH", "MAX_EXPONENT",
-        "MAX_CONSTANT_DIGITS",
-    ),
+    ".expression": ("parse_expression", "FUNCTIONS", "MAX_LENGTH", "MAX_DEPTH"),
+    ".expression_tree": ("MAX_EXPONENT", "MAX_CONSTANT_DIGITS"),
     ".kinematics": ("frenet_rhs", "arc_flow", "turn_demand_on_manifold"),
 })
 
@@ -35,9 +33,7 @@ __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .approach_function import (
-        ApproachFunction as ApproachFunction,
-    )
+    from .approach_function import ApproachFunction as ApproachFunction
     from .boundary_functions import sigma_left as sigma_left
     from .boundary_functions import sigma_negative as sigma_negative
     from .boundary_functions import sigma_positive as sigma_positive
@@ -46,11 +42,11 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .canned import PAPER_START_POSE as PAPER_START_POSE
     from .canned import paper_delta as paper_delta
     from .expression import FUNCTIONS as FUNCTIONS
-    from .expression import MAX_CONSTANT_DIGITS as MAX_CONSTANT_DIGITS
     from .expression import MAX_DEPTH as MAX_DEPTH
-    from .expression import MAX_EXPONENT as MAX_EXPONENT
     from .expression import MAX_LENGTH as MAX_LENGTH
     from .expression import parse_expression as parse_expression
+    from .expression_tree import MAX_CONSTANT_DIGITS as MAX_CONSTANT_DIGITS
+    from .expression_tree import MAX_EXPONENT as MAX_EXPONENT
     from .kinematics import arc_flow as arc_flow
     from .kinematics import frenet_rhs as frenet_rhs
     from .kinematics import turn_demand_on_manifold as turn_demand_on_manifold

@@ -58,14 +58,8 @@ from friwalk_verify.model.tokens import Token, refuse_bad, token_error, tokenize
 if TYPE_CHECKING:
     import sympy
 
-__all__ = [
-    "parse_expression",
-    "FUNCTIONS",
-    "MAX_LENGTH",
-    "MAX_DEPTH",
-    "MAX_EXPONENT",
-    "MAX_CONSTANT_DIGITS",
-]
+#: ``MAX_EXPONENT`` and ``MAX_CONSTANT_DIGITS`` are :mod:`.expression_tree`'s, exported there.
+__all__ = ["parse_expression", "FUNCTIONS", "MAX_LENGTH", "MAX_DEPTH"]
 
 MAX_LENGTH: Final[int] = 2000
 MAX_DEPTH: Final[int] = 64

@@ -15,34 +15,30 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 __all__ = ["l_symbol", "theta_symbol", "delta_symbol", "kappa_symbol"]
 
 
-def l_symbol() -> Any:
-    r"""The one symbol of approach-function expressions: ``l`` (meaning :math:`\tilde l`), real."""
-    import sympy
+def _symbol_function(name: str, doc: str, **assumptions: bool) -> Callable[[], Any]:
+    """The public function ``<name>_symbol`` returning ``Symbol(name, **assumptions)``."""
 
-    return sympy.Symbol("l", real=True)
+    def symbol() -> Any:
+        import sympy
 
+        return sympy.Symbol(name, **assumptions)
 
-def theta_symbol() -> Any:
-    r"""The heading-error symbol ``theta`` (meaning :math:`\tilde\theta`), real."""
-    import sympy
-
-    return sympy.Symbol("theta", real=True)
-
-
-def delta_symbol() -> Any:
-    r"""The constant approach angle :math:`\delta`, taken in :math:`(0, \pi)` (positive)."""
-    import sympy
-
-    return sympy.Symbol("delta", positive=True)
+    symbol.__name__ = symbol.__qualname__ = f"{name}_symbol"
+    symbol.__doc__ = doc
+    return symbol
 
 
-def kappa_symbol() -> Any:
-    r"""The normalised path curvature :math:`\kappa = cR` (real, either sign)."""
-    import sympy
-
-    return sympy.Symbol("kappa", real=True)
+l_symbol = _symbol_function("l", r"The one symbol of approach-function expressions: ``l`` "
+                            r"(meaning :math:`\tilde l`), real.", real=True)
+theta_symbol = _symbol_function("theta", r"The heading-error symbol ``theta`` (meaning "
+                                r":math:`\tilde\theta`), real.", real=True)
+delta_symbol = _symbol_function("delta", r"The constant approach angle :math:`\delta`, taken in "
+                                r":math:`(0, \pi)` (positive).", positive=True)
+kappa_symbol = _symbol_function("kappa", r"The normalised path curvature :math:`\kappa = cR` "
+                                "(real, either sign).", real=True)
