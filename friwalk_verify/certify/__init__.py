@@ -19,41 +19,30 @@ from typing import TYPE_CHECKING
 
 from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = by_module({
-    ".approach.plans": ("ApproachPlanCertificate", "certify_approach_plans"),
-    ".band.certificate": ("BandCertificate",),
-    ".band.search": ("certify_band",),
-    ".closed_loop.certificate": ("ClosedLoopCertificate", "certify_closed_loop"),
-    ".interval.branch_and_bound": ("SignCertificate", "certify_sign"),
-    ".theorem.feasibility": ("FeasibilityCertificate", "certify_feasibility"),
-    ".theorem.gain": ("GainCertificate", "largest_feasible_gain"),
-    ".theorem.hypotheses": ("check_hypotheses",),
-    ".theorem.lyapunov": ("certify_negative",),
+_EXPORTS = by_module({  # each sub-wing's certify_* functions and *Certificate types
+    ".approach": ("ApproachPlanCertificate", "certify_approach_plans"),
+    ".band": ("BandCertificate", "certify_band"),
+    ".closed_loop": ("ClosedLoopCertificate", "certify_closed_loop"),
+    ".interval": ("SignCertificate", "certify_sign"),
+    ".theorem": ("FeasibilityCertificate", "certify_feasibility", "GainCertificate",
+                 "largest_feasible_gain", "check_hypotheses", "certify_negative"),
 })
 
 __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .approach.plans import ApproachPlanCertificate as ApproachPlanCertificate
-    from .approach.plans import certify_approach_plans as certify_approach_plans
-    from .band.certificate import (
-        BandCertificate as BandCertificate,
-    )
-    from .band.search import (
-        certify_band as certify_band,
-    )
-    from .closed_loop.certificate import ClosedLoopCertificate as ClosedLoopCertificate
-    from .closed_loop.certificate import certify_closed_loop as certify_closed_loop
-    from .interval.branch_and_bound import SignCertificate as SignCertificate
-    from .interval.branch_and_bound import certify_sign as certify_sign
-    from .theorem.feasibility import FeasibilityCertificate as FeasibilityCertificate
-    from .theorem.feasibility import certify_feasibility as certify_feasibility
-    from .theorem.gain import GainCertificate as GainCertificate
-    from .theorem.gain import largest_feasible_gain as largest_feasible_gain
-    from .theorem.hypotheses import (
-        check_hypotheses as check_hypotheses,
-    )
-    from .theorem.lyapunov import (
-        certify_negative as certify_negative,
-    )
+    from .approach import ApproachPlanCertificate as ApproachPlanCertificate
+    from .approach import certify_approach_plans as certify_approach_plans
+    from .band import BandCertificate as BandCertificate
+    from .band import certify_band as certify_band
+    from .closed_loop import ClosedLoopCertificate as ClosedLoopCertificate
+    from .closed_loop import certify_closed_loop as certify_closed_loop
+    from .interval import SignCertificate as SignCertificate
+    from .interval import certify_sign as certify_sign
+    from .theorem import FeasibilityCertificate as FeasibilityCertificate
+    from .theorem import GainCertificate as GainCertificate
+    from .theorem import certify_feasibility as certify_feasibility
+    from .theorem import certify_negative as certify_negative
+    from .theorem import check_hypotheses as check_hypotheses
+    from .theorem import largest_feasible_gain as largest_feasible_gain

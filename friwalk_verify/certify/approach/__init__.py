@@ -24,11 +24,7 @@ __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .cells import (
-        point_plans as point_plans,
-    )
-    from .endpoints import (
-        endpoint_identities as endpoint_identities,
-    )
+    from .cells import point_plans as point_plans
+    from .endpoints import endpoint_identities as endpoint_identities
     from .plans import ApproachPlanCertificate as ApproachPlanCertificate
     from .plans import certify_approach_plans as certify_approach_plans

@@ -30,15 +30,11 @@ __all__ = sorted(_EXPORTS)
 __getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .arcs import (
-        first_landing as first_landing,
-    )
+    from .arcs import first_landing as first_landing
     from .certificate import ClosedLoopCertificate as ClosedLoopCertificate
     from .certificate import certify_closed_loop as certify_closed_loop
     from .certificate import not_decided as not_decided
     from .certificate import reach_region as reach_region
     from .manifold import ManifoldPartition as ManifoldPartition
     from .manifold import partition_manifold as partition_manifold
-    from .obligation import (
-        closed_loop_obligation as closed_loop_obligation,
-    )
+    from .obligation import closed_loop_obligation as closed_loop_obligation
