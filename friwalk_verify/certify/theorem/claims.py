@@ -20,7 +20,7 @@ import sympy
 from friwalk_verify.certify.interval.branch_and_bound import certify_sign, signed
 from friwalk_verify.certify.interval.counterexample import CONFIRMATION, evaluate_at, exact_number
 from friwalk_verify.certify.interval.enclosure import RealFunction, Unsupported, working_precision
-from friwalk_verify.certify.interval.origin import sign_near_origin
+from friwalk_verify.certify.interval.origin import OriginSign, sign_near_origin
 from friwalk_verify.certify.interval.sides import Side, sides_of
 from friwalk_verify.outcomes import Outcome, Status
 
@@ -132,17 +132,35 @@ def _exact_refutation(
     return None
 
 
-def strict_sign_claim(
-    expr: Any,
-    var: Any,
-    lo: float,
-    hi: float,
-    *,
-    target: Callable[[int], int],
-    what: str,
-    value_name: str = "value",
-) -> Outcome:
-    """Prove ``target(side) * expr > 0`` on ``[lo, hi]`` minus the origin, or refute it."""
+def _origin_ball(expr: Any, var: Any, side: Side, g: Any, fn: RealFunction, want: int, what: str,
+                 value_name: str) -> OriginSign | Outcome:
+    """The sign of a strict claim next to the origin on a side that touches it: the ball where
+    the leading Taylor term has the wanted sign, or the claim refuted (a wrong sign next to the
+    origin, or a plain counterexample), or *inconclusive*."""
+    near = sign_near_origin(g, side.t, side=+1, r_max=min(0.5, side.t_hi))
+    if near.decided and near.sign == want:
+        return near
+    if near.decided:
+        x, method = near.radius, ORIGIN_METHOD
+        detail = f"{what}: wrong sign next to the origin ({_side_name(side)}: {near.detail})"
+    else:  # a plain counterexample, if there is one
+        x = next((eps for eps in (1e-3, 1e-6, 1e-9)
+                  if eps <= side.t_hi and fn.point(eps) * want <= 0), 0.0)
+        if not x:
+            return Outcome(
+                status=Status.INCONCLUSIVE,
+                method=ORIGIN_METHOD,
+                detail=f"{what}: next to the origin ({_side_name(side)}) {near.detail}",
+            )
+        method, detail = METHOD, f"{what}: wrong sign at l = {side.to_l(x):g}"
+    return _refuted_at(expr, var, side.to_l(x), want, value_name, detail, strict=True,
+                       method=method)
+
+
+def _sign_claim(expr: Any, var: Any, lo: float, hi: float, *, target: Callable[[int], int],
+                what: str, value_name: str, strict: bool) -> Outcome:
+    """:func:`strict_sign_claim` (``strict``) and :func:`weak_sign_claim`, side by side: one
+    branch and bound per side (the strict claim first cuts off a ball at the origin)."""
     notes: list[str] = []
     margin = float("inf")
     used_origin = False
@@ -153,59 +171,33 @@ def strict_sign_claim(
             fn = RealFunction.build(g, side.t)
         except Unsupported as exc:
             return Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=f"{what}: {exc}")
-        a, b = side.t_lo, side.t_hi
-        if side.touches_origin:
+        a = side.t_lo
+        if strict and side.touches_origin:
             used_origin = True
-            near = sign_near_origin(g, side.t, side=+1, r_max=min(0.5, b))
-            if near.decided and near.sign != want:
-                return _refuted_at(
-                    expr,
-                    var,
-                    side.to_l(near.radius),
-                    want,
-                    value_name,
-                    f"{what}: wrong sign next to the origin ({_side_name(side)}: {near.detail})",
-                    strict=True,
-                    method=ORIGIN_METHOD,
-                )
-            if not near.decided:
-                for eps in (1e-3, 1e-6, 1e-9):  # a plain counterexample, if there is one
-                    if eps <= b and fn.point(eps) * want <= 0:
-                        return _refuted_at(
-                            expr,
-                            var,
-                            side.to_l(eps),
-                            want,
-                            value_name,
-                            f"{what}: wrong sign at l = {side.to_l(eps):g}",
-                            strict=True,
-                        )
-                return Outcome(
-                    status=Status.INCONCLUSIVE,
-                    method=ORIGIN_METHOD,
-                    detail=f"{what}: next to the origin ({_side_name(side)}) {near.detail}",
-                )
+            near = _origin_ball(expr, var, side, g, fn, want, what, value_name)
+            if isinstance(near, Outcome):
+                return near
             notes.append(
                 f"{_side_name(side)}: origin ball radius {near.radius:g}, order {near.order}"
             )
             a = near.radius
-        if a >= b:
+        if a >= side.t_hi:
             continue
-        cert = certify_sign(signed(fn, -want), a, b, strict=True)
+        cert = certify_sign(signed(fn, -want), a, side.t_hi, strict=strict)
         if cert.status is Status.REFUTED:
             t = cert.counterexample
             assert t is not None
-            return _refuted_at(
-                expr,
-                var,
-                side.to_l(t),
-                want,
-                value_name,
-                f"{what}: wrong sign at l = {side.to_l(t):.9g}",
-                strict=True,
-            )
+            if t == 0.0:  # a weak claim's side starts at 0; a strict one's at the ball's edge
+                return Outcome(
+                    status=Status.INCONCLUSIVE,
+                    method=METHOD,
+                    detail=f"{what}: the only violation found is the limit at l = 0",
+                )
+            wrong = "wrong sign at" if strict else "fails at"
+            return _refuted_at(expr, var, side.to_l(t), want, value_name,
+                               f"{what}: {wrong} l = {side.to_l(t):.9g}", strict=strict)
         if cert.status is Status.INCONCLUSIVE:
-            exact = _exact_refutation(g, fn, side, cert.undecided, want)
+            exact = _exact_refutation(g, fn, side, cert.undecided, want) if strict else None
             if exact is not None:
                 t, value = exact
                 return Outcome(
@@ -214,76 +206,37 @@ def strict_sign_claim(
                     counterexample={"l": side.to_l(t), value_name: value},
                     detail=f"{what}: fails at l = {side.to_l(t):.17g} (exact value {value})",
                 )
+            where = _undecided_boxes(side, cert.undecided)
             return Outcome(
                 status=Status.INCONCLUSIVE,
                 method=METHOD,
-                detail=f"{what}: undecided boxes {_undecided_boxes(side, cert.undecided)}",
+                detail=f"{what}: undecided {'boxes' if strict else 'near'} {where}",
             )
         margin = min(margin, -cert.bound)
         notes.append(f"{_side_name(side)}: {cert.boxes} boxes")
     scope = scope_text(var, lo, hi, origin=TAYLOR if used_origin else "")
+    outside = "; margin = smallest certified |value| outside the origin ball" if strict else ""
     return Outcome(
         status=Status.PROVED,
         method=ORIGIN_METHOD if used_origin else METHOD,
         margin=margin + 0.0 if margin != float("inf") else None,
-        detail=f"{what}: certified on {scope} ({'; '.join(notes)}); "
-        "margin = smallest certified |value| outside the origin ball",
+        detail=f"{what}: certified on {scope} ({'; '.join(notes)}){outside}",
         scope=scope,
     )
 
 
-def weak_sign_claim(
-    expr: Any,
-    var: Any,
-    lo: float,
-    hi: float,
-    *,
-    target: Callable[[int], int],
-    what: str,
-    value_name: str = "value",
-) -> Outcome:
+def strict_sign_claim(expr: Any, var: Any, lo: float, hi: float, *,
+                      target: Callable[[int], int], what: str,
+                      value_name: str = "value") -> Outcome:
+    """Prove ``target(side) * expr > 0`` on ``[lo, hi]`` minus the origin, or refute it."""
+    return _sign_claim(expr, var, lo, hi, target=target, what=what, value_name=value_name,
+                       strict=True)
+
+
+def weak_sign_claim(expr: Any, var: Any, lo: float, hi: float, *,
+                    target: Callable[[int], int], what: str,
+                    value_name: str = "value") -> Outcome:
     """Prove ``target(side) * expr >= 0`` on each closed side of ``[lo, hi]``, or refute it
     at a point ``!= 0``."""
-    margin = float("inf")
-    notes = []
-    for side in sides_of(lo, hi):
-        want = target(side.sign)
-        g = side.regular_expression(expr, var)
-        try:
-            fn = RealFunction.build(g, side.t)
-        except Unsupported as exc:
-            return Outcome(status=Status.INCONCLUSIVE, method=METHOD, detail=f"{what}: {exc}")
-        cert = certify_sign(signed(fn, -want), side.t_lo, side.t_hi, strict=False)
-        if cert.status is Status.REFUTED:
-            t = cert.counterexample
-            assert t is not None
-            if t == 0.0:
-                return Outcome(
-                    status=Status.INCONCLUSIVE,
-                    method=METHOD,
-                    detail=f"{what}: the only violation found is the limit at l = 0",
-                )
-            return _refuted_at(
-                expr,
-                var,
-                side.to_l(t),
-                want,
-                value_name,
-                f"{what}: fails at l = {side.to_l(t):.9g}",
-                strict=False,
-            )
-        if cert.status is Status.INCONCLUSIVE:
-            where = _undecided_boxes(side, cert.undecided)
-            return Outcome(
-                status=Status.INCONCLUSIVE, method=METHOD, detail=f"{what}: undecided near {where}"
-            )
-        margin = min(margin, -cert.bound)
-        notes.append(f"{_side_name(side)}: {cert.boxes} boxes")
-    scope = scope_text(var, lo, hi)
-    return Outcome(
-        status=Status.PROVED,
-        method=METHOD,
-        margin=margin + 0.0 if margin != float("inf") else None,
-        detail=f"{what}: certified on {scope} ({'; '.join(notes)})",
-        scope=scope,
-    )
+    return _sign_claim(expr, var, lo, hi, target=target, what=what, value_name=value_name,
+                       strict=False)
