@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import Any
 
 from flint import arb
@@ -144,6 +144,24 @@ def _linked(cs: dict[str, arb], c: Angle) -> bool:
     return True
 
 
+def _cell(s: dict[str, arb], clips: Sequence[tuple[str, float | None, float | None]], c: Angle,
+          ends: tuple[arb, arb], applicable: list[str]
+          ) -> tuple[list[str], dict[str, tuple[arb, arb]]] | None:
+    """One sign cell: the sigmas clipped to the cell's signs ``(key, lo, hi)``, then to the gap
+    identities, and the length bounds of its ``applicable`` plans; ``None`` if the clipped cell
+    is empty (no state has these signs)."""
+    cs = dict(s)
+    for key, lo, hi in clips:
+        clipped = _clip(cs[key], lo, hi)
+        if clipped is None:
+            return None
+        cs[key] = clipped
+    if not _linked(cs, c):
+        return None
+    bounds = {name: b for name in applicable if (b := _lengths(name, cs, ends, c))}
+    return None if applicable and not bounds else (applicable, bounds)
+
+
 #: Rule "shortest": its predicates ``(sigma, ">=" or "<=", threshold)`` and each plan's guard
 #: (indices of the predicates that must hold); no side restriction.
 _SHORTEST_PREDICATES = (("P", ">=", 0), ("R", "<=", 0), ("R", ">=", 0), ("R", "<=", 4),
@@ -163,21 +181,11 @@ def _shortest_cells(s: dict[str, arb], ends: tuple[arb, arb], c: Angle
     for flags in itertools.product(*choices):
         if not (flags[1] or flags[2]) or not (flags[4] or flags[6]):
             continue            # sigma_R (sigma_L) is <= 0 or >= 0
-        cs = dict(s)
-        for (key, op, thr), flag in zip(_SHORTEST_PREDICATES, flags, strict=True):
-            lo_hi = (thr, None) if (op == ">=") == flag else (None, thr)
-            clipped = _clip(cs[key], *lo_hi)
-            if clipped is None:
-                break
-            cs[key] = clipped
-        else:
-            if not _linked(cs, c):
-                continue
-            applicable = [n for n, g in _SHORTEST_GUARDS.items() if all(flags[i] for i in g)]
-            bounds = {n: b for n in applicable if (b := _lengths(n, cs, ends, c))}
-            if applicable and not bounds:
-                continue
-            yield applicable, bounds
+        clips = [(key, thr, None) if (op == ">=") == flag else (key, None, thr)
+                 for (key, op, thr), flag in zip(_SHORTEST_PREDICATES, flags, strict=True)]
+        applicable = [n for n, g in _SHORTEST_GUARDS.items() if all(flags[i] for i in g)]
+        if (cell := _cell(s, clips, c, ends, applicable)) is not None:
+            yield cell
 
 
 def sign_cells(box: Box, c: Angle, rule: str = "paper"
@@ -200,25 +208,14 @@ def sign_cells(box: Box, c: Angle, rule: str = "paper"
         yield from _shortest_cells(s, ends, c)
         return
     for r, p, lt, n in itertools.product(*choices):
-        # the cell's signs, imposed on the sigmas, then the gap identities
-        cs = dict(s)
-        for key, flag, lo_hi in (("R", r, (0, None)), ("P", p, (None, 0)),
-                                 ("L", lt, (None, 0)), ("N", n, (0, None))):
-            clipped = _clip(cs[key], *(lo_hi if flag else lo_hi[::-1]))
-            if clipped is None:
-                break
-            cs[key] = clipped
-        else:
-            if not _linked(cs, c):
-                continue
-            rest = not (r and p) and not (lt and n)
-            applicable = [name for name, ok in zip(PLANS, (
-                r and p, lt and n, rest and plus and not p, rest and plus and not lt,
-                rest and minus and not r, rest and minus and not n), strict=True) if ok]
-            bounds = {name: b for name in applicable if (b := _lengths(name, cs, ends, c))}
-            if applicable and not bounds:
-                continue        # the clipped cell is empty: no state has these signs
-            yield applicable, bounds
+        clips = [(key, lo, hi) if flag else (key, hi, lo) for key, flag, (lo, hi) in (
+            ("R", r, (0, None)), ("P", p, (None, 0)), ("L", lt, (None, 0)), ("N", n, (0, None)))]
+        rest = not (r and p) and not (lt and n)
+        applicable = [name for name, ok in zip(PLANS, (
+            r and p, lt and n, rest and plus and not p, rest and plus and not lt,
+            rest and minus and not r, rest and minus and not n), strict=True) if ok]
+        if (cell := _cell(s, clips, c, ends, applicable)) is not None:
+            yield cell
 
 
 def point_plans(l: float, theta: float, approach_angle: float, *, rule: str = "paper"
