@@ -29,6 +29,7 @@ box but outside ``B`` may leave the box before it enters ``B``); only ``B`` is.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -126,6 +127,18 @@ def _commands(t: StepTables, q: np.ndarray, u: int) -> tuple[np.ndarray, np.ndar
     return 3 * a + b, newq
 
 
+def _images(t: StepTables, rt: RangeTable, q: np.ndarray, jj: np.ndarray, i0: np.ndarray,
+            i1: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Iterator[tuple[np.ndarray, ...]]:
+    """One sample of the boxes ``(q, jj, [lo, hi])`` (``l`` cells ``i0..i1``) under each action
+    the law may hold there: ``(pair c, new queue, jj, lo', hi')``, ``l`` rounded outward."""
+    for u, ok in zip((-1, 1, 0), decide(t, rt, jj, i0, i1), strict=True):
+        if ok.any():
+            c, nq = _commands(t, q[ok], u)
+            j0 = jj[ok]
+            yield (c, nq, j0, np.nextafter(lo[ok] + t.dl_lo[c, j0], _DOWN),
+                   np.nextafter(hi[ok] + t.dl_hi[c, j0], _UP))
+
+
 def _expand(q: np.ndarray, jlo: np.ndarray, jhi: np.ndarray, ilo: np.ndarray,
             ihi: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """All ``(q, j, i)`` in the given index ranges."""
@@ -161,15 +174,8 @@ def closure(t: StepTables, seed: tuple[np.ndarray, np.ndarray, np.ndarray], *,
         ii = frontier % I
         jj = (frontier // I) % J
         q = frontier // (I * J)
-        minus, plus, zero = decide(t, rt, jj, ii, ii)
         new = []
-        for u, ok in ((-1, minus), (1, plus), (0, zero)):
-            if not ok.any():
-                continue
-            c, nq = _commands(t, q[ok], u)
-            j0, i0 = jj[ok], ii[ok]
-            lo = np.nextafter(edges[i0] + t.dl_lo[c, j0], _DOWN)
-            hi = np.nextafter(edges[i0 + 1] + t.dl_hi[c, j0], _UP)
+        for c, nq, j0, lo, hi in _images(t, rt, q, jj, ii, ii, edges[ii], edges[ii + 1]):
             ilo = np.floor(lo / t.w_l).astype(np.int64) + t.n_l
             ihi = np.ceil(hi / t.w_l).astype(np.int64) - 1 + t.n_l
             jlo, jhi = j0 + t.shift_lo[c], j0 + t.shift_hi[c]
@@ -295,15 +301,8 @@ def attraction(t: StepTables, band: np.ndarray, domain: tuple[float, float], *,
         q, jj, lo, hi = _chop(q, jj, lo, hi, box_cells * t.w_l)
         i0 = np.floor(lo / t.w_l).astype(np.int64) + t.n_l
         i1 = np.ceil(hi / t.w_l).astype(np.int64) - 1 + t.n_l
-        minus, plus, zero = decide(t, rt, jj, i0, i1)
         parts = []
-        for u, ok in ((-1, minus), (1, plus), (0, zero)):
-            if not ok.any():
-                continue
-            c, new_q = _commands(t, q[ok], u)
-            j0 = jj[ok]
-            nlo = np.nextafter(lo[ok] + t.dl_lo[c, j0], _DOWN)
-            nhi = np.nextafter(hi[ok] + t.dl_hi[c, j0], _UP)
+        for c, new_q, j0, nlo, nhi in _images(t, rt, q, jj, i0, i1, lo, hi):
             for s in range(int((t.shift_hi - t.shift_lo).max()) + 1):
                 sel = t.shift_lo[c] + s <= t.shift_hi[c]
                 parts.append((new_q[sel], j0[sel] + t.shift_lo[c][sel] + s, nlo[sel], nhi[sel]))
