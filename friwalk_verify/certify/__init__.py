@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 from friwalk_verify._lazy import by_module, lazy_exports
 
-_EXPORTS = by_module({  # each sub-wing's certify_* functions and *Certificate types
+_EXPORTS = by_module({  # from the sub-wings' own tables: the certificates and their makers
     ".approach": ("ApproachPlanCertificate", "certify_approach_plans"),
     ".band": ("BandCertificate", "certify_band"),
     ".closed_loop": ("ClosedLoopCertificate", "certify_closed_loop"),
