@@ -150,9 +150,9 @@ def max_of(values: list[arb]) -> arb:
 def make_interval(lo: arb, hi: arb) -> Interval:
     """An interval from endpoint balls' outer bounds; undefined if anything is NaN, or if no
     real number lies in it (``lo = +inf`` or ``hi = -inf``: a pole, not a value)."""
-    if lo.is_nan() or hi.is_nan() or not bool(lo <= hi):
+    if lo.is_nan() or hi.is_nan() or not lo <= hi:
         return UNDEFINED
-    if bool(lo == _INF) or bool(hi == _NINF):
+    if lo == _INF or hi == _NINF:
         return UNDEFINED
     return Interval(lo, hi)
 
@@ -161,7 +161,7 @@ def add(x: Interval, y: Interval) -> Interval:
     """``x + y``, rounded outward."""
     if not (x.defined and y.defined):
         return UNDEFINED
-    return make_interval(lower_of(x.lo + y.lo), upper_of(x.hi + y.hi))
+    return make_interval((x.lo + y.lo).lower(), (x.hi + y.hi).upper())
 
 
 def _neg(x: Interval) -> Interval:
@@ -172,20 +172,43 @@ def _times(a: arb, b: arb) -> arb:
     # 0 * inf = 0 here: an infinite end is an open limit, never a member of the interval, so
     # every product of real members with the exact 0 is 0.  (A point "value" inf cannot reach
     # this line: an interval with no real member is UNDEFINED, see ``make_interval``.)
-    if a.is_zero() or b.is_zero():
+    if a == _ZERO or b == _ZERO:
         return _ZERO
     return a * b
 
 
+def _hull_of(corners: tuple[arb, ...]) -> Interval:
+    """The interval from the least lower and the greatest upper end of product balls (the
+    first of equal ends is kept; a NaN ball makes it undefined)."""
+    for c in corners:
+        if c.is_nan():
+            return UNDEFINED
+    lo = hi = None
+    for c in corners:
+        a, b = c.lower(), c.upper()
+        if lo is None or not lo <= a:
+            lo = a
+        if hi is None or not hi >= b:
+            hi = b
+    assert lo is not None and hi is not None
+    return make_interval(lo, hi)
+
+
 def mul(x: Interval, y: Interval) -> Interval:
-    """``x * y`` from the four corner products, rounded outward (``0 * inf = 0``)."""
+    """``x * y`` from the corner products, rounded outward (``0 * inf = 0``).
+
+    A degenerate factor (``lo == hi``, a point such as a constant) has two distinct corners;
+    the other two would be the same balls again (arb is deterministic), so they are not
+    recomputed: the hull is the same.
+    """
     if not (x.defined and y.defined):
         return UNDEFINED
-    corners = [_times(a, b) for a in (x.lo, x.hi) for b in (y.lo, y.hi)]
-    if any(c.is_nan() for c in corners):
-        return UNDEFINED
-    return make_interval(min_of([lower_of(c) for c in corners]),
-                         max_of([upper_of(c) for c in corners]))
+    xl, xh, yl, yh = x.lo, x.hi, y.lo, y.hi
+    if xl == xh:
+        return _hull_of((_times(xl, yl), _times(xl, yh)))
+    if yl == yh:
+        return _hull_of((_times(xl, yl), _times(xh, yl)))
+    return _hull_of((_times(xl, yl), _times(xl, yh), _times(xh, yl), _times(xh, yh)))
 
 
 def _recip(x: Interval) -> Interval:

@@ -155,13 +155,46 @@ def _nonnegative(expr: Any) -> bool:
 
 def _compile(expr: Any, var: Any) -> Enclosure:
     fn = _compile_node(expr, var)
-    if expr.is_Atom or expr.is_number or not _nonnegative(expr):
-        return fn
-    return lambda x: clip_nonnegative(fn(x))
+    if not (expr.is_Atom or expr.is_number or not _nonnegative(expr)):
+        inner = fn
+        fn = lambda x: clip_nonnegative(inner(x))  # noqa: E731
+    return fn if expr.has(var) else _per_precision(fn)
+
+
+def _per_precision(fn: Enclosure) -> Enclosure:
+    """A constant subtree's enclosure, computed once per precision (``flint.ctx.prec``): it
+    depends on nothing else, so the cached interval is the one a fresh evaluation gives."""
+    cache: dict[int, Interval] = {}
+
+    def constant(x: Interval) -> Interval:
+        prec = flint.ctx.prec
+        value = cache.get(prec)
+        if value is None:
+            value = cache[prec] = fn(x)
+        return value
+
+    return constant
+
+
+def _fold(op: Callable[[Interval, Interval], Interval], args: list[Enclosure],
+          constants: int) -> Enclosure:
+    """``reduce(op, (f(x) for f in args))``, left to right as written; the leading
+    ``constants`` arguments (free of the variable) are combined once per precision, which is
+    the same left-to-right reduction."""
+    if constants >= 2:
+        head = args[:constants]
+        args = [_per_precision(lambda x: reduce(op, (f(x) for f in head))), *args[constants:]]
+    if len(args) == 1:
+        return args[0]
+    if len(args) == 2:
+        f0, f1 = args
+        return lambda x: op(f0(x), f1(x))
+    return lambda x: reduce(op, (f(x) for f in args))
 
 
 def _compile_node(expr: Any, var: Any) -> Enclosure:
-    # Constants are recomputed at each call, at the precision in force (flint.ctx.prec).
+    # Constants are evaluated at the precision in force (flint.ctx.prec), once per precision
+    # (_per_precision in _compile).
     if expr == var:
         return lambda x: x
     if expr in (sympy.zoo, sympy.nan, sympy.oo, -sympy.oo):
@@ -170,10 +203,9 @@ def _compile_node(expr: Any, var: Any) -> Enclosure:
         const = _constant(expr)
         return lambda x: const()
     args = [_compile(a, var) for a in expr.args]
-    if isinstance(expr, sympy.Add):
-        return lambda x: reduce(add, (f(x) for f in args))
-    if isinstance(expr, sympy.Mul):
-        return lambda x: reduce(mul, (f(x) for f in args))
+    if isinstance(expr, sympy.Add | sympy.Mul):
+        constants = next((i for i, a in enumerate(expr.args) if a.has(var)), len(expr.args))
+        return _fold(add if isinstance(expr, sympy.Add) else mul, args, constants)
     if isinstance(expr, sympy.Pow):
         base, exponent = expr.args
         b_fn = args[0]
