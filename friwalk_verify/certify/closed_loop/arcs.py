@@ -29,7 +29,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
+import flint
 import sympy
 from flint import arb
 
@@ -101,14 +103,25 @@ def _hull(x: Interval) -> tuple[float, float]:
     return down(x), up(x)
 
 
-def step_state(
-    l0: Interval, th0: Interval, u: int, t: Interval
-) -> tuple[Interval, Interval]:
-    """Enclosures of ``(l(tau), theta(tau))`` for all starts in the box and ``tau`` in ``t``."""
-    ut = mul(Interval.point(float(u)), t)
+@lru_cache(maxsize=1 << 14)
+def _time_terms(u: int, t_a: float, t_b: float, prec: int) -> tuple[Interval, Interval, Interval]:
+    """``(u t, u t / 2, sin(u t / 2))`` for ``t`` in ``[t_a, t_b]`` at ``prec`` bits: the
+    terms of :func:`step_state` that do not depend on the box, shared by every box stepped on
+    the same time grid (``prec`` is in the key: the result is the one a fresh evaluation at
+    the precision in force gives)."""
+    ut = mul(Interval.point(float(u)), box(t_a, t_b))
     half = mul(Interval.point(0.5), ut)
+    return ut, half, _SIN(half)
+
+
+def step_state(
+    l0: Interval, th0: Interval, u: int, t_a: float, t_b: float
+) -> tuple[Interval, Interval]:
+    """Enclosures of ``(l(tau), theta(tau))`` for all starts in the box and ``tau`` in
+    ``[t_a, t_b]``."""
+    ut, half, sin_half = _time_terms(u, t_a, t_b, flint.ctx.prec)
     theta = add(th0, ut)
-    l = add(l0, mul(Interval.point(2.0 * u), mul(_SIN(add(th0, half)), _SIN(half))))
+    l = add(l0, mul(Interval.point(2.0 * u), mul(_SIN(add(th0, half)), sin_half)))
     return l, theta
 
 
@@ -192,7 +205,7 @@ def first_landing(
     finest = max(step / 128, 0.5 * ((l_box[1] - l_box[0]) + (theta_box[1] - theta_box[0])))
     while queue:
         t_a, t_b = queue.pop()
-        l, theta = step_state(l0, th0, u, box(t_a, t_b))
+        l, theta = step_state(l0, th0, u, t_a, t_b)
         l_lo, l_hi = _hull(l)
         if not (math.isfinite(l_lo) and math.isfinite(l_hi)):
             return None
@@ -279,7 +292,7 @@ def _departure_window(
     """
     best, t = 0.0, step / 256
     while t <= 4.0:
-        l, theta = step_state(l0, th0, u, box(0.0, t))
+        l, theta = step_state(l0, th0, u, 0.0, t)
         l_lo, l_hi = _hull(l)
         if not (math.isfinite(l_lo) and math.isfinite(l_hi)):
             break

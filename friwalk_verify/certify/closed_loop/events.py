@@ -157,7 +157,7 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
     d = cover.fns.delta.enclose(a, b)
     l0, th0 = box(a, b), Interval(-d.hi, -d.lo)
     for window in (0.05, 0.1, 0.2, 0.4):
-        l, theta = step_state(l0, th0, s, box(0.0, window))
+        l, theta = step_state(l0, th0, s, 0.0, window)
         l_lo, l_hi = down(l), up(l)
         slope = cover.fns.slope.enclose(l_lo, l_hi)
         g_lo, g_hi = second_derivative(cover.fns, l_lo, l_hi, theta, slope, s)
@@ -169,7 +169,7 @@ def excursion_returns(cover: Any, a: float, b: float) -> bool:
     else:
         return False
     if m > 0.0:
-        l, _ = step_state(l0, th0, s, box(0.0, 2.0 * m / g))
+        l, _ = step_state(l0, th0, s, 0.0, 2.0 * m / g)
         l_lo, l_hi = down(l), up(l)
     else:
         l_lo, l_hi = a, b

@@ -158,40 +158,39 @@ def make_interval(lo: arb, hi: arb) -> Interval:
 
 
 def add(x: Interval, y: Interval) -> Interval:
-    """``x + y``, rounded outward."""
+    """``x + y``, rounded outward (:func:`make_interval` of the sums' outer ends, inlined)."""
     if not (x.defined and y.defined):
         return UNDEFINED
-    return make_interval((x.lo + y.lo).lower(), (x.hi + y.hi).upper())
+    lo, hi = (x.lo + y.lo).lower(), (x.hi + y.hi).upper()
+    if lo.is_nan() or hi.is_nan() or not lo <= hi or lo == _INF or hi == _NINF:
+        return UNDEFINED
+    return Interval(lo, hi)
 
 
 def _neg(x: Interval) -> Interval:
     return Interval(-x.hi, -x.lo) if x.defined else UNDEFINED
 
 
-def _times(a: arb, b: arb) -> arb:
-    # 0 * inf = 0 here: an infinite end is an open limit, never a member of the interval, so
-    # every product of real members with the exact 0 is 0.  (A point "value" inf cannot reach
-    # this line: an interval with no real member is UNDEFINED, see ``make_interval``.)
-    if a == _ZERO or b == _ZERO:
-        return _ZERO
-    return a * b
-
-
 def _hull_of(corners: tuple[arb, ...]) -> Interval:
     """The interval from the least lower and the greatest upper end of product balls (the
-    first of equal ends is kept; a NaN ball makes it undefined)."""
+    first of equal ends is kept), as :func:`make_interval` makes it: undefined with a NaN
+    ball.  Finite balls need none of its checks (every lower end is below every ball's upper
+    end, and no end is infinite)."""
+    finite = True
     for c in corners:
-        if c.is_nan():
-            return UNDEFINED
-    lo = hi = None
-    for c in corners:
+        if not c.is_finite():
+            if c.is_nan():
+                return UNDEFINED
+            finite = False
+    c = corners[0]
+    lo, hi = c.lower(), c.upper()
+    for c in corners[1:]:
         a, b = c.lower(), c.upper()
-        if lo is None or not lo <= a:
+        if not lo <= a:
             lo = a
-        if hi is None or not hi >= b:
+        if not hi >= b:
             hi = b
-    assert lo is not None and hi is not None
-    return make_interval(lo, hi)
+    return Interval(lo, hi) if finite else make_interval(lo, hi)
 
 
 def mul(x: Interval, y: Interval) -> Interval:
@@ -203,12 +202,21 @@ def mul(x: Interval, y: Interval) -> Interval:
     """
     if not (x.defined and y.defined):
         return UNDEFINED
+    # 0 * inf = 0 here: an infinite end is an open limit, never a member of the interval, so
+    # every product of real members with the exact 0 is 0.  (A point "value" inf cannot reach
+    # this line: an interval with no real member is UNDEFINED, see ``make_interval``.)
     xl, xh, yl, yh = x.lo, x.hi, y.lo, y.hi
     if xl == xh:
-        return _hull_of((_times(xl, yl), _times(xl, yh)))
+        if xl == _ZERO:
+            return Interval(_ZERO, _ZERO)
+        return _hull_of((_ZERO if yl == _ZERO else xl * yl, _ZERO if yh == _ZERO else xl * yh))
     if yl == yh:
-        return _hull_of((_times(xl, yl), _times(xh, yl)))
-    return _hull_of((_times(xl, yl), _times(xl, yh), _times(xh, yl), _times(xh, yh)))
+        if yl == _ZERO:
+            return Interval(_ZERO, _ZERO)
+        return _hull_of((_ZERO if xl == _ZERO else xl * yl, _ZERO if xh == _ZERO else xh * yl))
+    zxl, zxh, zyl, zyh = xl == _ZERO, xh == _ZERO, yl == _ZERO, yh == _ZERO
+    return _hull_of((_ZERO if zxl or zyl else xl * yl, _ZERO if zxl or zyh else xl * yh,
+                     _ZERO if zxh or zyl else xh * yl, _ZERO if zxh or zyh else xh * yh))
 
 
 def _recip(x: Interval) -> Interval:
