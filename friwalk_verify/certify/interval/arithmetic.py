@@ -206,14 +206,26 @@ def mul(x: Interval, y: Interval) -> Interval:
     # every product of real members with the exact 0 is 0.  (A point "value" inf cannot reach
     # this line: an interval with no real member is UNDEFINED, see ``make_interval``.)
     xl, xh, yl, yh = x.lo, x.hi, y.lo, y.hi
-    if xl == xh:
-        if xl == _ZERO:
-            return Interval(_ZERO, _ZERO)
-        return _hull_of((_ZERO if yl == _ZERO else xl * yl, _ZERO if yh == _ZERO else xl * yh))
-    if yl == yh:
-        if yl == _ZERO:
-            return Interval(_ZERO, _ZERO)
-        return _hull_of((_ZERO if xl == _ZERO else xl * yl, _ZERO if xh == _ZERO else xh * yl))
+    if xl == xh or yl == yh:
+        if xl == xh:
+            if xl == _ZERO:
+                return Interval(_ZERO, _ZERO)
+            a = _ZERO if yl == _ZERO else xl * yl
+            b = _ZERO if yh == _ZERO else xl * yh
+        else:
+            if yl == _ZERO:
+                return Interval(_ZERO, _ZERO)
+            a = _ZERO if xl == _ZERO else xl * yl
+            b = _ZERO if xh == _ZERO else xh * yl
+        if not (a.is_finite() and b.is_finite()):
+            return _hull_of((a, b))
+        lo, hi, end = a.lower(), a.upper(), b.lower()  # _hull_of of two finite balls, inlined
+        if not lo <= end:
+            lo = end
+        end = b.upper()
+        if not hi >= end:
+            hi = end
+        return Interval(lo, hi)
     zxl, zxh, zyl, zyh = xl == _ZERO, xh == _ZERO, yl == _ZERO, yh == _ZERO
     return _hull_of((_ZERO if zxl or zyl else xl * yl, _ZERO if zxl or zyh else xl * yh,
                      _ZERO if zxh or zyl else xh * yl, _ZERO if zxh or zyh else xh * yh))

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import reduce
+from functools import lru_cache, reduce
 from typing import Any
 
 import flint
@@ -304,17 +304,11 @@ class RealFunction:
 
         The identity ``1 - tanh(w)**2 = sech(w)**2`` is applied first: it avoids the
         cancellation that makes ``1 - tanh(1000)**2`` undecidable at any practical precision.
+        Memoised on the (structurally equal) sympy tree: the certificates rebuild the same
+        functions many times, and a built function is pure (its enclosures depend only on the
+        box and the precision in force).
         """
-        expr = without_cancellation(expr)
-        f = compile_enclosure(expr, var)
-        slope, df = None, None
-        if mean_value:
-            try:
-                slope = sympy.diff(expr, var)
-                df = compile_enclosure(slope, var)
-            except Unsupported:
-                slope, df = None, None
-        return cls(expr=expr, var=var, slope_expr=slope, _f=f, _df=df)
+        return _built(cls, expr, var, mean_value)
 
     def point(self, x: float) -> Interval:
         """An enclosure of ``f(x)`` at the exact binary number ``x``."""
@@ -340,3 +334,18 @@ class RealFunction:
         lo_end = max_of([natural.lo, mean_value.lo])
         hi_end = min_of([natural.hi, mean_value.hi])
         return Interval(lo_end, hi_end) if lo_end <= hi_end else natural
+
+
+@lru_cache(maxsize=512)
+def _built(cls: type[RealFunction], expr: Any, var: Any, mean_value: bool) -> RealFunction:
+    """:meth:`RealFunction.build`, computed once per tree (an ``Unsupported`` is not kept)."""
+    expr = without_cancellation(expr)
+    f = compile_enclosure(expr, var)
+    slope, df = None, None
+    if mean_value:
+        try:
+            slope = sympy.diff(expr, var)
+            df = compile_enclosure(slope, var)
+        except Unsupported:
+            slope, df = None, None
+    return cls(expr=expr, var=var, slope_expr=slope, _f=f, _df=df)

@@ -44,9 +44,9 @@ def _monotone(f: Callable[[arb], arb], increasing: bool = True) -> Callable[[Int
             return UNDEFINED
         if not (a.is_finite() and b.is_finite()):
             return UNDEFINED
-        if increasing:
-            return make_interval(lower_of(a), upper_of(b))
-        return make_interval(lower_of(b), upper_of(a))
+        # make_interval of finite ends, inlined: only the order can fail
+        lo, hi = (a.lower(), b.upper()) if increasing else (b.lower(), a.upper())
+        return Interval(lo, hi) if lo <= hi else UNDEFINED
 
     return apply
 

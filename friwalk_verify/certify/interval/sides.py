@@ -18,6 +18,7 @@ must overlap at a few points) and keeps the simplified form only if it encloses 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import sympy
@@ -57,7 +58,14 @@ class Side:
         Only for a side that touches the origin and whose plain form has no finite enclosure
         on ``[0, 1e-6]``; the simplified form replaces it only where it encloses finitely
         there and agrees with the plain form (overlapping enclosures) at three points.
+        Memoised on the side, the trees and the precision in force (the probes are enclosed
+        at it).
         """
+        import flint
+
+        return _regular(self, expr, var, flint.ctx.prec)
+
+    def _regular_expression(self, expr: Any, var: Any) -> Any:
         from friwalk_verify.certify.interval.enclosure import Unsupported, box, compile_enclosure
 
         g = self.expression(expr, var)
@@ -91,6 +99,12 @@ class Side:
     def touches_origin(self) -> bool:
         """The side starts at ``l = 0``."""
         return self.t_lo == 0.0
+
+
+@lru_cache(maxsize=512)
+def _regular(side: Side, expr: Any, var: Any, prec: int) -> Any:
+    """:meth:`Side.regular_expression` at ``prec`` bits, computed once."""
+    return side._regular_expression(expr, var)
 
 
 def sides_of(lo: float, hi: float) -> list[Side]:
