@@ -308,7 +308,7 @@ class RealFunction:
         functions many times, and a built function is pure (its enclosures depend only on the
         box and the precision in force).
         """
-        return _built(cls, expr, var, mean_value)
+        return _built(expr, var, mean_value)
 
     def point(self, x: float) -> Interval:
         """An enclosure of ``f(x)`` at the exact binary number ``x``."""
@@ -337,7 +337,7 @@ class RealFunction:
 
 
 @lru_cache(maxsize=512)
-def _built(cls: type[RealFunction], expr: Any, var: Any, mean_value: bool) -> RealFunction:
+def _built(expr: Any, var: Any, mean_value: bool) -> RealFunction:
     """:meth:`RealFunction.build`, computed once per tree (an ``Unsupported`` is not kept)."""
     expr = without_cancellation(expr)
     f = compile_enclosure(expr, var)
@@ -348,4 +348,4 @@ def _built(cls: type[RealFunction], expr: Any, var: Any, mean_value: bool) -> Re
             df = compile_enclosure(slope, var)
         except Unsupported:
             slope, df = None, None
-    return cls(expr=expr, var=var, slope_expr=slope, _f=f, _df=df)
+    return RealFunction(expr=expr, var=var, slope_expr=slope, _f=f, _df=df)
