@@ -3,7 +3,8 @@
 The closed-loop certificate spends its time in ``mul`` and ``add`` of
 :mod:`friwalk_verify.certify.interval.arithmetic`, the monotone functions and the compiled
 trees, so these skip work that cannot change a result: the repeated corners of a point factor,
-the checks of :func:`make_interval` on finite ends, constants evaluated again at the same
+the checks of :func:`make_interval` on finite ends, the outer end of a corner ball that lies
+certainly inside the hull found so far, constants evaluated again at the same
 precision, the box-free terms of an arc's time step.  Second route: the plain formulas (the
 four corner products, ``min``/``max`` of their outer ends, ``make_interval``; a fresh
 compilation), on a seeded set of intervals with zeros, points, infinities and huge and tiny
@@ -13,6 +14,7 @@ work counts and verdicts depend on the last bit.
 
 from __future__ import annotations
 
+import math
 import random
 from functools import reduce
 
@@ -78,7 +80,12 @@ def _intervals(n: int, seed: int) -> list[ar.Interval]:
     out = [ar.UNDEFINED, ar.Interval.point(0.0), ar.Interval.point(2.0)]
     for _ in range(n):
         a, b = sorted((end(), end()))
-        out.append(ar.make_interval(arb(a), arb(a if rng.random() < 0.2 else b)))
+        shape = rng.random()
+        if shape < 0.2:  # a point
+            b = a
+        elif shape < 0.35 and math.isfinite(a):  # one ulp wide: corner balls that overlap
+            b = math.nextafter(a, math.inf)
+        out.append(ar.make_interval(arb(a), arb(b)))
     return out
 
 

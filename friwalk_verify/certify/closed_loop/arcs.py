@@ -186,7 +186,20 @@ def first_landing(
     Landing or None
         ``None`` when the box cannot be decided: an enclosure left the region or was not finite,
         an anti-manifold crossing could not be excluded, or no hit within the horizon.
+        Memoised on the arguments and the precision in force (the enclosures depend on
+        nothing else): a box met again, in this certificate or a later one for the same δ,
+        is not enclosed again.  The callers count the work budget, so the count is the same.
     """
+    return _first_landing(fns, tuple(l_box), tuple(theta_box), u, tuple(region), step, horizon,
+                          leaving_manifold, tangent, graze, flint.ctx.prec)
+
+
+@lru_cache(maxsize=1 << 15)
+def _first_landing(
+    fns: ArcFunctions, l_box: tuple[float, float], theta_box: tuple[float, float], u: int,
+    region: tuple[float, float], step: float, horizon: float, leaving_manifold: bool,
+    tangent: bool, graze: bool, prec: int,
+) -> Landing | None:
     l0, th0 = box(*l_box), box(*theta_box)
     landing: list[float] | None = None
     anti: list[float] | None = None

@@ -172,25 +172,39 @@ def _neg(x: Interval) -> Interval:
 
 
 def _hull_of(corners: tuple[arb, ...]) -> Interval:
-    """The interval from the least lower and the greatest upper end of product balls (the
-    first of equal ends is kept), as :func:`make_interval` makes it: undefined with a NaN
-    ball.  Finite balls need none of its checks (every lower end is below every ball's upper
-    end, and no end is infinite)."""
-    finite = True
+    """The interval from the least lower and the greatest upper end of product balls, as
+    :func:`make_interval` makes it (undefined with a NaN ball).
+
+    For finite balls none of its checks can fail (every lower end is below every ball's upper
+    end, and no end is infinite), and a ball *certainly* above the least lower end found so far
+    has no lower end below it (its end is rounded down to the precision, at which that end is
+    a number), so its end is not computed; likewise for the upper ends.  The hull is the same
+    interval (equal ends are equal numbers, whichever ball gave them).
+    """
     for c in corners:
         if not c.is_finite():
-            if c.is_nan():
+            if any(c.is_nan() for c in corners):
                 return UNDEFINED
-            finite = False
-    c = corners[0]
-    lo, hi = c.lower(), c.upper()
+            lo, hi = corners[0].lower(), corners[0].upper()
+            for c in corners[1:]:
+                a, b = c.lower(), c.upper()
+                if not lo <= a:
+                    lo = a
+                if not hi >= b:
+                    hi = b
+            return make_interval(lo, hi)
+    lo, hi = corners[0].lower(), corners[-1].upper()
     for c in corners[1:]:
-        a, b = c.lower(), c.upper()
-        if not lo <= a:
-            lo = a
-        if not hi >= b:
-            hi = b
-    return Interval(lo, hi) if finite else make_interval(lo, hi)
+        if not c >= lo:
+            a = c.lower()
+            if not lo <= a:
+                lo = a
+    for c in corners[:-1]:
+        if not c <= hi:
+            b = c.upper()
+            if not hi >= b:
+                hi = b
+    return Interval(lo, hi)
 
 
 def mul(x: Interval, y: Interval) -> Interval:
@@ -206,26 +220,14 @@ def mul(x: Interval, y: Interval) -> Interval:
     # every product of real members with the exact 0 is 0.  (A point "value" inf cannot reach
     # this line: an interval with no real member is UNDEFINED, see ``make_interval``.)
     xl, xh, yl, yh = x.lo, x.hi, y.lo, y.hi
-    if xl == xh or yl == yh:
-        if xl == xh:
-            if xl == _ZERO:
-                return Interval(_ZERO, _ZERO)
-            a = _ZERO if yl == _ZERO else xl * yl
-            b = _ZERO if yh == _ZERO else xl * yh
-        else:
-            if yl == _ZERO:
-                return Interval(_ZERO, _ZERO)
-            a = _ZERO if xl == _ZERO else xl * yl
-            b = _ZERO if xh == _ZERO else xh * yl
-        if not (a.is_finite() and b.is_finite()):
-            return _hull_of((a, b))
-        lo, hi, end = a.lower(), a.upper(), b.lower()  # _hull_of of two finite balls, inlined
-        if not lo <= end:
-            lo = end
-        end = b.upper()
-        if not hi >= end:
-            hi = end
-        return Interval(lo, hi)
+    if xl == xh:
+        if xl == _ZERO:
+            return Interval(_ZERO, _ZERO)
+        return _hull_of((_ZERO if yl == _ZERO else xl * yl, _ZERO if yh == _ZERO else xl * yh))
+    if yl == yh:
+        if yl == _ZERO:
+            return Interval(_ZERO, _ZERO)
+        return _hull_of((_ZERO if xl == _ZERO else xl * yl, _ZERO if xh == _ZERO else xh * yl))
     zxl, zxh, zyl, zyh = xl == _ZERO, xh == _ZERO, yl == _ZERO, yh == _ZERO
     return _hull_of((_ZERO if zxl or zyl else xl * yl, _ZERO if zxl or zyh else xl * yh,
                      _ZERO if zxh or zyl else xh * yl, _ZERO if zxh or zyh else xh * yh))
