@@ -173,37 +173,70 @@ def _neg(x: Interval) -> Interval:
 
 def _hull_of(corners: tuple[arb, ...]) -> Interval:
     """The interval from the least lower and the greatest upper end of product balls, as
-    :func:`make_interval` makes it (undefined with a NaN ball).
-
-    For finite balls none of its checks can fail (every lower end is below every ball's upper
-    end, and no end is infinite), and a ball *certainly* above the least lower end found so far
-    has no lower end below it (its end is rounded down to the precision, at which that end is
-    a number), so its end is not computed; likewise for the upper ends.  The hull is the same
-    interval (equal ends are equal numbers, whichever ball gave them).
-    """
-    for c in corners:
-        if not c.is_finite():
-            if any(c.is_nan() for c in corners):
-                return UNDEFINED
-            lo, hi = corners[0].lower(), corners[0].upper()
-            for c in corners[1:]:
-                a, b = c.lower(), c.upper()
-                if not lo <= a:
-                    lo = a
-                if not hi >= b:
-                    hi = b
-            return make_interval(lo, hi)
-    lo, hi = corners[0].lower(), corners[-1].upper()
+    :func:`make_interval` makes it (undefined with a NaN ball)."""
+    if any(c.is_nan() for c in corners):
+        return UNDEFINED
+    lo, hi = corners[0].lower(), corners[0].upper()
     for c in corners[1:]:
-        if not c >= lo:
-            a = c.lower()
-            if not lo <= a:
-                lo = a
-    for c in corners[:-1]:
-        if not c <= hi:
-            b = c.upper()
-            if not hi >= b:
-                hi = b
+        a, b = c.lower(), c.upper()
+        if not lo <= a:
+            lo = a
+        if not hi >= b:
+            hi = b
+    return make_interval(lo, hi)
+
+
+# The hull of finite corner balls, unrolled (the hot path of the certificates): none of
+# make_interval's checks can fail (every lower end is below every ball's upper end, and no end
+# is infinite), and a ball *certainly* above the least lower end found so far has no lower end
+# below it (its end is rounded down to the precision, at which that end is a number), so its
+# end is not computed; likewise for the upper ends.  The hull is the same interval as
+# _hull_of's (equal ends are equal numbers, whichever ball gave them).
+
+
+def _hull2(c0: arb, c1: arb) -> Interval:
+    if not (c0.is_finite() and c1.is_finite()):
+        return _hull_of((c0, c1))
+    lo, hi = c0.lower(), c1.upper()
+    if not c1 >= lo:
+        end = c1.lower()
+        if not lo <= end:
+            lo = end
+    if not c0 <= hi:
+        end = c0.upper()
+        if not hi >= end:
+            hi = end
+    return Interval(lo, hi)
+
+
+def _hull4(c0: arb, c1: arb, c2: arb, c3: arb) -> Interval:
+    if not (c0.is_finite() and c1.is_finite() and c2.is_finite() and c3.is_finite()):
+        return _hull_of((c0, c1, c2, c3))
+    lo, hi = c0.lower(), c3.upper()
+    if not c1 >= lo:
+        end = c1.lower()
+        if not lo <= end:
+            lo = end
+    if not c2 >= lo:
+        end = c2.lower()
+        if not lo <= end:
+            lo = end
+    if not c3 >= lo:
+        end = c3.lower()
+        if not lo <= end:
+            lo = end
+    if not c0 <= hi:
+        end = c0.upper()
+        if not hi >= end:
+            hi = end
+    if not c1 <= hi:
+        end = c1.upper()
+        if not hi >= end:
+            hi = end
+    if not c2 <= hi:
+        end = c2.upper()
+        if not hi >= end:
+            hi = end
     return Interval(lo, hi)
 
 
@@ -223,14 +256,14 @@ def mul(x: Interval, y: Interval) -> Interval:
     if xl == xh:
         if xl == _ZERO:
             return Interval(_ZERO, _ZERO)
-        return _hull_of((_ZERO if yl == _ZERO else xl * yl, _ZERO if yh == _ZERO else xl * yh))
+        return _hull2(_ZERO if yl == _ZERO else xl * yl, _ZERO if yh == _ZERO else xl * yh)
     if yl == yh:
         if yl == _ZERO:
             return Interval(_ZERO, _ZERO)
-        return _hull_of((_ZERO if xl == _ZERO else xl * yl, _ZERO if xh == _ZERO else xh * yl))
+        return _hull2(_ZERO if xl == _ZERO else xl * yl, _ZERO if xh == _ZERO else xh * yl)
     zxl, zxh, zyl, zyh = xl == _ZERO, xh == _ZERO, yl == _ZERO, yh == _ZERO
-    return _hull_of((_ZERO if zxl or zyl else xl * yl, _ZERO if zxl or zyh else xl * yh,
-                     _ZERO if zxh or zyl else xh * yl, _ZERO if zxh or zyh else xh * yh))
+    return _hull4(_ZERO if zxl or zyl else xl * yl, _ZERO if zxl or zyh else xl * yh,
+                  _ZERO if zxh or zyl else xh * yl, _ZERO if zxh or zyh else xh * yh)
 
 
 def _recip(x: Interval) -> Interval:

@@ -331,8 +331,9 @@ class RealFunction:
         mean_value = add(centre, mul(slope, offset))
         if not mean_value.is_finite():
             return natural
-        lo_end = max_of([natural.lo, mean_value.lo])
-        hi_end = min_of([natural.hi, mean_value.hi])
+        # max_of / min_of of the two ends, inlined (the first of equal ends is kept)
+        lo_end = natural.lo if natural.lo >= mean_value.lo else mean_value.lo
+        hi_end = natural.hi if natural.hi <= mean_value.hi else mean_value.hi
         return Interval(lo_end, hi_end) if lo_end <= hi_end else natural
 
 
