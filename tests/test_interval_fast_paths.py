@@ -166,3 +166,19 @@ def test_built_functions_are_shared_only_between_equal_trees() -> None:
     regular = side.regular_expression(g, L)
     assert regular == side._regular_expression(g, L)
     assert regular != side.expression(g, L)  # the simplified form (the plain one is 0/0 at 0)
+
+
+@pytest.mark.parametrize("kind", [sympy.Min, sympy.Max])
+def test_a_two_argument_extremum_gives_the_interval_of_min_of_and_max_of(kind) -> None:
+    f, g = sympy.tanh(3 * L) - sympy.Rational(1, 3), sympy.sin(L) / 2
+    pick = ar.min_of if kind is sympy.Min else ar.max_of
+    assert isinstance(kind(f, g), kind) and len(kind(f, g).args) == 2
+    both = compile_enclosure(kind(f, g), L)
+    parts = compile_enclosure(f, L), compile_enclosure(g, L)
+    rng = random.Random(5)
+    for _ in range(300):
+        a = rng.uniform(-2.0, 2.0)
+        x = ar.box(a, a + rng.choice([0.0, 1e-9, 0.01, 0.5, 3.0]))
+        values = [p(x) for p in parts]
+        want = ar.Interval(pick([v.lo for v in values]), pick([v.hi for v in values]))
+        assert _same(both(x), want), x

@@ -245,7 +245,20 @@ def _compile_node(expr: Any, var: Any) -> Enclosure:
                 return UNDEFINED
             return Interval(pick([v.lo for v in values]), pick([v.hi for v in values]))
 
-        return extremum
+        if len(args) != 2:
+            return extremum
+        f0, f1 = args
+        smaller = isinstance(expr, sympy.Min)
+
+        def extremum2(x: Interval) -> Interval:  # two arguments, min_of / max_of inlined
+            a, b = f0(x), f1(x)
+            if not (a.defined and b.defined):
+                return UNDEFINED
+            if smaller:
+                return Interval(a.lo if a.lo <= b.lo else b.lo, a.hi if a.hi <= b.hi else b.hi)
+            return Interval(a.lo if a.lo >= b.lo else b.lo, a.hi if a.hi >= b.hi else b.hi)
+
+        return extremum2
     if isinstance(expr, sympy.Heaviside):
         a0 = args[0]
         if len(expr.args) > 1:
