@@ -210,12 +210,14 @@ def successors(cover: Cover, hit: Any, u: int, thin: bool = False
 def exit_node(cover: Cover, exit_set: tuple[float, float]):
     """The node leaving ``exit_set`` tangentially, turning with the certified sign of
     :math:`u_{eq}` there (``None`` when the sign is not certified)."""
-    demand = cover.turn_demand.enclose(*exit_set)
-    if down(demand) > 0.0:  # |u_eq| = 1 on the exit set: the law turns towards sign(u_eq)
-        return ("exit", exit_set[0], exit_set[1], +1)
-    if up(demand) < 0.0:
-        return ("exit", exit_set[0], exit_set[1], -1)
-    return None
+    memo = cover.memo.setdefault("turn", {})  # the certified sign, by exit set
+    key = (exit_set[0], exit_set[1])
+    if key not in memo:
+        demand = cover.turn_demand.enclose(*exit_set)
+        # |u_eq| = 1 on the exit set: the law turns towards sign(u_eq)
+        memo[key] = +1 if down(demand) > 0.0 else -1 if up(demand) < 0.0 else 0
+    sign = memo[key]
+    return ("exit", exit_set[0], exit_set[1], sign) if sign else None
 
 
 def _expand(cover: Cover, node: Any):

@@ -116,6 +116,15 @@ def slide_time(cover: Any, cells) -> float:
 
 
 def excursion_returns(cover: Any, a: float, b: float) -> bool:
+    """:func:`_excursion_returns`, memoised by ``[a, b]`` on the cover (many landings share
+    their crossing sets)."""
+    memo = cover.memo.setdefault("returns", {})
+    if (a, b) not in memo:
+        memo[(a, b)] = _excursion_returns(cover, a, b)
+    return memo[(a, b)]
+
+
+def _excursion_returns(cover: Any, a: float, b: float) -> bool:
     """Near the basin's edge (``[a, b]`` in the edge cells or the crossing cells next to them,
     on one side): every departure from ``M`` returns at once and slides into the basin.
 
