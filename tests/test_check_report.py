@@ -148,7 +148,9 @@ def test_simulation_evidence_is_wired_to_simulate_batch(monkeypatch) -> None:
     [
         (["pi/2*tanh(l)"], 0),
         (["--", "-pi/2*tanh(l)"], 1),
-        (["pi/2*tanh(1.25*l)"], 3),  # infeasible stretches: not proved by the closed loop
+        # infeasible stretches, and the closed loop undecided within a work budget of 100 arc
+        # enclosures (it needs 782: with the default budget it is proved, whatever the clock)
+        (["pi/2*tanh(1.25*l)", "--effort", "100"], 3),
         (["pi/2*tanh(1.25*l)", "--require-feasible"], 1),
         (["pi*tanh(l)", "--domain", "-400", "400"], 3),  # 1 - tanh(l) needs > 424 bits
         (["l.real"], 2),
