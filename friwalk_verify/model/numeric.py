@@ -24,6 +24,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -78,6 +79,17 @@ def value_and_slope(expr: Any, l: np.ndarray) -> Pair:
     return np.asarray(value, dtype=float), np.asarray(slope, dtype=float)
 
 
+@functools.lru_cache(maxsize=4096)
+def _constant(node: Any) -> float | None:
+    """The float of a node without ``l`` (``evalf`` to 17 digits), ``None`` for one with ``l``.
+
+    Memoised on the (immutable, hashable) sympy node: a simulation evaluates the same tree at
+    every step, and ``free_symbols``/``evalf`` cost more than the arithmetic on one sample."""
+    if node.free_symbols:
+        return None
+    return float(node.evalf(17))
+
+
 def _evaluate(expr: Any, l: np.ndarray) -> dict[Any, Pair]:
     """The pair ``(value, slope)`` of every node of ``expr`` on ``l`` (node -> pair)."""
     import sympy
@@ -89,8 +101,9 @@ def _evaluate(expr: Any, l: np.ndarray) -> dict[Any, Pair]:
         hit = cache.get(node)
         if hit is not None:
             return hit
-        if not node.free_symbols:
-            out: Pair = (np.full(l.shape, float(node.evalf(17))), np.zeros(l.shape))
+        constant = _constant(node)
+        if constant is not None:
+            out: Pair = (np.full(l.shape, constant), np.zeros(l.shape))
         elif isinstance(node, sympy.Symbol):
             out = (l, np.ones(l.shape))
         elif isinstance(node, sympy.Add):

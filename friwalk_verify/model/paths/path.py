@@ -95,21 +95,27 @@ class Path:
         """``c(s)`` (1/m), clamped to the ends."""
         i, u = self._locate(s)
         out = np.empty(np.shape(u))
-        for k, seg in enumerate(self.segments):
+        for k in self._present(i):
             m = i == k
-            out[m] = seg.curvature(u[m])
+            out[m] = self.segments[k].curvature(u[m])
         return out
+
+    def _present(self, i: np.ndarray) -> list[int]:
+        """The segment indices that occur in ``i`` (one, for a single pose in a simulation)."""
+        if i.size == 1:
+            return [int(i.flat[0])]
+        return [int(k) for k in np.unique(i)]
 
     def pose(self, s: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(x, y, theta_d)`` at arc length ``s`` (clamped to ``[0, length]``)."""
         i, u = self._locate(s)
         x, y, th = (np.empty(np.shape(u)) for _ in range(3))
-        for k, seg in enumerate(self.segments):
+        for k in self._present(i):
             m = i == k
-            if np.any(m):
-                x0, y0, th0 = self._poses[k]
-                x[m], y[m] = seg.position(u[m], x0, y0, th0)
-                th[m] = seg.heading(u[m], th0)
+            seg = self.segments[k]
+            x0, y0, th0 = self._poses[k]
+            x[m], y[m] = seg.position(u[m], x0, y0, th0)
+            th[m] = seg.heading(u[m], th0)
         return x, y, th
 
     def project(self, x: npt.ArrayLike, y: npt.ArrayLike, theta: npt.ArrayLike, *,
