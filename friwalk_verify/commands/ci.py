@@ -9,10 +9,11 @@ progress bar on stderr unless ``CI`` is set or stderr is not a terminal.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from typing import IO, Any
+
+from friwalk_verify.commands._arguments import add_no_progress, show_progress
 
 DEFAULT_TIMEOUT = 600.0  # seconds, the whole run
 
@@ -73,18 +74,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "(default: none)")
     parser.add_argument("--json", metavar="FILE", default=None,
                         help="also write the results as JSON (default: none)")
-    parser.add_argument("--no-progress", action="store_true",
-                        help="never show a progress bar (default: shown on a terminal unless CI "
-                        "is set)")
+    add_no_progress(parser)
     parser.add_argument("--timeout", type=float, default=DEFAULT_TIMEOUT, metavar="S",
                         help=f"time budget of the whole run in seconds (default "
                         f"{DEFAULT_TIMEOUT:g}); a property's own 'timeout' in the project file "
                         "narrows it; undecided properties are inconclusive (exit 3 if nothing "
                         "failed)")
-
-
-def _in_ci() -> bool:
-    return os.environ.get("CI", "").strip().lower() not in ("", "0", "false", "no")
 
 
 #: Seconds a run must have lasted before the progress bar appears (short runs stay quiet).
@@ -160,7 +155,7 @@ def run(args: argparse.Namespace) -> int:
     path = Path(args.config) if args.config else find_project_file(Path("."))
     config = load_project(path)
     total = sum(len(c.requirements) for c in config.candidates)
-    show = not args.no_progress and not _in_ci() and sys.stderr.isatty()
+    show = show_progress(args, sys.stderr)
     progress = _Progress(total, sys.stderr, show)
     try:
         result = evaluate_project(config, progress=progress, timeout=args.timeout)

@@ -14,6 +14,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from friwalk_verify.commands._arguments import add_band_settings, add_cluster
+
 HELP = ("the best member of a delta family whose closed loop and band are certified for the "
         "walker's requirements")
 
@@ -34,21 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a parameter's range (repeatable; required for an expression)")
     parser.add_argument("--radius", type=float, default=0.3, metavar="M",
                         help="turning radius R in m (default 0.3)")
-    parser.add_argument("--speed-range", type=float, nargs=2, default=(0.5, 0.5),
-                        metavar=("LO", "HI"), help="walking speed range, m/s (default 0.5 0.5)")
-    parser.add_argument("--rate", type=float, default=50.0, metavar="HZ",
-                        help="controller rate in Hz (default 50)")
-    parser.add_argument("--delay", type=float, default=0.0, metavar="S",
-                        help="input delay in s (default 0)")
-    parser.add_argument("--noise-l", type=float, default=0.0, metavar="M",
-                        help="bound of the measurement error on l, m (default 0)")
-    parser.add_argument("--noise-theta", type=float, default=0.0, metavar="RAD",
-                        help="bound of the measurement error on the heading, rad (default 0)")
-    parser.add_argument("--curvature", type=float, default=0.0, metavar="K",
-                        help="bound on the path curvature |c|, 1/m (default 0)")
-    parser.add_argument("--band-limit", type=float, default=0.02, metavar="M",
-                        help="how far from the path the walker may stray once on it, m "
-                        "(default 0.02)")
+    add_band_settings(parser)
     parser.add_argument("--domain", type=float, nargs=2, default=(-10.0, 10.0),
                         metavar=("LO", "HI"), help="starts l~ in [LO, HI] (normalised), every "
                         "heading (default -10 10)")
@@ -65,12 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--all-bands", action="store_true",
                         help="certify the band of every proved member (default: only of those "
                         "that could be chosen)")
-    where = parser.add_mutually_exclusive_group()
-    where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="a running Dask scheduler, e.g. tcp://host:8786 (default: a local "
-                       "cluster)")
-    where.add_argument("--workers", type=int, metavar="N",
-                       help="worker processes of the local cluster (default: the cores)")
+    where = add_cluster(parser)
     where.add_argument("--in-process", action="store_true",
                        help="no cluster: certify here, one member after the other (small "
                        "searches; default: a local cluster)")

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import argparse
 
+from friwalk_verify.commands._arguments import add_band_settings
+
 HELP = ("certified band of the sampled controller under delay, noise, speed and curvature, "
         "its certified margins and the observed failure beside each")
 
@@ -21,21 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("expression", metavar="EXPR",
                         help="delta as an expression in l (= l~), e.g. 'pi/2*tanh(l)' (required; "
                         "grammar: friwalk-verify check --help)")
-    parser.add_argument("--rate", type=float, default=50.0, metavar="HZ",
-                        help="controller rate in Hz (default 50)")
-    parser.add_argument("--delay", type=float, default=0.0, metavar="S",
-                        help="input delay in s: a command acts S after its sample (default 0)")
-    parser.add_argument("--noise-l", type=float, default=0.0, metavar="M",
-                        help="bound of the measurement error on l, m (default 0)")
-    parser.add_argument("--noise-theta", type=float, default=0.0, metavar="RAD",
-                        help="bound of the measurement error on the heading, rad (default 0)")
-    parser.add_argument("--speed-range", type=float, nargs=2, default=None,
-                        metavar=("LO", "HI"),
-                        help="walking speed range in m/s (default 0.5 0.5)")
-    parser.add_argument("--curvature", type=float, default=0.0, metavar="K",
-                        help="bound on the path curvature |c| in 1/m (default 0)")
-    parser.add_argument("--band-limit", type=float, default=0.02, metavar="M",
-                        help="lateral band beyond which the band fails, m (default 0.02)")
+    add_band_settings(parser)
     parser.add_argument("--margins", default="delay,noise_l,noise_theta,rate,speed,curvature",
                         help="margins to search, comma separated, or 'none'; speed is the top "
                         "of the speed range (default delay,noise_l,noise_theta,rate,speed,"
@@ -71,8 +59,7 @@ def run(args: argparse.Namespace) -> int:
         from friwalk_verify._atomic import check_directory_target
 
         check_directory_target("--report", args.report)
-    speed = tuple(args.speed_range) if args.speed_range else (0.5, 0.5)
-    settings = BandSettings(rate=args.rate, speed=speed, delay=args.delay,
+    settings = BandSettings(rate=args.rate, speed=tuple(args.speed_range), delay=args.delay,
                             noise_l=args.noise_l, noise_theta=args.noise_theta,
                             curvature=args.curvature)
     names = () if args.margins.strip() == "none" else tuple(

@@ -19,8 +19,9 @@ Exit status: 0 complete, 1 a chunk failed after its retries, 2 bad input (one li
 from __future__ import annotations
 
 import argparse
-import os
 import sys
+
+from friwalk_verify.commands._arguments import add_cluster, add_no_progress, show_progress
 
 HELP = "run a sweep (delta family x controller settings x seeded states) on Dask"
 
@@ -32,26 +33,14 @@ exit status: 0 complete, 1 the sweep failed, 2 input error, 3 stopped by --timeo
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", metavar="FILE", required=True,
                         help="the sweep file (TOML; required)")
-    where = parser.add_mutually_exclusive_group()
-    where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="address of a running Dask scheduler, e.g. tcp://host:8786 "
-                       "(default: a local cluster)")
-    where.add_argument("--workers", type=int, metavar="N",
-                       help="worker processes of the local cluster (default: the cores)")
+    add_cluster(parser)
     parser.add_argument("--out", metavar="DIR",
                         help="results directory (resumable; default: none, nothing written)")
     parser.add_argument("--timeout", type=float, metavar="S",
                         help="stop after S seconds, keeping the finished chunks (default: none)")
     parser.add_argument("--json", action="store_true",
                         help="print the summary as JSON (default: a table)")
-    parser.add_argument("--no-progress", action="store_true",
-                        help="never show a progress bar (default: shown on a terminal unless "
-                        "CI is set)")
-
-
-def _show_progress(args: argparse.Namespace) -> bool:
-    in_ci = os.environ.get("CI", "").strip().lower() not in ("", "0", "false", "no")
-    return not args.no_progress and not in_ci and sys.stdout.isatty()
+    add_no_progress(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -65,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     config = load_sweep(args.config)
     from friwalk_verify.commands._output import progress_bar
 
-    bar = progress_bar(None, unit="chunk", show=_show_progress(args))
+    bar = progress_bar(None, unit="chunk", show=show_progress(args, sys.stdout))
     progress = bar.update if bar is not None else None
 
     try:
