@@ -27,7 +27,6 @@ below it (ground floor up to ``optimal``); matplotlib inside the plot functions.
 from __future__ import annotations
 
 import functools
-import importlib
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,48 +35,57 @@ from typing import Any
 __all__ = ["FIGURES", "EXTRA_FIGURES", "FigureSpec", "make_figures"]
 
 
+#: A figure's compute function (no arguments: the data) and plot function (data, ``ax``).
+Functions = tuple[Callable[[], Any], Callable[..., Any]]
+
+
+@functools.cache
+def _functions() -> dict[str, Functions]:
+    """Name -> compute and plot functions of every figure (imports the figure modules, which
+    only drawing needs: the names alone stay cheap for the CLI's help)."""
+    from friwalk_verify.figures import (
+        approach,
+        brake_authority,
+        following,
+        partition,
+        path_run,
+        rf,
+        turning,
+    )
+
+    return {
+        "rf": (rf.frames_figure, rf.plot_frames),
+        "PhasePortBicchi": (approach.approach_portrait, approach.plot_approach_portrait),
+        "PhasePortTurning": (turning.turning_portrait, turning.plot_turning_portrait),
+        "Boundaries": (partition.boundary_partition, partition.plot_boundary_partition),
+        "VarDelta": (following.var_delta_portrait, following.plot_var_delta),
+        "ExampleStab": (following.example_stab, following.plot_example_stab),
+        "PathVehicle": (path_run.path_run, path_run.plot_path_vehicle),
+        "Errors": (path_run.path_run, path_run.plot_path_errors),
+        "BrakeAuthority": (brake_authority.brake_authority, brake_authority.plot_brake_authority),
+    }
+
+
 @dataclass(frozen=True, kw_only=True)
 class FigureSpec:
-    """Where a figure's compute and plot functions live, and what they need."""
+    """A figure by name; :meth:`functions` gives its compute and plot functions."""
 
     name: str
-    module: str
-    compute: str
-    plot: str
 
-    def functions(self) -> tuple[Callable[[], Any], Callable[..., Any]]:
-        """The compute and plot functions."""
-        mod = importlib.import_module(f"friwalk_verify.figures.{self.module}")
-        return getattr(mod, self.compute), getattr(mod, self.plot)
+    def functions(self) -> Functions:
+        """The compute and plot functions (the module is imported on the first call)."""
+        return _functions()[self.name]
 
 
 #: Every figure of the paper, in the paper's order.
 FIGURES: dict[str, FigureSpec] = {
-    s.name: s
-    for s in (
-        FigureSpec(name="rf", module="rf", compute="frames_figure", plot="plot_frames"),
-        FigureSpec(name="PhasePortBicchi", module="approach", compute="approach_portrait",
-                   plot="plot_approach_portrait"),
-        FigureSpec(name="PhasePortTurning", module="turning", compute="turning_portrait",
-                   plot="plot_turning_portrait"),
-        FigureSpec(name="Boundaries", module="partition", compute="boundary_partition",
-                   plot="plot_boundary_partition"),
-        FigureSpec(name="VarDelta", module="following", compute="var_delta_portrait",
-                   plot="plot_var_delta"),
-        FigureSpec(name="ExampleStab", module="following", compute="example_stab",
-                   plot="plot_example_stab"),
-        FigureSpec(name="PathVehicle", module="path_run", compute="path_run",
-                   plot="plot_path_vehicle"),
-        FigureSpec(name="Errors", module="path_run", compute="path_run", plot="plot_path_errors"),
-    )
+    name: FigureSpec(name=name)
+    for name in ("rf", "PhasePortBicchi", "PhasePortTurning", "Boundaries", "VarDelta",
+                 "ExampleStab", "PathVehicle", "Errors")
 }
-
 
 #: Figures that are not in the paper but belong with it (drawn by default too).
-EXTRA_FIGURES: dict[str, FigureSpec] = {
-    "BrakeAuthority": FigureSpec(name="BrakeAuthority", module="brake_authority",
-                                 compute="brake_authority", plot="plot_brake_authority"),
-}
+EXTRA_FIGURES: dict[str, FigureSpec] = {"BrakeAuthority": FigureSpec(name="BrakeAuthority")}
 
 
 def _specs() -> dict[str, FigureSpec]:
@@ -107,14 +115,12 @@ def make_figures(
     for name in wanted:
         if name not in specs:
             raise InvalidArgument("figure", name, "one of " + ", ".join(specs))
-    cache: dict[tuple[str, str], Any] = {}
+    cache: dict[Callable[[], Any], Any] = {}  # PathVehicle and Errors draw one run
     out: dict[str, tuple[Path, Path]] = {}
     for name in wanted:
-        spec = specs[name]
-        compute, plot = spec.functions()
-        key = (spec.module, spec.compute)
-        if key not in cache:
-            cache[key] = compute()
-        result = cache[key]
+        compute, plot = specs[name].functions()
+        if compute not in cache:
+            cache[compute] = compute()
+        result = cache[compute]
         out[name] = save(functools.partial(plot, result), Path(out_dir), name)
     return out
