@@ -84,10 +84,27 @@ class PropertyContext:
         return self._report
 
 
-def _result(ctx: PropertyContext, req: Requirement, **kw: Any) -> PropertyResult:
-    """The :class:`PropertyResult` of requirement ``req`` of ``ctx``'s candidate."""
+def _result(ctx: PropertyContext, req: Requirement, *, measured: float | str | None,
+            measured_text: str | None = None, error: bool = False, **kw: Any) -> PropertyResult:
+    """The :class:`PropertyResult` of requirement ``req`` of ``ctx``'s candidate, evaluated
+    (``error=False``) unless told; ``measured_text`` is a text ``measured`` itself, a number
+    to 4 significant digits."""
+    if measured_text is None:
+        measured_text = measured if isinstance(measured, str) else _fmt(measured)
     return PropertyResult(candidate=ctx.candidate.name, name=req.name, bound=req.bound_text(),
-                          line=req.line, **kw)
+                          line=req.line, measured=measured, measured_text=measured_text,
+                          error=error, **kw)
+
+
+def _simulated(ctx: PropertyContext, req: Requirement, mode: str,
+               **options: Any) -> tuple[np.ndarray, Any]:
+    """``req``'s initial states and the :func:`~friwalk_verify.hybrid.simulation.simulate_batch`
+    of ``ctx``'s candidate from them (straight path)."""
+    from friwalk_verify.hybrid.simulation import simulate_batch
+
+    states = req.initial_states()
+    return states, simulate_batch(delta=ctx.candidate.delta, initial_states=states, mode=mode,
+                                  params=ctx.params, **options)
 
 
 def _verified(ctx: PropertyContext, req: Requirement) -> PropertyResult:
@@ -101,9 +118,8 @@ def _verified(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     detail = (f"verdict {verdict.value}: closed-loop certificate {closed.get('status', 'not run')}"
               f" ({closed.get('detail', 'no certificate')}); theorem obligations, which do not "
               "decide it: " + ("; ".join(open_) if open_ else f"all {len(obligations)} proved"))
-    return _result(ctx, req, measured=verdict.value, measured_text=verdict.value,
-                   passed=verdict is Verdict.VERIFIED, error=False, status=verdict.status,
-                   method="friwalk_verify.check.verify.verify",
+    return _result(ctx, req, measured=verdict.value, passed=verdict is Verdict.VERIFIED,
+                   status=verdict.status, method="friwalk_verify.check.verify.verify",
                    detail=detail)
 
 
@@ -115,8 +131,8 @@ def _feasible(ctx: PropertyContext, req: Requirement) -> PropertyResult:
                                                                           "inconclusive")
     intervals = ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in report.infeasible_intervals)
     detail = outcome.detail + (f"; |u_eq| > 1 on l in {intervals}" if intervals else "")
-    return _result(ctx, req, measured=text, measured_text=text, passed=feasible, error=False,
-                   status=outcome.status, method=outcome.method, detail=detail)
+    return _result(ctx, req, measured=text, passed=feasible, status=outcome.status,
+                   method=outcome.method, detail=detail)
 
 
 def _grid_turn_demand(ctx: PropertyContext) -> tuple[float, float]:
@@ -143,24 +159,18 @@ def _turn_demand_margin(ctx: PropertyContext, req: Requirement) -> PropertyResul
     margin = 1.0 - bound
     assert req.bound is not None
     if margin >= req.bound:
-        return _result(ctx, req, measured=margin, measured_text=_fmt(margin), passed=True,
-                       error=False, status=Status.PROVED, method=method,
+        return _result(ctx, req, measured=margin, passed=True, status=Status.PROVED, method=method,
                        detail=f"certified max |u_eq| <= {bound:.6g}; attained "
                        f"{attained:.6g} at l = {float(report.turn_demand_argmax):.4g}")
     attained = max(attained, grid_max)
     status = Status.REFUTED if 1.0 - attained < req.bound else Status.INCONCLUSIVE
-    return _result(ctx, req, measured=margin, measured_text=_fmt(margin), passed=False,
-                   error=False, status=status, method=method,
+    return _result(ctx, req, measured=margin, passed=False, status=status, method=method,
                    detail=f"|u_eq| = {attained:.6g} attained (margin {1.0 - attained:.4g}); "
                    f"certified bound {bound:.6g}")
 
 
 def _converged_fraction(ctx: PropertyContext, req: Requirement) -> PropertyResult:
-    from friwalk_verify.hybrid.simulation import simulate_batch
-
-    states = req.initial_states()
-    batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
-                                      mode="exact", params=ctx.params)
+    _, batch = _simulated(ctx, req, "exact")
     fraction = float(batch.converged_fraction)
     check = float(np.mean(np.asarray(batch.converged, dtype=bool)))
     if not math.isclose(fraction, check, abs_tol=1e-12):
@@ -171,8 +181,8 @@ def _converged_fraction(ctx: PropertyContext, req: Requirement) -> PropertyResul
     if len(bad):
         detail += f"; e.g. (l, theta) = ({bad[0, 0]:.4g}, {bad[0, 1]:.4g}) did not"
     assert req.bound is not None
-    return _result(ctx, req, measured=fraction, measured_text=_fmt(fraction),
-                   passed=fraction >= req.bound, error=False, status=Status.SAMPLED,
+    return _result(ctx, req, measured=fraction, passed=fraction >= req.bound,
+                   status=Status.SAMPLED,
                    method="friwalk_verify.hybrid.simulation.simulate_batch (exact, straight path)",
                    detail=detail)
 
@@ -180,13 +190,8 @@ def _converged_fraction(ctx: PropertyContext, req: Requirement) -> PropertyResul
 def _switching_rate(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     """Steady-state switches per second in sampled-data mode (zero-order hold at
     ``sample_rate`` Hz), the worst over the sample; at most one switch per sample period."""
-    from friwalk_verify.hybrid.simulation import simulate_batch
-
-    states = req.initial_states()
     assert req.sample_rate is not None and req.bound is not None
-    batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
-                                      mode="sampled", params=ctx.params,
-                                      sample_rate=req.sample_rate)
+    states, batch = _simulated(ctx, req, "sampled", sample_rate=req.sample_rate)
     per_tau = np.asarray(batch.switch_rate, dtype=float)  # per unit tau = |v| t / R
     per_second = per_tau * ctx.params.turning_limit  # d tau / d t = |v| / R
     if per_second.shape != (req.samples,) or not np.all(np.isfinite(per_second)):
@@ -196,8 +201,7 @@ def _switching_rate(ctx: PropertyContext, req: Requirement) -> PropertyResult:
                            f"{req.sample_rate:g} Hz")
     i = int(np.argmax(per_second))
     rate = float(per_second[i])
-    return _result(ctx, req, measured=rate, measured_text=_fmt(rate), passed=rate <= req.bound,
-                   error=False, status=Status.SAMPLED,
+    return _result(ctx, req, measured=rate, passed=rate <= req.bound, status=Status.SAMPLED,
                    method="friwalk_verify.hybrid.simulation.simulate_batch "
                    f"(sampled, {req.sample_rate:g} Hz, straight path)",
                    detail=f"switches per second in the final window, worst of {req.samples} "
@@ -205,12 +209,9 @@ def _switching_rate(ctx: PropertyContext, req: Requirement) -> PropertyResult:
 
 
 def _length_ratio(ctx: PropertyContext, req: Requirement) -> PropertyResult:
-    from friwalk_verify.hybrid.simulation import simulate_batch
     from friwalk_verify.optimal.dubins_line import dubins_to_line
 
-    states = req.initial_states()
-    batch = simulate_batch(delta=ctx.candidate.delta, initial_states=states,
-                                      mode="exact", params=ctx.params)
+    states, batch = _simulated(ctx, req, "exact")
     lengths = np.asarray(batch.length, dtype=float)
     reference = np.array([dubins_to_line(float(l), float(th)).length for l, th in states])
     if np.any(reference <= 0.0) or np.any(~np.isfinite(reference)):
@@ -229,8 +230,8 @@ def _length_ratio(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     i = int(np.argmax(ratios))
     ratio = float(ratios[i])
     assert req.bound is not None
-    return _result(ctx, req, measured=ratio, measured_text=_fmt(ratio), passed=ratio <= req.bound,
-                   error=False, status=Status.SAMPLED,
+    return _result(ctx, req, measured=ratio, passed=ratio <= req.bound,
+                   status=Status.SAMPLED,
                    method="simulate_batch (exact, straight path) / "
                    "optimal.dubins_line.dubins_to_line (closed form)",
                    detail=f"max length / optimal length over {req.samples} initial states "
