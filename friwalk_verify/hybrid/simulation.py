@@ -164,10 +164,8 @@ def simulate_batch(*, approach_angle: float | None = None,
 
     Parameters
     ----------
-    approach_angle : float, optional
-        Constant approach angle in ``(0, pi)``: the approach automaton.
-    delta : ApproachFunction or str, optional
-        ``delta(l)``: the path-following law (text goes through the allow-list parser).
+    approach_angle, delta
+        The controllers, as in :func:`simulate`.
     initial_states : ndarray of shape (N, 2), optional
         Initial ``(l_tilde, theta_tilde)``, one row per run; give this or ``sample``.
     sample : int, optional
