@@ -6,22 +6,15 @@ import json
 from dataclasses import dataclass, field
 from typing import Any
 
+from friwalk_verify._format import human
 from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, json_ready
 
 __all__ = ["RobustnessReport"]
 
 
-def _g(value: Any, digits: int = 4) -> str:
-    if value is None:
-        return "—"
-    if isinstance(value, float):
-        return f"{value:.{digits}g}"
-    return str(value)
-
-
-_UNITS = {"delay": "s", "noise_l": "m", "noise_theta": "rad", "rate": "Hz", "speed": "m/s",
-          "curvature": "1/m"}
-
+def _g(value: Any) -> str:
+    """4 significant digits (every digit of a tiny value: ``floor=0``); ``None`` as a dash."""
+    return "—" if value is None else human(value, digits=4, floor=0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -119,7 +112,7 @@ class RobustnessReport:
                       "(sampled evidence) | simulated band at a (l̃, θ̃) |",
                       "| --- | --- | --- | --- | --- |"]
             for name, m in d["margins"].items():
-                u = _UNITS[name]
+                u = m["unit"]  # the JSON carries each margin's unit (Margin.to_dict)
                 at = d["evidence_at_margins"].get(name)
                 sim = (f"{_g(at['band']['l'])}, {_g(at['band']['theta'])}" if at else "—")
                 cert = f"{_g(m['certified'])} {u}" if m["certified"] is not None else "none"
