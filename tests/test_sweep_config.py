@@ -225,10 +225,11 @@ def test_the_wing_is_callable_as_the_verb(tmp_path) -> None:
 
 
 def test_progress_is_off_under_ci_and_off_a_terminal(monkeypatch) -> None:
+    """sweep's (and ci's) progress bar: shown on a terminal, never under CI or --no-progress."""
     import argparse
     import io
 
-    from friwalk_verify.commands.sweep import _show_progress
+    from friwalk_verify.commands._arguments import show_progress
 
     args = argparse.Namespace(no_progress=False)
 
@@ -236,13 +237,15 @@ def test_progress_is_off_under_ci_and_off_a_terminal(monkeypatch) -> None:
         def isatty(self) -> bool:
             return True
 
-    monkeypatch.setattr("sys.stdout", Tty())
     monkeypatch.setenv("CI", "true")
-    assert not _show_progress(args)
+    assert not show_progress(args, Tty())
+    for off in ("0", "false", "No", ""):  # CI set to a false value counts as not set
+        monkeypatch.setenv("CI", off)
+        assert show_progress(args, Tty()), off
     monkeypatch.delenv("CI")
-    assert _show_progress(args)
-    monkeypatch.setattr("sys.stdout", io.StringIO())
-    assert not _show_progress(args)
+    assert show_progress(args, Tty())
+    assert not show_progress(argparse.Namespace(no_progress=True), Tty())
+    assert not show_progress(args, io.StringIO())
 
 
 def test_the_example_sweep_file_is_valid_and_is_the_one_in_the_docs() -> None:
