@@ -38,6 +38,17 @@ def obligations():
     return all_obligations()
 
 
+@pytest.fixture
+def derived_once(monkeypatch, obligations):
+    """The CLI's ``derive`` on this module's one derivation (the CLI's own path, from the
+    obligations on): a fresh derivation in a fresh process is
+    ``test_check_from_project_directory_uses_default_out``."""
+    import friwalk_verify.certify.closed_loop.obligation as module
+
+    monkeypatch.setattr(module, "all_obligations", lambda: obligations)
+    return obligations
+
+
 def test_each_obligation_present_with_its_status(obligations) -> None:
     assert {ob.id: ob.status for ob in obligations} == OBLIGATION_STATUS
     assert tuple(ob.id for ob in obligations) == tuple(OBLIGATION_STATUS)
@@ -47,7 +58,7 @@ def test_each_obligation_present_with_its_status(obligations) -> None:
                 assert r.paper_statement and r.counterexample
 
 
-def test_committed_proofs_pass_check_via_cli(capsys) -> None:
+def test_committed_proofs_pass_check_via_cli(capsys, derived_once) -> None:
     assert main(["derive", "--check", "--out", str(PROOFS)]) == 0
     out = capsys.readouterr().out
     for oid, status in OBLIGATION_STATUS.items():
@@ -57,24 +68,30 @@ def test_committed_proofs_pass_check_via_cli(capsys) -> None:
 
 
 def test_check_from_project_directory_uses_default_out() -> None:
+    """A fresh process derives everything and matches the committed proofs/ byte for byte: the
+    regeneration is deterministic across processes (proofs/ was written by another one)."""
     proc = subprocess.run([sys.executable, "-m", "friwalk_verify", "derive", "--check"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=120)
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "matches a fresh regeneration" in proc.stdout
 
 
-def test_regeneration_is_byte_for_byte_deterministic(tmp_path: Path) -> None:
-    from friwalk_verify.certify.closed_loop.obligation import all_obligations
-
-    write_proofs(tmp_path / "one", all_obligations())  # two independent derivations
-    write_proofs(tmp_path / "two", all_obligations())
+def test_regeneration_is_byte_for_byte_deterministic(tmp_path: Path, obligations) -> None:
+    """Writing is deterministic, and this process's derivation is byte for byte the committed
+    one (another process, on another day, wrote proofs/)."""
+    write_proofs(tmp_path / "one", obligations)
+    write_proofs(tmp_path / "two", obligations)
     names = sorted(p.name for p in (tmp_path / "one").iterdir())
     assert names == sorted(p.name for p in (tmp_path / "two").iterdir())
     assert names == sorted([f"{i}.md" for i in OBLIGATION_STATUS] + ["README.md"])
     for name in names:
-        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+        one = (tmp_path / "one" / name).read_bytes()
+        assert one == (tmp_path / "two" / name).read_bytes()
+        assert one == (PROOFS / name).read_bytes(), name
 
 
-def test_check_catches_edits_missing_and_extra_files(tmp_path: Path, obligations) -> None:
+def test_check_catches_edits_missing_and_extra_files(tmp_path: Path, derived_once) -> None:
+    obligations = derived_once
     d = tmp_path / "proofs"
     shutil.copytree(PROOFS, d)
     assert compare(d, obligations) == []
@@ -100,7 +117,8 @@ def test_missing_directory_is_a_difference(tmp_path: Path, obligations) -> None:
     assert len(diffs) == 1 and "no such directory" in diffs[0]
 
 
-def test_write_then_check_round_trip(tmp_path: Path, capsys, obligations) -> None:
+def test_write_then_check_round_trip(tmp_path: Path, capsys, derived_once) -> None:
+    obligations = derived_once
     assert main(["derive", "--out", str(tmp_path / "p")]) == 0
     assert "wrote 9 files" in capsys.readouterr().out
     assert check_proofs(tmp_path / "p", obligations) == []
