@@ -52,7 +52,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         "whole_check_s": t_check,
         "whole_check_vs_sampling_ratio": t_check / t_base,
         "verdict": report.verdict,
-        "simulation_status": (report.simulation or {}).get("status"),
+        "simulation_status": (None if report.simulation is None
+                              else report.simulation.status.value),
         "stages_s": dict(report.elapsed),
         "targets_met": {"feasibility_under_2s": t_cert < 2.0, "check_under_60s": t_check < 60.0},
     }

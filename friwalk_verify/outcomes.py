@@ -6,6 +6,8 @@ The one outcome vocabulary of the package (ground floor; imports nothing of ours
   evidence / not run); an :class:`Outcome` carries it with the method, a margin and, for a
   refutation, the counterexample;
 * :class:`Verdict` -- the verdict of ``verify`` on a whole δ (verified / refuted / inconclusive);
+* :class:`SolverStatus` -- how a numerical optimisation ended (the optimal wing's OCP and
+  LP results: ``optimal``, a check of the solution that failed, or the solver's own word);
 * :class:`PropertyOutcome` -- a ``ci`` property under its candidate's expectation (passed /
   failed / xfailed / xpassed / error, pytest's words);
 * the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`);
@@ -20,8 +22,8 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, fields
+from collections.abc import Collection, Mapping, Sequence
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Any, ClassVar
 
 __all__ = [
@@ -29,6 +31,7 @@ __all__ = [
     "Outcome",
     "Verdict",
     "PropertyOutcome",
+    "SolverStatus",
     "EXIT_OK",
     "EXIT_REFUTED",
     "EXIT_INPUT_ERROR",
@@ -161,6 +164,53 @@ class PropertyOutcome(enum.StrEnum):
     ERROR = "error"
 
 
+class SolverStatus(enum.StrEnum):
+    """How a numerical optimisation ended (a ``str``, so JSON is unchanged).
+
+    * ``OPTIMAL``: the solver succeeded and every check of the solution passed;
+    * a check of a solution the solver accepted failed: ``DEFECT_CHECK_FAILED`` (the exact
+      rollout of the controls misses the origin), ``TUBE_CONSTRAINT_ACTIVE``,
+      ``TERMINAL_CHECK_FAILED`` (curved paths);
+    * the synthesis stopped before its LP: ``INFEASIBLE_AT_ORIGIN``, ``INFEASIBLE_AFTER_REPAIR``,
+      ``EXPRESSION_TOO_LONG``;
+    * otherwise the solver's own word, IPOPT's return status (``Maximum_Iterations_Exceeded``,
+      ...) or cvxpy's (``infeasible``, ...).  A word not listed here is kept as it is (a
+      pseudo-member whose value is that word), never replaced.
+
+    A solved problem is numerical evidence, never a proof.
+
+    Examples
+    --------
+    >>> SolverStatus("optimal") is SolverStatus.OPTIMAL
+    True
+    >>> str(SolverStatus("Diverging_Iterates")), SolverStatus("infeasible").name
+    ('Diverging_Iterates', 'INFEASIBLE')
+    """
+
+    OPTIMAL = "optimal"
+    DEFECT_CHECK_FAILED = "Defect_Check_Failed"
+    TUBE_CONSTRAINT_ACTIVE = "Tube_Constraint_Active"
+    TERMINAL_CHECK_FAILED = "Terminal_Check_Failed"
+    INFEASIBLE_AT_ORIGIN = "infeasible_at_origin"
+    INFEASIBLE_AFTER_REPAIR = "infeasible_after_repair"
+    EXPRESSION_TOO_LONG = "expression_too_long"
+    MAXIMUM_ITERATIONS_EXCEEDED = "Maximum_Iterations_Exceeded"
+    INFEASIBLE_PROBLEM_DETECTED = "Infeasible_Problem_Detected"
+    RESTORATION_FAILED = "Restoration_Failed"
+    INFEASIBLE = "infeasible"
+    UNBOUNDED = "unbounded"
+
+    @classmethod
+    def _missing_(cls, value: object) -> SolverStatus | None:
+        """A solver's word not listed: a pseudo-member with that value."""
+        if not isinstance(value, str):
+            return None
+        member = str.__new__(cls, value)
+        member._name_ = value
+        member._value_ = value
+        return member
+
+
 def json_ready(value: Any) -> Any:
     """Turn numpy scalars/arrays, nested containers and results (anything with a ``to_dict``)
     into JSON-ready Python values."""
@@ -179,9 +229,27 @@ def json_ready(value: Any) -> Any:
     return value
 
 
-def to_dict(result: Any, names: Sequence[str] | None = None) -> dict[str, Any]:
-    """The JSON-ready dict of a dataclass: the fields ``names`` (default: every field, in
-    declaration order), each through :func:`json_ready`.
+def _at_default(result: Any, name: str, value: Any) -> bool:
+    """``value`` is ``None`` or the default of the field ``name`` (an optional key is then
+    left out)."""
+    if value is None:
+        return True
+    for f in fields(result):
+        if f.name == name:
+            if f.default is not MISSING:
+                return bool(value == f.default)
+            if f.default_factory is not MISSING:
+                return bool(value == f.default_factory())
+    return False
+
+
+def to_dict(result: Any, names: Sequence[str] | None = None, *,
+            keys: Mapping[str, str] | None = None,
+            optional: Collection[str] = ()) -> dict[str, Any]:
+    """The JSON-ready dict of a dataclass: the attributes ``names`` (default: every field, in
+    declaration order; a property may be named too), each through :func:`json_ready`, under
+    the key ``keys.get(name, name)``; an attribute of ``optional`` is left out when it is
+    ``None`` or at its default.
 
     Examples
     --------
@@ -194,24 +262,66 @@ def to_dict(result: Any, names: Sequence[str] | None = None) -> dict[str, Any]:
     {'status': 'proved', 'where': [0.0, None], 'why': {'status': 'proved', 'method': 'm', ...}}
     >>> to_dict(Claim(Status.REFUTED, (1.0, 2.0), None), ["where"])
     {'where': [1.0, 2.0]}
+    >>> to_dict(Claim(Status.REFUTED, (1.0, 2.0), None), keys={"where": "at"}, optional=["why"])
+    {'status': 'refuted', 'at': [1.0, 2.0]}
     """
-    keys = [f.name for f in fields(result)] if names is None else names
-    return {k: json_ready(getattr(result, k)) for k in keys}
+    attributes = [f.name for f in fields(result)] if names is None else names
+    renamed = keys or {}
+    out: dict[str, Any] = {}
+    for name in attributes:
+        value = getattr(result, name)
+        if name not in optional or not _at_default(result, name, value):
+            out[renamed.get(name, name)] = json_ready(value)
+    return out
 
 
 class Serialised:
-    """Mixin of a result dataclass: ``to_dict()`` is :func:`to_dict` of :attr:`JSON_FIELDS`."""
+    """Mixin of a result dataclass: ``to_dict()`` is :func:`to_dict` of its tables.
 
-    #: The fields serialised, in order (``None``: every field).
+    :attr:`JSON_FIELDS` names the attributes serialised, in order (fields, or properties for
+    derived values); :attr:`JSON_KEYS` renames some; :attr:`JSON_OPTIONAL` are left out when
+    ``None`` or at their default; :attr:`JSON_OPTIONS` maps a keyword of ``to_dict`` to the
+    attributes it adds (``to_dict(samples=True)``: the time series too).
+
+    Examples
+    --------
+    >>> @dataclass(frozen=True)
+    ... class Run(Serialised):
+    ...     JSON_FIELDS = ("n", "twice")
+    ...     JSON_KEYS = {"n": "count"}
+    ...     JSON_OPTIONS = {"samples": ("ts",)}
+    ...     n: int
+    ...     ts: tuple[float, ...]
+    ...     @property
+    ...     def twice(self) -> int:
+    ...         return 2 * self.n
+    >>> Run(3, (0.0, 0.5)).to_dict(), Run(3, (0.0, 0.5)).to_dict(samples=True)
+    ({'count': 3, 'twice': 6}, {'count': 3, 'twice': 6, 'ts': [0.0, 0.5]})
+    """
+
+    #: The attributes serialised, in order (``None``: every field).
     JSON_FIELDS: ClassVar[tuple[str, ...] | None] = None
+    #: JSON keys of the attributes whose key is not their name.
+    JSON_KEYS: ClassVar[Mapping[str, str]] = {}
+    #: Attributes left out of the JSON when ``None`` or at their default.
+    JSON_OPTIONAL: ClassVar[frozenset[str]] = frozenset()
+    #: Keyword options of ``to_dict``: each adds its attributes when true.
+    JSON_OPTIONS: ClassVar[Mapping[str, tuple[str, ...]]] = {}
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready (:func:`friwalk_verify.outcomes.to_dict` of :attr:`JSON_FIELDS`)."""
-        return to_dict(self, self.JSON_FIELDS)
+    def to_dict(self, **options: bool) -> dict[str, Any]:
+        """JSON-ready (:func:`friwalk_verify.outcomes.to_dict` of :attr:`JSON_FIELDS`, plus
+        the attributes of the :attr:`JSON_OPTIONS` that are true)."""
+        for name in options:
+            if name not in self.JSON_OPTIONS:
+                raise TypeError(f"to_dict() got an unexpected keyword argument {name!r}")
+        names = ([f.name for f in fields(self)]  # type: ignore[arg-type]
+                 if self.JSON_FIELDS is None else list(self.JSON_FIELDS))
+        names += [n for name, on in options.items() if on for n in self.JSON_OPTIONS[name]]
+        return to_dict(self, names, keys=self.JSON_KEYS, optional=self.JSON_OPTIONAL)
 
 
 @dataclass(frozen=True, kw_only=True)
-class Outcome:
+class Outcome(Serialised):
     """The result of one check.
 
     Attributes
@@ -242,18 +352,9 @@ class Outcome:
     extra: Mapping[str, Any] = field(default_factory=dict)
     scope: str = ""
 
+    #: ``extra`` and ``scope`` appear in the JSON only when set.
+    JSON_OPTIONAL = frozenset({"extra", "scope"})
+
     def __post_init__(self) -> None:
         if self.status is Status.REFUTED and self.counterexample is None:
             raise ValueError("a REFUTED outcome must carry its counterexample")
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (``status`` is the enum's string value)."""
-        return {
-            "status": self.status.value,
-            "method": self.method,
-            "margin": json_ready(self.margin),
-            "counterexample": json_ready(self.counterexample),
-            "detail": self.detail,
-            **({"extra": json_ready(self.extra)} if self.extra else {}),
-            **({"scope": self.scope} if self.scope else {}),
-        }

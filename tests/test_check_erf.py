@@ -49,7 +49,7 @@ def test_pi_half_erf_is_not_refuted_and_its_certified_turn_demand_matches_mpmath
     # on the box cover (verified only if it decides every box); it never refutes a design
     # whose closed loop converges
     assert str(report.verdict) in ("verified", "inconclusive")
-    assert report.closed_loop["status"] in ("proved", "inconclusive")
+    assert report.closed_loop.status.value in ("proved", "inconclusive")
     # second route: u_eq = sqrt(pi) exp(-l^2) sin(pi/2 erf(l)), maximised with mpmath
     def u(x):
         return (mpmath.sqrt(mpmath.pi) * mpmath.exp(-x * x)
@@ -63,5 +63,6 @@ def test_pi_half_erf_is_not_refuted_and_its_certified_turn_demand_matches_mpmath
     assert report.turn_demand_bound >= best - 1e-12 and report.turn_demand_bound - best < 1e-6
     assert not report.feasible and abs(abs(report.turn_demand_argmax) - float(x_star)) < 1e-3
     gain = report.largest_feasible_gain
+    assert gain is not None and gain.k_feasible is not None and gain.k_infeasible is not None
     # the gain bracket holds independently: k* = the k with max_l |u_eq(k l)| = 1, i.e. k * best = 1
-    assert gain["k_feasible"] <= 1.0 / best <= gain["k_infeasible"]
+    assert gain.k_feasible <= 1.0 / best <= gain.k_infeasible

@@ -15,6 +15,7 @@ from scipy.optimize import minimize_scalar
 from friwalk_verify.check.verify import verify
 from friwalk_verify.cli import main
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import Status
 
 PY = sys.executable
 KEYS = {
@@ -87,12 +88,12 @@ def test_an_uncertified_gain_is_not_rendered_as_certified(paper_report) -> None:
 def test_negation_refuted_and_gain_125_infeasible_and_not_refuted() -> None:
     neg = verify("-pi/2*tanh(l)", simulation=False, gain=False)
     assert neg.verdict == "refuted"
-    assert neg.closed_loop["counterexample"]["kind"] == "leaves region"
+    assert neg.closed_loop.counterexample["kind"] == "leaves region"
     # infeasible stretches: the lemma does not apply; the box cover decides what it can and
     # never refutes a design whose trajectories converge
     fast = verify("pi/2*tanh(1.25*l)", simulation=False, gain=False, closed_loop_timeout=10)
     assert fast.verdict != "refuted" and fast.feasible is False
-    assert fast.closed_loop["status"] in ("proved", "inconclusive")
+    assert fast.closed_loop.status in (Status.PROVED, Status.INCONCLUSIVE)
     ivs = fast.to_dict()["infeasible_intervals"]
     assert len(ivs) == 2 and ivs[0][1] < -0.36 and ivs[1][0] > 0.36
     assert ivs[0][0] < -0.5 < ivs[0][1] and ivs[1][0] < 0.5 < ivs[1][1]
@@ -106,7 +107,7 @@ def test_synthesised_piecewise_delta_is_verified_and_feasible() -> None:
     report = verify("sign(l)*acos(Max(1 - 0.9*Abs(l), 0.2))", simulation=False)
     assert report.verdict == "verified" and report.feasible
     assert 0.9 <= report.turn_demand_bound < 0.9 + 1e-9
-    assert report.largest_feasible_gain["k_feasible"] == pytest.approx(1 / 0.9, rel=1e-6)
+    assert report.largest_feasible_gain.k_feasible == pytest.approx(1 / 0.9, rel=1e-6)
     wider = verify("sign(l)*acos(Max(1 - 1.2*Abs(l), 0.2))", simulation=False, gain=False)
     ((a, b),) = wider.infeasible_intervals  # |u_eq| = 1.2 on |l| < 2/3, one interval through 0
     assert a == pytest.approx(-2 / 3, abs=1e-6) and b == pytest.approx(2 / 3, abs=1e-6)
@@ -139,8 +140,8 @@ def test_simulation_evidence_is_wired_to_simulate_batch(monkeypatch) -> None:
     monkeypatch.setitem(sys.modules, "friwalk_verify.hybrid.simulation", fake)
     report = verify("pi/2*tanh(l)", gain=False, sample=50, seed=3)
     assert calls == {"shape": (50, 2), "mode": "exact", "delta": "pi*tanh(l)/2"}
-    assert report.simulation["status"] == "sampled evidence"
-    assert report.simulation["converged_fraction"] == 1.0
+    assert report.simulation.status is Status.SAMPLED
+    assert report.simulation.converged_fraction == 1.0
 
 
 @pytest.mark.parametrize(
@@ -218,7 +219,7 @@ def _inconclusive(report, boxes):
 
     cert = replace(not_decided(report.domain, detail="constructed for the test"),
                    boxes_decided=5, boxes_undecided=len(boxes) + 1, undecided_boxes=boxes)
-    return replace(report, verdict="inconclusive", closed_loop=cert.to_dict())
+    return replace(report, verdict="inconclusive", closed_loop=cert)
 
 
 def test_phase_portrait_draws_the_undecided_boxes(paper_report, tmp_path: Path) -> None:

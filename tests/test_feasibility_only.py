@@ -39,8 +39,8 @@ def test_verify_without_the_closed_loop_answers_feasibility(no_cover: None) -> N
     assert report.feasible is False and report.feasibility.status.value == "refuted"
     assert 1.67 < report.turn_demand_bound < 1.68  # the certified bound, as with the cover
     assert str(report.verdict) == "inconclusive"
-    assert report.closed_loop["status"] == "inconclusive"
-    assert report.closed_loop["detail"] == NOT_RUN_DETAIL
+    assert report.closed_loop.status.value == "inconclusive"
+    assert report.closed_loop.detail == NOT_RUN_DETAIL
     with pytest.raises(CoverRan):  # the default still runs it (so the stand-in is the one used)
         verify("pi/2*tanh(2*l)", simulation=False, gain=False)
     with pytest.raises(InvalidArgument, match="closed_loop"):

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -32,6 +31,7 @@ from friwalk_verify.brakes.rolling import body_velocity, hub_torques
 from friwalk_verify.conventions import TURN_DEMAND, brake_command, normalise_step, wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["TrackingComparison", "closed_loop_comparison"]
 
@@ -39,7 +39,7 @@ _ACTION = {u: a for a, u in TURN_DEMAND.items()}
 
 
 @dataclass(frozen=True, kw_only=True)
-class TrackingComparison:
+class TrackingComparison(Serialised):
     """The dynamic closed loop versus the kinematic one, at equal travelled distance.
 
     Attributes
@@ -80,20 +80,10 @@ class TrackingComparison:
     final_band_kinematic: float
     mean_speed: float
 
-    def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
-        """JSON-ready summary (``samples=True`` adds both trajectories)."""
-        out: dict[str, Any] = {
-            "brake_friction": self.brake_friction, "push": self.push, "delta": self.delta,
-            "start": list(self.start), "sample_rate": self.sample_rate,
-            "max_l_error": self.max_l_error, "max_theta_error": self.max_theta_error,
-            "final_band_dynamic": self.final_band_dynamic,
-            "final_band_kinematic": self.final_band_kinematic,
-            "mean_speed": self.mean_speed,
-        }
-        if samples:
-            out |= {"sigma": self.sigma.tolist(), "dynamic": self.dynamic.tolist(),
-                    "kinematic": self.kinematic.tolist()}
-        return out
+    #: The JSON summary; ``to_dict(samples=True)`` adds both trajectories.
+    JSON_FIELDS = ("brake_friction", "push", "delta", "start", "sample_rate", "max_l_error",
+                   "max_theta_error", "final_band_dynamic", "final_band_kinematic", "mean_speed")
+    JSON_OPTIONS = {"samples": ("sigma", "dynamic", "kinematic")}
 
 
 def closed_loop_comparison(

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -32,6 +31,7 @@ from friwalk_verify.brakes.record import DynamicState, concatenate
 from friwalk_verify.brakes.rolling import body_velocity, hub_torques
 from friwalk_verify.conventions import Action, WalkerParameters, brake_command
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["TurnResponse", "turn_response", "steady_radius_ratio", "required_friction_closed_form"]
 
@@ -76,7 +76,7 @@ def required_friction_closed_form(
 
 
 @dataclass(frozen=True, kw_only=True)
-class TurnResponse:
+class TurnResponse(Serialised):
     """A Turn Right on the dynamic model, started from steady free walking at ``t = 0``.
 
     Attributes
@@ -125,24 +125,12 @@ class TurnResponse:
         """Whether the radius settled within the tolerance."""
         return math.isfinite(self.time_to_lock)
 
-    def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
-        """JSON-ready summary (``samples=True`` adds the time series)."""
-        out: dict[str, Any] = {
-            "brake_friction": self.brake_friction,
-            "push": self.push,
-            "tolerance": self.tolerance,
-            "final_radius_ratio": self.final_radius_ratio,
-            "steady_radius_ratio": self.steady_radius_ratio,
-            "time_to_lock": self.time_to_lock if self.locked else None,
-            "within_tolerance": self.within_tolerance,
-            "held": self.held,
-            "circle_deviation": self.circle_deviation,
-            "speed_ratio": self.speed_ratio,
-        }
-        if samples:
-            out["ts"] = self.ts.tolist()
-            out["radius_ratio"] = self.radius_ratio.tolist()
-        return out
+    #: The JSON summary (a time to lock only if locked); ``to_dict(samples=True)`` adds the
+    #: time series.
+    JSON_FIELDS = ("brake_friction", "push", "tolerance", "final_radius_ratio",
+                   "steady_radius_ratio", "time_to_lock", "within_tolerance", "held",
+                   "circle_deviation", "speed_ratio")
+    JSON_OPTIONS = {"samples": ("ts", "radius_ratio")}
 
 
 def turn_response(

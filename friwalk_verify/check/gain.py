@@ -8,22 +8,81 @@ inconclusive closed loop (``closed_loop.largest_proved_gain`` of the report).
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass, field
 from typing import Any
 
 from friwalk_verify.check.domain import check_curvature_on_domain
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import check_curvature, check_domain
 from friwalk_verify.model.approach_function import as_approach_function
-from friwalk_verify.outcomes import Status
+from friwalk_verify.outcomes import Outcome, Serialised, Status
 
 #: The largest |l| of a domain (as in :mod:`.verify`).
 DOMAIN_LIMIT = 1e6
 
-__all__ = ["largest_proved_gain", "largest_feasible_gain", "gain_dict"]
+__all__ = ["GainCertificate", "ProvedGain", "largest_proved_gain", "largest_feasible_gain",
+           "gain_certificate"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class GainCertificate(Serialised):
+    """The certified bracket of the largest feasible gain ``k`` of δ(k·l̃) (the
+    ``largest_feasible_gain`` object of ``check``): the fields of its
+    :class:`~friwalk_verify.outcomes.Outcome`, then the bracket.
+
+    Attributes
+    ----------
+    status, method, margin, counterexample, detail, extra, scope
+        As in :class:`~friwalk_verify.outcomes.Outcome` (``extra`` and ``scope`` appear in the
+        JSON only when set).
+    k_feasible, k_infeasible : float or None
+        Certified feasible / certified infeasible gains (``None`` when not bracketed).
+    """
+
+    status: Status
+    method: str
+    margin: float | None = None
+    counterexample: Mapping[str, Any] | None = None
+    detail: str = ""
+    extra: Mapping[str, Any] = field(default_factory=dict)
+    scope: str = ""
+    k_feasible: float | None = None
+    k_infeasible: float | None = None
+
+    JSON_OPTIONAL = Outcome.JSON_OPTIONAL
+
+    @classmethod
+    def of(cls, outcome: Outcome, k_feasible: float | None,
+           k_infeasible: float | None) -> GainCertificate:
+        """The certificate of ``outcome`` with its bracket."""
+        return cls(status=outcome.status, method=outcome.method, margin=outcome.margin,
+                   counterexample=outcome.counterexample, detail=outcome.detail,
+                   extra=outcome.extra, scope=outcome.scope, k_feasible=k_feasible,
+                   k_infeasible=k_infeasible)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ProvedGain(Serialised):
+    """The largest gain ``k`` tried whose closed loop δ(k·l̃) is proved
+    (``closed_loop.largest_proved_gain`` of ``check``).
+
+    Attributes
+    ----------
+    k : float
+        The gain.
+    tried : tuple of mapping
+        Every gain tried, in order: ``{"k": k, "status": "proved" | ...}``.
+    detail : str
+        What is claimed.
+    """
+
+    k: float
+    tried: tuple[Mapping[str, Any], ...]
+    detail: str
 
 
 def largest_proved_gain(expr: Any, domain: tuple[float, float], done: Mapping[str, Any],
-                        effort: int, timeout: float) -> dict[str, Any] | None:
+                        effort: int, timeout: float) -> ProvedGain | None:
     """For an inconclusive closed loop: the largest gain ``k`` tried for which the closed loop
     of δ(k·l̃) is *proved* (``None`` when the closed loop was decided or no k was proved).
 
@@ -39,10 +98,10 @@ def largest_proved_gain(expr: Any, domain: tuple[float, float], done: Mapping[st
     from friwalk_verify.certify.closed_loop.certificate import certify_closed_loop
     from friwalk_verify.model.approach_function import l_symbol
 
-    closed, gain_cert = done.get("closed_loop"), done.get("gain") or {}
-    if closed is None or closed.status is not Status.INCONCLUSIVE:
+    closed, gain_cert = done.get("closed_loop"), done.get("gain")
+    if closed is None or closed.status is not Status.INCONCLUSIVE or gain_cert is None:
         return None
-    k_feasible = gain_cert.get("k_feasible")
+    k_feasible = gain_cert.k_feasible
     if not k_feasible or not 0.0 < k_feasible < 1.0:
         return None
     var = l_symbol()
@@ -74,21 +133,19 @@ def largest_proved_gain(expr: Any, domain: tuple[float, float], done: Mapping[st
                 hi = mid
     if best is None:
         return None
-    return {"k": best, "tried": tried,
-            "detail": f"the closed loop of delta({best:g}*l) is proved on the domain (each k "
-            "tried certified on its own, a quarter of the effort each)"}
+    return ProvedGain(
+        k=best, tried=tuple(tried),
+        detail=f"the closed loop of delta({best:g}*l) is proved on the domain (each k "
+        "tried certified on its own, a quarter of the effort each)")
 
 
-def gain_dict(delta_expr: Any, domain: tuple[float, float], kappa_max: float) -> dict[str, Any]:
-    """The certified bracket of the largest feasible gain, as a dictionary."""
+def gain_certificate(delta_expr: Any, domain: tuple[float, float],
+                     kappa_max: float) -> GainCertificate:
+    """The certified bracket of the largest feasible gain."""
     from friwalk_verify.certify.theorem.gain import largest_feasible_gain as certify_gain
 
     cert = certify_gain(delta_expr, domain, kappa_max=kappa_max)
-    return {
-        **cert.outcome.to_dict(),
-        "k_feasible": cert.k_feasible,
-        "k_infeasible": cert.k_infeasible,
-    }
+    return GainCertificate.of(cert.outcome, cert.k_feasible, cert.k_infeasible)
 
 
 def largest_feasible_gain(
@@ -97,14 +154,15 @@ def largest_feasible_gain(
     domain: tuple[float, float] = (-10.0, 10.0),
     curvature: float | None = None,
     params: WalkerParameters | None = None,
-) -> dict[str, Any]:
+) -> GainCertificate:
     """The largest gain ``k`` with :math:`\\max|u_{eq}| \\le 1` for the family δ(k·l̃).
 
-    Returns the certificate as a dictionary: ``status``, ``k_feasible`` (certified feasible),
-    ``k_infeasible`` (certified infeasible), ``method``, ``detail``.
+    Returns the :class:`GainCertificate`: ``status``, ``k_feasible`` (certified feasible),
+    ``k_infeasible`` (certified infeasible), ``method``, ``detail`` (``to_dict()`` is the
+    ``largest_feasible_gain`` object of ``check --json``).
     """
     af = as_approach_function(delta)
     domain = check_domain("domain", domain, limit=DOMAIN_LIMIT)
     params = params or WalkerParameters()
     kappa = check_curvature_on_domain(check_curvature(curvature), domain, params)
-    return gain_dict(af.expr, domain, kappa)
+    return gain_certificate(af.expr, domain, kappa)

@@ -10,12 +10,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from friwalk_verify._atomic import figure_bytes
 from friwalk_verify._plot import figure_axes
+
+if TYPE_CHECKING:
+    from friwalk_verify.certify.closed_loop.result import ClosedLoopCertificate
 
 __all__ = ["plot_delta", "plot_turn_demand", "plot_report_phase_portrait", "write_report"]
 
@@ -38,7 +41,8 @@ _CLOSED_LOOP_WORDS = {"proved": "convergence proved", "refuted": "convergence re
 
 def verdict_words(report: Any) -> str:
     """``"verified: convergence proved"`` and the like: the outcome in words, for a title."""
-    status = (getattr(report, "closed_loop", None) or {}).get("status", "inconclusive")
+    closed = getattr(report, "closed_loop", None)
+    status = "inconclusive" if closed is None else closed.status.value
     return f"{report.verdict}: {_CLOSED_LOOP_WORDS.get(status, 'convergence undecided')}"
 
 
@@ -111,7 +115,7 @@ def plot_report_phase_portrait(
     ax.plot(
         curves["l"], -curves["delta"], color="C0", lw=2, label=r"$\tilde\theta=-\delta(\tilde l)$"
     )
-    _undecided_boxes(ax, getattr(report, "closed_loop", None) or {})
+    _undecided_boxes(ax, getattr(report, "closed_loop", None))
     for k, ys in enumerate(trajectories or []):
         ys = np.asarray(ys, dtype=float)
         wraps = np.flatnonzero(np.abs(np.diff(ys[:, 1])) > np.pi) + 1  # break at heading wraps
@@ -139,7 +143,8 @@ def phase_limits(report: Any, trajectories: list[np.ndarray] | None) -> tuple[fl
     boxes', with a margin of a tenth, at least [-1, 1], within the domain (else the domain)."""
     lo, hi = (float(x) for x in report.domain)
     points = [np.asarray(ys, dtype=float)[:, 0] for ys in trajectories or [] if len(ys)]
-    boxes = (getattr(report, "closed_loop", None) or {}).get("undecided_boxes") or []
+    closed = getattr(report, "closed_loop", None)
+    boxes = () if closed is None else closed.undecided_boxes
     points += [np.asarray([b[0], b[1]], dtype=float) for b in boxes]  # shaded: in view too
     finite = (np.concatenate(points)[np.isfinite(np.concatenate(points))] if points
               else np.empty(0))
@@ -150,16 +155,16 @@ def phase_limits(report: Any, trajectories: list[np.ndarray] | None) -> tuple[fl
     return max(lo, a - pad), min(hi, b + pad)
 
 
-def _undecided_boxes(ax: Any, closed_loop: Mapping[str, Any]) -> list[Any]:
+def _undecided_boxes(ax: Any, closed_loop: ClosedLoopCertificate | None) -> list[Any]:
     """Shade the start boxes the closed-loop certificate left undecided; return the patches.
 
-    ``closed_loop["undecided_boxes"]`` lists ``[l_lo, l_hi, theta_lo, theta_hi]`` (at most 200;
+    ``closed_loop.undecided_boxes`` lists ``(l_lo, l_hi, theta_lo, theta_hi)`` (at most 200;
     ``boxes_undecided`` counts them all, and the legend says when the list is cut).
     """
     from matplotlib.patches import Rectangle
 
-    boxes = closed_loop.get("undecided_boxes") or []
-    total = int(closed_loop.get("boxes_undecided") or len(boxes))
+    boxes = () if closed_loop is None else closed_loop.undecided_boxes
+    total = int((closed_loop.boxes_undecided if closed_loop is not None else 0) or len(boxes))
     label = "undecided start boxes\n(closed-loop certificate"
     label += f"; {len(boxes)} of {total} drawn)" if total > len(boxes) else ")"
     patches = []

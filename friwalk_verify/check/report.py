@@ -9,12 +9,17 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from friwalk_verify.check.closed_loop_text import closed_loop_lines
 from friwalk_verify.check.closed_loop_text import fmt_value as _fmt
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Outcome, Verdict, json_ready
+
+if TYPE_CHECKING:
+    from friwalk_verify.certify.closed_loop.result import ClosedLoopCertificate
+    from friwalk_verify.check.evidence import SimulationEvidence
+    from friwalk_verify.check.gain import GainCertificate, ProvedGain
 
 __all__ = ["VerificationReport", "counterexample_text", "render_outcome_table", "separated"]
 
@@ -111,17 +116,23 @@ class VerificationReport:
         turn-demand bound holds wherever u_eq is defined.
     endpoint_tolerance : float
         Accuracy of those endpoints (l̃).
-    largest_feasible_gain : mapping or None
-        The gain certificate of the family δ(k l̃).
+    largest_feasible_gain : GainCertificate or None
+        The gain certificate of the family δ(k l̃)
+        (:class:`~friwalk_verify.check.gain.GainCertificate`).
     curvature : float or None
         The path curvature bound K (1/m), if any.
-    simulation : mapping or None
-        Simulation evidence (status ``"not run"`` with why when unavailable).
+    simulation : SimulationEvidence or None
+        Simulation evidence (:class:`~friwalk_verify.check.evidence.SimulationEvidence`;
+        status ``NOT_RUN`` with why when unavailable).
     parameters : mapping
         The walker's parameters (``WalkerParameters.to_dict()``).
-    closed_loop : mapping or None
+    closed_loop : ClosedLoopCertificate or None
         The closed-loop certificate
-        (:meth:`friwalk_verify.certify.closed_loop.certificate.ClosedLoopCertificate.to_dict`).
+        (:class:`~friwalk_verify.certify.closed_loop.result.ClosedLoopCertificate`).
+    largest_proved_gain : ProvedGain or None
+        For an inconclusive closed loop: the largest gain tried whose closed loop is proved
+        (:class:`~friwalk_verify.check.gain.ProvedGain`; in the JSON, the
+        ``largest_proved_gain`` key of ``closed_loop``).
     budget : mapping or None
         Set when the time budget ran out: ``timeout`` (s), ``exhausted_during`` (the stage)
         and ``decided`` (the stages finished before); the undecided obligations are
@@ -141,20 +152,26 @@ class VerificationReport:
     turn_demand_argmax: float
     infeasible_intervals: tuple[tuple[float, float], ...]
     endpoint_tolerance: float
-    largest_feasible_gain: Mapping[str, Any] | None
+    largest_feasible_gain: GainCertificate | None
     curvature: float | None
-    simulation: Mapping[str, Any] | None
+    simulation: SimulationEvidence | None
     parameters: Mapping[str, float]
     infeasible_intervals_complete: bool = True
     undecided_intervals: tuple[tuple[float, float], ...] = ()
     undefined_at: tuple[float, ...] = ()
-    closed_loop: Mapping[str, Any] | None = None
+    closed_loop: ClosedLoopCertificate | None = None
+    largest_proved_gain: ProvedGain | None = None
     elapsed: Mapping[str, float] = field(default_factory=dict, compare=False)
     budget: Mapping[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON object of ``friwalk-verify check --json``."""
+        """The JSON object of ``friwalk-verify check --json`` (computed keys: the schema
+        version, the infeasible intervals in metres; ``largest_proved_gain`` goes inside
+        ``closed_loop``)."""
         radius = float(self.parameters["turning_radius"])
+        closed = None if self.closed_loop is None else self.closed_loop.to_dict()
+        if closed is not None and self.largest_proved_gain is not None:
+            closed["largest_proved_gain"] = self.largest_proved_gain.to_dict()
         return json_ready(
             {
                 "schema_version": JSON_SCHEMA_VERSION,
@@ -181,7 +198,7 @@ class VerificationReport:
                 "largest_feasible_gain": self.largest_feasible_gain,
                 "simulation": self.simulation,
                 "parameters": dict(self.parameters),
-                "closed_loop": self.closed_loop,
+                "closed_loop": closed,
                 **({"budget": dict(self.budget)} if self.budget else {}),
             }
         )

@@ -38,6 +38,7 @@ from friwalk_verify.check.robustness_report import RobustnessReport
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.disturbed import Disturbances, simulate_disturbed
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["robustness", "Margin", "sampled_evidence", "band_curve", "margin_search"]
 
@@ -50,7 +51,7 @@ UNITS = {"delay": "s", "noise_l": "m", "noise_theta": "rad", "rate": "Hz", "spee
 
 
 @dataclass(frozen=True, kw_only=True)
-class Margin:
+class Margin(Serialised):
     """A margin: certified up to ``certified``, not certified at ``not_certified``.
 
     Attributes
@@ -78,9 +79,14 @@ class Margin:
     reason: str = ""
     observed: dict[str, Any] | None = None
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain values, with the unit."""
-        return {**dataclasses.asdict(self), "unit": UNITS[self.name]}
+    @property
+    def unit(self) -> str:
+        """The unit of the margin (``s``, ``m``, ``rad``, ``Hz``, ...)."""
+        return UNITS[self.name]
+
+    #: The JSON object: the fields, with the unit.
+    JSON_FIELDS = ("name", "certified", "not_certified", "search_end", "evaluations", "reason",
+                   "observed", "unit")
 
 
 def _changed(settings: BandSettings, name: str, value: float) -> BandSettings:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
-from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, json_ready
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Serialised
 
 __all__ = ["RobustnessReport"]
 
@@ -23,9 +23,8 @@ _UNITS = {"delay": "s", "noise_l": "m", "noise_theta": "rad", "rate": "Hz", "spe
           "curvature": "1/m"}
 
 
-
 @dataclass(frozen=True, kw_only=True)
-class RobustnessReport:
+class RobustnessReport(Serialised):
     """Result of :func:`friwalk_verify.check.robustness.robustness`.
 
     Attributes
@@ -57,17 +56,12 @@ class RobustnessReport:
         """The band certificate's status at the given settings."""
         return str(self.certificate["status"])
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready values (the machine truth)."""
-        return json_ready({
-            "schema_version": JSON_SCHEMA_VERSION,
-            "delta": self.delta, "settings": self.settings, "status": self.status,
-            "certificate": self.certificate, "evidence": self.evidence,
-            "margins": self.margins, "evidence_at_margins": self.evidence_at_margins,
-            "curves": self.curves, "band_limit_m": self.band_limit_m,
-            "domain": list(self.domain), "certificates": self.certificates,
-            "elapsed_s": self.elapsed_s,
-        })
+    #: The version of the ``robustness --json`` output.
+    schema_version: ClassVar[str] = JSON_SCHEMA_VERSION
+    #: The ``robustness --json`` object (the machine truth).
+    JSON_FIELDS = ("schema_version", "delta", "settings", "status", "certificate", "evidence",
+                   "margins", "evidence_at_margins", "curves", "band_limit_m", "domain",
+                   "certificates", "elapsed_s")
 
     def to_json(self) -> str:
         """:meth:`to_dict` as JSON text."""

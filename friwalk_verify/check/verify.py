@@ -35,7 +35,13 @@ import numpy as np
 
 from friwalk_verify.budget import Budget, BudgetExhausted, check_timeout
 from friwalk_verify.check.domain import check_curvature_on_domain, check_real_on_domain
-from friwalk_verify.check.gain import DOMAIN_LIMIT, gain_dict, largest_feasible_gain
+from friwalk_verify.check.evidence import SimulationEvidence, simulation_evidence
+from friwalk_verify.check.gain import (
+    DOMAIN_LIMIT,
+    GainCertificate,
+    gain_certificate,
+    largest_feasible_gain,
+)
 from friwalk_verify.check.report import VerificationReport
 from friwalk_verify.check.stages import run_stages, undecided
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
@@ -66,48 +72,6 @@ STABILITY_OBLIGATIONS = (
     "lyapunov.sigma_R",
     "lyapunov.sigma_L",
 )
-
-
-def _simulation_evidence(
-    delta: ApproachFunction,
-    domain: tuple[float, float],
-    params: WalkerParameters,
-    seed: int,
-    sample: int,
-) -> dict[str, Any]:
-    """Convergence over seeded initial states (sampled evidence, never a proof)."""
-    from friwalk_verify.hybrid.simulation import simulate_batch
-    from friwalk_verify.model.sampling import sample_initial_states
-
-    method = "simulate_batch(mode='exact'), seeded uniform initial states"
-    lo, hi = max(domain[0], -5.0), min(domain[1], 5.0)
-    if lo >= hi:  # a domain beyond |l| = 5: sample the domain itself
-        lo, hi = domain
-    states = sample_initial_states(sample, seed=seed, domain_l=(lo, hi), design="uniform")
-    try:
-        result = simulate_batch(delta=delta, initial_states=states, mode="exact", params=params)
-    except Exception as exc:  # a simulator failure is reported, never hidden or turned into data
-        return {
-            "status": Status.NOT_RUN.value,
-            "method": method,
-            "detail": f"simulate_batch failed: {type(exc).__name__}: {exc}",
-        }
-    counter = np.asarray(result.counterexamples, dtype=float).reshape(-1, 2)
-    fraction = float(result.converged_fraction)
-    return {
-        "status": Status.SAMPLED.value,
-        "method": method,
-        "n": int(result.n),
-        "seed": seed,
-        "initial_l": [lo, hi],
-        "initial_theta": [-math.pi, math.pi],
-        "converged_fraction": fraction,
-        "not_converged": int(len(counter)),
-        "counterexamples": counter[:20].tolist(),
-        "detail": f"{fraction:.1%} of {int(result.n)} seeded initial states converged"
-        " (straight path)"
-        + (f"; {len(counter)} did not (first ones listed)" if len(counter) else ""),
-    }
 
 
 def _cross_checked(
@@ -265,7 +229,7 @@ def verify(
         stages.append(("closed_loop", lambda: _closed_loop(
             af, domain, kappa, min(cover_timeout, budget.remaining()), effort, progress)))
     if gain:
-        stages.append(("gain", lambda: gain_dict(af.expr, domain, kappa)))
+        stages.append(("gain", lambda: gain_certificate(af.expr, domain, kappa)))
         if closed_loop and not kappa:
             from friwalk_verify.check.gain import largest_proved_gain
 
@@ -273,7 +237,7 @@ def verify(
                 af.expr, domain, done, effort, min(cover_timeout, budget.remaining()))))
     if simulation:
         stages.append(("simulation",
-                       lambda: _simulation_evidence(af, domain, params, seed, sample)))
+                       lambda: simulation_evidence(af, domain, params, seed, sample)))
     done, elapsed, exhausted = run_stages(stages, budget, done)
     feas = done.get("feasibility") or _undecided_feasibility(exhausted, domain)
     if "hypotheses" in done:
@@ -287,11 +251,11 @@ def verify(
                                          if name.startswith("lyapunov.")}
     gain_cert = done.get("gain") if gain else None
     if gain and gain_cert is None:
-        gain_cert = {**undecided(exhausted).to_dict(), "k_feasible": None, "k_infeasible": None}
+        gain_cert = GainCertificate.of(undecided(exhausted), None, None)
     sim = done.get("simulation") if simulation else None
     if simulation and sim is None:
-        sim = {"status": Status.NOT_RUN.value, "method": "simulate_batch",
-               "detail": undecided(exhausted).detail}
+        sim = SimulationEvidence(status=Status.NOT_RUN, method="simulate_batch",
+                                 detail=undecided(exhausted).detail)
     budget_note = None if exhausted is None else {
         "timeout": exhausted.seconds, "exhausted_during": exhausted.stage,
         "decided": sorted(done)}
@@ -302,9 +266,6 @@ def verify(
         NOT_RUN_DETAIL)
     verdict = {Status.PROVED: Verdict.VERIFIED, Status.REFUTED: Verdict.REFUTED}.get(
         closed.status, Verdict.INCONCLUSIVE)
-    closed_dict = closed.to_dict()
-    if done.get("proved_gain"):
-        closed_dict["largest_proved_gain"] = done["proved_gain"]
     return VerificationReport(
         expression=af.text,
         verdict=verdict,
@@ -326,7 +287,8 @@ def verify(
         curvature=curvature,
         simulation=sim,
         parameters=params.to_dict(),
-        closed_loop=closed_dict,
+        closed_loop=closed,
+        largest_proved_gain=done.get("proved_gain"),
         elapsed=elapsed,
         budget=budget_note,
     )

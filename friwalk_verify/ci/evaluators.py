@@ -96,10 +96,12 @@ def _verified(ctx: PropertyContext, req: Requirement) -> PropertyResult:
     obligations = {**report.hypotheses, **report.lyapunov}
     open_ = [f"{name} {o.status.value}: {o.detail}" for name, o in obligations.items()
              if o.status is not Status.PROVED]
-    closed = getattr(report, "closed_loop", None) or {}  # a fake report may have none
+    closed = getattr(report, "closed_loop", None)  # a fake report may have none
+    status, why = ("not run", "no certificate") if closed is None else (
+        closed.status.value, closed.detail)
     # the verdict rests on the closed-loop certificate, not on the theorem's obligations
-    detail = (f"verdict {verdict.value}: closed-loop certificate {closed.get('status', 'not run')}"
-              f" ({closed.get('detail', 'no certificate')}); theorem obligations, which do not "
+    detail = (f"verdict {verdict.value}: closed-loop certificate {status} ({why}); theorem "
+              "obligations, which do not "
               "decide it: " + ("; ".join(open_) if open_ else f"all {len(obligations)} proved"))
     return _result(ctx, req, measured=verdict.value, measured_text=verdict.value,
                    passed=verdict is Verdict.VERIFIED, error=False, status=verdict.status,

@@ -6,17 +6,16 @@ Each serialises to the ``ci --json`` objects (non-finite numbers become ``"inf"`
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from typing import Any
+from typing import ClassVar
 
-from friwalk_verify.outcomes import PropertyOutcome, Status
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, PropertyOutcome, Serialised, Status
 
 __all__ = ["PropertyResult", "CandidateResult", "ProjectResult"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class PropertyResult:
+class PropertyResult(Serialised):
     """One property of one candidate.
 
     Attributes
@@ -55,24 +54,14 @@ class PropertyResult:
     line: int | None = None
     outcome: PropertyOutcome | str = ""
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary."""
-        return {
-            "candidate": self.candidate,
-            "property": self.name,
-            "measured": _json_number(self.measured),
-            "bound": self.bound,
-            "passed": self.passed,
-            "error": self.error,
-            "status": self.status.value,
-            "method": self.method,
-            "detail": self.detail,
-            "outcome": str(self.outcome),
-        }
+    #: The ``ci --json`` object of a property (``name`` is its ``property`` key).
+    JSON_FIELDS = ("candidate", "name", "measured", "bound", "passed", "error", "status", "method",
+                   "detail", "outcome")
+    JSON_KEYS = {"name": "property"}
 
 
 @dataclass(frozen=True, kw_only=True)
-class CandidateResult:
+class CandidateResult(Serialised):
     """All properties of one candidate, and its verdict under ``expect``.
 
     ``ok`` is ``True`` when no property errored and either ``expect == "pass"`` and every
@@ -92,18 +81,12 @@ class CandidateResult:
         failed = any(not p.passed for p in self.properties)
         return failed if self.expect == "fail" else not failed
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "delta": self.delta,
-            "expect": self.expect,
-            "ok": self.ok,
-            "properties": [p.to_dict() for p in self.properties],
-        }
+    #: The ``ci --json`` object of a candidate.
+    JSON_FIELDS = ("name", "delta", "expect", "ok", "properties")
 
 
 @dataclass(frozen=True, kw_only=True)
-class ProjectResult:
+class ProjectResult(Serialised):
     """Every candidate of a project file; ``ok`` when every candidate is."""
 
     source: str
@@ -117,18 +100,7 @@ class ProjectResult:
     def properties(self) -> tuple[PropertyResult, ...]:
         return tuple(p for c in self.candidates for p in c.properties)
 
-    def to_dict(self) -> dict[str, Any]:
-        from friwalk_verify.outcomes import JSON_SCHEMA_VERSION
-
-        return {
-            "schema_version": JSON_SCHEMA_VERSION,
-            "source": self.source,
-            "ok": self.ok,
-            "candidates": [c.to_dict() for c in self.candidates],
-        }
-
-
-def _json_number(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None  # JSON has no infinity or NaN: null, as in every JSON output
-    return x
+    #: The version of the ``ci --json`` output.
+    schema_version: ClassVar[str] = JSON_SCHEMA_VERSION
+    #: The ``ci --json`` object.
+    JSON_FIELDS = ("schema_version", "source", "ok", "candidates")

@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["Parameter", "Family", "FAMILIES", "family", "value_text"]
 
@@ -48,7 +49,7 @@ def value_text(value: float) -> str:
 
 
 @dataclass(frozen=True, kw_only=True)
-class Parameter:
+class Parameter(Serialised):
     """A named parameter and its range (texts, read by the parser; values are floats).
 
     Attributes
@@ -90,7 +91,7 @@ class Parameter:
 
 
 @dataclass(frozen=True, kw_only=True)
-class Family:
+class Family(Serialised):
     """A design family.
 
     Attributes
@@ -152,11 +153,8 @@ class Family:
         parse_expression(text)
         return text
 
-    def to_dict(self) -> dict[str, object]:
-        """Plain values."""
-        return {"name": self.name, "template": self.template, "gain": self.gain,
-                "parameters": [{"name": p.name, "lo": p.lo, "hi": p.hi}
-                               for p in self.parameters]}
+    #: The JSON object: the parameters last.
+    JSON_FIELDS = ("name", "template", "gain", "parameters")
 
 
 #: The built-in families: name -> (template, ranges of a and b).

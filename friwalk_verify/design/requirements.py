@@ -12,12 +12,13 @@ from typing import Any
 
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_domain, check_finite
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["DesignRequirements"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class DesignRequirements:
+class DesignRequirements(Serialised):
     """What the design must satisfy.
 
     Attributes
@@ -112,9 +113,3 @@ class DesignRequirements:
             return None
         return tau * self.turning_radius / self.speed[0]
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain values (physical units; domain normalised)."""
-        return {"turning_radius": self.turning_radius, "speed": list(self.speed),
-                "rate": self.rate, "delay": self.delay, "noise_l": self.noise_l,
-                "noise_theta": self.noise_theta, "curvature": self.curvature,
-                "band_limit": self.band_limit, "domain": list(self.domain)}

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from friwalk_verify.design.requirements import DesignRequirements
-from friwalk_verify.outcomes import JSON_SCHEMA_VERSION
+from friwalk_verify.outcomes import JSON_SCHEMA_VERSION, Serialised
 
 __all__ = ["Member", "DesignResult", "OBJECTIVES"]
 
@@ -27,7 +27,7 @@ OBJECTIVES = {
 
 
 @dataclass(frozen=True, kw_only=True)
-class Member:
+class Member(Serialised):
     """One member of the family and what was proved about it.
 
     Attributes
@@ -75,13 +75,9 @@ class Member:
             return None
         return float(self.band["band"]["l_m"])
 
-    def to_dict(self) -> dict[str, Any]:
-        """Plain values."""
-        return {"index": self.index, "values": dict(self.values), "numbers": dict(self.numbers),
-                "delta": self.delta, "feasibility": self.feasibility, "status": self.status,
-                "closed_loop": self.closed_loop, "band": self.band,
-                "objective": self.objective, "band_m": self.band_m,
-                "accepted": self.accepted, "reason": self.reason}
+    #: The JSON object (``status`` and ``band_m`` are derived).
+    JSON_FIELDS = ("index", "values", "numbers", "delta", "feasibility", "status", "closed_loop",
+                   "band", "objective", "band_m", "accepted", "reason")
 
 
 def _fmt(value: float | None, unit: str) -> str:

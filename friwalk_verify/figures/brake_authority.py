@@ -10,17 +10,18 @@ The assumed ``b_max`` of :class:`~friwalk_verify.conventions.WalkerParameters` i
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from friwalk_verify.outcomes import Serialised
+
 __all__ = ["BrakeAuthority", "brake_authority", "plot_brake_authority"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class BrakeAuthority:
+class BrakeAuthority(Serialised):
     """Data of Fig. ``BrakeAuthority``.
 
     Attributes
@@ -54,15 +55,9 @@ class BrakeAuthority:
     tolerance: float
     assumed: float
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready (``inf`` -> ``None``)."""
-        lock = np.where(np.isfinite(self.time_to_lock), self.time_to_lock, np.nan)
-        return {"brake_frictions": self.brake_frictions.tolist(), "pushes": list(self.pushes),
-                "radius_error": self.radius_error.tolist(),
-                "closed_form": self.closed_form.tolist(),
-                "time_to_lock": [[None if math.isnan(v) else v for v in row]
-                                 for row in lock.tolist()],
-                "tolerance": self.tolerance, "assumed": self.assumed}
+    #: The JSON (``inf`` time to lock -> ``None``; not the fine closed-form curve).
+    JSON_FIELDS = ("brake_frictions", "pushes", "radius_error", "closed_form", "time_to_lock",
+                   "tolerance", "assumed")
 
 
 def brake_authority(

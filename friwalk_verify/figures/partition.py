@@ -37,6 +37,7 @@ from friwalk_verify.model.boundary_functions import (
     sigma_positive,
     sigma_right,
 )
+from friwalk_verify.outcomes import Serialised
 
 __all__ = [
     "BoundaryPartition",
@@ -64,7 +65,7 @@ def dark_region(l: npt.ArrayLike, theta: npt.ArrayLike, delta: float) -> np.ndar
 
 
 @dataclass(frozen=True, kw_only=True)
-class BoundaryPartition:
+class BoundaryPartition(Serialised):
     """Data of Fig. ``Boundaries``.
 
     Attributes
@@ -92,15 +93,24 @@ class BoundaryPartition:
     dark: np.ndarray
     approach_lines: np.ndarray
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready (zero sets and the region areas, not the masks)."""
-        cell = float((self.grid_l[0, 1] - self.grid_l[0, 0])
+    @property
+    def _cell_area(self) -> float:
+        """Area of one grid cell."""
+        return float((self.grid_l[0, 1] - self.grid_l[0, 0])
                      * (self.grid_theta[1, 0] - self.grid_theta[0, 0]))
-        return {"delta": self.delta, "theta": self.theta.tolist(),
-                "zero_sets": {k: v.tolist() for k, v in self.zero_sets.items()},
-                "light_area": float(self.light.sum()) * cell,
-                "dark_area": float(self.dark.sum()) * cell,
-                "approach_lines": self.approach_lines.tolist()}
+
+    @property
+    def light_area(self) -> float:
+        """Area of the light region on the grid (cells times cell area)."""
+        return float(self.light.sum()) * self._cell_area
+
+    @property
+    def dark_area(self) -> float:
+        """Area of the dark region on the grid (cells times cell area)."""
+        return float(self.dark.sum()) * self._cell_area
+
+    #: The JSON: zero sets and the region areas, not the masks.
+    JSON_FIELDS = ("delta", "theta", "zero_sets", "light_area", "dark_area", "approach_lines")
 
 
 def boundary_partition(

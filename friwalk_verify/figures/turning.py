@@ -23,12 +23,13 @@ import numpy as np
 
 from friwalk_verify.conventions import TURN_DEMAND, Action, approach_heading, wrap_angle
 from friwalk_verify.model.kinematics import arc_flow
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["TurningPortrait", "turning_portrait", "plot_turning_portrait", "plot_wrapped"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class TurningPortrait:
+class TurningPortrait(Serialised):
     """Data of Fig. ``PhasePortTurning``.
 
     Attributes
@@ -51,11 +52,8 @@ class TurningPortrait:
     delta: float
     straight: np.ndarray
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready (curves as lists)."""
-        return {"levels": list(self.levels), "delta": self.delta,
-                "right": [c.tolist() for c in self.right],
-                "left": [c.tolist() for c in self.left], "straight": self.straight.tolist()}
+    #: The JSON (curves as lists).
+    JSON_FIELDS = ("levels", "delta", "right", "left", "straight")
 
 
 def turning_portrait(

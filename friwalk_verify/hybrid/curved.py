@@ -33,6 +33,7 @@ from friwalk_verify.hybrid.law import heading_error, held_demand
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.model.paths.path import Path
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["CurvedRun", "PathTrajectory", "curved_sampled", "summarise"]
 
@@ -90,7 +91,7 @@ def curved_sampled(path: Path, delta: ApproachFunction, poses: np.ndarray, *,
 
 
 @dataclass(frozen=True, kw_only=True)
-class PathTrajectory:
+class PathTrajectory(Serialised):
     """One walker on a curved path (sampled data).  Times in s, poses in m/rad.
 
     ``band`` is ``(max |l_tilde|, max |theta_tilde|)`` over the final ``window`` seconds before
@@ -115,12 +116,20 @@ class PathTrajectory:
     stop_time: float | None
     h: float
 
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready summary."""
-        return {"converged": self.converged, "band": {"l": self.band[0], "theta": self.band[1]},
-                "switches": self.switches, "switch_rate": self.switch_rate,
-                "stopped": self.stopped, "stop_time": self.stop_time,
-                "final_pose": [float(v) for v in self.poses[-1]], "h": self.h}
+    @property
+    def final_pose(self) -> tuple[float, float, float]:
+        """The last pose ``(x, y, psi)`` (m, m, rad)."""
+        return tuple(float(v) for v in self.poses[-1])  # type: ignore[return-value]
+
+    @property
+    def _band_json(self) -> dict[str, float]:
+        """``band`` as ``{"l": .., "theta": ..}`` (the ``band`` key of the JSON)."""
+        return {"l": self.band[0], "theta": self.band[1]}
+
+    #: The JSON summary (no arrays).
+    JSON_FIELDS = ("converged", "_band_json", "switches", "switch_rate", "stopped", "stop_time",
+                   "final_pose", "h")
+    JSON_KEYS = {"_band_json": "band"}
 
 
 def summarise(run: CurvedRun, params: WalkerParameters, *, window: float,

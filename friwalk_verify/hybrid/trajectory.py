@@ -15,7 +15,7 @@ import numpy as np
 
 from friwalk_verify.conventions import Action
 from friwalk_verify.hybrid.modes import Mode
-from friwalk_verify.outcomes import Status, json_ready
+from friwalk_verify.outcomes import Serialised, Status
 
 __all__ = ["Trajectory", "BatchResult", "DEFAULT_BALL", "MAX_COUNTEREXAMPLES"]
 
@@ -26,7 +26,7 @@ MAX_COUNTEREXAMPLES = 100
 
 
 @dataclass(frozen=True, kw_only=True)
-class Trajectory:
+class Trajectory(Serialised):
     """One simulated run (normalised units).
 
     Attributes
@@ -97,29 +97,47 @@ class Trajectory:
             np.cos(self.ys[1:, 1]) + np.cos(self.ys[:-1, 1])))])
         return np.column_stack([x, self.ys[:, 0]])
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (the ``simulate --json`` object)."""
-        out: dict[str, Any] = {
-            "converged": bool(self.converged),
-            "time": json_ready(float(self.time)),
-            "length": json_ready(float(self.length)),
-            "switches": int(self.switches),
-            "segments": [a.value for a in self.segments],
-            "modes": [m.value for m in self.modes],
-            "final": {"l": float(self.final[0]), "theta": float(self.final[1])},
-            "initial": {"l": float(self.initial[0]), "theta": float(self.initial[1])},
-            "mode": self.semantics,
-            "zeno": bool(self.zeno),
-            "status": self.status.value,
-            "approach_rule": self.approach_rule,
-        }
-        if self.band is not None and self.switch_rate is not None:
-            out["band"] = {"l": float(self.band[0]), "theta": float(self.band[1])}
-            out["switch_rate"] = float(self.switch_rate)
-            if self.switch_rate_per_second is not None:
-                out["switch_rate_per_second"] = float(self.switch_rate_per_second)
-            out["chattering"] = bool(self.chattering)
-        return out
+    @property
+    def _final_json(self) -> dict[str, float]:
+        return {"l": float(self.final[0]), "theta": float(self.final[1])}
+
+    @property
+    def _initial_json(self) -> dict[str, float]:
+        return {"l": float(self.initial[0]), "theta": float(self.initial[1])}
+
+    @property
+    def _sampled(self) -> bool:
+        """A band was measured (sampled mode): the band keys are in the JSON."""
+        return self.band is not None and self.switch_rate is not None
+
+    @property
+    def _band_json(self) -> dict[str, float] | None:
+        if not self._sampled:
+            return None
+        assert self.band is not None
+        return {"l": float(self.band[0]), "theta": float(self.band[1])}
+
+    @property
+    def _switch_rate_json(self) -> float | None:
+        return self.switch_rate if self._sampled else None
+
+    @property
+    def _per_second_json(self) -> float | None:
+        return self.switch_rate_per_second if self._sampled else None
+
+    @property
+    def _chattering_json(self) -> bool | None:
+        return self.chattering if self._sampled else None
+
+    #: The ``simulate --json`` object; the band keys only in sampled mode.
+    JSON_FIELDS = ("converged", "time", "length", "switches", "segments", "modes", "_final_json",
+                   "_initial_json", "semantics", "zeno", "status", "approach_rule", "_band_json",
+                   "_switch_rate_json", "_per_second_json", "_chattering_json")
+    JSON_KEYS = {"_final_json": "final", "_initial_json": "initial", "semantics": "mode",
+                 "_band_json": "band", "_switch_rate_json": "switch_rate",
+                 "_per_second_json": "switch_rate_per_second", "_chattering_json": "chattering"}
+    JSON_OPTIONAL = frozenset({"_band_json", "_switch_rate_json", "_per_second_json",
+                               "_chattering_json"})
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -64,7 +64,7 @@ def uncooperative_policy(
 
 
 @dataclass(frozen=True, kw_only=True)
-class UncooperativeRow:
+class UncooperativeRow(Serialised):
     """Statistics of one behaviour at one level over the batch.
 
     Attributes
@@ -93,16 +93,6 @@ class UncooperativeRow:
     mean_seconds: float
     band: tuple[float, float]
     switch_rate: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready (``nan`` -> ``None``)."""
-        def f(x: float) -> float | None:
-            return None if not math.isfinite(x) else float(x)
-
-        return {"behaviour": self.behaviour, "level": self.level,
-                "converged_fraction": self.converged_fraction, "mean_time": f(self.mean_time),
-                "max_time": f(self.max_time), "mean_seconds": f(self.mean_seconds),
-                "band": list(self.band), "switch_rate": self.switch_rate}
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -30,7 +30,7 @@ import numpy as np
 from friwalk_verify.errors import InvalidArgument, check_approach_angle
 from friwalk_verify.optimal.approach_length import hybrid_approach_path
 from friwalk_verify.optimal.dubins_line import dubins_to_line
-from friwalk_verify.outcomes import Outcome, Status
+from friwalk_verify.outcomes import Outcome, Serialised, Status
 
 __all__ = [
     "DeltaRow",
@@ -44,7 +44,7 @@ EQUAL_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True, kw_only=True)
-class DeltaRow:
+class DeltaRow(Serialised):
     """Statistics of ``rho`` for one approach angle over the states where it is defined."""
 
     delta: float
@@ -55,13 +55,18 @@ class DeltaRow:
     maximum: float
     at_optimum: float  # fraction of states with rho <= 1 + EQUAL_TOLERANCE
 
-    def to_dict(self) -> dict[str, float]:
-        """JSON-ready dictionary."""
-        return {k: float(v) for k, v in self.__dict__.items()}
+    @property
+    def _n_json(self) -> float:
+        """``n`` as the JSON has always written it (a float, like the other columns)."""
+        return float(self.n)
+
+    #: The JSON row (every value a float).
+    JSON_FIELDS = ("delta", "_n_json", "mean", "median", "minimum", "maximum", "at_optimum")
+    JSON_KEYS = {"_n_json": "n"}
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class Comparison:
+class Comparison(Serialised):
     """Result of :func:`compare_approach`.
 
     Attributes
@@ -119,16 +124,13 @@ class Comparison:
             )
         return "\n".join(lines)
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (deterministic for a given seed)."""
-        return {
-            "n_states": int(self.states.shape[0]),
-            "seed": self.seed,
-            "hybrid_source": self.hybrid_source,
-            "rows": [r.to_dict() for r in self.rows],
-            "balluchi": self.balluchi.to_dict(),
-            "routes": self.routes.to_dict(),
-        }
+    @property
+    def n_states(self) -> int:
+        """Number of states compared."""
+        return int(self.states.shape[0])
+
+    #: The JSON object (deterministic for a given seed; no arrays).
+    JSON_FIELDS = ("n_states", "seed", "hybrid_source", "rows", "balluchi", "routes")
 
 
 def _simulated_lengths(states: np.ndarray, delta: float) -> np.ndarray:

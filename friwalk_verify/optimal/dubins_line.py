@@ -41,6 +41,7 @@ import numpy as np
 from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.model.kinematics import arc_flow
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["DubinsLinePath", "dubins_to_line", "candidate_paths", "check_state"]
 
@@ -59,7 +60,7 @@ def check_state(l: Any, theta: Any) -> tuple[float, float]:
 
 
 @dataclass(frozen=True, kw_only=True)
-class DubinsLinePath:
+class DubinsLinePath(Serialised):
     """A concatenation of unit-radius arcs and straight segments ending on the path, aligned.
 
     Attributes
@@ -148,16 +149,8 @@ class DubinsLinePath:
                 s0, th0 = s0 + (math.sin(th0 + u * t) - math.sin(th0)) / u, th0 + u * t
         return out
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary."""
-        return {
-            "l": self.l,
-            "theta": self.theta,
-            "word": self.word,
-            "controls": list(self.controls),
-            "durations": list(self.durations),
-            "length": self.length,
-        }
+    #: The JSON summary (``word`` and ``length`` are derived).
+    JSON_FIELDS = ("l", "theta", "word", "controls", "durations", "length")
 
 
 def _turn(u: int, start: float, end: float) -> float:

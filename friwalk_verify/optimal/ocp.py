@@ -33,7 +33,13 @@ import numpy as np
 from friwalk_verify.conventions import TURN_DEMAND, wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.optimal.dubins_line import DubinsLinePath, check_state, dubins_to_line
-from friwalk_verify.optimal.ocp_result import OcpSettings, OptimalApproach, exact_rollout
+from friwalk_verify.optimal.ocp_result import (
+    OcpSettings,
+    OptimalApproach,
+    exact_rollout,
+    ipopt_fields,
+)
+from friwalk_verify.outcomes import SolverStatus
 
 __all__ = [
     "solve_approach_ocp",
@@ -294,10 +300,6 @@ def _solve(
     started = time.perf_counter()
     sol = solver(x0=w0, p=[l, theta], lbx=lbw, ubx=ubw, lbg=0.0, ubg=0.0)
     seconds = time.perf_counter() - started
-    stats = solver.stats()
-    return_status = str(stats.get("return_status", "unknown"))
-    iterations = int(stats.get("iter_count", -1))
-
     ys, controls, phase_t = unpack(sol["x"], 2, n)
     durations = np.repeat(phase_t / per_phase, per_phase)
     rollout = exact_rollout(l, theta, controls, durations)
@@ -305,23 +307,7 @@ def _solve(
         defect = float(max(abs(rollout[-1, 0]), abs(float(wrap_angle(rollout[-1, 1])))))
     else:
         defect = math.inf
-    solved = return_status == "Solve_Succeeded"
-    success = solved and defect <= settings.defect_tolerance
-    status = "optimal" if success else (return_status if not solved else "Defect_Check_Failed")
-    ts = np.concatenate([[0.0], np.cumsum(durations)])
-    return OptimalApproach(
-        l=l,
-        theta=theta,
-        success=success,
-        status=status,
-        return_status=return_status,
-        iterations=iterations,
-        length=float(phase_t.sum()) if success else None,
-        ts=ts,
-        ys=ys,
-        controls=controls,
-        durations=durations,
-        defect=defect,
-        warm_start=label,
-        solve_seconds=seconds,
-    )
+    checks = [(defect <= settings.defect_tolerance, SolverStatus.DEFECT_CHECK_FAILED)]
+    return OptimalApproach(l=l, theta=theta, ys=ys, controls=controls, durations=durations,
+                           defect=defect, warm_start=label, solve_seconds=seconds,
+                           **ipopt_fields(solver.stats(), phase_t, per_phase, checks))

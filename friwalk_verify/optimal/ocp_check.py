@@ -16,7 +16,7 @@ import numpy as np
 
 from friwalk_verify.optimal.approach_length import hybrid_approach_path
 from friwalk_verify.optimal.dubins_line import candidate_paths, dubins_to_line
-from friwalk_verify.outcomes import Outcome, Status
+from friwalk_verify.outcomes import Outcome, Serialised, SolverStatus, Status
 
 __all__ = ["OCP_TOLERANCE", "OcpCrossCheck", "ocp_cross_check"]
 
@@ -25,7 +25,7 @@ OCP_TOLERANCE = 1e-3
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class OcpCrossCheck:
+class OcpCrossCheck(Serialised):
     """The OCP against the closed form, with multi-start local-optimum detection.
 
     Attributes
@@ -35,8 +35,8 @@ class OcpCrossCheck:
         Closed-form optimum.
     ocp_length : ndarray, shape (N,)
         OCP length warm-started from the closed form (NaN on failure).
-    statuses : tuple of str
-        Solver status of each warm-started solve (``"optimal"`` or IPOPT's status).
+    statuses : tuple of SolverStatus
+        Solver status of each warm-started solve (``OPTIMAL`` or IPOPT's status).
     relative_error : ndarray, shape (N,)
         ``|ocp - closed| / closed`` (NaN on failure).
     local_optima : tuple of dict
@@ -53,7 +53,7 @@ class OcpCrossCheck:
     states: np.ndarray
     closed_form: np.ndarray
     ocp_length: np.ndarray
-    statuses: tuple[str, ...]
+    statuses: tuple[SolverStatus, ...]
     relative_error: np.ndarray
     local_optima: tuple[dict[str, Any], ...]
     below_closed_form: tuple[dict[str, Any], ...]
@@ -62,20 +62,30 @@ class OcpCrossCheck:
     outcome: Outcome
     iterations: np.ndarray = field(repr=False)
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary."""
+    @property
+    def n_states(self) -> int:
+        """Number of states solved."""
+        return int(self.states.shape[0])
+
+    @property
+    def converged(self) -> int:
+        """Warm-started solves that converged."""
+        return int(np.isfinite(self.ocp_length).sum())
+
+    @property
+    def max_relative_error(self) -> float | None:
+        """Largest relative error over the converged solves (``None`` if none converged)."""
         finite = self.relative_error[np.isfinite(self.relative_error)]
-        return {
-            "n_states": int(self.states.shape[0]),
-            "starts": list(self.starts),
-            "converged": int(np.isfinite(self.ocp_length).sum()),
-            "max_relative_error": float(finite.max()) if finite.size else None,
-            "median_iterations": float(np.median(self.iterations)),
-            "local_optima": list(self.local_optima),
-            "below_closed_form": list(self.below_closed_form),
-            "failures": list(self.failures),
-            "outcome": self.outcome.to_dict(),
-        }
+        return float(finite.max()) if finite.size else None
+
+    @property
+    def median_iterations(self) -> float:
+        """Median IPOPT iterations of the warm-started solves."""
+        return float(np.median(self.iterations))
+
+    #: The JSON summary (no arrays).
+    JSON_FIELDS = ("n_states", "starts", "converged", "max_relative_error", "median_iterations",
+                   "local_optima", "below_closed_form", "failures", "outcome")
 
 
 def _starts(l: float, th: float, multistart: bool) -> list[tuple[str, Any]]:
@@ -107,7 +117,7 @@ def ocp_cross_check(
     closed = np.array([dubins_to_line(l, th).length for l, th in states])
     ocp = np.full(states.shape[0], np.nan)
     iters = np.zeros(states.shape[0], dtype=int)
-    statuses: list[str] = []
+    statuses: list[SolverStatus] = []
     local, below, failures = [], [], []
     labels: list[str] = []
     for i, (l, th) in enumerate(states):

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -40,13 +40,20 @@ from friwalk_verify.optimal.ocp import (
     unpack,
     variable_bounds,
 )
+from friwalk_verify.optimal.ocp_result import IpoptSolution, ipopt_fields
+from friwalk_verify.outcomes import SolverStatus
 
 __all__ = ["CurvedOptimalApproach", "solve_curved_approach_ocp"]
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class CurvedOptimalApproach:
-    """Result of one curved-path OCP solve.
+class CurvedOptimalApproach(IpoptSolution):
+    """Result of one curved-path OCP solve
+    (:class:`~friwalk_verify.optimal.ocp_result.IpoptSolution`, and:).
+
+    The checks of the solution: the tube constraint is not active (else ``status`` is
+    ``TUBE_CONSTRAINT_ACTIVE``) and the end is on the path, heading along it (else
+    ``TERMINAL_CHECK_FAILED``).  ``length * R`` is metres.
 
     Attributes
     ----------
@@ -54,14 +61,8 @@ class CurvedOptimalApproach:
         Start pose ``(x, y, theta)`` (m, rad).
     start : (float, float, float)
         Its projection ``(s_tilde, l_tilde, theta_tilde)`` (normalised).
-    success, status, return_status, iterations
-        As in :class:`~friwalk_verify.optimal.ocp.OptimalApproach`.
-    length : float or None
-        Normalised length (``None`` unless ``success``); ``length * R`` is metres.
-    ts : ndarray (N + 1,)
     ys : ndarray (N + 1, 3)
         Nodes ``(s_tilde, l_tilde, theta_tilde)``.
-    controls : ndarray (N,)
     xy : ndarray (N + 1, 2)
         Cartesian points of the nodes (m): the path pose at ``s`` offset by ``l`` along the
         normal.
@@ -71,29 +72,11 @@ class CurvedOptimalApproach:
 
     pose: tuple[float, float, float]
     start: tuple[float, float, float]
-    success: bool
-    status: str
-    return_status: str
-    iterations: int
-    length: float | None
-    ts: np.ndarray
-    ys: np.ndarray
-    controls: np.ndarray
     xy: np.ndarray
     min_tube: float
-    solve_seconds: float = field(default=0.0, compare=False)
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (no timings)."""
-        return {
-            "pose": list(self.pose),
-            "start": list(self.start),
-            "status": self.status,
-            "length": self.length,
-            "solver": {"name": "ipopt", "return_status": self.return_status,
-                       "iterations": self.iterations, "success": self.success},
-            "min_tube": self.min_tube,
-        }
+    #: The JSON object (no timings, no arrays).
+    JSON_FIELDS = ("pose", "start", "status", "length", "solver", "min_tube")
 
 
 def _kappa_expr(s: Any, path: Any, radius: float) -> Any:
@@ -214,36 +197,15 @@ def solve_curved_approach_ocp(
     t0 = time.perf_counter()
     sol = solver(x0=w0, p=list(start), lbx=lbw, ubx=ubw, lbg=lbg, ubg=ubg)
     seconds = time.perf_counter() - t0
-    stats = solver.stats()
-    return_status = str(stats.get("return_status", "unknown"))
     ys, controls, phase_t = unpack(sol["x"], 3, n)
     g = np.asarray(sol["g"]).ravel()
     min_tube = float(np.min(g[-(n + 1):]))
-    solved = return_status == "Solve_Succeeded"
-    tube_ok = min_tube > tube_margin + 1e-6
     terminal_ok = abs(ys[-1, 1]) < 1e-6 and abs(float(wrap_angle(ys[-1, 2]))) < 1e-6
-    success = solved and tube_ok and terminal_ok
-    if success:
-        status = "optimal"
-    elif not solved:
-        status = return_status
-    else:
-        status = "Tube_Constraint_Active" if not tube_ok else "Terminal_Check_Failed"
+    checks = [(min_tube > tube_margin + 1e-6, SolverStatus.TUBE_CONSTRAINT_ACTIVE),
+              (terminal_ok, SolverStatus.TERMINAL_CHECK_FAILED)]
     px, py, pth = path.pose(np.clip(ys[:, 0] * radius, 0.0, path.length))
     xy = np.column_stack([px - ys[:, 1] * radius * np.sin(pth),
                           py + ys[:, 1] * radius * np.cos(pth)])
-    return CurvedOptimalApproach(
-        pose=(x, y, th),
-        start=start,
-        success=success,
-        status=status,
-        return_status=return_status,
-        iterations=int(stats.get("iter_count", -1)),
-        length=float(phase_t.sum()) if success else None,
-        ts=np.concatenate([[0.0], np.cumsum(np.repeat(phase_t / per_phase, per_phase))]),
-        ys=ys,
-        controls=controls,
-        xy=xy,
-        min_tube=min_tube,
-        solve_seconds=seconds,
-    )
+    return CurvedOptimalApproach(pose=(x, y, th), start=start, ys=ys, controls=controls, xy=xy,
+                                 min_tube=min_tube, solve_seconds=seconds,
+                                 **ipopt_fields(solver.stats(), phase_t, per_phase, checks))

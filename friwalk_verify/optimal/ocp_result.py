@@ -9,14 +9,16 @@ exact arc flow (eq. ``kin``, normalised), the second route that checks every sol
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import Serialised, SolverStatus
 
-__all__ = ["OcpSettings", "OptimalApproach", "exact_rollout"]
+__all__ = ["OcpSettings", "IpoptSolution", "OptimalApproach", "ipopt_fields", "exact_rollout"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -62,18 +64,17 @@ class OcpSettings:
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class OptimalApproach:
-    """Result of one OCP solve.
+class IpoptSolution(Serialised):
+    """What IPOPT returned for one OCP, and whether the solution passed its checks (the part
+    shared by :class:`OptimalApproach` and
+    :class:`~friwalk_verify.optimal.ocp_curved.CurvedOptimalApproach`).
 
     Attributes
     ----------
-    l, theta : float
-        Initial state (``theta`` wrapped to ``[-pi, pi)``).
     success : bool
-        ``True`` iff IPOPT returned ``Solve_Succeeded`` and the exact re-integration of the
-        controls ends on the path within ``defect_tolerance``.
-    status : str
-        ``"optimal"`` on success, else IPOPT's return status (or ``"Defect_Check_Failed"``).
+        ``True`` iff IPOPT returned ``Solve_Succeeded`` and every check of the solution passed.
+    status : SolverStatus
+        ``OPTIMAL`` on success, else IPOPT's return status, or the first check that failed.
     return_status : str
         IPOPT's return status, verbatim (``solver.stats()["return_status"]``).
     iterations : int
@@ -82,54 +83,78 @@ class OptimalApproach:
         Optimal normalised length; ``None`` unless ``success``.
     ts : ndarray, shape (N + 1,)
         Normalised times of the shooting nodes.
-    ys : ndarray, shape (N + 1, 2)
-        Node states ``(l_tilde, theta_tilde)`` (heading not wrapped).
-    controls, durations : ndarray, shape (N,)
-        Turn demand and duration of each interval.
-    defect : float
-        Terminal error of the exact re-integration of ``controls`` over ``durations``.
-    warm_start : str
-        Where the initial guess came from (``"dubins"``, ``"hybrid"``, ``"pieces"``, ``"cold"``).
+    ys : ndarray, shape (N + 1, dim)
+        Node states.
+    controls : ndarray, shape (N,)
+        Turn demand of each interval.
     solve_seconds : float
-        Wall time of the IPOPT call (not part of :meth:`to_dict`, which is deterministic).
+        Wall time of the IPOPT call (not part of ``to_dict``, which is deterministic).
     """
 
-    l: float
-    theta: float
     success: bool
-    status: str
+    status: SolverStatus
     return_status: str
     iterations: int
     length: float | None
     ts: np.ndarray
     ys: np.ndarray
     controls: np.ndarray
+    solve_seconds: float = field(default=0.0, compare=False)
+
+    @property
+    def solver(self) -> dict[str, Any]:
+        """The ``solver`` object of the JSON: name, return status, iterations, success."""
+        return {"name": "ipopt", "return_status": self.return_status,
+                "iterations": self.iterations, "success": self.success}
+
+
+def ipopt_fields(stats: Mapping[str, Any], phase_t: np.ndarray, per_phase: int,
+                 checks: Sequence[tuple[bool, SolverStatus]]) -> dict[str, Any]:
+    """The :class:`IpoptSolution` fields of a solve (all but the node arrays): IPOPT's
+    ``stats``, the phase durations ``phase_t`` (``per_phase`` intervals each) and the checks
+    of the solution, ``(passed, status if not)`` in order."""
+    return_status = str(stats.get("return_status", "unknown"))
+    solved = return_status == "Solve_Succeeded"
+    failed = next((status for passed, status in checks if not passed), None)
+    success = solved and failed is None
+    status = (SolverStatus.OPTIMAL if success else
+              SolverStatus(return_status) if not solved else failed)
+    return {"success": success, "status": status, "return_status": return_status,
+            "iterations": int(stats.get("iter_count", -1)),
+            "length": float(phase_t.sum()) if success else None,
+            "ts": np.concatenate([[0.0], np.cumsum(np.repeat(phase_t / per_phase, per_phase))])}
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
+class OptimalApproach(IpoptSolution):
+    """Result of one OCP solve on the straight path (:class:`IpoptSolution`, and:).
+
+    The check of the solution: the exact re-integration of the controls ends on the path
+    within ``defect_tolerance`` (else ``status`` is ``DEFECT_CHECK_FAILED``).
+
+    Attributes
+    ----------
+    l, theta : float
+        Initial state (``theta`` wrapped to ``[-pi, pi)``).
+    ys : ndarray, shape (N + 1, 2)
+        Node states ``(l_tilde, theta_tilde)`` (heading not wrapped).
+    durations : ndarray, shape (N,)
+        Duration of each interval.
+    defect : float
+        Terminal error of the exact re-integration of ``controls`` over ``durations``.
+    warm_start : str
+        Where the initial guess came from (``"dubins"``, ``"hybrid"``, ``"pieces"``, ``"cold"``).
+    """
+
+    l: float
+    theta: float
     durations: np.ndarray
     defect: float
     warm_start: str
-    solve_seconds: float = field(default=0.0, compare=False)
 
-    def to_dict(self, *, trajectory: bool = False) -> dict[str, Any]:
-        """JSON-ready dictionary; the trajectory arrays only if ``trajectory``."""
-        out: dict[str, Any] = {
-            "l": self.l,
-            "theta": self.theta,
-            "status": self.status,
-            "length": self.length,
-            "solver": {
-                "name": "ipopt",
-                "return_status": self.return_status,
-                "iterations": self.iterations,
-                "success": self.success,
-            },
-            "defect": self.defect,
-            "warm_start": self.warm_start,
-        }
-        if trajectory:
-            out["ts"] = self.ts.tolist()
-            out["ys"] = self.ys.tolist()
-            out["controls"] = self.controls.tolist()
-        return out
+    #: The JSON object; ``to_dict(trajectory=True)`` adds the node arrays.
+    JSON_FIELDS = ("l", "theta", "status", "length", "solver", "defect", "warm_start")
+    JSON_OPTIONS = {"trajectory": ("ts", "ys", "controls")}
 
 
 def exact_rollout(

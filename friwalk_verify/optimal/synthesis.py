@@ -52,7 +52,7 @@ from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.turn_demand import max_turn_demand
 from friwalk_verify.optimal.synthesis_result import SynthesisResult, SynthesisSettings
-from friwalk_verify.outcomes import Outcome, Status
+from friwalk_verify.outcomes import Outcome, SolverStatus, Status
 
 __all__ = [ "synthesize_delta", "delta_text"]
 
@@ -155,7 +155,7 @@ def _repair_t(knots: np.ndarray, cos_values: np.ndarray, limit: float, kappa: fl
 
 def _solve_lp(
     knots: np.ndarray, c_min: float, limit: float, kappa: float, solver: str
-) -> tuple[str, np.ndarray | None, float | None]:
+) -> tuple[SolverStatus, np.ndarray | None, float | None]:
     import cvxpy as cp
 
     n = knots.size
@@ -176,10 +176,10 @@ def _solve_lp(
         with _quiet_stdout():
             problem.solve(solver=solver)
     except cp.error.SolverError as exc:
-        return f"solver_error: {exc}", None, None
+        return SolverStatus(f"solver_error: {exc}"), None, None
     if problem.status != cp.OPTIMAL:
-        return str(problem.status), None, None
-    return "optimal", np.asarray(c.value, dtype=float), float(problem.value)
+        return SolverStatus(str(problem.status)), None, None
+    return SolverStatus.OPTIMAL, np.asarray(c.value, dtype=float), float(problem.value)
 
 
 class _quiet_stdout:  # noqa: N801 - a context manager
@@ -259,7 +259,8 @@ def synthesize_delta(
     nan = np.full(knots.size, np.nan)
     if kappa >= limit:
         return SynthesisResult(
-            status="infeasible_at_origin", text=None, knots=knots, cos_delta=nan, tan_half=nan,
+            status=SolverStatus.INFEASIBLE_AT_ORIGIN, text=None, knots=knots, cos_delta=nan,
+            tan_half=nan,
             margin=float(margin), kappa_max=kappa, domain=(lo, hi), objective=None,
             exported_objective=None, max_sampled_turn_demand=None,
             verification=failed(
@@ -286,7 +287,7 @@ def synthesize_delta(
     t_values, bad = _repair_t(knots, target, limit, kappa, t_hi)
     if bad:  # a failure, never an answer: some piece cannot meet the bound
         return SynthesisResult(
-            status="infeasible_after_repair", text=None, knots=knots, cos_delta=values,
+            status=SolverStatus.INFEASIBLE_AFTER_REPAIR, text=None, knots=knots, cos_delta=values,
             tan_half=t_values, margin=float(margin), kappa_max=kappa, domain=(lo, hi),
             objective=objective, exported_objective=None, max_sampled_turn_demand=None,
             verification=failed("some piece cannot meet the bound after the export repair"),
@@ -297,7 +298,7 @@ def synthesize_delta(
 
     if len(text) > MAX_LENGTH:
         return SynthesisResult(
-            status="expression_too_long", text=None, knots=knots, cos_delta=values,
+            status=SolverStatus.EXPRESSION_TOO_LONG, text=None, knots=knots, cos_delta=values,
             tan_half=t_values, margin=float(margin), kappa_max=kappa, domain=(lo, hi),
             objective=objective, exported_objective=None, max_sampled_turn_demand=None,
             verification=failed(f"the exported expression is longer than {MAX_LENGTH} "
@@ -312,7 +313,7 @@ def synthesize_delta(
     if verify:
         outcome, report = _verify(text, (lo, hi), curvature, params, margin)
     return SynthesisResult(
-        status="optimal",
+        status=SolverStatus.OPTIMAL,
         text=text,
         knots=knots,
         cos_delta=values,

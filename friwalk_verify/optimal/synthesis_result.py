@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.outcomes import Outcome, Status
+from friwalk_verify.outcomes import Outcome, Serialised, SolverStatus, Status
 
 __all__ = ["SynthesisSettings", "SynthesisResult"]
 
@@ -54,15 +54,15 @@ class SynthesisSettings:
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class SynthesisResult:
+class SynthesisResult(Serialised):
     """Result of :func:`synthesize_delta`.
 
     Attributes
     ----------
-    status : str
-        ``"optimal"``, or a failure (then ``text`` is ``None``): the cvxpy problem status,
-        ``"infeasible_at_origin"``, ``"infeasible_after_repair"`` (a piece of the exported
-        function cannot meet the bound) or ``"expression_too_long"``.
+    status : SolverStatus
+        ``OPTIMAL``, or a failure (then ``text`` is ``None``): the cvxpy problem status,
+        ``INFEASIBLE_AT_ORIGIN``, ``INFEASIBLE_AFTER_REPAIR`` (a piece of the exported
+        function cannot meet the bound) or ``EXPRESSION_TOO_LONG``.
     text : str or None
         The synthesised ``delta`` as an expression accepted by ``friwalk-verify check``.
     knots, cos_delta : ndarray
@@ -83,7 +83,7 @@ class SynthesisResult:
         The ``VerificationReport`` itself, if run.
     """
 
-    status: str
+    status: SolverStatus
     text: str | None
     knots: np.ndarray
     cos_delta: np.ndarray
@@ -100,22 +100,11 @@ class SynthesisResult:
     @property
     def success(self) -> bool:
         """LP optimal and (if run) the certified turn demand bound within ``1 - margin``."""
-        return self.status == "optimal" and self.verification.status in (
+        return self.status is SolverStatus.OPTIMAL and self.verification.status in (
             Status.PROVED, Status.NOT_RUN)
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary."""
-        return {
-            "status": self.status,
-            "delta": self.text,
-            "knots": self.knots.tolist(),
-            "cos_delta": self.cos_delta.tolist(),
-            "tan_half": self.tan_half.tolist(),
-            "margin": self.margin,
-            "kappa_max": self.kappa_max,
-            "domain": list(self.domain),
-            "objective": self.objective,
-            "exported_objective": self.exported_objective,
-            "max_sampled_turn_demand": self.max_sampled_turn_demand,
-            "verification": self.verification.to_dict(),
-        }
+    #: The JSON object (``text`` is its ``delta`` key; not the report).
+    JSON_FIELDS = ("status", "text", "knots", "cos_delta", "tan_half", "margin", "kappa_max",
+                   "domain", "objective", "exported_objective", "max_sampled_turn_demand",
+                   "verification")
+    JSON_KEYS = {"text": "delta"}

@@ -51,6 +51,7 @@ from typing import Any, Final
 
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.outcomes import Serialised
 from friwalk_verify.toml_config import ConfigError, KeyLines, TomlChecker
 
 __all__ = ["SweepConfig", "load_sweep", "loads_sweep", "substitute", "MAX_CELLS", "MAX_COUNT",
@@ -101,7 +102,7 @@ def _names(template: str) -> set[str]:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SweepConfig:
+class SweepConfig(Serialised):
     """A validated sweep file (see the module docstring for the keys and their units).
 
     Attributes
@@ -149,16 +150,16 @@ class SweepConfig:
     walker: WalkerParameters
     x: str
 
-    def to_dict(self) -> dict[str, Any]:
-        """Everything that determines the results (not ``source``), as plain JSON values."""
-        return {
-            "delta": self.delta, "parameters": {k: list(v) for k, v in self.parameters},
-            "mode": self.mode, "rates": [None if math.isnan(r) else r for r in self.rates],
-            "speeds": list(self.speeds), "max_time": self.max_time, "count": self.count,
-            "block": self.block, "seed": self.seed, "l_range": list(self.l_range),
-            "theta_range": list(self.theta_range), "check": self.check,
-            "walker": self.walker.to_dict(), "x": self.x,
-        }
+    @property
+    def _parameters_json(self) -> dict[str, list[float]]:
+        """``parameters`` as a mapping name -> values (the ``parameters`` key of the JSON)."""
+        return {k: list(v) for k, v in self.parameters}
+
+    #: Everything that determines the results (not ``source``): the JSON that :meth:`digest`
+    #: hashes.
+    JSON_FIELDS = ("delta", "_parameters_json", "mode", "rates", "speeds", "max_time", "count",
+                   "block", "seed", "l_range", "theta_range", "check", "walker", "x")
+    JSON_KEYS = {"_parameters_json": "parameters"}
 
     def digest(self) -> str:
         """SHA-256 of :meth:`to_dict` as canonical JSON: the identity of a sweep's chunks."""

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, normalise_distance, normalise_time
-from friwalk_verify.outcomes import Status
+from friwalk_verify.outcomes import Serialised, Status
 from friwalk_verify.sweep.chunk import ChunkResult
 from friwalk_verify.sweep.config import CHECK_COLUMNS, STAT_COLUMNS, SweepConfig
 from friwalk_verify.sweep.plan import Cell
@@ -106,7 +106,7 @@ def _text(value: Any) -> str:
 
 
 @dataclass(frozen=True, kw_only=True)
-class SweepResult:
+class SweepResult(Serialised):
     """A finished (or timed-out) sweep.
 
     Attributes
@@ -204,17 +204,27 @@ class SweepResult:
         lines.insert(1, "  ".join("-" * w for w in widths))
         return "\n".join(lines)
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary (``nan`` becomes ``None``)."""
-        def plain(v: Any) -> Any:
-            return None if isinstance(v, float) and not math.isfinite(v) else v
+    @property
+    def digest(self) -> str:
+        """The identity of the sweep's chunks (:meth:`SweepConfig.digest`)."""
+        return self.config.digest()
 
-        return {"config": self.config.to_dict(), "digest": self.config.digest(),
-                "complete": self.complete, "chunks_total": self.chunks_total,
-                "chunks_computed": len(self.chunks_computed),
-                "chunks_reused": len(self.chunks_reused), "workers": self.workers,
-                "status": self.status.value,
-                "rows": [{k: plain(v) for k, v in r.items()} for r in self.records()]}
+    @property
+    def _computed(self) -> int:
+        return len(self.chunks_computed)
+
+    @property
+    def _reused(self) -> int:
+        return len(self.chunks_reused)
+
+    @property
+    def _records(self) -> list[dict[str, Any]]:
+        return self.records()
+
+    #: The JSON summary: counts of the chunks, the rows as records (``nan`` becomes ``None``).
+    JSON_FIELDS = ("config", "digest", "complete", "chunks_total", "_computed", "_reused",
+                   "workers", "status", "_records")
+    JSON_KEYS = {"_computed": "chunks_computed", "_reused": "chunks_reused", "_records": "rows"}
 
 
 def columns(config: SweepConfig) -> tuple[str, ...]:

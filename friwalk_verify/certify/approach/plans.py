@@ -55,7 +55,7 @@ from friwalk_verify.certify.approach.cells import (
 )
 from friwalk_verify.certify.approach.endpoints import PLANS, endpoint_identities
 from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_domain, check_real
-from friwalk_verify.outcomes import Outcome, Status
+from friwalk_verify.outcomes import Outcome, Serialised, Status
 
 __all__ = ["ApproachPlanCertificate", "certify_approach_plans", "point_plans", "METHOD"]
 
@@ -64,7 +64,7 @@ METHOD = ("interval arithmetic (python-flint arb) over sign cells of the boundar
 
 
 @dataclass(frozen=True, kw_only=True)
-class ApproachPlanCertificate:
+class ApproachPlanCertificate(Serialised):
     """The paper's partition of the approach automaton, certified on a box cover of ``D``.
 
     Attributes
@@ -122,19 +122,11 @@ class ApproachPlanCertificate:
         """The outcome's status."""
         return self.outcome.status
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary."""
-        return {
-            "approach_angle": self.approach_angle, "domain": list(self.domain),
-            "rule": self.rule, "outcome": self.outcome.to_dict(),
-            "boxes_decided": self.boxes_decided, "boxes_undecided": self.boxes_undecided,
-            "boxes_split_cells": self.boxes_split_cells,
-            "undecided": [list(b) for b in self.undecided],
-            "max_length_bound": self.max_length_bound, "max_length_seen": self.max_length_seen,
-            "worst_state": list(self.worst_state), "max_segments": self.max_segments,
-            "identities": [e.to_dict() for e in self.identities],
-            "plans_used": dict(self.plans_used), "elapsed": self.elapsed,
-        }
+    #: The JSON object (not the leaves).
+    JSON_FIELDS = ("approach_angle", "domain", "rule", "outcome", "boxes_decided",
+                   "boxes_undecided", "boxes_split_cells", "undecided", "max_length_bound",
+                   "max_length_seen", "worst_state", "max_segments", "identities", "plans_used",
+                   "elapsed")
 
 @dataclass(frozen=True, kw_only=True)
 class _Assessed:

@@ -35,7 +35,7 @@ import numpy as np
 
 from friwalk_verify.certify.band.step_map import CODE, BandSettings, StepTables
 from friwalk_verify.certify.band.visited import Visited, sorted_unique
-from friwalk_verify.outcomes import Status
+from friwalk_verify.outcomes import Serialised, Status
 
 __all__ = ["BandCertificate", "closure", "attraction", "RangeTable", "decide"]
 
@@ -325,7 +325,7 @@ def _bbox(t: StepTables, jj: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> dict
 
 
 @dataclass(frozen=True, kw_only=True)
-class BandCertificate:
+class BandCertificate(Serialised):
     """The outcome of one band certificate (normalised units unless a name says otherwise).
 
     Attributes
@@ -381,20 +381,20 @@ class BandCertificate:
         return PROMISE.format(N=self.entry_steps, b_l=self.b_l, b_theta=self.b_theta,
                               between=self.b_l_between)
 
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready values; lengths also in metres."""
-        R = self.settings.params.turning_radius
-        return {
-            "status": self.status.value, "method": self.method, "detail": self.detail,
-            "settings": self.settings.to_dict(),
-            "domain": {"l": self.domain[0], "theta": self.domain[1]},
-            "band": None if self.b_l is None else {
-                "l": self.b_l, "theta": self.b_theta, "l_m": self.b_l * R,
-                "l_between_samples": self.b_l_between,
-                "l_between_samples_m": (None if self.b_l_between is None
-                                        else self.b_l_between * R),
-                "meaning": "extent of the invariant set B (not itself invariant)"},
-            "promise": self.promise,
-            "entry_steps": self.entry_steps, "entry_time_s": self.entry_time,
-            "cells": self.cells, "grid": self.grid, "undecided": self.undecided,
-        }
+    @property
+    def _band_json(self) -> dict[str, object] | None:
+        """The band block of the JSON, normalised and in metres (``None`` without a band)."""
+        R, between = self.settings.params.turning_radius, self.b_l_between
+        return None if self.b_l is None else {
+            "l": self.b_l, "theta": self.b_theta, "l_m": self.b_l * R, "l_between_samples": between,
+            "l_between_samples_m": None if between is None else between * R,
+            "meaning": "extent of the invariant set B (not itself invariant)"}
+
+    #: The JSON object; lengths also in metres (``domain`` as ``{"l": .., "theta": ..}``).
+    JSON_FIELDS = ("status", "method", "detail", "settings", "_domain_json", "_band_json",
+                   "promise", "entry_steps", "entry_time", "cells", "grid", "undecided")
+    JSON_KEYS = {"_domain_json": "domain", "_band_json": "band", "entry_time": "entry_time_s"}
+
+    @property
+    def _domain_json(self) -> dict[str, float]:
+        return {"l": self.domain[0], "theta": self.domain[1]}

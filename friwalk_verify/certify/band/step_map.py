@@ -54,6 +54,7 @@ from flint import arb
 
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.outcomes import Serialised
 
 __all__ = ["BandSettings", "StepTables", "build_tables", "down", "up", "CODE", "MAX_QUEUE"]
 
@@ -80,7 +81,7 @@ def up(x: arb) -> float:
 
 
 @dataclass(frozen=True, kw_only=True)
-class BandSettings:
+class BandSettings(Serialised):
     """Controller rate and disturbances of one band certificate, in physical units.
 
     Attributes
@@ -150,13 +151,17 @@ class BandSettings:
         m, rho = self.delay_split
         return m + (1 if rho > 0 else 0)
 
-    def to_dict(self) -> dict[str, object]:
-        """Plain values (physical units)."""
-        return {"rate_hz": self.rate, "speed_m_s": list(self.speed), "delay_s": self.delay,
-                "noise_l_m": self.noise_l, "noise_theta_rad": self.noise_theta,
-                "curvature_per_m": self.curvature,
-                "turning_radius_m": self.params.turning_radius,
-                "h": list(self.h)}
+    @property
+    def turning_radius_m(self) -> float:
+        """The walker's turning radius ``R`` in m."""
+        return self.params.turning_radius
+
+    #: The JSON object: physical units in the keys.
+    JSON_FIELDS = ("rate", "speed", "delay", "noise_l", "noise_theta", "curvature",
+                   "turning_radius_m", "h")
+    JSON_KEYS = {"rate": "rate_hz", "speed": "speed_m_s", "delay": "delay_s",
+                 "noise_l": "noise_l_m", "noise_theta": "noise_theta_rad",
+                 "curvature": "curvature_per_m"}
 
 
 @dataclass(frozen=True, kw_only=True)

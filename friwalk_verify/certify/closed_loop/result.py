@@ -10,7 +10,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from friwalk_verify.outcomes import Outcome, Status, json_ready
+from friwalk_verify.outcomes import Outcome, Serialised, Status
 
 __all__ = ["ClosedLoopCertificate", "reach_region", "not_decided", "METHOD", "EFFORT",
            "MAX_EFFORT"]
@@ -29,7 +29,7 @@ METHOD = (
 
 
 @dataclass(frozen=True, kw_only=True)
-class ClosedLoopCertificate:
+class ClosedLoopCertificate(Serialised):
     """Outcome of :func:`certify_closed_loop` (the ``closed_loop`` object of ``check``).
 
     Attributes
@@ -61,7 +61,8 @@ class ClosedLoopCertificate:
         For ``REFUTED``: ``kind`` (``"equilibrium"`` or ``"leaves region"``), the start, and
         the certified values.
     undecided_boxes : tuple of (l_lo, l_hi, theta_lo, theta_hi)
-        Start boxes left undecided (at most 200 listed; ``boxes_undecided`` counts them all).
+        Start boxes left undecided (at most 200 listed, by :func:`certify_closed_loop`;
+        ``boxes_undecided`` counts them all).
     detail : str
         One or two sentences naming the argument and the set of the claim.
     elapsed : float
@@ -108,6 +109,15 @@ class ClosedLoopCertificate:
     proved_subdomain: tuple[float, float] | None = None
     suggestion: str = ""
 
+    #: The ``closed_loop`` object of ``check``: the fields and the claim, in this order.
+    JSON_FIELDS = ("status", "method", "claim", "kappa_max", "domain", "region", "ball",
+                   "boxes_decided", "boxes_undecided", "manifold_cells", "basin",
+                   "reaching_time_bound", "ball_time_bound", "switch_bound", "counterexample",
+                   "undecided_boxes", "detail", "_elapsed_ms", "effort", "evaluations",
+                   "backstop", "undecided_regions", "_sorted_reasons", "proved_subdomain",
+                   "suggestion")
+    JSON_KEYS = {"_elapsed_ms": "elapsed", "_sorted_reasons": "reasons"}
+
     def outcome(self) -> Outcome:
         """The certificate as an :class:`~friwalk_verify.outcomes.Outcome`."""
         return Outcome(
@@ -115,39 +125,23 @@ class ClosedLoopCertificate:
             detail=self.detail,
         )
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (the ``closed_loop`` object of the ``check`` report)."""
-        return {
-            "status": self.status.value,
-            "method": self.method,
-            "claim": "every start in domain x [-pi, pi) stays in region x [-pi, pi) and "
-            "converges to the origin (exact semantics; paths: "
-            + (f"every path with |kappa| <= {self.kappa_max:g}" if self.kappa_max else
-               "straight") + ")",
-            "kappa_max": self.kappa_max,
-            "domain": list(self.domain),
-            "region": list(self.region),
-            "ball": self.ball,
-            "boxes_decided": self.boxes_decided,
-            "boxes_undecided": self.boxes_undecided,
-            "manifold_cells": self.manifold_cells,
-            "basin": None if self.basin is None else list(self.basin),
-            "reaching_time_bound": json_ready(self.reaching_time_bound),
-            "ball_time_bound": json_ready(self.ball_time_bound),
-            "switch_bound": self.switch_bound,
-            "counterexample": json_ready(self.counterexample),
-            "undecided_boxes": [list(b) for b in self.undecided_boxes[:200]],
-            "detail": self.detail,
-            "elapsed": round(self.elapsed, 3),
-            "effort": self.effort,
-            "evaluations": self.evaluations,
-            "backstop": self.backstop,
-            "undecided_regions": [list(b) for b in self.undecided_regions],
-            "reasons": dict(sorted(self.reasons.items())),
-            "proved_subdomain": (None if self.proved_subdomain is None
-                                 else list(self.proved_subdomain)),
-            "suggestion": self.suggestion,
-        }
+    @property
+    def claim(self) -> str:
+        """What a proof claims, in words (the ``claim`` key of the JSON)."""
+        return ("every start in domain x [-pi, pi) stays in region x [-pi, pi) and converges "
+                "to the origin (exact semantics; paths: "
+                + (f"every path with |kappa| <= {self.kappa_max:g}" if self.kappa_max else
+                   "straight") + ")")
+
+    @property
+    def _elapsed_ms(self) -> float:
+        """``elapsed`` to the millisecond (the ``elapsed`` key of the JSON)."""
+        return round(self.elapsed, 3)
+
+    @property
+    def _sorted_reasons(self) -> dict[str, int]:
+        """``reasons`` by name (the ``reasons`` key of the JSON)."""
+        return dict(sorted(self.reasons.items()))
 
 
 def reach_region(domain: tuple[float, float]) -> tuple[float, float]:
