@@ -40,6 +40,7 @@ def _subparsers() -> dict[str, argparse.ArgumentParser]:
 def test_the_non_convergence_warning_counts_every_failed_start_not_the_listed_ones(
         monkeypatch: pytest.MonkeyPatch) -> None:
     from friwalk_verify.check import verify as verify_module
+    from friwalk_verify.check.evidence import simulation_evidence
     from friwalk_verify.check.text_report import render_text
     from friwalk_verify.hybrid import simulation
 
@@ -49,11 +50,12 @@ def test_the_non_convergence_warning_counts_every_failed_start_not_the_listed_on
         counterexamples = np.column_stack([np.linspace(-5, 5, 200), np.zeros(200)])
 
     monkeypatch.setattr(simulation, "simulate_batch", lambda **kw: Batch())
-    sim = verify_module._simulation_evidence(ApproachFunction.parse("pi/2*tanh(l)"), (-10, 10),
-                                            WalkerParameters(), 0, 200)
-    assert len(sim["counterexamples"]) == 20 and sim["not_converged"] == 200
+    sim = simulation_evidence(ApproachFunction.parse("pi/2*tanh(l)"), (-10, 10),
+                              WalkerParameters(), 0, 200)
+    assert sim.counterexamples is not None
+    assert len(sim.counterexamples) == 20 and sim.not_converged == 200
     report = verify_module.verify("pi/2*tanh(l)", simulation=False, gain=False)
-    data = {**report.to_dict(), "simulation": sim}
+    data = {**report.to_dict(), "simulation": sim.to_dict()}
     text = render_text(data)
     assert "warning: 200 of 200 simulated starts did not converge" in text
 
@@ -260,7 +262,7 @@ def test_check_help_lists_the_grammar_exit_codes_and_the_sampling_set() -> None:
 
 
 def test_the_documented_sampling_set_is_the_one_used(monkeypatch: pytest.MonkeyPatch) -> None:
-    from friwalk_verify.check import verify as verify_module
+    from friwalk_verify.check.evidence import simulation_evidence
     from friwalk_verify.hybrid import simulation
 
     seen = {}
@@ -270,8 +272,7 @@ def test_the_documented_sampling_set_is_the_one_used(monkeypatch: pytest.MonkeyP
         raise RuntimeError("stop")
 
     monkeypatch.setattr(simulation, "simulate_batch", fake)
-    verify_module._simulation_evidence(ApproachFunction.parse("l"), (-10.0, 3.0),
-                                       WalkerParameters(), 7, 50)
+    simulation_evidence(ApproachFunction.parse("l"), (-10.0, 3.0), WalkerParameters(), 7, 50)
     rng = np.random.default_rng(7)  # the documented draw, written out independently
     expect = rng.uniform([-5.0, -math.pi], [3.0, math.pi], size=(50, 2))
     np.testing.assert_array_equal(seen["states"], expect)

@@ -8,7 +8,7 @@ inconclusive closed loop (``closed_loop.largest_proved_gain`` of the report).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, fields
 from typing import Any
 
 from friwalk_verify.check.domain import check_curvature_on_domain
@@ -25,40 +25,26 @@ __all__ = ["GainCertificate", "ProvedGain", "largest_proved_gain", "largest_feas
 
 
 @dataclass(frozen=True, kw_only=True)
-class GainCertificate(Serialised):
+class GainCertificate(Outcome):
     """The certified bracket of the largest feasible gain ``k`` of δ(k·l̃) (the
-    ``largest_feasible_gain`` object of ``check``): the fields of its
-    :class:`~friwalk_verify.outcomes.Outcome`, then the bracket.
+    ``largest_feasible_gain`` object of ``check``): an
+    :class:`~friwalk_verify.outcomes.Outcome` with the bracket, serialised after its fields.
 
     Attributes
     ----------
-    status, method, margin, counterexample, detail, extra, scope
-        As in :class:`~friwalk_verify.outcomes.Outcome` (``extra`` and ``scope`` appear in the
-        JSON only when set).
     k_feasible, k_infeasible : float or None
         Certified feasible / certified infeasible gains (``None`` when not bracketed).
     """
 
-    status: Status
-    method: str
-    margin: float | None = None
-    counterexample: Mapping[str, Any] | None = None
-    detail: str = ""
-    extra: Mapping[str, Any] = field(default_factory=dict)
-    scope: str = ""
     k_feasible: float | None = None
     k_infeasible: float | None = None
-
-    JSON_OPTIONAL = Outcome.JSON_OPTIONAL
 
     @classmethod
     def of(cls, outcome: Outcome, k_feasible: float | None,
            k_infeasible: float | None) -> GainCertificate:
         """The certificate of ``outcome`` with its bracket."""
-        return cls(status=outcome.status, method=outcome.method, margin=outcome.margin,
-                   counterexample=outcome.counterexample, detail=outcome.detail,
-                   extra=outcome.extra, scope=outcome.scope, k_feasible=k_feasible,
-                   k_infeasible=k_infeasible)
+        return cls(**{f.name: getattr(outcome, f.name) for f in fields(Outcome)},
+                   k_feasible=k_feasible, k_infeasible=k_infeasible)
 
 
 @dataclass(frozen=True, kw_only=True)
