@@ -2,6 +2,8 @@
 
 * :mod:`.verify` -- :func:`verify`: certificates in, one :class:`VerificationReport` out;
 * :mod:`.report` -- the report object, JSON (the machine truth) and Markdown rendered from it;
+* :mod:`.evidence` -- the simulation evidence on the report (sampled, never a proof);
+* :mod:`.gain` -- the feasible and the proved gain of δ(k·l̃), typed certificates;
 * :mod:`.text_report` -- the text report of ``check``, rendered from the same JSON;
 * :mod:`.domain` -- a δ and a curvature bound checked against the domain, in the user's units;
 * :mod:`.plot` -- the figures of ``check --report`` (they take a report, compute nothing).

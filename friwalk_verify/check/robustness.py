@@ -38,7 +38,7 @@ from friwalk_verify.check.robustness_report import RobustnessReport
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.disturbed import Disturbances, simulate_disturbed
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import Serialised, Status
 
 __all__ = ["robustness", "Margin", "sampled_evidence", "band_curve", "margin_search"]
 
@@ -158,7 +158,7 @@ def sampled_evidence(delta: ApproachFunction, settings: BandSettings, *,
                         noise_model=noise_model, curvature=settings.curvature, seed=seed,
                         params=settings.params)
     run = simulate_disturbed(delta, states, dist)
-    out = {"status": "sampled evidence", "starts": sample, "seed": seed,
+    out = {"status": Status.SAMPLED.value, "starts": sample, "seed": seed,
             "noise_model": noise_model, "duration_s": run.steps / settings.rate,
             "tail_s": run.tail_steps / settings.rate,
             "band": {"l": float(run.band[:, 0].max()), "theta": float(run.band[:, 1].max()),

@@ -25,6 +25,7 @@ from friwalk_verify.certify.band.step_map import BandSettings
 from friwalk_verify.hybrid.adversary import POLICIES, AdversaryRun, adversarial_band
 from friwalk_verify.hybrid.disturbed import Disturbances
 from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.outcomes import Status
 
 __all__ = ["observed_failure", "with_value", "ADVERSARY"]
 
@@ -96,6 +97,6 @@ def observed_failure(delta: ApproachFunction, base: BandSettings, name: str, *,
     band = None if at_bad is None else {
         "l": at_bad.band_l, "l_m": at_bad.band_l * R, "theta": at_bad.band_theta,
         "worst_policy": at_bad.worst_policy}
-    return {"status": "sampled evidence", "failure": bad, "holds_at": good, "search_end": end,
+    return {"status": Status.SAMPLED.value, "failure": bad, "holds_at": good, "search_end": end,
             "band_at_failure": band, "runs": runs, "trajectories": trajectories,
             "duration_s": duration, "tail_s": tail, "adversary": ADVERSARY}
