@@ -158,3 +158,16 @@ def test_an_ocp_status_is_optimal_only_when_solved_and_checked(
     assert out["success"] is success and out["iterations"] == 7
     assert out["length"] == (2.0 if success else None)
     assert out["ts"].tolist() == [0.0, 0.25, 0.5, 1.25, 2.0]  # two intervals per phase
+
+
+def test_a_failed_synthesis_writes_strict_json() -> None:
+    # the knots of a synthesis that stops before its LP are NaN: null in the JSON (JSON has no
+    # NaN), as every non-finite number of every output; the status keeps its word
+    from friwalk_verify.optimal.synthesis import synthesize_delta
+
+    result = synthesize_delta(domain=(-1.0, 1.0), margin=0.1, curvature=3.0, verify=False)
+    data = result.to_dict()
+    assert result.status is SolverStatus.INFEASIBLE_AT_ORIGIN and result.text is None
+    assert data["status"] == "infeasible_at_origin" and data["delta"] is None
+    assert data["cos_delta"] and all(v is None for v in data["cos_delta"])
+    json.dumps(data, allow_nan=False)
