@@ -155,8 +155,8 @@ def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
     The timer re-fires every :data:`REFIRE` seconds until the block is left.  A signal that lands
     where an exception could not propagate intact (a garbage-collector callback, a ``__del__``,
     the import machinery: :func:`_safe_point`) raises nothing, and a later one ends the block;
-    one still lost (a C-level callback) is followed by the next.  A no-op for an unlimited budget, outside the main thread or
-    where ``setitimer`` is missing.
+    one still lost (a C-level callback) is followed by the next.  A no-op for an unlimited
+    budget, outside the main thread or where ``setitimer`` is missing.
     Backstops nest: an inner one never extends an outer deadline, and on exit the outer timer
     and handler are restored.
     """
