@@ -149,8 +149,9 @@ def test_simulation_evidence_is_wired_to_simulate_batch(monkeypatch) -> None:
     [
         (["pi/2*tanh(l)"], 0),
         (["--", "-pi/2*tanh(l)"], 1),
-        (["pi/2*tanh(1.25*l)"], 3),  # infeasible stretches: not proved by the closed loop
-        (["pi/2*tanh(1.25*l)", "--require-feasible"], 1),
+        # infeasible stretches: not proved by the closed loop within 200 arc enclosures
+        (["pi/2*tanh(1.25*l)", "--effort", "200"], 3),
+        (["pi/2*tanh(1.25*l)", "--require-feasible", "--effort", "200"], 1),
         (["pi*tanh(l)", "--domain", "-400", "400"], 3),  # 1 - tanh(l) needs > 424 bits
         (["l.real"], 2),
         (["l", "--domain", "1", "-1"], 2),

@@ -1,8 +1,8 @@
 """``friwalk-verify design`` (issue 21): from requirements to a certified member of a family.
 
 Fast tests first (families, requirements, bad input, the report's pieces), then the searches
-(marked slow): a small one that misses the requirements (exit 1, closest member), one and two
-Dask workers giving the same answer, and the issue's "done when" run for the paper's walker
+(marked slow): a small one that misses the requirements (exit 1, closest member), two Dask
+workers and the process itself giving the same answer on a small grid, and the issue's "done when" run for the paper's walker
 whose certificates are re-derived from scratch by ``verify`` and ``robustness``.
 """
 
@@ -141,6 +141,19 @@ def test_the_member_at_the_largest_feasible_gain_joins_the_grid() -> None:
 
 
 @pytest.mark.slow
+def test_two_dask_workers_and_the_process_itself_give_the_same_design() -> None:
+    # the members' certificates (box cover included) come back in whatever order the workers
+    # finish; the answer must not depend on it, nor on Dask at all
+    kwargs = dict(parameters={"a": ("pi/2", "pi/2"), "b": ("1", "2")}, grid=(1, 2),
+                  reference=None)
+    two = design("tanh", PAPER, workers=2, **kwargs)
+    alone = design("tanh", PAPER, in_process=True, **kwargs)
+    assert two.workers == 2 and alone.workers == 0
+    assert two.to_dict(timing=False) == alone.to_dict(timing=False)
+    assert two.best is not None and two.best.closed_loop["status"] == "proved"
+
+
+@pytest.mark.slow
 def test_the_paper_walker_gets_a_faster_certified_tanh(tmp_path) -> None:
     from friwalk_verify.check.robustness import robustness
     from friwalk_verify.check.verify import verify
@@ -148,8 +161,6 @@ def test_the_paper_walker_gets_a_faster_certified_tanh(tmp_path) -> None:
 
     result = design("tanh", PAPER, workers=2)
     assert result.workers == 2
-    again = design("tanh", PAPER, workers=1)
-    assert again.workers == 1 and again.to_dict(timing=False) == result.to_dict(timing=False)
     best, ref = result.best, result.reference
     assert best is not None and ref is not None and ref.delta == "pi/2*tanh(l)"
     assert result.family["template"] == "a*tanh(b*l)" and set(best.values) == {"a", "b"}
