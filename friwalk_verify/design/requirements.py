@@ -10,44 +10,36 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from friwalk_verify.certify.band.settings import ControllerSettings
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_domain, check_finite
-from friwalk_verify.outcomes import Serialised
 
 __all__ = ["DesignRequirements"]
 
 
 @dataclass(frozen=True, kw_only=True)
-class DesignRequirements(Serialised):
+class DesignRequirements(ControllerSettings):
     """What the design must satisfy.
 
     Attributes
     ----------
     turning_radius : float
         ``R`` in m (the rear axle is ``2R`` long).
-    speed : (float, float)
-        Walking speed range ``(v_lo, v_hi)`` in m/s, ``0 < v_lo <= v_hi <= 5``.
-    rate : float
-        Controller rate in Hz.
-    delay : float
-        Input delay in s.
-    noise_l, noise_theta : float
-        Bounds of the measurement error on ``l`` (m) and on the heading (rad).
-    curvature : float
-        Bound ``K`` of the path curvature ``|c| <= K`` in 1/m.
+    rate, speed, delay, noise_l, noise_theta, curvature
+        The controller rate and the disturbances, the six settings of
+        :class:`~friwalk_verify.certify.band.settings.ControllerSettings` (units and defaults
+        there), checked by :meth:`band_settings`.
     band_limit : float
         How far from the path the walker may stray once on it, m (``0 < limit <= R/2``).
     domain : (float, float)
         Starts :math:`\\tilde l \\in [lo, hi]` (normalised), every heading.
     """
 
+    #: The JSON (and ``friwalk.toml``) order: the walker, its settings, the requirements.
+    JSON_FIELDS = ("turning_radius", "speed", "rate", "delay", "noise_l", "noise_theta",
+                   "curvature", "band_limit", "domain")
+
     turning_radius: float = 0.3
-    speed: tuple[float, float] = (0.5, 0.5)
-    rate: float = 50.0
-    delay: float = 0.0
-    noise_l: float = 0.0
-    noise_theta: float = 0.0
-    curvature: float = 0.0
     band_limit: float = 0.02
     domain: tuple[float, float] = (-10.0, 10.0)
 
@@ -103,9 +95,7 @@ class DesignRequirements(Serialised):
         """The :class:`~friwalk_verify.certify.band.step_map.BandSettings` of the band."""
         from friwalk_verify.certify.band.step_map import BandSettings
 
-        return BandSettings(rate=self.rate, speed=self.speed, delay=self.delay,
-                            noise_l=self.noise_l, noise_theta=self.noise_theta,
-                            curvature=self.curvature, params=self.params)
+        return BandSettings(**self.controller_settings(), params=self.params)
 
     def seconds(self, tau: float | None) -> float | None:
         """Normalised time ``tau`` in seconds at the lowest speed, ``tau R / v_lo``."""

@@ -52,9 +52,9 @@ from functools import lru_cache
 import numpy as np
 from flint import arb
 
+from friwalk_verify.certify.band.settings import ControllerSettings
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite
-from friwalk_verify.outcomes import Serialised
 
 __all__ = ["BandSettings", "StepTables", "build_tables", "down", "up", "CODE", "MAX_QUEUE"]
 
@@ -81,31 +81,18 @@ def up(x: arb) -> float:
 
 
 @dataclass(frozen=True, kw_only=True)
-class BandSettings(Serialised):
+class BandSettings(ControllerSettings):
     """Controller rate and disturbances of one band certificate, in physical units.
 
     Attributes
     ----------
-    rate : float
-        Controller rate ``f`` in Hz.
-    speed : tuple of float
-        ``(v_lo, v_hi)`` in m/s, ``0 < v_lo <= v_hi`` (forward walking).
-    delay : float
-        Input delay ``d`` in s, ``0 <= d < MAX_QUEUE / f``.
-    noise_l, noise_theta : float
-        Bounds of the measurement error on ``l`` (m) and ``theta_tilde`` (rad).
-    curvature : float
-        Bound ``K`` (1/m) of the path curvature, ``|c(s)| <= K``.
+    rate, speed, delay, noise_l, noise_theta, curvature
+        The six settings of :class:`~.settings.ControllerSettings` (units and defaults there),
+        checked here.
     params : WalkerParameters
         Gives ``R``; its ``speed`` is not used (``speed`` above is).
     """
 
-    rate: float = 50.0
-    speed: tuple[float, float] = (0.5, 0.5)
-    delay: float = 0.0
-    noise_l: float = 0.0
-    noise_theta: float = 0.0
-    curvature: float = 0.0
     params: WalkerParameters = field(default_factory=WalkerParameters)
 
     def __post_init__(self) -> None:
