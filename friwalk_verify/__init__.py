@@ -11,21 +11,17 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
 #: The version of the package, in this one place (``pyproject.toml`` reads it; CHANGELOG.md).
 __version__ = "0.2.0"
 
-_EXPORTS = {
-    "verify": ".check.verify",
-    "simulate": ".hybrid.simulation",
-    "simulate_batch": ".hybrid.simulation",
-    "sweep": ".sweep.run",
-    "design": ".design.run",
-}
-
-__all__ = ["verify", "simulate", "simulate_batch", "sweep", "design"]
-__getattr__ = lazy_exports(__name__, _EXPORTS)
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
+    ".check.verify": ("verify",),
+    ".design.run": ("design",),
+    ".hybrid.simulation": ("simulate", "simulate_batch"),
+    ".sweep.run": ("sweep",),
+})
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .check.verify import verify as verify

@@ -76,11 +76,7 @@ def _module_name(path: Path) -> str:
 
 
 def _root_exports() -> dict[str, str]:
-    tree = ast.parse((PACKAGE / "__init__.py").read_text())
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "") == "_EXPORTS":
-            return ast.literal_eval(node.value)
-    return {}
+    return dict(friwalk_verify._EXPORTS)
 
 
 def _targets(path: Path) -> list[tuple[int, str]]:

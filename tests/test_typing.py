@@ -16,7 +16,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 import type_exports  # noqa: E402
 
 LAZY = sorted(p for p in (ROOT / "friwalk_verify").rglob("__init__.py")
-              if "lazy_exports(" in p.read_text())
+              if "lazy_wing(" in p.read_text())
 
 
 def test_every_lazy_wing_is_found() -> None:

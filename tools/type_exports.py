@@ -1,7 +1,8 @@
 """Write the ``if TYPE_CHECKING:`` re-exports of every lazy wing ``__init__`` from its ``_EXPORTS``.
 
-A wing's public names resolve at run time through :func:`friwalk_verify._lazy.lazy_exports`; a
-type checker sees only ``__getattr__`` (so ``Any``). The block written here imports each name
+A wing's public names resolve at run time through the ``__getattr__`` that
+:func:`friwalk_verify._lazy.lazy_wing` makes; a type checker sees only ``__getattr__`` (so
+``Any``). The block written here imports each name
 ``as`` itself under ``TYPE_CHECKING`` (never at run time), which mypy, pyright and ruff read as
 an explicit re-export. ``tests/test_architecture.py`` checks that every block equals its
 ``_EXPORTS``; rerun this after changing one::
@@ -42,17 +43,27 @@ def declared(source: str) -> dict[str, str]:
     return out
 
 
+def _wing_call_end(source: str) -> int | None:
+    """Offset just after the top-level ``... = lazy_wing(...)`` statement of ``source``."""
+    for node in ast.parse(source).body:
+        if (isinstance(node, ast.Assign) and isinstance(node.value, ast.Call)
+                and getattr(node.value.func, "id", "") == "lazy_wing"):
+            lines = source.splitlines(keepends=True)
+            return sum(len(line) for line in lines[:node.end_lineno])
+    return None
+
+
 def rewrite(path: Path) -> bool:
-    """Write the block of one ``__init__`` (after its ``__getattr__``); ``True`` if it changed."""
+    """Write the block of one ``__init__`` (after its ``lazy_wing`` call); ``True``: changed."""
     parts = path.relative_to(PACKAGE.parent).with_suffix("").parts[:-1]
     exports = dict(importlib.import_module(".".join(parts))._EXPORTS)
     text = path.read_text()
     if declared(text) == exports:
         return False
     new = _BLOCK.sub("", text)
-    anchor = re.search(r"^__getattr__ = lazy_exports\([^\n]*\n", new, re.M)
-    assert anchor, f"{path}: no lazy __getattr__"
-    new = new[:anchor.end()] + "\n" + block(exports) + new[anchor.end():]
+    end = _wing_call_end(new)
+    assert end is not None, f"{path}: no lazy_wing call"
+    new = new[:end] + "\n" + block(exports) + new[end:]
     if "TYPE_CHECKING" not in text:
         future = "from __future__ import annotations\n\n"
         new = new.replace(future, future + "from typing import TYPE_CHECKING\n\n", 1)
@@ -62,8 +73,7 @@ def rewrite(path: Path) -> bool:
 
 def main() -> int:
     changed = [p for p in sorted(PACKAGE.rglob("__init__.py"))
-               if "lazy_exports(" in p.read_text() and p.parent != PACKAGE.parent
-               and rewrite(p)]
+               if "lazy_wing(" in p.read_text() and rewrite(p)]
     for p in changed:
         print(f"wrote {p.relative_to(PACKAGE.parent)}")
     return 0

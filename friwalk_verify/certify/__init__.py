@@ -17,9 +17,10 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({  # from the sub-wings' own tables: the certificates and their makers
+# from the sub-wings' own tables: the certificates and their makers
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".approach": ("ApproachPlanCertificate", "certify_approach_plans"),
     ".band": ("BandCertificate", "certify_band"),
     ".closed_loop": ("ClosedLoopCertificate", "certify_closed_loop"),
@@ -27,9 +28,6 @@ _EXPORTS = by_module({  # from the sub-wings' own tables: the certificates and t
     ".theorem": ("FeasibilityCertificate", "certify_feasibility", "GainCertificate",
                  "largest_feasible_gain", "check_hypotheses", "certify_negative"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .approach import ApproachPlanCertificate as ApproachPlanCertificate

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".plot": ("plot_delta", "plot_turn_demand", "plot_report_phase_portrait", "write_report"),
     ".report": ("VerificationReport", "render_outcome_table"),
     ".text_report": ("render_text",),
@@ -28,9 +28,6 @@ _EXPORTS = by_module({
     ),
     ".domain": ("check_curvature_on_domain", "check_real_on_domain"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .domain import check_curvature_on_domain as check_curvature_on_domain

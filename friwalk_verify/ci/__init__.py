@@ -18,9 +18,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".config": ("ConfigError", "find_project_file", "load_project", "loads_project"),
     ".project": ("Requirement", "Candidate", "ProjectConfig", "PROPERTIES"),
     ".junit": ("to_junit_xml", "write_junit"),
@@ -28,9 +28,6 @@ _EXPORTS = by_module({
     ".properties": ("evaluate_candidate", "evaluate_project"),
     "..toml_config": ("KeyLines", "dotted_key"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from ..toml_config import KeyLines as KeyLines

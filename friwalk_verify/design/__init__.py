@@ -17,13 +17,11 @@ Not ``testing`` or ``commands``.
 
 from __future__ import annotations
 
-import sys
-import types
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import callable_wing, lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".requirements": ("DesignRequirements",),
     ".families": ("Family", "Parameter", "FAMILIES", "family"),
     ".evaluate": ("gain_task", "closed_loop_task", "band_task"),
@@ -31,9 +29,6 @@ _EXPORTS = by_module({
     ".plot": ("plot_design", "write_design_figure"),
     ".run": ("design", "make_family"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .evaluate import band_task as band_task
@@ -53,13 +48,4 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .run import make_family as make_family
 
 
-class _CallableWing(types.ModuleType):
-    """This package, callable as :func:`friwalk_verify.design.run.design`."""
-
-    def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        from friwalk_verify.design.run import design
-
-        return design(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableWing
+callable_wing(__name__, "design")

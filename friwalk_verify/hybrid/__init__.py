@@ -23,9 +23,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".approach_automaton": (
         "ApproachPlan", "RULES", "check_rule", "plan_approach", "plan_segments",
     ),
@@ -58,9 +58,6 @@ _EXPORTS = by_module({
         "BEHAVIOURS",
     ),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .adversary import POLICIES as POLICIES

@@ -15,9 +15,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".approach_function": ("ApproachFunction",),
     ".symbols": ("l_symbol", "theta_symbol", "delta_symbol"),
     ".sampling": ("sample_initial_states", "DESIGNS"),
@@ -28,9 +28,6 @@ _EXPORTS = by_module({
     ".expression_tree": ("MAX_EXPONENT", "MAX_CONSTANT_DIGITS"),
     ".kinematics": ("frenet_rhs", "arc_flow", "turn_demand_on_manifold"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .approach_function import ApproachFunction as ApproachFunction

@@ -20,9 +20,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".approach_length": ("hybrid_approach_path",),
     ".compare": ("DeltaRow", "Comparison", "compare_approach"),
     ".dubins_line": ("DubinsLinePath", "dubins_to_line", "candidate_paths", "check_state"),
@@ -35,13 +35,8 @@ _EXPORTS = by_module({
     ".synthesis_result": ("SynthesisSettings", "SynthesisResult"),
 })
 
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
-
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
-    from .approach_length import (
-        hybrid_approach_path as hybrid_approach_path,
-    )
+    from .approach_length import hybrid_approach_path as hybrid_approach_path
     from .compare import Comparison as Comparison
     from .compare import DeltaRow as DeltaRow
     from .compare import compare_approach as compare_approach

@@ -21,13 +21,11 @@ inside functions.  Not ``ci`` (the TOML reading both share is the ground floor's
 
 from __future__ import annotations
 
-import sys
-import types
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import callable_wing, lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".config": ("SweepConfig", "load_sweep", "loads_sweep", "substitute"),
     ".plan": ("Cell", "ChunkTask", "cells", "tasks", "block_states"),
     ".chunk": ("ChunkResult", "run_chunk", "run_check"),
@@ -37,9 +35,6 @@ _EXPORTS = by_module({
     ".plot": ("plot_sweep", "write_figures"),
     ".run": ("sweep", "write_outputs"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .chunk import ChunkResult as ChunkResult
@@ -59,23 +54,10 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .plan import tasks as tasks
     from .plot import plot_sweep as plot_sweep
     from .plot import write_figures as write_figures
-    from .result import (
-        SweepResult as SweepResult,
-    )
+    from .result import SweepResult as SweepResult
     from .run import sweep as sweep
     from .run import write_outputs as write_outputs
-    from .store import (
-        ChunkStore as ChunkStore,
-    )
+    from .store import ChunkStore as ChunkStore
 
 
-class _CallableWing(types.ModuleType):
-    """This package, callable as :func:`friwalk_verify.sweep.run.sweep`."""
-
-    def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        from friwalk_verify.sweep.run import sweep
-
-        return sweep(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _CallableWing
+callable_wing(__name__, "sweep")

@@ -12,17 +12,14 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".certificate": ("BandCertificate", "closure", "attraction", "RangeTable", "decide"),
     ".step_map": ("BandSettings", "StepTables", "build_tables", "down", "up", "CODE",
                   "MAX_QUEUE"),
     ".search": ("certify_band", "DEFAULT_DOMAIN", "DEFAULT_LIMIT"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .certificate import BandCertificate as BandCertificate

@@ -16,18 +16,15 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".arcs": ("first_landing",),
     ".certificate": ("ClosedLoopCertificate", "certify_closed_loop", "not_decided",
                      "reach_region"),
     ".manifold": ("ManifoldPartition", "partition_manifold"),
     ".obligation": ("closed_loop_obligation",),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .arcs import first_landing as first_landing

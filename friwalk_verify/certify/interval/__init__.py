@@ -18,9 +18,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".branch_and_bound": (
         "Objective", "signed", "abs_max", "maximise", "Maximum", "certify_sign", "SignCertificate",
         "MAX_PRECISION",
@@ -36,9 +36,6 @@ _EXPORTS = by_module({
     ".origin": ("OriginSign", "sign_near_origin", "PIECEWISE"),
     ".sides": ("Side", "sides_of"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .branch_and_bound import MAX_PRECISION as MAX_PRECISION

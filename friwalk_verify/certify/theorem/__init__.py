@@ -14,9 +14,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from friwalk_verify._lazy import by_module, lazy_exports
+from friwalk_verify._lazy import lazy_wing
 
-_EXPORTS = by_module({
+_EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".claims": ("strict_sign_claim", "weak_sign_claim", "scope_text", "METHOD", "ORIGIN_METHOD"),
     ".feasibility": (
         "FeasibilityCertificate", "certify_feasibility", "turn_demand_functions", "TurnDemand",
@@ -25,9 +25,6 @@ _EXPORTS = by_module({
     ".hypotheses": ("HYPOTHESES", "PRINTED_HYPOTHESES", "check_hypotheses"),
     ".lyapunov": ("certify_negative", "implied_by_hypotheses", "lyapunov_outcomes"),
 })
-
-__all__ = sorted(_EXPORTS)
-__getattr__ = lazy_exports(__name__, _EXPORTS)
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .claims import METHOD as METHOD
