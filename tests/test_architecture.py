@@ -19,6 +19,7 @@ from __future__ import annotations
 import ast
 import importlib
 import inspect
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -283,3 +284,38 @@ def test_no_two_modules_import_each_other() -> None:
         edges[name] = {t for t in targets if t in names and t != name}
     cycles = sorted((a, b) for a in edges for b in edges[a] if a < b and a in edges[b])
     assert cycles == [], f"modules importing each other: {cycles}"
+
+
+
+def _doc_sections() -> dict[str, set[str]]:
+    """Heading -> the words in backticks of its ``###`` section of docs/architecture.md."""
+    text = (PACKAGE.parent / "docs" / "architecture.md").read_text()
+    out = {}
+    for section in text.split("\n### ")[1:]:
+        section = section.split("\n## ")[0]
+        spans = re.findall(r"`([^`]+)`", section)
+        out[section.partition("\n")[0]] = {w for span in spans for w in re.findall(r"\w+", span)}
+    return out
+
+
+def _doc_heading(path: Path, headings: list[str]) -> str:
+    parts = path.relative_to(PACKAGE).parts
+    if parts[0] in ("cli.py", "commands"):
+        return next(h for h in headings if h.startswith("Front"))
+    if len(parts) == 1:
+        return next(h for h in headings if h.startswith("Ground floor"))
+    return next(h for h in headings if f"`{parts[0]}/`" in h)
+
+
+DOCUMENTED = [p for p in MODULES if p.parent != PACKAGE or p.name not in ("__init__.py",
+                                                                          "__main__.py")]
+
+
+@pytest.mark.parametrize("path", DOCUMENTED, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_docs_architecture_names_every_module(path: Path) -> None:
+    # the page is the map of the tree: a module it does not name is one nobody will find
+    sections = _doc_sections()
+    heading = _doc_heading(path, list(sections))
+    name = path.parent.name if path.name == "__init__.py" else path.stem
+    assert name in sections[heading], (
+        f"docs/architecture.md, section {heading!r}, does not name {path.relative_to(PACKAGE)}")
