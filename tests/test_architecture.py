@@ -319,3 +319,30 @@ def test_docs_architecture_names_every_module(path: Path) -> None:
     name = path.parent.name if path.name == "__init__.py" else path.stem
     assert name in sections[heading], (
         f"docs/architecture.md, section {heading!r}, does not name {path.relative_to(PACKAGE)}")
+
+
+def test_a_lazy_wing_lists_its_names_and_a_verb_wing_calls_its_verb(monkeypatch) -> None:
+    import math
+    import types
+
+    import friwalk_verify.check as check
+    from friwalk_verify._lazy import callable_wing, lazy_wing
+    from friwalk_verify.conventions import wrap_angle
+
+    assert check.__all__ == sorted(check._EXPORTS) and set(check.__all__) <= set(dir(check))
+    assert "__doc__" in dir(check)  # the module's own attributes too
+    exports, names, get, listing = lazy_wing("fake_wing", {"friwalk_verify.conventions": (
+        "wrap_angle",)})
+    assert exports == {"wrap_angle": "friwalk_verify.conventions"} and names == ["wrap_angle"]
+    with pytest.raises(AttributeError, match="'fake_wing' has no attribute 'nope'"):
+        get("nope")
+    module = types.ModuleType("fake_wing")
+    module.__getattr__ = get  # type: ignore[method-assign]
+    monkeypatch.setitem(sys.modules, "fake_wing", module)
+    assert listing() == sorted(set(vars(module)) | {"wrap_angle"})
+    callable_wing("fake_wing", "wrap_angle")
+    assert module(3 * math.pi) == wrap_angle(3 * math.pi)  # type: ignore[operator]
+    for wing in ("sweep", "design"):
+        module = importlib.import_module(f"friwalk_verify.{wing}")
+        assert isinstance(module, types.ModuleType) and callable(module)
+        assert type(module).__doc__ == f"The module friwalk_verify.{wing}, callable as its {wing}."
