@@ -1,6 +1,8 @@
 """The band of the sampled controller as built: a certified invariant set and its attraction.
 
 * :mod:`.step_map`: the one-sample map of the sampled law with its disturbances, tabled;
+* :mod:`.settings`: the controller rate and the disturbances (shared with ``design``);
+* :mod:`.visited`: the cells a forward closure has reached;
 * :mod:`.certificate`: the invariant set B (closure) and the attraction into it;
 * :mod:`.search`: :func:`certify_band` over a domain, and its defaults.
 
