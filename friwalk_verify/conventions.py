@@ -221,8 +221,15 @@ def wrap_angle(angle: npt.ArrayLike) -> np.ndarray:
     >>> float(wrap_angle(np.pi))
     -3.141592653589793
     """
-    a = np.asarray(angle, dtype=float)
-    return np.mod(a + math.pi, 2.0 * math.pi) - math.pi
+    x = np.asarray(angle, dtype=float) + math.pi
+    if x.ndim == 0:
+        return np.mod(x, 2.0 * math.pi) - math.pi
+    # np.mod is the identity on [0, 2 pi) (fmod is exact): only the angles outside pay for it
+    outside = np.flatnonzero(~((x >= 0.0) & (x < 2.0 * math.pi)))
+    if outside.size:
+        x.flat[outside] = np.mod(x.flat[outside], 2.0 * math.pi)
+    x -= math.pi
+    return x
 
 
 def approach_heading(delta: npt.ArrayLike) -> np.ndarray:

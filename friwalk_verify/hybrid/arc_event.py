@@ -184,12 +184,14 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
         a = _guard(value, w_l0, w_c0, w_us0, w_base, w_u, j)
         last = (a >= 0.0) | (a < -math.pi) | (j == ARC_GRID - 1)
         if last.any():
-            hit = act[last]
-            k[hit] = j[last]
-            a_k[hit] = a[last]
-            anti[hit] = a[last] < -math.pi
-            keep = ~last
-            act, j, a, work = act[keep], j[keep], a[keep], work[:, keep]
+            # integer indices, not the mask: numpy's boolean indexing is several times slower
+            fired = np.flatnonzero(last)
+            hit, a_hit = act[fired], a[fired]
+            k[hit] = j[fired]
+            a_k[hit] = a_hit
+            anti[hit] = a_hit < -math.pi
+            keep = np.flatnonzero(~last)
+            act, j, a, work = act[keep], j[keep], a[keep], work.take(keep, axis=1)
     return k, anti, a_k
 
 
@@ -264,9 +266,10 @@ def _newton(value_and_slope, th0, l0, c0, u, base_g, sgn, lo, hi, tau) -> np.nda
         if count == 0:
             break
         if count < 0.75 * len(going):
-            out[rows[~going]] = new[~going]
-            rows = rows[going]
-            work = [w[going] for w in work]
+            stopped, keep = np.flatnonzero(~going), np.flatnonzero(going)
+            out[rows[stopped]] = new[stopped]
+            rows = rows[keep]
+            work = [w[keep] for w in work]
             live = np.ones(count, dtype=bool)
     out[rows] = work[8]
     return out

@@ -58,6 +58,9 @@ __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GR
 
 #: Rows per chunk of :func:`following_exact` (bounded working memory).
 ROWS = 1 << 17
+#: Rows per block of an arc or slide step (each row's step depends on that row alone): arrays
+#: of 256 KiB, small enough for the step's many elementwise passes to run from cache.
+BLOCK = 1 << 15
 #: Largest ``|l|`` a sliding stretch is followed to (the manifold table's size grows with it:
 #: 40 nodes per unit of ``l``).  A slide that reaches it stops there, not converged.
 MAX_EXTENT = 1e4
@@ -219,23 +222,29 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
         active = np.flatnonzero(~done)
         if active.size == 0:
             break
-        fresh = active[~further[active]]
+        # integer indices throughout, not masks: numpy's boolean indexing is several times
+        # slower (the same rows, in the same order)
+        fresh = active[np.flatnonzero(~further[active])]
         over = events[fresh] >= max_events
         if over.any():
-            zeno[fresh[over]] = True
-            done[fresh[over]] = True
+            stop = fresh[np.flatnonzero(over)]
+            zeno[stop] = True
+            done[stop] = True
             active = np.flatnonzero(~done)
-            fresh = fresh[~over]
+            fresh = fresh[np.flatnonzero(~over)]
         events[fresh] += 1
         switches[fresh] += 1
-        arc = active[~sliding[active]]
-        sl = active[sliding[active]]
-        if arc.size:
-            _step_arc(delta, arc, l, th, t, u, a0, sliding, done, converged, ball, budget,
+        on_m = sliding[active]
+        arc = active[np.flatnonzero(~on_m)]
+        sl = active[np.flatnonzero(on_m)]
+        # the steps are row-wise: in blocks of at most BLOCK rows, the same values
+        for rows in _blocks(arc):
+            _step_arc(delta, rows, l, th, t, u, a0, sliding, done, converged, ball, budget,
                       segs)
         if sl.size:
-            edge = _step_slide(delta, table, sl, l, th, t, u, a0, sliding, done, converged,
-                               budget, segs, further[sl])
+            edge = np.concatenate([sl[:0]] + [
+                _step_slide(delta, table, rows, l, th, t, u, a0, sliding, done, converged,
+                            budget, segs, further[rows]) for rows in _blocks(sl)])
             further[sl] = False
             if edge.size:
                 further[edge] = True
@@ -245,6 +254,15 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
     time = np.where(converged, t, np.inf)
     return ExactBatch(converged=converged, time=time, switches=np.maximum(switches, 0),
                       final=final, zeno=zeno, segments=segs)
+
+
+def _blocks(idx: np.ndarray) -> list[np.ndarray]:
+    """``idx`` in equal consecutive blocks of at most ``BLOCK`` rows (none tiny)."""
+    count = -(-idx.size // BLOCK)
+    if count <= 1:
+        return [idx] if idx.size else []
+    size = -(-idx.size // count)
+    return [idx[b:b + size] for b in range(0, idx.size, size)]
 
 
 def _log(segs, idx, mode, demand, t0, dur, l0, th0) -> None:
@@ -296,20 +314,21 @@ def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budge
     hit_ball = (tau_b <= tau_m) & (tau_b <= tau_t)
     timeout = (tau_t < np.minimum(tau_m, tau_b)) | ~np.isfinite(tau)
     hit = ~hit_ball & ~timeout
-    converged[idx[hit_ball]] = True
-    done[idx[hit_ball | timeout]] = True
-    m = idx[hit & ~anti]
+    converged[idx[np.flatnonzero(hit_ball)]] = True
+    done[idx[np.flatnonzero(hit_ball | timeout)]] = True
+    m = idx[np.flatnonzero(hit & ~anti)]
     if m.size:
         # put the state exactly on M and decide: slide (|u_eq| < 1) or cross (turn at limit)
         value, slope = compiled(delta).value_and_slope(l[m])
         th[m] = -value
         ueq = turn_demand_on_manifold(value, slope)  # = equivalent_control(delta, l[m])
         feasible = np.abs(ueq) < 1
-        sliding[m[feasible]] = True
-        cross = m[~feasible]
-        u[cross] = crossing_demand(ueq[~feasible])
+        sliding[m[np.flatnonzero(feasible)]] = True
+        infeasible = np.flatnonzero(~feasible)
+        cross = m[infeasible]
+        u[cross] = crossing_demand(ueq[infeasible])
         a0[cross] = 0.0
-    x = idx[hit & anti]
+    x = idx[np.flatnonzero(hit & anti)]
     if x.size:
         # a transversal crossing of A: the wrapped error jumps by 2 pi, the law switches
         th[x] = wrap_angle(math.pi - _value(delta, l[x]))
@@ -345,13 +364,13 @@ def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, bu
     th[idx] = -_value(delta, l_end)
     t[idx] = t[idx] + dur
     conv = (reason == 0) & ~timeout
-    converged[idx[conv]] = True
+    converged[idx[np.flatnonzero(conv)]] = True
     leave = (reason == 1) & ~timeout
     # the table's edge with time left: slide on (a larger table), unless at MAX_EXTENT
     on = (reason == 3) & ~timeout & (np.abs(l_end) < MAX_EXTENT)
-    done[idx[~leave & ~on]] = True
-    lv = idx[leave]
+    done[idx[np.flatnonzero(~leave & ~on)]] = True
+    lv = idx[np.flatnonzero(leave)]
     sliding[lv] = False
     u[lv] = crossing_demand(equivalent_control(delta, l[lv]))
     a0[lv] = 0.0
-    return idx[on]
+    return idx[np.flatnonzero(on)]

@@ -156,6 +156,8 @@ def _build(node: Any) -> tuple[Value, Both]:
     name = type(node).__name__
     if name in _VALUE and len(node.args) == 1:
         fv = _VALUE[name]
+        if isinstance(node.args[0], sympy.Symbol):  # f(l): no inner closure, no factor 1
+            return fv, lambda x: (f := fv(x), _derivative(name, x, f))
         av, ab = _build(node.args[0])
 
         def v_fn(x):
