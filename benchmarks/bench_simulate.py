@@ -17,7 +17,7 @@ The baseline runs on an evenly spaced subsample of the ``N`` states (``--baselin
 ``--baseline-sampled``) and its rate (trajectories per second) is scaled to ``N``: a ratio is
 ``batch rate / baseline rate``.  Three repeats are interleaved in one run (baseline exact,
 batch exact, baseline sampled, batch sampled, ...) and the **median** ratio is reported.
-Targets: exact >= 3000x, sampled >= 150x (issue #14).
+Targets: exact >= 5000x (issue #19; 3000x in issue #14), sampled >= 150x (issue #14).
 
 Run: ``python -m benchmarks.bench_simulate [--n N] [--repeats R]``.
 """
@@ -96,6 +96,7 @@ def main(argv: list[str] | None = None) -> dict:
                     "the N, rate scaled to N",
         "rates_traj_per_s": {k: [round(x, 3) for x in v] for k, v in rows.items()},
         "exact_ratio_median": statistics.median(ratios_exact),
+        "exact_ratios": ratios_exact,
         "sampled_ratio_median": statistics.median(ratios_sampled),
         "sampled_ratio_vs_segment_baseline_median": statistics.median(ratios_segment),
         "exact_converged_fraction": batch.converged_fraction,
@@ -107,12 +108,13 @@ def main(argv: list[str] | None = None) -> dict:
             "max_abs_time_difference": float(np.max(np.abs(ref_t[both]
                                                            - batch.time[idx_e][both]),
                                                     initial=0.0))},
-        "targets": {"exact": 3000, "sampled": 150},
+        "targets": {"exact": 5000, "sampled": 150},
     }
     print(f"N = {args.n}, {args.repeats} interleaved repeats (median ratio)")
     print(f"exact:   batch {statistics.median(rows['batch_exact']):10.0f} traj/s, careful "
           f"baseline {statistics.median(rows['base_exact']):8.1f} traj/s, ratio "
-          f"{result['exact_ratio_median']:7.0f}x (target 3000x)")
+          f"{result['exact_ratio_median']:7.0f}x (target 5000x; per repeat "
+          f"{', '.join(f'{r:.0f}x' for r in ratios_exact)})")
     print(f"sampled: batch {statistics.median(rows['batch_sampled']):10.0f} traj/s, baseline "
           f"per segment {statistics.median(rows['base_sampled_segment']):6.3f} / per interval "
           f"{statistics.median(rows['base_sampled_interval']):6.3f} traj/s, ratio vs the faster "

@@ -157,11 +157,19 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
                    u: np.ndarray, base: np.ndarray,
                    a0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bracket of :func:`scan_blocks`, visiting only points that may fire (module doc)."""
+    return _lipschitz_scan(delta, l0, c0, s0, u, base, a0)[:3]
+
+
+def _lipschitz_scan(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: np.ndarray,
+                    u: np.ndarray, base: np.ndarray, a0: np.ndarray) -> tuple[np.ndarray, ...]:
+    """:func:`scan_lipschitz`, and ``a`` at ``k - 1`` where the scan visited it (``a0`` where
+    ``k = 0``; NaN where it was skipped)."""
     value = compiled(delta).value
     n = len(l0)
     k = np.full(n, ARC_GRID - 1)
     anti = np.zeros(n, dtype=bool)
     a_k = np.full(n, np.nan)
+    a_before = np.full(n, np.nan)
     bound = slope_bounds(delta, l0 + u * c0)
     # a' lies in [1 - D, 1 + D]: grid steps per unit of distance to M (a rises at most at
     # 1 + D) and to A (a falls at most at D - 1; never if D < 1); 0 (visit all) if unbounded
@@ -180,6 +188,7 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
         to_m = np.maximum(-a - _MARGIN, 0.0) * w_rm
         to_a = np.maximum(a + (math.pi - _MARGIN), 0.0) * w_ra
         skip = np.ceil(np.minimum(to_m, to_a))
+        j_old, a_old = j, a
         j = np.minimum(j + np.maximum(skip, 1.0).astype(np.int64), ARC_GRID - 1)
         a = _guard(value, w_l0, w_c0, w_us0, w_base, w_u, j)
         last = (a >= 0.0) | (a < -math.pi) | (j == ARC_GRID - 1)
@@ -190,9 +199,10 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
             k[hit] = j[fired]
             a_k[hit] = a_hit
             anti[hit] = a_hit < -math.pi
+            a_before[hit] = np.where(j_old[fired] == j[fired] - 1, a_old[fired], np.nan)
             keep = np.flatnonzero(~last)
             act, j, a, work = act[keep], j[keep], a[keep], work.take(keep, axis=1)
-    return k, anti, a_k
+    return k, anti, a_k, a_before
 
 
 def first_exit(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.ndarray,
@@ -213,14 +223,17 @@ def first_exit(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.n
     c0, s0 = np.cos(th0), np.sin(th0)
     base = a0 - u * value(l0)
     if len(l0) >= LIPSCHITZ_ROWS:
-        k, anti, a_hi = scan_lipschitz(delta, l0, c0, s0, u, base, a0)
+        k, anti, a_hi, a_lo = _lipschitz_scan(delta, l0, c0, s0, u, base, a0)
     else:
         k, anti, a_hi = scan_blocks(delta, l0, c0, s0, u, base)
+        a_lo = np.where(k > 0, np.nan, a0)
     grid = _grid(ARC_GRID)[0]
     hi = grid[k]
     prev = np.maximum(k - 1, 0)
     lo = np.where(k > 0, grid[prev], 0.0)
-    a_lo = np.where(k > 0, _guard(value, l0, c0, u * s0, base, u, prev), a0)
+    # a at the bracket's left end, where the scan did not already evaluate it (the same value)
+    r = np.flatnonzero(np.isnan(a_lo) & (k > 0))
+    a_lo[r] = _guard(value, l0[r], c0[r], u[r] * s0[r], base[r], u[r], prev[r])
     # g = s (a - c) goes from < 0 to >= 0: s = +1, c = 0 for M; s = -1, c = -pi for A
     sgn = np.where(anti, -1.0, 1.0)
     target = np.where(anti, -math.pi, 0.0)
@@ -255,11 +268,14 @@ def _newton(value_and_slope, th0, l0, c0, u, base_g, sgn, lo, hi, tau) -> np.nda
         with np.errstate(divide="ignore", invalid="ignore"):
             step = w_t - val / der
         ok = (der > 0) & (step >= lo_n) & (step <= hi_n)
-        new = np.where(val == 0, w_t, np.where(ok, step, 0.5 * (lo_n + hi_n)))
+        new = np.where(ok, step, 0.5 * (lo_n + hi_n))
+        zero = np.flatnonzero(val == 0)  # on the root: stay (few rows; no full np.where)
+        new[zero] = w_t[zero]
         scale = np.maximum(w_t, 1.0)
         going = ((np.abs(new - w_t) > 4e-16 * scale) & (hi_n - lo_n > 4e-15 * scale)
                  & (val != 0) & live)
-        new = np.where(live, new, w_t)
+        frozen = np.flatnonzero(~live)
+        new[frozen] = w_t[frozen]
         work[6:] = [lo_n, hi_n, new]
         live = going
         count = int(np.count_nonzero(going))
