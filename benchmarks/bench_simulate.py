@@ -39,9 +39,12 @@ CAREFUL = {"rtol": 1e-8, "atol": 1e-10}
 H, T_MAX = 0.5 / 50 / 0.3, 60.0
 
 
-def _rate(count: int, fn) -> tuple[float, object]:
-    t0 = time.perf_counter()
+def _rate(count: int, fn, cpu: list[float] | None = None) -> tuple[float, object]:
+    """Runs per second of wall time; with ``cpu``, the rate by process CPU time is appended."""
+    t0, c0 = time.perf_counter(), time.process_time()
     out = fn()
+    if cpu is not None:
+        cpu.append(count / (time.process_time() - c0))
     return count / (time.perf_counter() - t0), out
 
 
@@ -62,13 +65,16 @@ def main(argv: list[str] | None = None) -> dict:
     rows: dict[str, list[float]] = {k: [] for k in (
         "base_exact", "batch_exact", "base_sampled_segment", "base_sampled_interval",
         "batch_sampled")}
+    cpu: dict[str, list[float]] = {"base_exact": [], "batch_exact": []}
     batch = sbatch = None
     ref = None
     for _ in range(args.repeats):
         r, ref = _rate(len(idx_e), lambda: [exact_run(scalar, *states[i], max_step=np.inf,
-                                                      **CAREFUL) for i in idx_e])
+                                                      **CAREFUL) for i in idx_e],
+                       cpu["base_exact"])
         rows["base_exact"].append(r)
-        r, batch = _rate(args.n, lambda: simulate_batch(delta=delta, initial_states=states))
+        r, batch = _rate(args.n, lambda: simulate_batch(delta=delta, initial_states=states),
+                         cpu["batch_exact"])
         rows["batch_exact"].append(r)
         r, _ = _rate(len(idx_s), lambda: [sampled_segments(scalar, *states[i], h=H, steps=steps,
                                                            **CAREFUL) for i in idx_s])
@@ -80,6 +86,9 @@ def main(argv: list[str] | None = None) -> dict:
             delta=delta, initial_states=states, mode="sampled", max_time=T_MAX))
         rows["batch_sampled"].append(r)
     ratios_exact = [b / a for a, b in zip(rows["base_exact"], rows["batch_exact"], strict=True)]
+    # the same ratio by process CPU time: on a loaded machine the wall clock also counts the
+    # time other jobs held the core, unevenly between the baseline and the batch
+    ratios_cpu = [b / a for a, b in zip(cpu["base_exact"], cpu["batch_exact"], strict=True)]
     faster = [max(a, b) for a, b in zip(rows["base_sampled_segment"],
                                        rows["base_sampled_interval"], strict=True)]
     ratios_sampled = [b / a for a, b in zip(faster, rows["batch_sampled"], strict=True)]
@@ -97,6 +106,8 @@ def main(argv: list[str] | None = None) -> dict:
         "rates_traj_per_s": {k: [round(x, 3) for x in v] for k, v in rows.items()},
         "exact_ratio_median": statistics.median(ratios_exact),
         "exact_ratios": ratios_exact,
+        "exact_ratio_cpu_median": statistics.median(ratios_cpu),
+        "exact_ratios_cpu": ratios_cpu,
         "sampled_ratio_median": statistics.median(ratios_sampled),
         "sampled_ratio_vs_segment_baseline_median": statistics.median(ratios_segment),
         "exact_converged_fraction": batch.converged_fraction,
@@ -115,6 +126,8 @@ def main(argv: list[str] | None = None) -> dict:
           f"baseline {statistics.median(rows['base_exact']):8.1f} traj/s, ratio "
           f"{result['exact_ratio_median']:7.0f}x (target 5000x; per repeat "
           f"{', '.join(f'{r:.0f}x' for r in ratios_exact)})")
+    print(f"exact by CPU time: ratio {result['exact_ratio_cpu_median']:7.0f}x (per repeat "
+          f"{', '.join(f'{r:.0f}x' for r in ratios_cpu)})")
     print(f"sampled: batch {statistics.median(rows['batch_sampled']):10.0f} traj/s, baseline "
           f"per segment {statistics.median(rows['base_sampled_segment']):6.3f} / per interval "
           f"{statistics.median(rows['base_sampled_interval']):6.3f} traj/s, ratio vs the faster "

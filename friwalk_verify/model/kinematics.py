@@ -104,4 +104,14 @@ def turn_demand_on_manifold(
     slope = np.asarray(slope, dtype=float)
     kappa = np.asarray(kappa, dtype=float)
     l = np.asarray(l, dtype=float)
+    if kappa.ndim == l.ndim == 0 and kappa == 0.0 and np.isfinite(l) and max(
+            delta.ndim, slope.ndim) > 0:
+        # a straight path: the curvature term is +-0 (NaN only where sin delta is NaN too), so
+        # it can change the sum only where that is zero (its sign); cos is taken there only
+        out = slope * np.sin(delta)
+        zero = np.flatnonzero(out == 0.0)
+        if zero.size:
+            d = np.broadcast_to(delta, out.shape).flat[zero]
+            out.flat[zero] = out.flat[zero] + kappa * np.cos(d) / (1.0 - kappa * l)
+        return out
     return slope * np.sin(delta) + kappa * np.cos(delta) / (1.0 - kappa * l)
