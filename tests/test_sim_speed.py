@@ -165,3 +165,65 @@ def test_exact_engine_equals_the_previous_algorithm(text, monkeypatch):
     np.testing.assert_allclose(new.time[new.converged], old.time[old.converged], rtol=0,
                                atol=1e-12)
     np.testing.assert_allclose(new.final, old.final, rtol=0, atol=1e-12)
+
+
+# --- issue 19: the same bits, faster (blocks, integer indices, reused guard values) ---
+
+
+@pytest.mark.parametrize("text", ["pi/2*tanh(l)", "exp(-l**2)*atan(3*l)", "2.5*tanh(5*l)"])
+def test_blocks_of_the_event_loop_do_not_change_a_bit(text, monkeypatch):
+    # the arc and slide steps run BLOCK rows at a time; each row's step is its own, so the
+    # outputs (and the recorded segments) are bit-identical with one block; exp(-l**2)*atan(3*l)
+    # has slides that pass the manifold table's edge (a larger table, shared by the batch)
+    fn = ApproachFunction.parse(text)
+    s = _states(3000, 6, reach=12.0)
+    whole = exact.following_exact(s, fn, max_time=60.0, record=True)
+    monkeypatch.setattr(exact, "BLOCK", 256)
+    assert len(exact._blocks(np.arange(3000))) == 12
+    parts = exact.following_exact(s, fn, max_time=60.0, record=True)
+    for key in ("converged", "time", "switches", "final", "zeno"):
+        np.testing.assert_array_equal(getattr(whole, key).view(np.uint8),
+                                      getattr(parts, key).view(np.uint8))
+    assert whole.segments == parts.segments
+
+
+@pytest.mark.parametrize("text", WIDER)
+def test_first_exit_reuses_the_scan_values_bit_for_bit(text, monkeypatch):
+    # the Lipschitz scan hands over a at k - 1 where it visited it; the small-batch path
+    # (block scan) recomputes it: the crossing times agree to the last bit
+    fn = ApproachFunction.parse(text)
+    l0, th0, u, a0, *_ = _arc_inputs(fn, 9000, 7)
+    assert len(l0) >= arc_event.LIPSCHITZ_ROWS
+    fast = arc_event.first_exit(fn, l0, th0, u, a0)
+    monkeypatch.setattr(arc_event, "LIPSCHITZ_ROWS", 1 << 30)
+    slow = arc_event.first_exit(fn, l0, th0, u, a0)
+    for a, b in zip(fast, slow, strict=True):
+        np.testing.assert_array_equal(a.view(np.uint8), b.view(np.uint8))
+
+
+def test_wrap_angle_equals_the_modulo_formula_bit_for_bit():
+    from friwalk_verify.conventions import wrap_angle
+
+    rng = np.random.default_rng(8)
+    x = np.concatenate([rng.uniform(-4, 4, 5000), rng.uniform(-1e3, 1e3, 500),
+                        [math.pi, -math.pi, 0.0, -0.0, 2 * math.pi, -2 * math.pi,
+                         np.nextafter(-math.pi, 0), np.nextafter(math.pi, 0), 1e300]])
+    ref = np.mod(x + math.pi, 2.0 * math.pi) - math.pi
+    np.testing.assert_array_equal(wrap_angle(x).view(np.uint8), ref.view(np.uint8))
+    np.testing.assert_array_equal(wrap_angle(x.reshape(-1, 11).T), ref.reshape(-1, 11).T)
+    assert float(wrap_angle(3 * math.pi / 2)) == -math.pi / 2
+
+
+def test_straight_path_equivalent_control_equals_the_general_formula_bit_for_bit():
+    from friwalk_verify.model.kinematics import turn_demand_on_manifold
+
+    rng = np.random.default_rng(9)
+    # signed zeros: s sin(d) = -0.0 where cos d > 0 sums to +0.0 (the last), else stays -0.0
+    d = np.concatenate([rng.uniform(-4, 4, 5000), [0.0, -0.0, math.pi, -math.pi, 3.0, 3.0,
+                                                   -0.0]])
+    s = np.concatenate([rng.normal(size=5000), [1.0, -1.0, -0.0, 0.0, -0.0, 0.0, 1.0]])
+    general = s * np.sin(d) + 0.0 * np.cos(d) / (1.0 - 0.0 * 0.0)
+    fast = turn_demand_on_manifold(d, s)
+    np.testing.assert_array_equal(fast.view(np.uint8), general.view(np.uint8))
+    assert np.signbit(fast[-7:]).tolist() == [False, False, True, True, True, False, False]
+    assert np.signbit(s[-1] * np.sin(d[-1]))  # the naive product alone would keep -0.0

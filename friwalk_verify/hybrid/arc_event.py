@@ -157,7 +157,8 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
                    u: np.ndarray, base: np.ndarray,
                    a0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bracket of :func:`scan_blocks`, visiting only points that may fire (module doc)."""
-    return _lipschitz_scan(delta, l0, c0, s0, u, base, a0)[:3]
+    k, anti, a_k, _ = _lipschitz_scan(delta, l0, c0, s0, u, base, a0)
+    return k, anti, a_k
 
 
 def _lipschitz_scan(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: np.ndarray,
