@@ -210,7 +210,8 @@ def test_wrap_angle_equals_the_modulo_formula_bit_for_bit():
                          np.nextafter(-math.pi, 0), np.nextafter(math.pi, 0), 1e300]])
     ref = np.mod(x + math.pi, 2.0 * math.pi) - math.pi
     np.testing.assert_array_equal(wrap_angle(x).view(np.uint8), ref.view(np.uint8))
-    np.testing.assert_array_equal(wrap_angle(x.reshape(-1, 11).T), ref.reshape(-1, 11).T)
+    grid = x[:5500].reshape(-1, 11).T  # a 2-d, non-contiguous input
+    np.testing.assert_array_equal(wrap_angle(grid), ref[:5500].reshape(-1, 11).T)
     assert float(wrap_angle(3 * math.pi / 2)) == -math.pi / 2
 
 

@@ -58,8 +58,8 @@ __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GR
 
 #: Rows per chunk of :func:`following_exact` (bounded working memory).
 ROWS = 1 << 17
-#: Rows per block of an arc or slide step (each row's step depends on that row alone): arrays
-#: of 256 KiB, small enough for the step's many elementwise passes to run from cache.
+#: Rows per block of an arc step and of the slide kernel (each row's result depends on that row
+#: alone): arrays of 256 KiB, small enough for their many elementwise passes to run from cache.
 BLOCK = 1 << 15
 #: Largest ``|l|`` a sliding stretch is followed to (the manifold table's size grows with it:
 #: 40 nodes per unit of ``l``).  A slide that reaches it stops there, not converged.
@@ -242,9 +242,12 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
             _step_arc(delta, rows, l, th, t, u, a0, sliding, done, converged, ball, budget,
                       segs)
         if sl.size:
-            edge = np.concatenate([sl[:0]] + [
-                _step_slide(delta, table, rows, l, th, t, u, a0, sliding, done, converged,
-                            budget, segs, further[rows]) for rows in _blocks(sl)])
+            # the slide itself by blocks; the rest at once (ManifoldTable.position bisects the
+            # rows that time out together, to a stop that depends on all of them)
+            slid = tuple(np.concatenate(p) for p in zip(
+                *(table.slide(l[rows]) for rows in _blocks(sl)), strict=True))
+            edge = _step_slide(delta, table, sl, l, th, t, u, a0, sliding, done, converged,
+                               budget, segs, further[sl], slid)
             further[sl] = False
             if edge.size:
                 further[edge] = True
@@ -337,14 +340,14 @@ def _step_arc(delta, idx, l, th, t, u, a0, sliding, done, converged, ball, budge
 
 
 def _step_slide(delta, table, idx, l, th, t, u, a0, sliding, done, converged, budget, segs,
-                further):
+                further, slid):
     """Slide rows ``idx`` to their next stop; returns the rows that go on past the table.
 
     ``further`` marks rows whose slide continues one that reached the previous table's edge:
-    their segment is extended, not a new one.
+    their segment is extended, not a new one.  ``slid`` is ``table.slide(l[idx])``.
     """
     l0 = l[idx]
-    l_end, dur, reason = table.slide(l0)
+    l_end, dur, reason = slid
     tau_t = budget[idx] - t[idx]
     timeout = dur > tau_t
     if segs is not None:
