@@ -23,7 +23,8 @@ must stay in ``[-pi, 0)``; the arc ends at the first ``tau`` in ``(0, 2 pi]`` wh
      ``(a + pi) / (D - 1)`` reaches ``A`` (never, if ``D <= 1``); a margin of ``1e-9`` in
      ``a`` covers rounding.  ``D`` is an interval (python-flint ``arb``)
      enclosure of ``|delta'|`` on boxes of width ``1/4``
-     (:func:`~friwalk_verify.certify.interval.branch_and_bound.abs_max`), cached per ``delta``;
+     (:func:`~friwalk_verify.certify.interval.branch_and_bound.abs_max`), cached per ``delta``
+     and 16 boxes;
      where there is none (an unbounded or unsupported slope) the scan visits every point.
 
    A grid cell can hide a pair of crossings closer than ``2 pi / ARC_GRID`` (a graze); both
@@ -110,8 +111,8 @@ def scan_blocks(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: np.
 
 
 @lru_cache(maxsize=64)
-def _box_bounds(expr: Any, k_lo: int, k_hi: int) -> np.ndarray:
-    """Certified upper bounds of ``|delta'|`` on ``[k BOX, (k + 1) BOX]``, ``k_lo <= k < k_hi``."""
+def _slope_objective(expr: Any) -> Any:
+    """The certified ``(low, high)`` of ``|delta'|`` on a box (``None``: no enclosure)."""
     import sympy
 
     from friwalk_verify.certify.interval.branch_and_bound import abs_max
@@ -120,16 +121,33 @@ def _box_bounds(expr: Any, k_lo: int, k_hi: int) -> np.ndarray:
 
     var = l_symbol()
     try:
-        objective = abs_max([RealFunction.build(sympy.diff(expr, var), var, mean_value=False)])
+        return abs_max([RealFunction.build(sympy.diff(expr, var), var, mean_value=False)])
     except (Unsupported, TypeError, ValueError):
-        return np.full(k_hi - k_lo, np.inf)
-    out = np.empty(k_hi - k_lo)
-    for i, k in enumerate(range(k_lo, k_hi)):
+        return None
+
+
+@lru_cache(maxsize=4096)
+def _chunk_bounds(expr: Any, chunk: int) -> np.ndarray:
+    """Certified upper bounds of ``|delta'|`` on the 16 boxes ``[k BOX, (k + 1) BOX]``,
+    ``16 chunk <= k < 16 (chunk + 1)`` (``inf`` where there is no finite enclosure)."""
+    from friwalk_verify.certify.interval.enclosure import Unsupported
+
+    objective = _slope_objective(expr)
+    out = np.full(16, np.inf)
+    if objective is None:
+        return out
+    for i, k in enumerate(range(16 * chunk, 16 * chunk + 16)):
         try:
             out[i] = objective(k * _BOX, (k + 1) * _BOX, 53)[1]
         except (Unsupported, ArithmeticError, TypeError, ValueError):
             out[i] = np.inf
     return np.where(np.isnan(out), np.inf, out)
+
+
+def _box_bounds(expr: Any, k_lo: int, k_hi: int) -> np.ndarray:
+    """Certified upper bounds of ``|delta'|`` on ``[k BOX, (k + 1) BOX]``, ``k_lo <= k < k_hi``
+    (multiples of 16), cached per 16 boxes: the blocks of a batch share them."""
+    return np.concatenate([_chunk_bounds(expr, c) for c in range(k_lo // 16, k_hi // 16)])
 
 
 def slope_bounds(delta: ApproachFunction, centre: np.ndarray) -> np.ndarray:
