@@ -23,7 +23,8 @@ must stay in ``[-pi, 0)``; the arc ends at the first ``tau`` in ``(0, 2 pi]`` wh
      ``(a + pi) / (D - 1)`` reaches ``A`` (never, if ``D <= 1``); a margin of ``1e-9`` in
      ``a`` covers rounding.  ``D`` is an interval (python-flint ``arb``)
      enclosure of ``|delta'|`` on boxes of width ``1/4``
-     (:func:`~friwalk_verify.certify.interval.branch_and_bound.abs_max`), cached per ``delta``;
+     (:func:`~friwalk_verify.certify.interval.branch_and_bound.abs_max`), cached per ``delta``
+     and 16 boxes;
      where there is none (an unbounded or unsupported slope) the scan visits every point.
 
    A grid cell can hide a pair of crossings closer than ``2 pi / ARC_GRID`` (a graze); both
@@ -110,8 +111,8 @@ def scan_blocks(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: np.
 
 
 @lru_cache(maxsize=64)
-def _box_bounds(expr: Any, k_lo: int, k_hi: int) -> np.ndarray:
-    """Certified upper bounds of ``|delta'|`` on ``[k BOX, (k + 1) BOX]``, ``k_lo <= k < k_hi``."""
+def _slope_objective(expr: Any) -> Any:
+    """The certified ``(low, high)`` of ``|delta'|`` on a box (``None``: no enclosure)."""
     import sympy
 
     from friwalk_verify.certify.interval.branch_and_bound import abs_max
@@ -120,16 +121,33 @@ def _box_bounds(expr: Any, k_lo: int, k_hi: int) -> np.ndarray:
 
     var = l_symbol()
     try:
-        objective = abs_max([RealFunction.build(sympy.diff(expr, var), var, mean_value=False)])
+        return abs_max([RealFunction.build(sympy.diff(expr, var), var, mean_value=False)])
     except (Unsupported, TypeError, ValueError):
-        return np.full(k_hi - k_lo, np.inf)
-    out = np.empty(k_hi - k_lo)
-    for i, k in enumerate(range(k_lo, k_hi)):
+        return None
+
+
+@lru_cache(maxsize=4096)
+def _chunk_bounds(expr: Any, chunk: int) -> np.ndarray:
+    """Certified upper bounds of ``|delta'|`` on the 16 boxes ``[k BOX, (k + 1) BOX]``,
+    ``16 chunk <= k < 16 (chunk + 1)`` (``inf`` where there is no finite enclosure)."""
+    from friwalk_verify.certify.interval.enclosure import Unsupported
+
+    objective = _slope_objective(expr)
+    out = np.full(16, np.inf)
+    if objective is None:
+        return out
+    for i, k in enumerate(range(16 * chunk, 16 * chunk + 16)):
         try:
             out[i] = objective(k * _BOX, (k + 1) * _BOX, 53)[1]
         except (Unsupported, ArithmeticError, TypeError, ValueError):
             out[i] = np.inf
     return np.where(np.isnan(out), np.inf, out)
+
+
+def _box_bounds(expr: Any, k_lo: int, k_hi: int) -> np.ndarray:
+    """Certified upper bounds of ``|delta'|`` on ``[k BOX, (k + 1) BOX]``, ``k_lo <= k < k_hi``
+    (multiples of 16), cached per 16 boxes: the blocks of a batch share them."""
+    return np.concatenate([_chunk_bounds(expr, c) for c in range(k_lo // 16, k_hi // 16)])
 
 
 def slope_bounds(delta: ApproachFunction, centre: np.ndarray) -> np.ndarray:
@@ -157,11 +175,20 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
                    u: np.ndarray, base: np.ndarray,
                    a0: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The bracket of :func:`scan_blocks`, visiting only points that may fire (module doc)."""
+    k, anti, a_k, _ = _lipschitz_scan(delta, l0, c0, s0, u, base, a0)
+    return k, anti, a_k
+
+
+def _lipschitz_scan(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: np.ndarray,
+                    u: np.ndarray, base: np.ndarray, a0: np.ndarray) -> tuple[np.ndarray, ...]:
+    """:func:`scan_lipschitz`, and ``a`` at ``k - 1`` where the scan visited it (``a0`` where
+    ``k = 0``; NaN where it was skipped)."""
     value = compiled(delta).value
     n = len(l0)
     k = np.full(n, ARC_GRID - 1)
     anti = np.zeros(n, dtype=bool)
     a_k = np.full(n, np.nan)
+    a_before = np.full(n, np.nan)
     bound = slope_bounds(delta, l0 + u * c0)
     # a' lies in [1 - D, 1 + D]: grid steps per unit of distance to M (a rises at most at
     # 1 + D) and to A (a falls at most at D - 1; never if D < 1); 0 (visit all) if unbounded
@@ -180,17 +207,21 @@ def scan_lipschitz(delta: ApproachFunction, l0: np.ndarray, c0: np.ndarray, s0: 
         to_m = np.maximum(-a - _MARGIN, 0.0) * w_rm
         to_a = np.maximum(a + (math.pi - _MARGIN), 0.0) * w_ra
         skip = np.ceil(np.minimum(to_m, to_a))
+        j_old, a_old = j, a
         j = np.minimum(j + np.maximum(skip, 1.0).astype(np.int64), ARC_GRID - 1)
         a = _guard(value, w_l0, w_c0, w_us0, w_base, w_u, j)
         last = (a >= 0.0) | (a < -math.pi) | (j == ARC_GRID - 1)
         if last.any():
-            hit = act[last]
-            k[hit] = j[last]
-            a_k[hit] = a[last]
-            anti[hit] = a[last] < -math.pi
-            keep = ~last
-            act, j, a, work = act[keep], j[keep], a[keep], work[:, keep]
-    return k, anti, a_k
+            # integer indices, not the mask: numpy's boolean indexing is several times slower
+            fired = np.flatnonzero(last)
+            hit, a_hit = act[fired], a[fired]
+            k[hit] = j[fired]
+            a_k[hit] = a_hit
+            anti[hit] = a_hit < -math.pi
+            a_before[hit] = np.where(j_old[fired] == j[fired] - 1, a_old[fired], np.nan)
+            keep = np.flatnonzero(~last)
+            act, j, a, work = act[keep], j[keep], a[keep], work.take(keep, axis=1)
+    return k, anti, a_k, a_before
 
 
 def first_exit(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.ndarray,
@@ -211,14 +242,17 @@ def first_exit(delta: ApproachFunction, l0: np.ndarray, th0: np.ndarray, u: np.n
     c0, s0 = np.cos(th0), np.sin(th0)
     base = a0 - u * value(l0)
     if len(l0) >= LIPSCHITZ_ROWS:
-        k, anti, a_hi = scan_lipschitz(delta, l0, c0, s0, u, base, a0)
+        k, anti, a_hi, a_lo = _lipschitz_scan(delta, l0, c0, s0, u, base, a0)
     else:
         k, anti, a_hi = scan_blocks(delta, l0, c0, s0, u, base)
+        a_lo = np.where(k > 0, np.nan, a0)
     grid = _grid(ARC_GRID)[0]
     hi = grid[k]
     prev = np.maximum(k - 1, 0)
     lo = np.where(k > 0, grid[prev], 0.0)
-    a_lo = np.where(k > 0, _guard(value, l0, c0, u * s0, base, u, prev), a0)
+    # a at the bracket's left end, where the scan did not already evaluate it (the same value)
+    r = np.flatnonzero(np.isnan(a_lo) & (k > 0))
+    a_lo[r] = _guard(value, l0[r], c0[r], u[r] * s0[r], base[r], u[r], prev[r])
     # g = s (a - c) goes from < 0 to >= 0: s = +1, c = 0 for M; s = -1, c = -pi for A
     sgn = np.where(anti, -1.0, 1.0)
     target = np.where(anti, -math.pi, 0.0)
@@ -253,20 +287,24 @@ def _newton(value_and_slope, th0, l0, c0, u, base_g, sgn, lo, hi, tau) -> np.nda
         with np.errstate(divide="ignore", invalid="ignore"):
             step = w_t - val / der
         ok = (der > 0) & (step >= lo_n) & (step <= hi_n)
-        new = np.where(val == 0, w_t, np.where(ok, step, 0.5 * (lo_n + hi_n)))
+        new = np.where(ok, step, 0.5 * (lo_n + hi_n))
+        zero = np.flatnonzero(val == 0)  # on the root: stay (few rows; no full np.where)
+        new[zero] = w_t[zero]
         scale = np.maximum(w_t, 1.0)
         going = ((np.abs(new - w_t) > 4e-16 * scale) & (hi_n - lo_n > 4e-15 * scale)
                  & (val != 0) & live)
-        new = np.where(live, new, w_t)
+        frozen = np.flatnonzero(~live)
+        new[frozen] = w_t[frozen]
         work[6:] = [lo_n, hi_n, new]
         live = going
         count = int(np.count_nonzero(going))
         if count == 0:
             break
         if count < 0.75 * len(going):
-            out[rows[~going]] = new[~going]
-            rows = rows[going]
-            work = [w[going] for w in work]
+            stopped, keep = np.flatnonzero(~going), np.flatnonzero(going)
+            out[rows[stopped]] = new[stopped]
+            rows = rows[keep]
+            work = [w[keep] for w in work]
             live = np.ones(count, dtype=bool)
     out[rows] = work[8]
     return out
