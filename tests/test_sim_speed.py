@@ -17,7 +17,7 @@ import sys
 import numpy as np
 import pytest
 
-from benchmarks.baseline_solve_ivp import exact_run
+from benchmarks.baseline_solve_ivp import ScalarDelta, exact_run
 from friwalk_verify.hybrid import arc_event, exact
 from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.sampled import following_policy, sampled_run
@@ -37,7 +37,9 @@ def test_exact_batch_matches_the_solve_ivp_reference(text):
     fn = ApproachFunction.parse(text)
     s = _states(12, 1)
     res = exact.following_exact(s, fn, max_time=60.0)
-    ref = [exact_run(fn, *x, max_time=60.0, rtol=1e-11, atol=1e-13, scan_ball=True) for x in s]
+    scalar = ScalarDelta(fn)  # lambdified math functions: no numerics shared with the engine
+    ref = [exact_run(scalar, *x, max_time=60.0, rtol=1e-11, atol=1e-13, scan_ball=True)
+           for x in s]
     ref_t = np.array([r[0] for r in ref])
     np.testing.assert_array_equal(res.converged, np.isfinite(ref_t))
     np.testing.assert_array_equal(res.switches[res.converged],
