@@ -185,8 +185,11 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
     """The path-following law from each state ``(N, 2)``, exactly (see the module docstring).
 
     ``max_time`` is one time limit for all runs or one per run (shape ``(N,)``, clipped at 0).
-    Batches above ``ROWS`` states run in chunks of ``ROWS`` (bounded memory; each state's
-    result does not depend on the chunking).
+    Batches above ``ROWS`` states run in chunks of ``ROWS`` (bounded memory) that share one
+    manifold table, sized by the whole batch's reach; a run whose slide passes that table's edge
+    continues on a wider table sized by its chunk's edge rows, so only such runs can differ
+    in their last bits with the chunking.  The table's extent comes from the batch: a state's
+    time can differ in its last bits (about 1e-15 relative) between batches of other reach.
     """
     n = len(states)
     budget = np.maximum(np.broadcast_to(np.asarray(max_time, dtype=float), (n,)), 0.0)
@@ -242,8 +245,8 @@ def following_exact(states: np.ndarray, delta: ApproachFunction, *, ball: float 
             _step_arc(delta, rows, l, th, t, u, a0, sliding, done, converged, ball, budget,
                       segs)
         if sl.size:
-            # the slide itself by blocks; the rest at once (ManifoldTable.position bisects the
-            # rows that time out together, to a stop that depends on all of them)
+            # the slide itself by blocks; the rest at once (row-wise too since
+            # ManifoldTable.position stops each row on its own bracket)
             slid = tuple(np.concatenate(p) for p in zip(
                 *(table.slide(l[rows]) for rows in _blocks(sl)), strict=True))
             edge = _step_slide(delta, table, sl, l, th, t, u, a0, sliding, done, converged,

@@ -232,15 +232,22 @@ class ManifoldTable:
         ``tau`` must not exceed the sliding time to ``l_end``.  Bisection to rounding on the
         sliding time, ``l`` between ``l0`` and ``l_end``.
         """
-        lo, hi = np.asarray(l0, dtype=float).copy(), np.asarray(l_end, dtype=float).copy()
+        shape = np.broadcast_shapes(np.shape(l0), np.shape(l_end), np.shape(tau))
+        lo, hi, l0, tau = (np.broadcast_to(np.asarray(v, dtype=float), shape).ravel().copy()
+                           for v in (l0, l_end, l0, tau))
+        rows = np.arange(lo.size)
         for _ in range(1100):
-            mid = 0.5 * (lo + hi)
-            if np.all((mid == lo) | (mid == hi)):
+            mid = 0.5 * (lo[rows] + hi[rows])
+            going = (mid != lo[rows]) & (mid != hi[rows])
+            # a row stops when its own bracket is adjacent floats: its answer does not depend
+            # on which other rows share the batch
+            rows, mid = rows[going], mid[going]
+            if rows.size == 0:
                 break
-            before = self.duration(l0, mid) <= tau
-            lo = np.where(before, mid, lo)
-            hi = np.where(before, hi, mid)
-        return lo
+            before = self.duration(l0[rows], mid) <= tau[rows]
+            lo[rows[before]] = mid[before]
+            hi[rows[~before]] = mid[~before]
+        return lo.reshape(shape)
 
     def times_along(self, l0: float, l1: float, count: int) -> tuple[np.ndarray, np.ndarray]:
         """``count`` points ``l`` from ``l0`` to ``l1`` on ``M`` and their sliding times."""
