@@ -19,6 +19,7 @@ from __future__ import annotations
 import ast
 import importlib
 import inspect
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -76,11 +77,7 @@ def _module_name(path: Path) -> str:
 
 
 def _root_exports() -> dict[str, str]:
-    tree = ast.parse((PACKAGE / "__init__.py").read_text())
-    for node in tree.body:
-        if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "") == "_EXPORTS":
-            return ast.literal_eval(node.value)
-    return {}
+    return dict(friwalk_verify._EXPORTS)
 
 
 def _targets(path: Path) -> list[tuple[int, str]]:
@@ -287,3 +284,65 @@ def test_no_two_modules_import_each_other() -> None:
         edges[name] = {t for t in targets if t in names and t != name}
     cycles = sorted((a, b) for a in edges for b in edges[a] if a < b and a in edges[b])
     assert cycles == [], f"modules importing each other: {cycles}"
+
+
+
+def _doc_sections() -> dict[str, set[str]]:
+    """Heading -> the words in backticks of its ``###`` section of docs/architecture.md."""
+    text = (PACKAGE.parent / "docs" / "architecture.md").read_text()
+    out = {}
+    for section in text.split("\n### ")[1:]:
+        section = section.split("\n## ")[0]
+        spans = re.findall(r"`([^`]+)`", section)
+        out[section.partition("\n")[0]] = {w for span in spans for w in re.findall(r"\w+", span)}
+    return out
+
+
+def _doc_heading(path: Path, headings: list[str]) -> str:
+    parts = path.relative_to(PACKAGE).parts
+    if parts[0] in ("cli.py", "commands"):
+        return next(h for h in headings if h.startswith("Front"))
+    if len(parts) == 1:
+        return next(h for h in headings if h.startswith("Ground floor"))
+    return next(h for h in headings if f"`{parts[0]}/`" in h)
+
+
+DOCUMENTED = [p for p in MODULES if p.parent != PACKAGE or p.name not in ("__init__.py",
+                                                                          "__main__.py")]
+
+
+@pytest.mark.parametrize("path", DOCUMENTED, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_docs_architecture_names_every_module(path: Path) -> None:
+    # the page is the map of the tree: a module it does not name is one nobody will find
+    sections = _doc_sections()
+    heading = _doc_heading(path, list(sections))
+    name = path.parent.name if path.name == "__init__.py" else path.stem
+    assert name in sections[heading], (
+        f"docs/architecture.md, section {heading!r}, does not name {path.relative_to(PACKAGE)}")
+
+
+def test_a_lazy_wing_lists_its_names_and_a_verb_wing_calls_its_verb(monkeypatch) -> None:
+    import math
+    import types
+
+    import friwalk_verify.check as check
+    from friwalk_verify._lazy import callable_wing, lazy_wing
+    from friwalk_verify.conventions import wrap_angle
+
+    assert check.__all__ == sorted(check._EXPORTS) and set(check.__all__) <= set(dir(check))
+    assert "__doc__" in dir(check)  # the module's own attributes too
+    exports, names, get, listing = lazy_wing("fake_wing", {"friwalk_verify.conventions": (
+        "wrap_angle",)})
+    assert exports == {"wrap_angle": "friwalk_verify.conventions"} and names == ["wrap_angle"]
+    with pytest.raises(AttributeError, match="'fake_wing' has no attribute 'nope'"):
+        get("nope")
+    module = types.ModuleType("fake_wing")
+    module.__getattr__ = get  # type: ignore[method-assign]
+    monkeypatch.setitem(sys.modules, "fake_wing", module)
+    assert listing() == sorted(set(vars(module)) | {"wrap_angle"})
+    callable_wing("fake_wing", "wrap_angle")
+    assert module(3 * math.pi) == wrap_angle(3 * math.pi)  # type: ignore[operator]
+    for wing in ("sweep", "design"):
+        module = importlib.import_module(f"friwalk_verify.{wing}")
+        assert isinstance(module, types.ModuleType) and callable(module)
+        assert type(module).__doc__ == f"The module friwalk_verify.{wing}, callable as its {wing}."

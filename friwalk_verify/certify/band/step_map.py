@@ -52,6 +52,7 @@ from functools import lru_cache
 import numpy as np
 from flint import arb
 
+from friwalk_verify.certify.band.settings import ControllerSettings
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite
 
@@ -80,31 +81,18 @@ def up(x: arb) -> float:
 
 
 @dataclass(frozen=True, kw_only=True)
-class BandSettings:
+class BandSettings(ControllerSettings):
     """Controller rate and disturbances of one band certificate, in physical units.
 
     Attributes
     ----------
-    rate : float
-        Controller rate ``f`` in Hz.
-    speed : tuple of float
-        ``(v_lo, v_hi)`` in m/s, ``0 < v_lo <= v_hi`` (forward walking).
-    delay : float
-        Input delay ``d`` in s, ``0 <= d < MAX_QUEUE / f``.
-    noise_l, noise_theta : float
-        Bounds of the measurement error on ``l`` (m) and ``theta_tilde`` (rad).
-    curvature : float
-        Bound ``K`` (1/m) of the path curvature, ``|c(s)| <= K``.
+    rate, speed, delay, noise_l, noise_theta, curvature
+        The six settings of :class:`~.settings.ControllerSettings` (units and defaults there),
+        checked here.
     params : WalkerParameters
         Gives ``R``; its ``speed`` is not used (``speed`` above is).
     """
 
-    rate: float = 50.0
-    speed: tuple[float, float] = (0.5, 0.5)
-    delay: float = 0.0
-    noise_l: float = 0.0
-    noise_theta: float = 0.0
-    curvature: float = 0.0
     params: WalkerParameters = field(default_factory=WalkerParameters)
 
     def __post_init__(self) -> None:
@@ -150,13 +138,17 @@ class BandSettings:
         m, rho = self.delay_split
         return m + (1 if rho > 0 else 0)
 
-    def to_dict(self) -> dict[str, object]:
-        """Plain values (physical units)."""
-        return {"rate_hz": self.rate, "speed_m_s": list(self.speed), "delay_s": self.delay,
-                "noise_l_m": self.noise_l, "noise_theta_rad": self.noise_theta,
-                "curvature_per_m": self.curvature,
-                "turning_radius_m": self.params.turning_radius,
-                "h": list(self.h)}
+    @property
+    def turning_radius_m(self) -> float:
+        """The walker's turning radius ``R`` in m."""
+        return self.params.turning_radius
+
+    #: The JSON object: physical units in the keys.
+    JSON_FIELDS = ("rate", "speed", "delay", "noise_l", "noise_theta", "curvature",
+                   "turning_radius_m", "h")
+    JSON_KEYS = {"rate": "rate_hz", "speed": "speed_m_s", "delay": "delay_s",
+                 "noise_l": "noise_l_m", "noise_theta": "noise_theta_rad",
+                 "curvature": "curvature_per_m"}
 
 
 @dataclass(frozen=True, kw_only=True)
