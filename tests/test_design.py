@@ -2,8 +2,9 @@
 
 Fast tests first (families, requirements, bad input, the report's pieces), then the searches
 (marked slow): a small one that misses the requirements (exit 1, closest member), two Dask
-workers and the process itself giving the same answer on a small grid, and the issue's "done when" run for the paper's walker
-whose certificates are re-derived from scratch by ``verify`` and ``robustness``.
+workers and the process itself giving the same answer on a small grid, and the issue's "done
+when" run for the paper's walker whose certificates are re-derived from scratch by ``verify``
+and ``robustness``.
 """
 
 from __future__ import annotations
