@@ -194,9 +194,12 @@ def test_config_from_dev_zero_is_bounded() -> None:
 
 
 def test_the_budget_caps_the_closed_loop_certificate_and_the_report_stays_valid() -> None:
-    """π/2·tanh(1.25 l̃) needs the box cover (|u_eq| reaches 1 in the reach region): the budget,
-    not the 60 s default of the cover, ends it, and the verdict that rests on it is inconclusive
-    (never verified).  The report still validates against the published schema."""
+    """A saturation needs the box cover and is never decided by it (its exit sets have no
+    certified turn), so with a work budget of 200000 arc enclosures (minutes of work on any
+    machine) the time budget ends it: the verdict that rests on it is inconclusive (never
+    verified), the report says the budget ran out during the closed loop, and it still
+    validates against the published schema.  (π/2·tanh(1.25 l̃), used here before, is proved in
+    782 enclosures, about 3 s: a faster machine would have proved it within the budget.)"""
     import json
 
     import jsonschema
@@ -204,10 +207,12 @@ def test_the_budget_caps_the_closed_loop_certificate_and_the_report_stays_valid(
     from friwalk_verify.check.verify import verify
 
     t0 = time.perf_counter()
-    report = verify("pi/2*tanh(1.25*l)", simulation=False, gain=False, timeout=6.0)
-    assert time.perf_counter() - t0 < 6.0 + 10.0
-    closed = report.to_dict()["closed_loop"]
-    assert closed["status"] == "inconclusive"
+    report = verify("Max(Min(3*l, 1.4), -1.4)", simulation=False, gain=False, timeout=4.0,
+                    effort=200000)
+    assert time.perf_counter() - t0 < 4.0 + 10.0
+    data = report.to_dict()
+    assert data["closed_loop"]["status"] == "inconclusive"
+    assert data["budget"]["exhausted_during"] == "closed_loop"
     assert report.verdict == "inconclusive"
     schema = json.loads(json_schema("check"))
     jsonschema.validate(report.to_dict(), schema)
