@@ -194,49 +194,35 @@ def _hull_of(corners: tuple[arb, ...]) -> Interval:
 # _hull_of's (equal ends are equal numbers, whichever ball gave them).
 
 
+def _least(lo: arb, c: arb) -> arb:
+    """The lesser of ``lo`` and ``c``'s lower end (not computed when ``c`` is certainly above)."""
+    if not c >= lo:
+        end = c.lower()
+        if not lo <= end:
+            return end
+    return lo
+
+
+def _greatest(hi: arb, c: arb) -> arb:
+    """The greater of ``hi`` and ``c``'s upper end (not computed when ``c`` is certainly below)."""
+    if not c <= hi:
+        end = c.upper()
+        if not hi >= end:
+            return end
+    return hi
+
+
 def _hull2(c0: arb, c1: arb) -> Interval:
     if not (c0.is_finite() and c1.is_finite()):
         return _hull_of((c0, c1))
-    lo, hi = c0.lower(), c1.upper()
-    if not c1 >= lo:
-        end = c1.lower()
-        if not lo <= end:
-            lo = end
-    if not c0 <= hi:
-        end = c0.upper()
-        if not hi >= end:
-            hi = end
-    return Interval(lo, hi)
+    return Interval(_least(c0.lower(), c1), _greatest(c1.upper(), c0))
 
 
 def _hull4(c0: arb, c1: arb, c2: arb, c3: arb) -> Interval:
     if not (c0.is_finite() and c1.is_finite() and c2.is_finite() and c3.is_finite()):
         return _hull_of((c0, c1, c2, c3))
-    lo, hi = c0.lower(), c3.upper()
-    if not c1 >= lo:
-        end = c1.lower()
-        if not lo <= end:
-            lo = end
-    if not c2 >= lo:
-        end = c2.lower()
-        if not lo <= end:
-            lo = end
-    if not c3 >= lo:
-        end = c3.lower()
-        if not lo <= end:
-            lo = end
-    if not c0 <= hi:
-        end = c0.upper()
-        if not hi >= end:
-            hi = end
-    if not c1 <= hi:
-        end = c1.upper()
-        if not hi >= end:
-            hi = end
-    if not c2 <= hi:
-        end = c2.upper()
-        if not hi >= end:
-            hi = end
+    lo = _least(_least(_least(c0.lower(), c1), c2), c3)
+    hi = _greatest(_greatest(_greatest(c3.upper(), c0), c1), c2)
     return Interval(lo, hi)
 
 
