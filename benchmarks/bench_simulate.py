@@ -61,7 +61,12 @@ def main(argv: list[str] | None = None) -> dict:
     idx_e = np.linspace(0, args.n - 1, args.baseline_exact).astype(int)
     idx_s = np.linspace(0, args.n - 1, args.baseline_sampled + 2).astype(int)[1:-1]
     steps = int(np.ceil(T_MAX / H))
-    simulate_batch(delta=delta, initial_states=states[:64])  # warm caches, not timed
+    # warm the caches the timed runs use, not timed: the compiled δ, the manifold table of this
+    # batch's extent and the certified slope bounds (64 states built a table of another extent
+    # and never took the Lipschitz path, so the first timed repeat paid the set-up)
+    simulate_batch(delta=delta, initial_states=states)
+    simulate_batch(delta=delta, initial_states=states, mode="sampled", max_time=T_MAX)
+    [exact_run(scalar, *states[i], max_step=np.inf, **CAREFUL) for i in idx_e[:5]]
     rows: dict[str, list[float]] = {k: [] for k in (
         "base_exact", "batch_exact", "base_sampled_segment", "base_sampled_interval",
         "batch_sampled")}
