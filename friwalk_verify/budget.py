@@ -27,6 +27,7 @@ import contextlib
 import gc
 import math
 import signal
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -122,30 +123,45 @@ class Budget:
         return Budget(seconds=self.seconds, deadline=time.monotonic() + share * self.remaining())
 
 
-#: Functions where an exception cannot propagate to the block (it is reported as "unraisable"
-#: and lost) or would leave the interpreter half-done (a module half imported).
-_UNSAFE_FUNCTIONS = frozenset({"__del__", "unraisable_hook", "_remove", "__call__"})
+#: Functions where an exception cannot propagate to the block: it is reported as "unraisable"
+#: and lost.  A finaliser or the unraisable hook anywhere; the callbacks of :mod:`weakref`
+#: (``weakref.finalize.__call__``, the dictionaries' and sets' ``remove``) only there.
+_FINALISERS = frozenset({"__del__", "unraisable_hook"})
+_WEAKREF_CALLBACKS = frozenset({"__call__", "remove", "_remove"})
+_WEAKREF_FILES = ("weakref.py", "_weakrefset.py")
 
 
-def _safe_point(frame: Any) -> bool:
+def _safe_point(frame: Any, entry: Any = None) -> bool:
     """Whether an exception raised in ``frame`` reaches the backstopped block intact.
 
     Not in a finaliser (``__del__``, a ``weakref`` callback), not in a garbage-collector
     callback (``gc.callbacks``: Hypothesis installs one), not in ``sys.unraisablehook``
-    and not inside the import machinery (a module half executed would stay broken).  The walk
-    is over the whole stack, once per signal.
+    and not inside the import machinery (a module half executed would stay broken).  Only the
+    frames entered since the block began count: the walk stops at ``entry``, the frame of the
+    ``with`` statement (a block that itself runs during an import, a module's top-level code,
+    is interrupted as any other).  Once per signal.
     """
     in_gc = {getattr(cb, "__code__", None) for cb in gc.callbacks}
-    while frame is not None:
+    while frame is not None and frame is not entry:
         code = frame.f_code
         if code in in_gc or code.co_filename.startswith("<frozen importlib"):
             return False
-        if code.co_name in _UNSAFE_FUNCTIONS and (
-            code.co_name != "__call__" or code.co_filename.endswith("weakref.py")
+        name = code.co_name
+        if name in _FINALISERS or (
+            name in _WEAKREF_CALLBACKS and code.co_filename.endswith(_WEAKREF_FILES)
         ):
             return False
         frame = frame.f_back
     return True
+
+
+def _block_frame() -> Any:
+    """The frame of the ``with`` statement that enters :func:`backstop` (the first one outside
+    :mod:`contextlib`, above this generator)."""
+    frame: Any = sys._getframe(2)
+    while frame is not None and frame.f_code.co_filename == contextlib.__file__:
+        frame = frame.f_back
+    return frame
 
 
 @contextlib.contextmanager
@@ -169,8 +185,10 @@ def backstop(budget: Budget, *, grace: float = GRACE) -> Iterator[None]:
         yield
         return
 
+    entry = _block_frame()
+
     def _expire(signum: int, frame: Any) -> None:
-        if not _safe_point(frame):
+        if not _safe_point(frame, entry):
             return  # the next signal, REFIRE seconds later, tries again
         raise BudgetExhausted("a computation that does not check the budget", budget.seconds)
 

@@ -307,3 +307,25 @@ def test_the_backstop_does_not_raise_inside_a_finaliser_a_gc_callback_or_an_impo
 
     seen["import"] = half_imported.SAFE
     assert seen == {"__del__": False, "gc": False, "plain": True, "import": False}
+
+
+def test_a_backstop_entered_during_an_import_still_fires(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Only the frames entered since the block began count (budget._safe_point stops at the
+    ``with`` statement): a module whose top-level code runs a backstopped loop is interrupted."""
+    (tmp_path / "loops_at_import.py").write_text(
+        "from friwalk_verify.budget import Budget, BudgetExhausted, backstop\n"
+        "FIRED = False\n"
+        "try:\n"
+        "    with backstop(Budget.start(0.2), grace=0.0):\n"
+        "        while True:\n"
+        "            pass\n"
+        "except BudgetExhausted:\n"
+        "    FIRED = True\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    t0 = time.monotonic()
+    import loops_at_import  # type: ignore[import-not-found]
+
+    assert loops_at_import.FIRED
+    assert time.monotonic() - t0 < 30.0  # generous: it ends 0.2 s after the start
