@@ -32,6 +32,15 @@ def _numeric(text: str):
 
 
 @pytest.mark.slow
+def _assert_runs_reach_the_ball_within(text: str, states: np.ndarray, bound: float) -> None:
+    """Exact-mode runs of ``text`` from ``states`` all converge, none later than ``bound``."""
+    from friwalk_verify import simulate_batch
+
+    batch = simulate_batch(delta=text, initial_states=states, mode="exact", max_time=bound + 5.0)
+    assert bool(np.all(batch.converged))
+    assert float(np.max(batch.time)) <= bound
+
+
 def test_paper_delta_is_proved_by_the_lemma_and_its_bounds_hold_in_simulation() -> None:
     expr, delta, slope = _numeric("pi/2*tanh(l)")
     cert = certify_closed_loop(expr, (-10.0, 10.0))
@@ -41,14 +50,9 @@ def test_paper_delta_is_proved_by_the_lemma_and_its_bounds_hold_in_simulation() 
     assert cert.switch_bound == 1
     assert math.isfinite(cert.ball_time_bound) and cert.ball_time_bound > cert.reaching_time_bound
     # second route (sampled evidence): exact-mode runs reach the ball within the bound
-    from friwalk_verify import simulate_batch
-
     rng = np.random.default_rng(7)
     states = np.column_stack([rng.uniform(-10, 10, 40), rng.uniform(-math.pi, math.pi, 40)])
-    batch = simulate_batch(delta="pi/2*tanh(l)", initial_states=states, mode="exact",
-                           max_time=cert.ball_time_bound + 5.0)
-    assert bool(np.all(batch.converged))
-    assert float(np.max(batch.time)) <= cert.ball_time_bound
+    _assert_runs_reach_the_ball_within("pi/2*tanh(l)", states, cert.ball_time_bound)
 
 
 def test_sliding_time_bound_is_an_upper_bound_of_the_quadrature() -> None:
@@ -196,8 +200,6 @@ def test_the_box_cover_stops_on_its_work_budget_and_is_reproducible() -> None:
 
 @pytest.mark.slow
 def test_a_design_with_infeasible_stretches_is_proved_and_its_bounds_hold_in_simulation() -> None:
-    from friwalk_verify import simulate_batch
-
     expr, delta, slope = _numeric("pi/2*tanh(2*l)")
     xs = np.linspace(-1.0, 1.0, 2001)
     assert np.max(np.abs(slope(xs) * np.sin(delta(xs)))) > 1.5  # infeasible near the path
@@ -208,10 +210,7 @@ def test_a_design_with_infeasible_stretches_is_proved_and_its_bounds_hold_in_sim
     # second route (sampled evidence): exact runs from a grid reach the ball within the bound
     grid = np.array([(x, t) for x in np.linspace(-10, 10, 11)
                      for t in np.linspace(-math.pi, math.pi, 8, endpoint=False)])
-    batch = simulate_batch(delta="pi/2*tanh(2*l)", initial_states=grid, mode="exact",
-                           max_time=cert.ball_time_bound + 5.0)
-    assert bool(np.all(batch.converged))
-    assert float(np.max(batch.time)) <= cert.ball_time_bound
+    _assert_runs_reach_the_ball_within("pi/2*tanh(2*l)", grid, cert.ball_time_bound)
 
 
 def test_an_equilibrium_inside_the_origin_cell_is_found_and_marked_stable() -> None:
