@@ -72,6 +72,18 @@ def test_sqrt_on_negative_l_says_where_delta_is_not_real() -> None:
     assert mpmath.sqrt(mpmath.mpf("-1e-6")).imag != 0 and mpmath.sqrt(mpmath.mpf("1e-6")).imag == 0
 
 
+def test_a_min_of_a_non_real_value_is_not_real_and_says_so_in_one_line() -> None:
+    """``Min(l, asin(l))``: sympy refuses to build ``Min`` of a complex ``asin(x)`` for |x| > 1
+    ("not comparable"), which ended ``check`` with exit 70 (an internal error) before."""
+    with pytest.raises(InvalidArgument) as err:
+        check_real_on_domain(ApproachFunction.parse("Min(l, asin(l))"), (-3.0, 3.0))
+    msg = str(err.value)
+    assert "[-3, -1), (1, 3]" in msg and "Min/Max of a non-real value" in msg and "\n" not in msg
+    for x in ("-3", "-1.001", "1.001", "3"):  # second route: mpmath's asin is complex there
+        assert mpmath.asin(mpmath.mpf(x)).imag != 0
+    check_real_on_domain(ApproachFunction.parse("Min(l, asin(l))"), (-1.0, 1.0))  # real there
+
+
 def test_the_non_real_set_is_bisected_and_checked_by_mpmath() -> None:
     with pytest.raises(InvalidArgument) as err:
         check_real_on_domain(ApproachFunction.parse("sqrt(1 - l**2)"), (-3.0, 3.0))

@@ -9,6 +9,7 @@ which the path frame is singular inside the domain (1 − κ l̃ = 0).  Imports 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -84,8 +85,19 @@ def check_real_on_domain(delta: ApproachFunction, domain: tuple[float, float],
     with np.errstate(all="ignore"):
         values = np.broadcast_to(np.asarray(delta.value(grid), dtype=float), grid.shape)
 
+    def value_at(x: float, digits: int) -> Any:
+        """``delta(x)`` by sympy, or ``None`` where sympy refuses to build it: a ``Min``/``Max``
+        of a non-real argument ("not comparable") has no real value."""
+        try:
+            return sympy.N(delta.expr.subs(l_symbol(), sympy.Float(x, 30)), digits)
+        except (TypeError, ValueError):
+            return None
+
     def not_real(x: float) -> bool:
-        v = complex(sympy.N(delta.expr.subs(l_symbol(), sympy.Float(x, 30)), 30))
+        value = value_at(x, 30)
+        if value is None:
+            return True
+        v = complex(value)
         return math.isfinite(v.real) and math.isfinite(v.imag) and abs(v.imag) > 1e-12 * (
             1.0 + abs(v.real))
 
@@ -115,7 +127,8 @@ def check_real_on_domain(delta: ApproachFunction, domain: tuple[float, float],
             continue  # NaN of another kind (0/0 at a point): not decided here
         if witness is None:
             x = float(grid[i])
-            witness = (x, sympy.sstr(sympy.N(delta.expr.subs(l_symbol(), sympy.Float(x)), 6)))
+            value = value_at(x, 6)
+            witness = (x, "a Min/Max of a non-real value" if value is None else sympy.sstr(value))
 
         def edge(inside: float, outside: float) -> float:
             for _ in range(80):
