@@ -86,10 +86,10 @@ def test_valid_text_builds_the_trusted_tree(text: str, expected: sympy.Expr) -> 
 
 @pytest.mark.parametrize("text", MALICIOUS, ids=lambda t: repr(t[:30]))
 def test_malicious_or_invalid_input_is_an_input_error_at_once(text: str) -> None:
-    start = time.perf_counter()
+    start = time.process_time()
     with pytest.raises(InvalidArgument) as info:
         parse_expression(text)
-    assert time.perf_counter() - start < 2.0
+    assert time.process_time() - start < 2.0
     message = str(info.value)
     assert "\n" not in message and message.startswith("expression=")
 

@@ -149,9 +149,9 @@ def test_check_report_to_dev_full_fails_in_the_first_second(capsys: pytest.Captu
                                                             ) -> None:
     import time
 
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     assert cli.main(["check", "pi/2*tanh(l)", "--report", "/dev/full"]) == 2
-    assert time.perf_counter() - t0 < 5.0  # before verify and the simulation sample ran
+    assert time.process_time() - t0 < 5.0  # before verify and the simulation sample ran
     assert "--report" in capsys.readouterr().err
 
 

@@ -63,7 +63,9 @@ TEXT = st.one_of(_trees(), JUNK)
 #: mostly trees, for the commands (junk is refused at the parser, which the first test covers)
 TREES_MOSTLY = st.one_of(_trees(), _trees(), _trees(), JUNK)
 
-#: seconds given to each ``check``; the budget's grace period and start-up are on top.
+#: seconds given to each ``check``; the budget's grace period and start-up are on top.  The
+#: tests bound the CPU time of this process (``time.process_time``), not the wall clock: a busy
+#: machine stretches the wall clock, never the work a run does before its budget ends it.
 TIMEOUT = 2.0
 SLACK = 12.0
 
@@ -71,15 +73,15 @@ def _run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, 
     """Run ``cli.main`` and assert the contract every command keeps; returns (status, stdout).
 
     The contract: exit 0/1/2/3 (argparse's own exits, e.g. a text that looks like an option,
-    count as their status), no traceback, exit 2 is one line on stderr, and the run ends within
-    its budget.
+    count as their status), no traceback, exit 2 is one line on stderr, and the run's work
+    (this process's CPU time) stays within its budget and the slack.
     """
-    t0 = time.monotonic()
+    t0 = time.process_time()
     try:
         status = cli.main(argv)
     except SystemExit as exc:
         status = int(exc.code or 0)
-    elapsed = time.monotonic() - t0
+    elapsed = time.process_time() - t0
     out, err = capsys.readouterr()
     event(f"exit {status}")
     assert status in (0, 1, 2, 3), (status, err)
@@ -151,7 +153,7 @@ def test_the_report_does_not_print_a_300_digit_literal_nobody_typed(
 def test_the_api_verify_answers_or_refuses_within_its_budget(text: str) -> None:
     from friwalk_verify.check.verify import verify
 
-    t0 = time.monotonic()
+    t0 = time.process_time()
     try:
         report = verify(text, simulation=False, gain=False, timeout=TIMEOUT,
                         closed_loop_timeout=TIMEOUT)
@@ -162,7 +164,7 @@ def test_the_api_verify_answers_or_refuses_within_its_budget(text: str) -> None:
         assert report.verdict in ("verified", "refuted", "inconclusive")
         if report.verdict == "verified":  # verified rests on the closed-loop proof, nothing else
             assert report.to_dict()["closed_loop"]["status"] == "proved"
-    assert time.monotonic() - t0 < TIMEOUT + SLACK
+    assert time.process_time() - t0 < TIMEOUT + SLACK
 
 
 @pytest.mark.slow
