@@ -13,7 +13,9 @@ The one outcome vocabulary of the package (ground floor; imports nothing of ours
 * the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`);
 * the one serialisation of results: :func:`json_ready` and :func:`to_dict` (the fields of a
   frozen dataclass, enums by value, nested results by their own ``to_dict``), and the mixin
-  :class:`Serialised` that gives a result class its ``to_dict()``.
+  :class:`Serialised` that gives a result class its ``to_dict()``;
+* the one ``repr`` of a result that holds arrays: the mixin :class:`ArrayFields` (an array by
+  its dtype and shape, not its values).
 
 Exceptions are for misuse and bugs only.
 """
@@ -44,6 +46,7 @@ __all__ = [
     "json_ready",
     "to_dict",
     "Serialised",
+    "ArrayFields",
 ]
 
 #: Exit status: success, verified, every required property holds.
@@ -358,3 +361,39 @@ class Outcome(Serialised):
     def __post_init__(self) -> None:
         if self.status is Status.REFUTED and self.counterexample is None:
             raise ValueError("a REFUTED outcome must carry its counterexample")
+
+
+def _summary(value: Any) -> str:
+    """``repr`` of a field's value, an array (numpy's or any with ``shape`` and ``dtype``) by
+    its type, dtype and shape."""
+    shape, dtype = getattr(value, "shape", None), getattr(value, "dtype", None)
+    if isinstance(shape, tuple) and dtype is not None:
+        return f"<{type(value).__name__} {dtype} {shape}>"
+    return repr(value)
+
+
+class ArrayFields:
+    """Mixin of a dataclass that holds arrays: its ``repr`` shows an array by its dtype and
+    shape, not its values; every other field by its own ``repr``, and a field declared
+    ``field(repr=False)`` not at all.
+
+    Declare the dataclass with ``repr=False``, so that the generated ``__repr__`` does not
+    replace this one (``tests/test_architecture.py`` checks every dataclass that shows an array
+    field).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> @dataclass(frozen=True, repr=False)
+    ... class Run(ArrayFields):
+    ...     n: int
+    ...     ts: np.ndarray
+    ...     ys: np.ndarray | None = None
+    >>> Run(3, np.zeros(3))
+    Run(n=3, ts=<ndarray float64 (3,)>, ys=None)
+    """
+
+    def __repr__(self) -> str:
+        shown = (f"{f.name}={_summary(getattr(self, f.name))}"
+                 for f in fields(self) if f.repr)  # type: ignore[arg-type]
+        return f"{type(self).__qualname__}({', '.join(shown)})"

@@ -346,3 +346,47 @@ def test_a_lazy_wing_lists_its_names_and_a_verb_wing_calls_its_verb(monkeypatch)
         module = importlib.import_module(f"friwalk_verify.{wing}")
         assert isinstance(module, types.ModuleType) and callable(module)
         assert type(module).__doc__ == f"The module friwalk_verify.{wing}, callable as its {wing}."
+
+
+def _dataclasses_showing_arrays(source: str) -> list[tuple[str, bool]]:
+    """``(class name, uses ArrayFields' repr)`` of each dataclass of ``source`` with an array
+    field (annotation naming ``ndarray``) that its ``repr`` shows."""
+    found = []
+    for node in ast.walk(ast.parse(source)):
+        if not isinstance(node, ast.ClassDef):
+            continue
+        decorators = [d for d in node.decorator_list
+                      if "dataclass" in ast.unparse(d.func if isinstance(d, ast.Call) else d)]
+        if not decorators:
+            continue
+        shown = [stmt for stmt in node.body if isinstance(stmt, ast.AnnAssign)
+                 and "ndarray" in ast.unparse(stmt.annotation)
+                 and "repr=False" not in ast.unparse(stmt.value or ast.Constant(None))]
+        if shown:
+            call = decorators[0]
+            no_generated_repr = isinstance(call, ast.Call) and any(
+                k.arg == "repr" and isinstance(k.value, ast.Constant) and k.value.value is False
+                for k in call.keywords)
+            mixin = any(ast.unparse(base).endswith("ArrayFields") for base in node.bases)
+            found.append((node.name, no_generated_repr and mixin))
+    return found
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_a_dataclass_shows_its_arrays_by_shape(path: Path) -> None:
+    """One repr rule for results that hold arrays (``outcomes.ArrayFields``), not a
+    ``field(repr=False)`` on each array or the values of all of them."""
+    for name, ok in _dataclasses_showing_arrays(path.read_text(encoding="utf-8")):
+        assert ok, (f"{path.relative_to(PACKAGE)}: dataclass {name} shows an array field: "
+                    "declare it @dataclass(..., repr=False) with the mixin ArrayFields")
+
+
+def test_the_array_repr_rule_sees_a_plain_dataclass() -> None:
+    plain = ("@dataclass(frozen=True)\nclass Run:\n    n: int\n    ts: np.ndarray\n")
+    hidden = plain.replace("np.ndarray", "np.ndarray = field(repr=False)")
+    ruled = plain.replace("(frozen=True)", "(frozen=True, repr=False)").replace(
+        "class Run:", "class Run(Serialised, ArrayFields):")
+    assert _dataclasses_showing_arrays(plain) == [("Run", False)]
+    assert _dataclasses_showing_arrays(hidden) == []
+    assert _dataclasses_showing_arrays(ruled) == [("Run", True)]
+    assert _dataclasses_showing_arrays(plain.replace("(frozen=True)", "")) == [("Run", False)]

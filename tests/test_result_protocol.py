@@ -171,3 +171,23 @@ def test_a_failed_synthesis_writes_strict_json() -> None:
     assert data["status"] == "infeasible_at_origin" and data["delta"] is None
     assert data["cos_delta"] and all(v is None for v in data["cos_delta"])
     json.dumps(data, allow_nan=False)
+
+
+def test_a_result_that_holds_arrays_shows_them_by_shape_not_values() -> None:
+    """``outcomes.ArrayFields``: a batch of 5000 runs prints in one short line; a field declared
+    ``repr=False`` stays hidden; the generated dataclass repr would print the values."""
+    import numpy as np
+
+    from friwalk_verify.hybrid.trajectory import BatchResult
+    from friwalk_verify.outcomes import ArrayFields
+
+    n = 5000
+    batch = BatchResult(n=n, initial_states=np.zeros((n, 2)), converged=np.ones(n, bool),
+                        converged_fraction=1.0, time=np.full(n, 0.123456789), length=np.zeros(n),
+                        switches=np.zeros(n, np.int64), counterexamples=np.zeros((0, 2)),
+                        final=np.zeros((n, 2)), semantics="exact", options={"secret": 1})
+    text = repr(batch)
+    assert type(batch).__repr__ is ArrayFields.__repr__
+    assert "time=<ndarray float64 (5000,)>" in text and "converged=<ndarray bool (5000,)>" in text
+    assert "0.123456789" not in text and "secret" not in text  # values; a repr=False field
+    assert text.startswith("BatchResult(n=5000, ") and len(text) < 700

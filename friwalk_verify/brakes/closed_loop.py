@@ -31,15 +31,15 @@ from friwalk_verify.brakes.rolling import body_velocity, hub_torques
 from friwalk_verify.conventions import TURN_DEMAND, brake_command, normalise_step, wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["TrackingComparison", "closed_loop_comparison"]
 
 _ACTION = {u: a for a, u in TURN_DEMAND.items()}
 
 
-@dataclass(frozen=True, kw_only=True)
-class TrackingComparison(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class TrackingComparison(Serialised, ArrayFields):
     """The dynamic closed loop versus the kinematic one, at equal travelled distance.
 
     Attributes

@@ -31,7 +31,7 @@ from friwalk_verify.brakes.record import DynamicState, concatenate
 from friwalk_verify.brakes.rolling import body_velocity, hub_torques
 from friwalk_verify.conventions import Action, WalkerParameters, brake_command
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["TurnResponse", "turn_response", "steady_radius_ratio", "required_friction_closed_form"]
 
@@ -75,8 +75,8 @@ def required_friction_closed_form(
     return max(0.0, params.rolling_friction * (k * (2.0 + tolerance) / tolerance - 1.0))
 
 
-@dataclass(frozen=True, kw_only=True)
-class TurnResponse(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class TurnResponse(Serialised, ArrayFields):
     """A Turn Right on the dynamic model, started from steady free walking at ``t = 0``.
 
     Attributes

@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.errors import InvalidArgument, check_finite, check_integer, check_real
 
 __all__ = ["ConstantPush", "NoisyPush", "WalkingPush", "Push", "walking_force"]
 
@@ -125,13 +125,11 @@ class NoisyPush:
         for name in ("force", "torque"):
             check_finite(name, getattr(self, name))
         for name in ("force_std", "torque_std"):
-            if check_finite(name, getattr(self, name)) < 0.0:
-                raise InvalidArgument(name, getattr(self, name), "a non-negative deviation")
+            check_real(name, getattr(self, name), low=0.0, expected="a non-negative deviation")
         for name in ("correlation_time", "step", "horizon"):
-            if check_finite(name, getattr(self, name)) <= 0.0:
-                raise InvalidArgument(name, getattr(self, name), "a positive time in s")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise InvalidArgument("seed", self.seed, "a non-negative integer")
+            check_real(name, getattr(self, name), low=0.0, open_low=True,
+                       expected="a positive time in s")
+        check_integer("seed", self.seed, 0, expected="a non-negative integer")
 
     @functools.cached_property
     def _noise(self) -> np.ndarray:

@@ -13,7 +13,7 @@ import numpy as np
 
 from friwalk_verify.brakes.rolling import body_velocity
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["DynamicState", "DynamicRecord", "concatenate"]
 
@@ -31,8 +31,8 @@ class DynamicState:
     distance: float = 0.0  #: travelled distance ``int |v| dt`` (m), exact per event-free piece
 
 
-@dataclass(frozen=True, kw_only=True)
-class DynamicRecord(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class DynamicRecord(Serialised, ArrayFields):
     """A sampled run of the dynamic model.
 
     Attributes

@@ -38,7 +38,7 @@ from friwalk_verify.check.robustness_report import RobustnessReport
 from friwalk_verify.errors import InvalidArgument, check_finite
 from friwalk_verify.hybrid.disturbed import Disturbances, simulate_disturbed
 from friwalk_verify.model.approach_function import ApproachFunction, as_approach_function
-from friwalk_verify.outcomes import Serialised, Status
+from friwalk_verify.outcomes import ArrayFields, Serialised, Status
 
 __all__ = ["robustness", "Margin", "sampled_evidence", "band_curve", "margin_search"]
 
@@ -153,10 +153,7 @@ def sampled_evidence(delta: ApproachFunction, settings: BandSettings, *,
     rng = np.random.default_rng(seed)
     states = np.column_stack([rng.uniform(-domain[0], domain[0], sample),
                               rng.uniform(-domain[1], domain[1], sample)])
-    dist = Disturbances(rate=settings.rate, speed=settings.speed, delay=settings.delay,
-                        noise_l=settings.noise_l, noise_theta=settings.noise_theta,
-                        noise_model=noise_model, curvature=settings.curvature, seed=seed,
-                        params=settings.params)
+    dist = Disturbances.of(settings, noise_model=noise_model, seed=seed, params=settings.params)
     run = simulate_disturbed(delta, states, dist)
     out = {"status": Status.SAMPLED.value, "starts": sample, "seed": seed,
             "noise_model": noise_model, "duration_s": run.steps / settings.rate,
@@ -274,8 +271,8 @@ def robustness(delta: ApproachFunction | str, settings: BandSettings | None = No
                             elapsed_s=time.perf_counter() - t0)
 
 
-@dataclass(frozen=True, kw_only=True)
-class _Study:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class _Study(ArrayFields):
     """The fixed inputs of one study's parts (a margin with its observed failure, a curve)."""
 
     delta: ApproachFunction

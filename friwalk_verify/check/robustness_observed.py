@@ -46,11 +46,8 @@ def with_value(base: BandSettings, name: str, value: float) -> BandSettings:
 
 def _disturbances(s: BandSettings, name: str, value: float, seed: int) -> Disturbances:
     """The simulator's settings with ``name = value`` (beyond the certificate's own limits)."""
-    kw: dict[str, Any] = {"rate": s.rate, "speed": s.speed, "delay": s.delay,
-                          "noise_l": s.noise_l, "noise_theta": s.noise_theta,
-                          "curvature": s.curvature}
-    kw[name] = (min(s.speed[0], value), value) if name == "speed" else value
-    return Disturbances(**kw, seed=seed, params=s.params)
+    changed = (min(s.speed[0], value), value) if name == "speed" else value
+    return Disturbances.of(s, **{name: changed}, seed=seed, params=s.params)
 
 
 def observed_failure(delta: ApproachFunction, base: BandSettings, name: str, *,

@@ -10,9 +10,9 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from friwalk_verify.certify.band.settings import ControllerSettings
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_domain, check_finite
+from friwalk_verify.model.controller_settings import ControllerSettings
 
 __all__ = ["DesignRequirements"]
 
@@ -27,7 +27,7 @@ class DesignRequirements(ControllerSettings):
         ``R`` in m (the rear axle is ``2R`` long).
     rate, speed, delay, noise_l, noise_theta, curvature
         The controller rate and the disturbances, the six settings of
-        :class:`~friwalk_verify.certify.band.settings.ControllerSettings` (units and defaults
+        :class:`~friwalk_verify.model.controller_settings.ControllerSettings` (units and defaults
         there), checked by :meth:`band_settings`.
     band_limit : float
         How far from the path the walker may stray once on it, m (``0 < limit <= R/2``).

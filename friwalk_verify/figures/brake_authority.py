@@ -15,13 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["BrakeAuthority", "brake_authority", "plot_brake_authority"]
 
 
-@dataclass(frozen=True, kw_only=True)
-class BrakeAuthority(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class BrakeAuthority(Serialised, ArrayFields):
     """Data of Fig. ``BrakeAuthority``.
 
     Attributes

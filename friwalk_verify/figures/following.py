@@ -23,7 +23,7 @@ import numpy as np
 from friwalk_verify.conventions import approach_heading
 from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 from friwalk_verify.model.canned import PAPER_DELTA_TEXT
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = [
     "PhasePortrait",
@@ -41,8 +41,8 @@ VAR_DELTA_STARTS: tuple[tuple[float, float], ...] = tuple(
 )
 
 
-@dataclass(frozen=True, kw_only=True)
-class PhasePortrait(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class PhasePortrait(Serialised, ArrayFields):
     """Data of Fig. ``VarDelta``: runs of the law for one delta plus the manifold curve."""
 
     JSON_FIELDS = ("delta", "runs")
@@ -92,8 +92,8 @@ def plot_var_delta(result: PhasePortrait, ax: Any = None) -> Any:
     return ax
 
 
-@dataclass(frozen=True, kw_only=True)
-class StabExample(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class StabExample(Serialised, ArrayFields):
     """Data of Fig. ``ExampleStab``.
 
     Attributes

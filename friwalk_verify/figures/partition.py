@@ -37,7 +37,7 @@ from friwalk_verify.model.boundary_functions import (
     sigma_positive,
     sigma_right,
 )
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = [
     "BoundaryPartition",
@@ -64,8 +64,8 @@ def dark_region(l: npt.ArrayLike, theta: npt.ArrayLike, delta: float) -> np.ndar
     return band & ((theta <= 0.0) | (sigma_right(l, theta) <= 0.0))
 
 
-@dataclass(frozen=True, kw_only=True)
-class BoundaryPartition(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class BoundaryPartition(Serialised, ArrayFields):
     """Data of Fig. ``Boundaries``.
 
     Attributes

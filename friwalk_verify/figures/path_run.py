@@ -18,13 +18,13 @@ from typing import Any
 
 import numpy as np
 
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["PathRun", "path_run", "plot_path_vehicle", "plot_path_errors"]
 
 
-@dataclass(frozen=True, kw_only=True)
-class PathRun(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class PathRun(Serialised, ArrayFields):
     """Data of Figs. ``PathVehicle`` and ``Errors``.
 
     Attributes

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import wrap_angle
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["FramesFigure", "frames_figure", "project_on_circle", "plot_frames"]
 
@@ -36,8 +36,8 @@ def project_on_circle(x: float, y: float, theta: float, radius: float) -> tuple[
     return s, l, theta_d, float(wrap_angle(theta - theta_d))
 
 
-@dataclass(frozen=True, kw_only=True)
-class FramesFigure(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class FramesFigure(Serialised, ArrayFields):
     """Data of Fig. ``rf``.
 
     Attributes

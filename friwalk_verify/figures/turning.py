@@ -23,13 +23,13 @@ import numpy as np
 
 from friwalk_verify.conventions import TURN_DEMAND, Action, approach_heading, wrap_angle
 from friwalk_verify.model.kinematics import arc_flow
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["TurningPortrait", "turning_portrait", "plot_turning_portrait", "plot_wrapped"]
 
 
-@dataclass(frozen=True, kw_only=True)
-class TurningPortrait(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class TurningPortrait(Serialised, ArrayFields):
     """Data of Fig. ``PhasePortTurning``.
 
     Attributes

@@ -98,6 +98,7 @@ from friwalk_verify.model.boundary_functions import (
     sigma_positive,
     sigma_right,
 )
+from friwalk_verify.outcomes import ArrayFields
 
 __all__ = ["ApproachPlan", "RULES", "check_rule", "plan_approach",
            "plan_segments"]
@@ -111,8 +112,8 @@ _SIGMA_TOL = 1e-12
 _TIE = 1e-9
 
 
-@dataclass(frozen=True, kw_only=True)
-class ApproachPlan:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class ApproachPlan(ArrayFields):
     """The Turning - Straight - Controlled manoeuvre from each of ``N`` states (arrays ``(N,)``).
 
     Attributes

@@ -19,7 +19,7 @@ Forward motion (``v > 0``) only.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,20 +33,20 @@ from friwalk_verify.hybrid.law import heading_error, held_demand
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import turn_demand_on_manifold
 from friwalk_verify.model.paths.path import Path
-from friwalk_verify.outcomes import Serialised
+from friwalk_verify.outcomes import ArrayFields, Serialised
 
 __all__ = ["CurvedRun", "PathTrajectory", "curved_sampled", "summarise"]
 
 
-@dataclass(frozen=True, kw_only=True)
-class CurvedRun:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class CurvedRun(ArrayFields):
     """Arrays of a curved-path run: ``t (K+1,)`` s, ``poses (N, K+1, 3)``, ``frenet (N, K+1, 4)``
     ``(s, l, theta_tilde, c)``, ``us (N, K)`` turn demands (``nan`` = Stop), ``stopped (N,)``."""
 
     t: np.ndarray
-    poses: np.ndarray = field(repr=False)
-    frenet: np.ndarray = field(repr=False)
-    us: np.ndarray = field(repr=False)
+    poses: np.ndarray
+    frenet: np.ndarray
+    us: np.ndarray
     stopped: np.ndarray
     h: float
 
@@ -90,8 +90,8 @@ def curved_sampled(path: Path, delta: ApproachFunction, poses: np.ndarray, *,
                      stopped=stopped, h=h)
 
 
-@dataclass(frozen=True, kw_only=True)
-class PathTrajectory(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class PathTrajectory(Serialised, ArrayFields):
     """One walker on a curved path (sampled data).  Times in s, poses in m/rad.
 
     ``band`` is ``(max |l_tilde|, max |theta_tilde|)`` over the final ``window`` seconds before
@@ -104,10 +104,10 @@ class PathTrajectory(Serialised):
     in the final window.
     """
 
-    t: np.ndarray = field(repr=False)
-    poses: np.ndarray = field(repr=False)
-    frenet: np.ndarray = field(repr=False)
-    demands: np.ndarray = field(repr=False)
+    t: np.ndarray
+    poses: np.ndarray
+    frenet: np.ndarray
+    demands: np.ndarray
     converged: bool
     band: tuple[float, float]
     switches: int

@@ -29,15 +29,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, wrap_angle
-from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.errors import InvalidArgument, check_finite, check_integer
 from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.law import equivalent_control, heading_error, held_demand
 from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.model.controller_settings import ControllerSettings
 from friwalk_verify.model.kinematics import frenet_rhs
+from friwalk_verify.outcomes import ArrayFields
 
 __all__ = ["Disturbances", "DisturbedRun", "simulate_disturbed", "arc_step"]
 
@@ -45,34 +48,23 @@ _NOISE_MODELS = ("worst", "random")
 
 
 @dataclass(frozen=True, kw_only=True)
-class Disturbances:
+class Disturbances(ControllerSettings):
     """Controller rate and disturbances of a disturbed sampled run (physical units).
 
     Attributes
     ----------
-    rate : float
-        Controller rate in Hz.
-    speed : (float, float)
-        Walking speed range ``(v_lo, v_hi)`` in m/s.
-    delay : float
-        Input delay in s.
-    noise_l, noise_theta : float
-        Measurement error bounds (m, rad).
+    rate, speed, delay, noise_l, noise_theta, curvature
+        Inherited (:class:`~friwalk_verify.model.controller_settings.ControllerSettings`);
+        a run may go beyond a band certificate's limits, so only signs and order are checked.
     noise_model : str
         ``"worst"`` or ``"random"``.
-    curvature : float
-        Path curvature bound ``K`` in 1/m.
     seed : int
         Seed of every random draw.
+    params : WalkerParameters
+        Gives ``R``; its ``speed`` is not used (``speed`` above is).
     """
 
-    rate: float = 50.0
-    speed: tuple[float, float] = (0.5, 0.5)
-    delay: float = 0.0
-    noise_l: float = 0.0
-    noise_theta: float = 0.0
     noise_model: str = "worst"
-    curvature: float = 0.0
     seed: int = 0
     params: WalkerParameters = field(default_factory=WalkerParameters)
 
@@ -85,12 +77,23 @@ class Disturbances:
             raise InvalidArgument("speed", self.speed, "0 < v_lo <= v_hi in m/s")
         if self.noise_model not in _NOISE_MODELS:
             raise InvalidArgument("noise_model", self.noise_model, f"one of {_NOISE_MODELS}")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise InvalidArgument("seed", self.seed, "a non-negative integer")
+        check_integer("seed", self.seed, 0, expected="a non-negative integer")
+
+    @classmethod
+    def of(cls, settings: ControllerSettings, **changes: Any) -> Disturbances:
+        """The simulator's settings of ``settings`` (a band certificate's, say), with ``changes``
+        (``noise_model``, ``seed``, ``params`` or any of the six settings).
+
+        Examples
+        --------
+        >>> Disturbances.of(ControllerSettings(rate=20.0), seed=3).rate
+        20.0
+        """
+        return cls(**{**settings.controller_settings(), **changes})
 
 
-@dataclass(frozen=True, kw_only=True)
-class DisturbedRun:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class DisturbedRun(ArrayFields):
     """Per-trajectory outcomes (arrays ``(N,)`` unless noted); sampled evidence.
 
     Attributes
@@ -110,7 +113,7 @@ class DisturbedRun:
     switch_rate_s: np.ndarray
     switch_rate_m: np.ndarray
     brake_rate_s: np.ndarray
-    ys: np.ndarray | None = field(default=None, repr=False)
+    ys: np.ndarray | None = None
 
 
 def arc_step(l: np.ndarray, th: np.ndarray, u: np.ndarray, s: np.ndarray,

@@ -53,6 +53,7 @@ from friwalk_verify.hybrid.modes import Mode
 from friwalk_verify.hybrid.path_following import ManifoldTable
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.kinematics import arc_flow, turn_demand_on_manifold
+from friwalk_verify.outcomes import ArrayFields
 
 __all__ = ["ExactBatch", "Segment", "approach_exact", "following_exact", "ARC_GRID"]
 
@@ -83,8 +84,8 @@ class Segment:
     demand: int | None
 
 
-@dataclass(frozen=True, kw_only=True)
-class ExactBatch:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class ExactBatch(ArrayFields):
     """Per-trajectory outcomes of an exact run (arrays ``(N,)``)."""
 
     converged: np.ndarray

@@ -22,7 +22,7 @@ largest, so that no prefix sum runs through the near-singular cells of another s
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -30,6 +30,7 @@ import numpy as np
 from friwalk_verify.hybrid.fast_delta import compiled
 from friwalk_verify.hybrid.law import equivalent_control, heading_error
 from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.outcomes import ArrayFields
 
 __all__ = ["heading_error", "equivalent_control", "ManifoldTable", "sign_change_roots"]
 
@@ -41,8 +42,8 @@ _ORDERS = (8, 6, 4)
 _AGREE = 4.5e-16
 
 
-@dataclass(frozen=True, kw_only=True)
-class ManifoldTable:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class ManifoldTable(ArrayFields):
     """Precomputed sliding data of one ``delta`` on ``[-extent, extent]`` (straight path).
 
     Grid nodes are dense (geometric) near ``l = 0`` and near every equilibrium, uniform
@@ -76,17 +77,17 @@ class ManifoldTable:
     delta: ApproachFunction
     ball: float
     extent: float
-    nodes: np.ndarray = field(repr=False)
-    cumulative: np.ndarray = field(repr=False)
-    anchor_side: np.ndarray = field(repr=False)
-    orders: np.ndarray = field(repr=False)
-    stops: np.ndarray = field(repr=False)
-    stop_values: np.ndarray = field(repr=False)
-    stop_cells: np.ndarray = field(repr=False)
-    ref_node: np.ndarray = field(repr=False)
-    ref_value: np.ndarray = field(repr=False)
-    kinds: np.ndarray = field(repr=False)
-    equilibria: np.ndarray = field(repr=False)
+    nodes: np.ndarray
+    cumulative: np.ndarray
+    anchor_side: np.ndarray
+    orders: np.ndarray
+    stops: np.ndarray
+    stop_values: np.ndarray
+    stop_cells: np.ndarray
+    ref_node: np.ndarray
+    ref_value: np.ndarray
+    kinds: np.ndarray
+    equilibria: np.ndarray
     ball_low: float = math.inf
     ball_high: float = -math.inf
 

@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -57,6 +57,7 @@ from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.hybrid.approach_automaton import plan_approach
 from friwalk_verify.hybrid.law import equivalent_control, heading_error, held_demand
 from friwalk_verify.model.approach_function import ApproachFunction
+from friwalk_verify.outcomes import ArrayFields
 
 __all__ = ["SampledBatch", "following_policy", "approach_policy", "sampled_run",
            "path_band_limit", "BAND_LIMIT_FACTOR", "REALISATIONS", "EQUILIBRIUM_GRID"]
@@ -70,8 +71,8 @@ EQUILIBRIUM_GRID = 4001
 Policy = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
-@dataclass(frozen=True, kw_only=True)
-class SampledBatch:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class SampledBatch(ArrayFields):
     """Per-trajectory outcomes of a sampled-data run (arrays ``(N,)`` unless noted).
 
     ``switches`` counts up to convergence (every switch of a run that does not converge);
@@ -86,9 +87,9 @@ class SampledBatch:
     band: np.ndarray  # (N, 2): max |l|, max |theta| over the final window
     switch_rate: np.ndarray
     chattering: np.ndarray
-    ts: np.ndarray | None = field(default=None, repr=False)  # (K+1,) when recorded
-    ys: np.ndarray | None = field(default=None, repr=False)  # (N, K+1, 2) when recorded
-    us: np.ndarray | None = field(default=None, repr=False)  # (N, K) when recorded
+    ts: np.ndarray | None = None  # (K+1,) when recorded
+    ys: np.ndarray | None = None  # (N, K+1, 2) when recorded
+    us: np.ndarray | None = None  # (N, K) when recorded
 
 
 #: Zero-order-hold realisations of the law's sliding branch (:func:`following_policy`).

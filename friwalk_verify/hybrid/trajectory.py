@@ -15,7 +15,7 @@ import numpy as np
 
 from friwalk_verify.conventions import Action
 from friwalk_verify.hybrid.modes import Mode
-from friwalk_verify.outcomes import Serialised, Status
+from friwalk_verify.outcomes import ArrayFields, Serialised, Status
 
 __all__ = ["Trajectory", "BatchResult", "DEFAULT_BALL", "MAX_COUNTEREXAMPLES"]
 
@@ -25,8 +25,8 @@ DEFAULT_BALL = 1e-3
 MAX_COUNTEREXAMPLES = 100
 
 
-@dataclass(frozen=True, kw_only=True)
-class Trajectory(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class Trajectory(Serialised, ArrayFields):
     """One simulated run (normalised units).
 
     Attributes
@@ -67,11 +67,11 @@ class Trajectory(Serialised):
         sliding motion ends away from the path.
     """
 
-    ts: np.ndarray = field(repr=False)
-    ys: np.ndarray = field(repr=False)
+    ts: np.ndarray
+    ys: np.ndarray
     segments: tuple[Action, ...]
     modes: tuple[Mode, ...]
-    switch_times: np.ndarray = field(repr=False)
+    switch_times: np.ndarray
     converged: bool
     time: float
     length: float
@@ -140,8 +140,8 @@ class Trajectory(Serialised):
                                "_chattering_json"})
 
 
-@dataclass(frozen=True, kw_only=True)
-class BatchResult:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class BatchResult(ArrayFields):
     """A batch of runs from ``N`` initial states (arrays ``(N,)`` unless noted).
 
     ``switches`` counts up to convergence, as in :class:`Trajectory`; ``band`` ``(N, 2)``,
@@ -150,19 +150,19 @@ class BatchResult:
     """
 
     n: int
-    initial_states: np.ndarray = field(repr=False)
-    converged: np.ndarray = field(repr=False)
+    initial_states: np.ndarray
+    converged: np.ndarray
     converged_fraction: float
-    time: np.ndarray = field(repr=False)
-    length: np.ndarray = field(repr=False)
-    switches: np.ndarray = field(repr=False)
-    counterexamples: np.ndarray = field(repr=False)
-    final: np.ndarray = field(repr=False)
+    time: np.ndarray
+    length: np.ndarray
+    switches: np.ndarray
+    counterexamples: np.ndarray
+    final: np.ndarray
     semantics: str
-    band: np.ndarray | None = field(default=None, repr=False)
-    switch_rate: np.ndarray | None = field(default=None, repr=False)
-    switch_rate_per_second: np.ndarray | None = field(default=None, repr=False)
-    zeno: np.ndarray | None = field(default=None, repr=False)
+    band: np.ndarray | None = None
+    switch_rate: np.ndarray | None = None
+    switch_rate_per_second: np.ndarray | None = None
+    zeno: np.ndarray | None = None
     options: dict[str, Any] = field(default_factory=dict, repr=False)
     approach_rule: str | None = None
     status: Status = Status.SAMPLED

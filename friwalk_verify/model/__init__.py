@@ -2,7 +2,8 @@
 
 Kinematics (:mod:`.kinematics`), the boundary functions σ_R, σ_L, σ_N, σ_P
 (:mod:`.boundary_functions`), the approach function δ(l̃) (:mod:`.approach_function`) and its
-allow-list parser (:mod:`.expression`), the canned models of the paper (:mod:`.canned`), planned
+allow-list parser (:mod:`.expression`), the six settings of a sampled controller
+(:mod:`.controller_settings`), the canned models of the paper (:mod:`.canned`), planned
 paths (:mod:`.paths`), the sympy symbols ``l``, ``theta``, ``delta`` (:mod:`.symbols`), the
 one initial-state sampler (:mod:`.sampling`) and the one sampled
 worst-case turn-demand routine (:mod:`.turn_demand`).
@@ -27,6 +28,7 @@ _EXPORTS, __all__, __getattr__, __dir__ = lazy_wing(__name__, {
     ".expression": ("parse_expression", "FUNCTIONS", "MAX_LENGTH", "MAX_DEPTH"),
     ".expression_tree": ("MAX_EXPONENT", "MAX_CONSTANT_DIGITS"),
     ".kinematics": ("frenet_rhs", "arc_flow", "turn_demand_on_manifold"),
+    ".controller_settings": ("ControllerSettings",),
 })
 
 if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
@@ -38,6 +40,7 @@ if TYPE_CHECKING:  # the lazy names for type checkers (tools/type_exports.py)
     from .canned import PAPER_DELTA_TEXT as PAPER_DELTA_TEXT
     from .canned import PAPER_START_POSE as PAPER_START_POSE
     from .canned import paper_delta as paper_delta
+    from .controller_settings import ControllerSettings as ControllerSettings
     from .expression import FUNCTIONS as FUNCTIONS
     from .expression import MAX_DEPTH as MAX_DEPTH
     from .expression import MAX_LENGTH as MAX_LENGTH

@@ -30,7 +30,7 @@ import numpy as np
 from friwalk_verify.errors import InvalidArgument, check_approach_angle
 from friwalk_verify.optimal.approach_length import hybrid_approach_path
 from friwalk_verify.optimal.dubins_line import dubins_to_line
-from friwalk_verify.outcomes import Outcome, Serialised, Status
+from friwalk_verify.outcomes import ArrayFields, Outcome, Serialised, Status
 
 __all__ = [
     "DeltaRow",
@@ -65,8 +65,8 @@ class DeltaRow(Serialised):
     JSON_KEYS = {"_n_json": "n"}
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class Comparison(Serialised):
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)  # holds arrays: no elementwise ==
+class Comparison(Serialised, ArrayFields):
     """Result of :func:`compare_approach`.
 
     Attributes

@@ -9,14 +9,14 @@ sampled state (cold and warm starts) and compares its length with
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from friwalk_verify.optimal.approach_length import hybrid_approach_path
 from friwalk_verify.optimal.dubins_line import candidate_paths, dubins_to_line
-from friwalk_verify.outcomes import Outcome, Serialised, SolverStatus, Status
+from friwalk_verify.outcomes import ArrayFields, Outcome, Serialised, SolverStatus, Status
 
 __all__ = ["OCP_TOLERANCE", "OcpCrossCheck", "ocp_cross_check"]
 
@@ -24,8 +24,8 @@ __all__ = ["OCP_TOLERANCE", "OcpCrossCheck", "ocp_cross_check"]
 OCP_TOLERANCE = 1e-3
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class OcpCrossCheck(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False, eq=False)  # holds arrays: no elementwise ==
+class OcpCrossCheck(Serialised, ArrayFields):
     """The OCP against the closed form, with multi-start local-optimum detection.
 
     Attributes
@@ -60,7 +60,7 @@ class OcpCrossCheck(Serialised):
     failures: tuple[dict[str, Any], ...]
     starts: tuple[str, ...]
     outcome: Outcome
-    iterations: np.ndarray = field(repr=False)
+    iterations: np.ndarray
 
     @property
     def n_states(self) -> int:

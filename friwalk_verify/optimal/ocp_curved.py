@@ -41,13 +41,13 @@ from friwalk_verify.optimal.ocp import (
     variable_bounds,
 )
 from friwalk_verify.optimal.ocp_result import IpoptSolution, ipopt_fields
-from friwalk_verify.outcomes import SolverStatus
+from friwalk_verify.outcomes import ArrayFields, SolverStatus
 
 __all__ = ["CurvedOptimalApproach", "solve_curved_approach_ocp"]
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class CurvedOptimalApproach(IpoptSolution):
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)  # holds arrays: no elementwise ==
+class CurvedOptimalApproach(IpoptSolution, ArrayFields):
     """Result of one curved-path OCP solve
     (:class:`~friwalk_verify.optimal.ocp_result.IpoptSolution`, and:).
 

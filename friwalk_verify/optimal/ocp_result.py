@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.outcomes import Serialised, SolverStatus
+from friwalk_verify.outcomes import ArrayFields, Serialised, SolverStatus
 
 __all__ = ["OcpSettings", "IpoptSolution", "OptimalApproach", "ipopt_fields", "exact_rollout"]
 
@@ -63,8 +63,8 @@ class OcpSettings:
                 raise InvalidArgument(name, value, "a positive finite number")
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class IpoptSolution(Serialised):
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)  # holds arrays: no elementwise ==
+class IpoptSolution(Serialised, ArrayFields):
     """What IPOPT returned for one OCP, and whether the solution passed its checks (the part
     shared by :class:`OptimalApproach` and
     :class:`~friwalk_verify.optimal.ocp_curved.CurvedOptimalApproach`).
@@ -125,8 +125,8 @@ def ipopt_fields(stats: Mapping[str, Any], phase_t: np.ndarray, per_phase: int,
             "ts": np.concatenate([[0.0], np.cumsum(np.repeat(phase_t / per_phase, per_phase))])}
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class OptimalApproach(IpoptSolution):
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)  # holds arrays: no elementwise ==
+class OptimalApproach(IpoptSolution, ArrayFields):
     """Result of one OCP solve on the straight path (:class:`IpoptSolution`, and:).
 
     The check of the solution: the exact re-integration of the controls ends on the path

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.outcomes import Outcome, Serialised, SolverStatus, Status
+from friwalk_verify.outcomes import ArrayFields, Outcome, Serialised, SolverStatus, Status
 
 __all__ = ["SynthesisSettings", "SynthesisResult"]
 
@@ -53,8 +53,8 @@ class SynthesisSettings:
             raise InvalidArgument("delta_max", self.delta_max, "an angle in (0, pi/2] rad")
 
 
-@dataclass(frozen=True, kw_only=True, eq=False)  # holds arrays: no elementwise ==
-class SynthesisResult(Serialised):
+@dataclass(frozen=True, kw_only=True, eq=False, repr=False)  # holds arrays: no elementwise ==
+class SynthesisResult(Serialised, ArrayFields):
     """Result of :func:`synthesize_delta`.
 
     Attributes

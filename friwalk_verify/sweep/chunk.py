@@ -16,11 +16,12 @@ from __future__ import annotations
 import functools
 import io
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from friwalk_verify.outcomes import ArrayFields
 from friwalk_verify.sweep.plan import ChunkTask, block_states
 
 __all__ = ["ChunkResult", "run_chunk", "run_check", "ARRAYS", "delta_of"]
@@ -29,8 +30,8 @@ __all__ = ["ChunkResult", "run_chunk", "run_check", "ARRAYS", "delta_of"]
 ARRAYS = ("converged", "time", "switches", "band_l", "band_theta", "switch_rate")
 
 
-@dataclass(frozen=True, kw_only=True)
-class ChunkResult:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class ChunkResult(ArrayFields):
     """The runs of one chunk (arrays ``(n,)``; ``nan`` where a quantity does not apply).
 
     Attributes
@@ -52,12 +53,12 @@ class ChunkResult:
     index: int
     cell: int
     block: int
-    converged: np.ndarray = field(repr=False)
-    time: np.ndarray = field(repr=False)
-    switches: np.ndarray = field(repr=False)
-    band_l: np.ndarray = field(repr=False)
-    band_theta: np.ndarray = field(repr=False)
-    switch_rate: np.ndarray = field(repr=False)
+    converged: np.ndarray
+    time: np.ndarray
+    switches: np.ndarray
+    band_l: np.ndarray
+    band_theta: np.ndarray
+    switch_rate: np.ndarray
 
     @property
     def n(self) -> int:

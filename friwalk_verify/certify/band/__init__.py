@@ -1,7 +1,9 @@
 """The band of the sampled controller as built: a certified invariant set and its attraction.
 
-* :mod:`.step_map`: the one-sample map of the sampled law with its disturbances, tabled;
-* :mod:`.settings`: the controller rate and the disturbances (shared with ``design``);
+* :mod:`.step_map`: the one-sample map of the sampled law with its disturbances, tabled, and
+  :class:`~.step_map.BandSettings` (the six
+  :class:`~friwalk_verify.model.controller_settings.ControllerSettings` checked against the
+  certificate's limits);
 * :mod:`.visited`: the cells a forward closure has reached;
 * :mod:`.certificate`: the invariant set B (closure) and the attraction into it;
 * :mod:`.search`: :func:`certify_band` over a domain, and its defaults.

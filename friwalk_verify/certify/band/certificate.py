@@ -36,7 +36,7 @@ import numpy as np
 
 from friwalk_verify.certify.band.step_map import CODE, BandSettings, StepTables
 from friwalk_verify.certify.band.visited import Visited, sorted_unique
-from friwalk_verify.outcomes import Serialised, Status
+from friwalk_verify.outcomes import ArrayFields, Serialised, Status
 
 __all__ = ["BandCertificate", "closure", "attraction", "RangeTable", "decide"]
 
@@ -323,8 +323,8 @@ def _bbox(t: StepTables, jj: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> dict
             "theta_min": float(t.theta_lo[jj].min()), "theta_max": float(t.theta_hi[jj].max())}
 
 
-@dataclass(frozen=True, kw_only=True)
-class BandCertificate(Serialised):
+@dataclass(frozen=True, kw_only=True, repr=False)
+class BandCertificate(Serialised, ArrayFields):
     """The outcome of one band certificate (normalised units unless a name says otherwise).
 
     Attributes
@@ -357,7 +357,7 @@ class BandCertificate(Serialised):
     grid: dict[str, float]
     detail: str = ""
     undecided: dict[str, object] = field(default_factory=dict)
-    keys: np.ndarray | None = field(default=None, repr=False, compare=False)
+    keys: np.ndarray | None = field(default=None, compare=False)
     method: str = ("interval enclosure (python-flint arb, outward-rounded floats) of the "
                    "closed-form one-step map over a cell cover; forward closure for invariance, "
                    "exact box propagation for attraction")

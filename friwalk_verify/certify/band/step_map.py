@@ -52,9 +52,10 @@ from functools import lru_cache
 import numpy as np
 from flint import arb
 
-from friwalk_verify.certify.band.settings import ControllerSettings
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite
+from friwalk_verify.model.controller_settings import ControllerSettings
+from friwalk_verify.outcomes import ArrayFields
 
 __all__ = ["BandSettings", "StepTables", "build_tables", "down", "up", "CODE", "MAX_QUEUE"]
 
@@ -87,8 +88,9 @@ class BandSettings(ControllerSettings):
     Attributes
     ----------
     rate, speed, delay, noise_l, noise_theta, curvature
-        The six settings of :class:`~.settings.ControllerSettings` (units and defaults there),
-        checked here.
+        The six settings of
+        :class:`~friwalk_verify.model.controller_settings.ControllerSettings` (units and
+        defaults there), checked here against the certificate's limits.
     params : WalkerParameters
         Gives ``R``; its ``speed`` is not used (``speed`` above is).
     """
@@ -151,8 +153,8 @@ class BandSettings(ControllerSettings):
                  "curvature": "curvature_per_m"}
 
 
-@dataclass(frozen=True, kw_only=True)
-class StepTables:
+@dataclass(frozen=True, kw_only=True, repr=False)
+class StepTables(ArrayFields):
     """Float enclosures, rounded outward, of the one-step map on a cell grid.
 
     Attributes
@@ -180,14 +182,14 @@ class StepTables:
     w_theta: float
     n_l: int
     n_theta: int
-    theta_lo: np.ndarray = field(repr=False)
-    theta_hi: np.ndarray = field(repr=False)
-    delta_lo: np.ndarray = field(repr=False)
-    delta_hi: np.ndarray = field(repr=False)
-    shift_lo: np.ndarray = field(repr=False)
-    shift_hi: np.ndarray = field(repr=False)
-    dl_lo: np.ndarray = field(repr=False)
-    dl_hi: np.ndarray = field(repr=False)
+    theta_lo: np.ndarray
+    theta_hi: np.ndarray
+    delta_lo: np.ndarray
+    delta_hi: np.ndarray
+    shift_lo: np.ndarray
+    shift_hi: np.ndarray
+    dl_lo: np.ndarray
+    dl_hi: np.ndarray
     eps: float = 0.0
     noise_theta: float = 0.0
 

@@ -1,9 +1,16 @@
 """The six controller settings of a sampled walker: its rate and its set-valued disturbances.
 
-One source of truth (names, units, defaults) for :class:`~.step_map.BandSettings`, which adds
-the walker and checks them, and :class:`friwalk_verify.design.requirements.DesignRequirements`,
-which adds the requirements.  Light on purpose (no python-flint, no numpy): ``design`` reads it
-when it parses the user's requirements.
+One source of truth (names, units, defaults) for the three places that take them:
+
+* :class:`friwalk_verify.certify.band.step_map.BandSettings`, which adds the walker and checks
+  them against the band certificate's limits;
+* :class:`friwalk_verify.hybrid.disturbed.Disturbances`, the simulator's settings, which adds
+  the noise model and the seed and checks them more loosely (the observed failures of
+  ``robustness`` lie beyond the certificate's limits);
+* :class:`friwalk_verify.design.requirements.DesignRequirements`, which adds the requirements.
+
+Light on purpose (no python-flint, no numpy): ``design`` reads it when it parses the user's
+requirements.
 """
 
 from __future__ import annotations
@@ -18,7 +25,7 @@ __all__ = ["ControllerSettings"]
 
 @dataclass(frozen=True, kw_only=True)
 class ControllerSettings(Serialised):
-    """Controller rate and disturbances, in physical units (checked by ``BandSettings``).
+    """Controller rate and disturbances, in physical units (checked by each subclass).
 
     Attributes
     ----------
