@@ -8,8 +8,9 @@ did not converge) are *data*, never this exception.
 The validators (``check_*``: return the cleaned value or raise) live here once: a finite number
 (:func:`check_finite`), a bounded integer (:func:`check_integer`), a bounded real number
 (:func:`check_real`), an interval (:func:`check_domain`), a constant approach angle
-(:func:`check_approach_angle`), a curvature bound (:func:`check_curvature`) and a batch of
-initial states (:func:`check_initial_states`).  An approach function is checked by
+(:func:`check_approach_angle`, with :data:`MAX_APPROACH_LEG`), a curvature bound
+(:func:`check_curvature`) and a batch of initial states (:func:`check_initial_states`).  An
+approach function is checked by
 :func:`friwalk_verify.model.approach_function.check_approach_function` (it parses, a layer up).
 Ground floor: imports nothing of ours.
 """
@@ -26,9 +27,15 @@ __all__ = [
     "check_real",
     "check_domain",
     "check_approach_angle",
+    "MAX_APPROACH_LEG",
     "check_curvature",
     "check_initial_states",
 ]
+
+
+#: Longest straight leg ``(max |l| + 4)/sin(delta)`` of an approach manoeuvre (normalised) that
+#: :func:`check_approach_angle` accepts when given the starts' reach.
+MAX_APPROACH_LEG = 1e9
 
 
 def _short(value: Any, limit: int = 80) -> str:
@@ -156,8 +163,14 @@ def check_domain(name: str, domain: Any, *, limit: float | None = None) -> tuple
     return lo, hi
 
 
-def check_approach_angle(angle: Any, *, name: str = "approach_angle") -> float:
+def check_approach_angle(angle: Any, *, name: str = "approach_angle",
+                         reach: float | None = None) -> float:
     """A constant approach angle in ``(0, pi)`` (rad) as a float.
+
+    With ``reach`` (the largest ``|l_tilde|`` of the starts) the straight leg of the approach
+    manoeuvre, ``(reach + 4)/sin(angle)``, must be at most :data:`MAX_APPROACH_LEG`: an angle
+    nearer 0 or pi is below the approach automaton's tolerances (``1e-12`` on angles) and its
+    lengths are not resolved in double precision.
 
     Examples
     --------
@@ -167,12 +180,20 @@ def check_approach_angle(angle: Any, *, name: str = "approach_angle") -> float:
     Traceback (most recent call last):
     ...
     friwalk_verify.errors.InvalidArgument: delta=4.0: expected an approach angle in (0, pi) rad
+    >>> check_approach_angle(1e-14, reach=3.0)
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: approach_angle=1e-14: expected sin(approach_angle) >= ...
     """
     if isinstance(angle, bool) or not isinstance(angle, int | float):
         raise InvalidArgument(name, angle, "a real approach angle in (0, pi) rad")
     value = float(angle)
     if not 0.0 < value < math.pi:
         raise InvalidArgument(name, angle, "an approach angle in (0, pi) rad")
+    if reach is not None and (reach + 4.0) / math.sin(value) > MAX_APPROACH_LEG:
+        raise InvalidArgument(name, angle, f"sin({name}) >= {(reach + 4.0) / MAX_APPROACH_LEG:.3g} "
+                              f"(the straight leg (max|l| + 4)/sin of the approach at most "
+                              f"{MAX_APPROACH_LEG:g}, normalised)")
     return value
 
 
@@ -188,10 +209,19 @@ def check_curvature(curvature: Any) -> float | None:
 
 
 def check_initial_states(initial_states: Any) -> Any:
-    """Initial states as a finite float array of shape ``(N, 2)``, ``N >= 1``."""
+    """Initial states as a finite float array of shape ``(N, 2)``, ``N >= 1`` (ints or floats:
+    not strings, bools or complex numbers)."""
     import numpy as np
 
-    arr = np.asarray(initial_states, dtype=float)
+    try:
+        raw = np.asarray(initial_states)
+    except (TypeError, ValueError):  # ragged rows
+        raise InvalidArgument("initial_states", initial_states,
+                              "an array of shape (N, 2) of real numbers") from None
+    if raw.dtype.kind not in "iuf":  # strings, bools, complex numbers, None
+        raise InvalidArgument("initial_states", f"an array of dtype {raw.dtype}",
+                              "real numbers (an int or float array)")
+    arr = raw.astype(float)
     if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
         raise InvalidArgument("initial_states", getattr(arr, "shape", initial_states),
                               "an array of shape (N, 2) with N >= 1")

@@ -17,7 +17,8 @@ from friwalk_verify.errors import InvalidArgument, check_approach_angle, check_f
 from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 
 __all__ = [
-    "check_max_time", "controller", "default_max_time", "engine_options", "rule_of", "run_batch",
+    "check_max_time", "check_run_options", "controller", "default_max_time", "engine_options",
+    "rule_of", "run_batch",
 ]
 
 _MODES = ("exact", "sampled")
@@ -29,10 +30,17 @@ MAX_ABS_THETA = 1e3
 MAX_SAMPLE_RATE = 1e3
 MAX_SAMPLED_STEPS = 10_000_000
 MAX_STATES = 1_000_000
+#: Exact mode: switch budget per run, samples per segment of a traced run, and their product.
+MAX_EVENTS = 100_000
+MAX_POINTS_PER_SEGMENT = 10_000
+MAX_TRACE_POINTS = 10_000_000
 
 
-def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float) -> None:
-    """Refuse requests whose cost is unbounded (tables grow with |l|, steps with the time)."""
+def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float,
+                  angle: float | None = None) -> None:
+    """Refuse requests whose cost is unbounded (tables grow with |l|, steps with the time) or
+    that double precision cannot trace (an approach angle so close to 0 or pi that the
+    straight leg is longer than :data:`~friwalk_verify.errors.MAX_APPROACH_LEG`)."""
     if len(states) > MAX_STATES:
         raise InvalidArgument("initial_states", len(states), f"at most {MAX_STATES} states")
     worst_l = float(np.max(np.abs(states[:, 0])))
@@ -41,6 +49,8 @@ def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float) -> N
     worst_theta = float(np.max(np.abs(states[:, 1])))
     if worst_theta > MAX_ABS_THETA:
         raise InvalidArgument("theta", worst_theta, f"|theta| <= {MAX_ABS_THETA:g} rad")
+    if angle is not None:
+        check_approach_angle(angle, reach=worst_l)
     if not max_time > 0:
         raise InvalidArgument("max_time", max_time, "a positive time (normalised)")
     if mode == "sampled" and max_time / h > MAX_SAMPLED_STEPS:  # one controller step per h
@@ -104,7 +114,7 @@ def run_batch(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_ev
     """Forward-motion batch run; returns (engine result, hand-over time offset or None)."""
     from friwalk_verify.hybrid import exact, sampled
 
-    _check_limits(states, max_time, mode, h)
+    _check_limits(states, max_time, mode, h, angle)
 
     if mode == "exact":
         if fn is None:
@@ -154,6 +164,33 @@ def run_batch(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_ev
 
     return sampled.sampled_run(states, policy, h=h, max_time=max_time, window=window,
                                band_limit=band_limit, record=record), None
+
+
+#: ``max_events`` or ``points_per_segment`` of :func:`check_run_options` not given.
+_ABSENT: Any = object()
+
+
+def check_run_options(*, window: Any, band_limit: Any, max_events: Any = _ABSENT,
+                      points_per_segment: Any = _ABSENT) -> None:
+    """Refuse engine options out of range: ``window`` a positive finite time, ``band_limit``
+    ``None`` or a positive finite bound, ``max_events`` (when given) an integer in
+    ``[1, MAX_EVENTS]``, ``points_per_segment`` (a traced run, when given) an integer in
+    ``[2, MAX_POINTS_PER_SEGMENT]`` with ``(max_events + 1) * points_per_segment <=
+    MAX_TRACE_POINTS``."""
+    from friwalk_verify.errors import check_integer, check_real
+
+    for name, value in (("window", window), ("band_limit", band_limit)):
+        if value is not None or name == "window":
+            check_real(name, value, low=0.0, open_low=True,
+                       expected="a positive finite number (normalised)")
+    events = 0 if max_events is _ABSENT else check_integer("max_events", max_events, 1,
+                                                           MAX_EVENTS)
+    if points_per_segment is not _ABSENT:
+        points = check_integer("points_per_segment", points_per_segment, 2,
+                               MAX_POINTS_PER_SEGMENT)
+        if (events + 1) * points > MAX_TRACE_POINTS:
+            raise InvalidArgument("points_per_segment", points, f"(max_events + 1) * "
+                                  f"points_per_segment <= {MAX_TRACE_POINTS:g}")
 
 
 def check_max_time(max_time: Any) -> float:

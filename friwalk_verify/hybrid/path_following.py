@@ -267,7 +267,7 @@ def _gl(sin_d, a: np.ndarray, b: np.ndarray, n: int = 12) -> np.ndarray:
     gx, gw = _RULES[n]
     width = b - a
     x = a[None, :] + gx[:, None] * width[None, :]  # (n, N): one long row per node
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # 1/sin(1e-300 l)
         return (gw @ (1.0 / np.abs(sin_d(x)))) * width
 
 

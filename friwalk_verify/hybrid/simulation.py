@@ -39,6 +39,7 @@ from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite, check_initial_states
 from friwalk_verify.hybrid.dispatch import (
     check_max_time,
+    check_run_options,
     controller,
     default_max_time,
     engine_options,
@@ -104,6 +105,8 @@ def simulate(*, approach_angle: float | None = None, delta: ApproachFunction | s
     angle, fn, d_h = controller(approach_angle, delta, handover)
     rule = rule_of(approach_rule, angle)
     params, h, eps = engine_options(mode, params, sample_rate, ball)
+    check_run_options(max_events=max_events, window=window, band_limit=band_limit,
+                      points_per_segment=points_per_segment)
     l0, th0 = check_finite("l", l), check_finite("theta", theta)
     backward = params.speed < 0
     state = np.array([[-l0 if backward else l0, th0]])
@@ -194,6 +197,7 @@ def simulate_batch(*, approach_angle: float | None = None,
     angle, fn, d_h = controller(approach_angle, delta, handover)
     rule = rule_of(approach_rule, angle)
     params, h, eps = engine_options(mode, params, sample_rate, ball)
+    check_run_options(max_events=max_events, window=window, band_limit=band_limit)
     if (initial_states is None) == (sample is None):
         raise InvalidArgument("initial_states/sample", (initial_states, sample),
                               "exactly one of initial_states and sample")
@@ -251,20 +255,17 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
     """
     from friwalk_verify.hybrid.curved import curved_sampled, summarise
     from friwalk_verify.model.canned import PAPER_START_POSE
-    from friwalk_verify.model.paths import Path, generic_path
+    from friwalk_verify.model.paths import Path, check_pose, generic_path
 
     fn = check_approach_function(delta)
     params, _, _ = engine_options("sampled", params, sample_rate, DEFAULT_BALL)
+    check_run_options(window=window, band_limit=band_limit)
     if params.speed <= 0:
         raise InvalidArgument("params.speed", params.speed, "a forward speed (> 0) on a path")
     path = generic_path() if path is None else path
     if not isinstance(path, Path):
         raise InvalidArgument("path", path, "a friwalk_verify.model.paths.Path")
-    pose = PAPER_START_POSE if pose is None else pose
-    if len(pose) != 3:
-        raise InvalidArgument("pose", pose, "(x, y, theta)")
-    pose = (check_finite("pose", pose[0]), check_finite("pose", pose[1]),
-            check_finite("pose", pose[2]))
+    pose = check_pose(PAPER_START_POSE if pose is None else pose)
     tmax = path.length / params.speed + 20.0 if max_time is None else check_max_time(
         max_time)
     run = curved_sampled(path, fn, np.array([pose], dtype=float), params=params,
