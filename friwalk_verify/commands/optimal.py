@@ -44,6 +44,9 @@ def run(args: argparse.Namespace) -> int:
     from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED
 
     if args.pose is not None:
+        if args.l is not None or args.theta is not None or args.sample is not None:
+            raise InvalidArgument("--pose", tuple(args.pose),
+                                  "either --pose or --l/--theta or --sample")
         from friwalk_verify.model.paths import generic_path
         from friwalk_verify.optimal.ocp_curved import solve_curved_approach_ocp
 

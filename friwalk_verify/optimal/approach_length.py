@@ -99,7 +99,7 @@ def hybrid_approach_path(l: float, theta: float, delta: float) -> DubinsLinePath
     ('RSL', 5.14159265359, 5.14159265359)
     """
     l, theta = check_state(l, theta)
-    delta = check_approach_angle(delta, name="delta")
+    delta = check_approach_angle(delta, name="delta", reach=abs(l))
     if l == 0.0:
         raise InvalidArgument("l", l, "a non-zero distance (the approach side is sign(l))")
     s_r, s_l = sigma_right(l, theta), sigma_left(l, theta)

@@ -280,7 +280,9 @@ def compare_approach(
         raise InvalidArgument("states", states.shape, "an array of shape (N, 2)")
     if np.any(states[:, 0] == 0.0) or not np.all(np.isfinite(states)):
         raise InvalidArgument("states", "l == 0 or non-finite", "finite states with l != 0")
-    deltas_arr = np.array([check_approach_angle(float(d), name="delta") for d in deltas])
+    reach = float(np.max(np.abs(states[:, 0])))
+    deltas_arr = np.array([check_approach_angle(float(d), name="delta", reach=reach)
+                           for d in deltas])
     if deltas_arr.size == 0:
         raise InvalidArgument("deltas", list(deltas), "at least one approach angle")
     if hybrid not in ("auto", "simulate", "closed-form"):

@@ -31,6 +31,7 @@ import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters, wrap_angle
 from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.model.paths import check_pose
 from friwalk_verify.optimal.dubins_line import dubins_to_line
 from friwalk_verify.optimal.ocp import (
     OcpSettings,
@@ -179,12 +180,7 @@ def solve_curved_approach_ocp(
     params = params or WalkerParameters()
     settings = settings or OcpSettings(per_phase=16)
     radius = params.turning_radius
-    try:
-        x, y, th = (float(v) for v in pose)
-    except (TypeError, ValueError):
-        raise InvalidArgument("pose", pose, "(x, y, theta) in m and rad") from None
-    if not all(math.isfinite(v) for v in (x, y, th)):
-        raise InvalidArgument("pose", pose, "finite (x, y, theta)")
+    x, y, th = check_pose(pose)
     s_m, l_m, th_t, _ = (float(np.ravel(v)[0]) for v in path.project(x, y, th))
     start = (s_m / radius, l_m / radius, float(th_t))
     solver, lbg, ubg = _build(path, radius, settings, tube_margin)

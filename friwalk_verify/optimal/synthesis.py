@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from friwalk_verify.conventions import WalkerParameters
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_domain
 from friwalk_verify.model.approach_function import ApproachFunction
 from friwalk_verify.model.turn_demand import max_turn_demand
 from friwalk_verify.optimal.synthesis_result import SynthesisResult, SynthesisSettings
@@ -175,8 +175,9 @@ def _solve_lp(
     try:
         with _quiet_stdout():
             problem.solve(solver=solver)
-    except cp.error.SolverError as exc:
-        return SolverStatus(f"solver_error: {exc}"), None, None
+    except (cp.error.SolverError, ValueError) as exc:  # ValueError: cvxpy cannot unpack an
+        # UNKNOWN status of the solver (seen with |l| ~ 1e300): a failed solve, not a crash
+        return SolverStatus(f"solver_error: {' '.join(str(exc).split())[:200]}"), None, None
     if problem.status != cp.OPTIMAL:
         return SolverStatus(str(problem.status)), None, None
     return SolverStatus.OPTIMAL, np.asarray(c.value, dtype=float), float(problem.value)
@@ -232,12 +233,9 @@ def synthesize_delta(
 
     settings = settings or SynthesisSettings()
     params = params or WalkerParameters()
-    try:
-        lo, hi = (float(v) for v in domain)
-    except (TypeError, ValueError):
-        raise InvalidArgument("domain", domain, "a pair (lo, hi) of numbers") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-        raise InvalidArgument("domain", domain, "finite lo < hi")
+    from friwalk_verify.check.gain import DOMAIN_LIMIT
+
+    lo, hi = check_domain("domain", domain, limit=DOMAIN_LIMIT)
     if isinstance(margin, bool) or not isinstance(margin, int | float) or not 0 <= margin < 1:
         raise InvalidArgument("margin", margin, "a number in [0, 1)")
     if not isinstance(curvature, int | float) or not math.isfinite(curvature) or curvature < 0:

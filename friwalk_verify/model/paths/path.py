@@ -29,7 +29,38 @@ from friwalk_verify.conventions import wrap_angle
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.paths.segments import Segment
 
-__all__ = ["Path"]
+__all__ = ["Path", "check_pose", "MAX_POSE_XY", "MAX_POSE_THETA"]
+
+#: Largest start pose accepted (m, rad): beyond, the projection on a path overflows, and a
+#: heading is not resolved in double precision (the straight path's ``|theta| <= 1000``).
+MAX_POSE_XY = 1e6
+MAX_POSE_THETA = 1e3
+
+
+def check_pose(pose: object, *, name: str = "pose") -> tuple[float, float, float]:
+    """A start pose ``(x, y, theta)`` (m, m, rad) as floats: finite, ``|x|, |y| <=``
+    :data:`MAX_POSE_XY`, ``|theta| <=`` :data:`MAX_POSE_THETA`; else
+    :class:`~friwalk_verify.errors.InvalidArgument` naming ``name``.
+
+    Examples
+    --------
+    >>> check_pose((1, 5, 0))
+    (1.0, 5.0, 0.0)
+    >>> check_pose((1e300, 0.0, 0.0))
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: pose=(1e+300, 0.0, 0.0): expected |x|, |y| <= 1e+06 m ...
+    """
+    try:
+        x, y, th = (float(v) for v in pose)  # type: ignore[attr-defined]
+    except (TypeError, ValueError):
+        raise InvalidArgument(name, pose, "(x, y, theta) in m and rad") from None
+    if not all(math.isfinite(v) for v in (x, y, th)):
+        raise InvalidArgument(name, pose, "finite (x, y, theta)")
+    if max(abs(x), abs(y)) > MAX_POSE_XY or abs(th) > MAX_POSE_THETA:
+        raise InvalidArgument(name, pose, f"|x|, |y| <= {MAX_POSE_XY:g} m and |theta| <= "
+                              f"{MAX_POSE_THETA:g} rad")
+    return x, y, th
 
 
 @dataclass(frozen=True)
