@@ -5,6 +5,8 @@ line, key and value (ground floor; imports :mod:`friwalk_verify.errors` and
 :mod:`tomllib` does not report where a key stands: :class:`KeyLines` scans the already valid
 text once more and maps every key path (keys and array indices, as in the parsed document) to its
 1-based line, and :func:`dotted_key` writes such a path the way the messages show it.
+:func:`read_toml_text` reads a file with a size bound and strict UTF-8, and :func:`parse_toml`
+parses it (invalid or too deeply nested TOML is a :class:`ConfigError` with the line).
 :class:`TomlChecker` holds the checks both files share (a table of known keys, a bounded number
 or integer, a ``[low, high]`` pair, the ``[walker]`` table); each raises :class:`ConfigError`
 naming the line.
@@ -14,14 +16,20 @@ from __future__ import annotations
 
 import math
 import re
+import tomllib
 from collections.abc import Mapping
 from dataclasses import fields
-from typing import Any
+from pathlib import Path
+from typing import Any, Final
 
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 
-__all__ = ["ConfigError", "KeyLines", "dotted_key", "TomlChecker"]
+__all__ = ["ConfigError", "KeyLines", "dotted_key", "TomlChecker", "MAX_CONFIG_BYTES",
+           "read_toml_text", "parse_toml"]
+
+#: Largest TOML file read (bytes): ``--config /dev/zero`` must not read without bound.
+MAX_CONFIG_BYTES: Final = 1 << 20
 
 
 class ConfigError(InvalidArgument):
@@ -207,6 +215,55 @@ class KeyLines:
                     resolved.append(arrays[key] - 1)
                 self._record(tuple(resolved))
             table = tuple(resolved)
+
+
+def read_toml_text(path: str | Path, *, name: str = "--config") -> str:
+    """The UTF-8 text of a TOML file, read with a bound of :data:`MAX_CONFIG_BYTES`.
+
+    Raises :class:`ConfigError` (with the line) for invalid UTF-8, and
+    :class:`~friwalk_verify.errors.InvalidArgument` naming ``name`` for an unreadable or too
+    large file.
+    """
+    p = Path(path)
+    try:
+        with open(p, "rb") as handle:
+            raw = handle.read(MAX_CONFIG_BYTES + 1)
+    except OSError as exc:
+        raise InvalidArgument(name, str(p), f"a readable file ({exc.strerror})") from None
+    if len(raw) > MAX_CONFIG_BYTES:
+        raise InvalidArgument(name, str(p), f"a TOML file of at most {MAX_CONFIG_BYTES} bytes")
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        raise ConfigError("text", raw[exc.start:exc.start + 4], f"UTF-8 text (byte "
+                          f"{exc.start}: {exc.reason})", file=str(p), line=line) from None
+
+
+def parse_toml(text: str, *, source: str) -> tuple[dict[str, Any], KeyLines]:
+    """The parsed document and its :class:`KeyLines`; invalid TOML, or TOML nested deeper
+    than Python's recursion limit lets :mod:`tomllib` read, is a :class:`ConfigError`.
+
+    Examples
+    --------
+    >>> parse_toml("a = [1, 2]", source="f.toml")[0]
+    {'a': [1, 2]}
+    >>> parse_toml("a = " + "[" * 5000 + "]" * 5000, source="f.toml")
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.toml_config.ConfigError: f.toml: text='a = [[[[[[[[[[...': expected TOML ...
+    """
+    try:
+        return tomllib.loads(text), KeyLines(text)
+    except tomllib.TOMLDecodeError as exc:
+        m = re.search(r"at line (\d+)", str(exc))
+        line = int(m.group(1)) if m else None
+        rows = text.splitlines()
+        bad = rows[line - 1].strip() if line and line <= len(rows) else ""
+        raise ConfigError("text", bad, f"valid TOML ({exc})", file=source, line=line) from None
+    except RecursionError:
+        raise ConfigError("text", text[:14] + "...", "TOML nested at most a few hundred "
+                          "levels deep", file=source, line=None) from None
 
 
 def _escaped(s: str, j: int) -> bool:

@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from collections.abc import Mapping
 from dataclasses import replace
 from pathlib import Path
@@ -64,7 +63,7 @@ from friwalk_verify.ci.project import (  # noqa: F401 (Candidate, ProjectConfig:
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.model.approach_function import ApproachFunction
-from friwalk_verify.toml_config import KeyLines, TomlChecker
+from friwalk_verify.toml_config import TomlChecker, parse_toml
 
 __all__ = [
     "ConfigError",
@@ -241,14 +240,7 @@ def loads_project(text: str, *, source: str = "<string>", pyproject: bool = Fals
     ConfigError
         For invalid TOML, an unknown key or a bad value (names file, line, key and value).
     """
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        m = re.search(r"at line (\d+)", str(exc))
-        line = int(m.group(1)) if m else None
-        bad = text.splitlines()[line - 1].strip() if line and line <= len(text.splitlines()) else ""
-        raise ConfigError("text", bad, f"valid TOML ({exc})", file=source, line=line) from None
-    lines = KeyLines(text)
+    data, lines = parse_toml(text, source=source)
     root: tuple[Any, ...] = ()
     if pyproject:
         root = _PYPROJECT_TABLE

@@ -11,39 +11,21 @@ from __future__ import annotations
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Final
 
 from friwalk_verify.errors import InvalidArgument
-from friwalk_verify.toml_config import ConfigError
+from friwalk_verify.toml_config import MAX_CONFIG_BYTES, ConfigError, read_toml_text
 
 __all__ = ["ConfigError", "MAX_CONFIG_BYTES", "find_project_file", "read_project_text"]
 
 
-#: Largest project file read (bytes): ``--config /dev/zero`` must not read without bound.
-MAX_CONFIG_BYTES: Final = 1 << 20
-
-
 def read_project_text(path: str | Path) -> str:
-    """The UTF-8 text of a project file, read with a bound of :data:`MAX_CONFIG_BYTES`.
+    """The UTF-8 text of a project file, read with a bound of :data:`MAX_CONFIG_BYTES`
+    (:func:`friwalk_verify.toml_config.read_toml_text`).
 
     Raises :class:`ConfigError` (with the line) for invalid UTF-8, and
     :class:`~friwalk_verify.errors.InvalidArgument` for an unreadable or too large file.
     """
-    p = Path(path)
-    try:
-        with open(p, "rb") as handle:
-            raw = handle.read(MAX_CONFIG_BYTES + 1)
-    except OSError as exc:
-        raise InvalidArgument("--config", str(p), f"a readable file ({exc.strerror})") from None
-    if len(raw) > MAX_CONFIG_BYTES:
-        raise InvalidArgument("--config", str(p),
-                              f"a project file of at most {MAX_CONFIG_BYTES} bytes")
-    try:
-        return raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw.count(b"\n", 0, exc.start) + 1
-        raise ConfigError("text", raw[exc.start:exc.start + 4], f"UTF-8 text (byte "
-                          f"{exc.start}: {exc.reason})", file=str(p), line=line) from None
+    return read_toml_text(path, name="--config")
 
 
 def find_project_file(directory: str | Path = ".") -> Path:
@@ -55,7 +37,7 @@ def find_project_file(directory: str | Path = ".") -> Path:
     if pyproject.is_file():
         try:
             data = tomllib.loads(read_project_text(pyproject))
-        except (InvalidArgument, tomllib.TOMLDecodeError):
+        except (InvalidArgument, tomllib.TOMLDecodeError, RecursionError):
             return pyproject  # load_project reports what is wrong with it
         tool = data.get("tool", {})
         if isinstance(tool, Mapping) and "friwalk-verify" in tool:

@@ -52,6 +52,10 @@ def run(args: argparse.Namespace) -> int:
     from friwalk_verify.sweep.run import sweep
 
     config = load_sweep(args.config)
+    if args.out:  # checked before the work, not after it
+        from friwalk_verify._atomic import check_directory_target
+
+        check_directory_target("--out", args.out)
     from friwalk_verify.commands._output import progress_bar
 
     bar = progress_bar(None, unit="chunk", show=show_progress(args, sys.stdout))

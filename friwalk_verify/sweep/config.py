@@ -43,7 +43,6 @@ import json
 import math
 import os
 import re
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -52,7 +51,11 @@ from typing import Any, Final
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import Serialised
-from friwalk_verify.toml_config import ConfigError, KeyLines, TomlChecker
+from friwalk_verify.toml_config import (
+    TomlChecker,
+    parse_toml,
+    read_toml_text,
+)
 
 __all__ = ["SweepConfig", "load_sweep", "loads_sweep", "substitute", "MAX_CELLS", "MAX_COUNT",
            "STAT_COLUMNS", "CHECK_COLUMNS"]
@@ -293,22 +296,10 @@ def loads_sweep(text: str, *, source: str = "<string>") -> SweepConfig:
     ...
     friwalk_verify.toml_config.ConfigError: <string>:3: controller.delay=0.1: expected no ...
     """
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        m = re.search(r"at line (\d+)", str(exc))
-        line = int(m.group(1)) if m else None
-        rows = text.splitlines()
-        bad = rows[line - 1].strip() if line and line <= len(rows) else ""
-        raise ConfigError("text", bad, f"valid TOML ({exc})", file=source, line=line) from None
-    return _Checker(source, KeyLines(text)).sweep(data)
+    data, lines = parse_toml(text, source=source)
+    return _Checker(source, lines).sweep(data)
 
 
 def load_sweep(path: str | os.PathLike[str]) -> SweepConfig:
     """Read and validate a sweep file (see :func:`loads_sweep`)."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InvalidArgument("--config", str(p), f"a readable file ({exc.strerror})") from None
-    return loads_sweep(text, source=str(p))
+    return loads_sweep(read_toml_text(path), source=str(Path(path)))

@@ -92,6 +92,10 @@ def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None
         raise InvalidArgument("config", config, "a SweepConfig or the path of a sweep file")
     check_timeout("timeout", timeout)
     check_integer("retries", retries, 0, 10)
+    if out is not None:  # checked before the work, not after it
+        from friwalk_verify._atomic import check_directory_target
+
+        check_directory_target("out", out)
     if client is not None and (scheduler is not None or workers is not None):
         raise InvalidArgument("client", client, "no scheduler or workers beside a client")
     if client is None and out is not None and _all_stored(config, out):
