@@ -7,9 +7,10 @@ library function and writes its report; heavy imports happen inside ``run``.
 Exit status (the codes live in :mod:`friwalk_verify.outcomes`): ``0`` success / verified, ``1``
 refuted or a required property failed, ``2`` input error (argparse's own code too), ``3``
 inconclusive (also: the time budget ran out), ``70`` internal error (a bug: an unexpected
-exception; never ``1``, which means "refuted"), ``130`` interrupted (SIGINT).  Every failure
-prints one line on stderr, no traceback (set
-``FRIWALK_VERIFY_TRACEBACK=1`` to see the traceback of an internal error).
+exception; never ``1``, which means "refuted"), ``130`` interrupted (SIGINT), ``141`` the
+reader of stdout went away (a closed pipe, ``| head -1``; nothing more is printed).  Every
+failure prints one line on stderr, no traceback (set ``FRIWALK_VERIFY_TRACEBACK=1`` to see the
+traceback of an internal error).
 
 Values that look like negative numbers or expressions (``--domain -1e3 1``, ``--domain -inf inf``,
 ``check '-pi/2*tanh(l)'``) are taken as values, not options: no ``--`` is needed.
@@ -42,6 +43,7 @@ from friwalk_verify.commands import (
 )
 from friwalk_verify.errors import InvalidArgument
 from friwalk_verify.outcomes import (
+    EXIT_BROKEN_PIPE,
     EXIT_INCONCLUSIVE,
     EXIT_INPUT_ERROR,
     EXIT_INTERNAL_ERROR,
@@ -119,6 +121,16 @@ def _one_line(text: str, limit: int = 400) -> str:
     return line if len(line) <= limit else line[: limit - 3] + "..."
 
 
+def _silence_stdout() -> None:
+    """Point stdout at ``/dev/null``, so that the interpreter's final flush of a closed pipe
+    prints no second error."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # pragma: no cover - stdout without a file descriptor
+        pass
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the exit status (see the module docstring).
 
@@ -137,7 +149,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         # grace period) ends as "inconclusive", exit 3; the verbs check the budget themselves
         budget = Budget.start(check_timeout("--timeout", getattr(args, "timeout", None)))
         with backstop(budget):
-            return int(args._run(args))
+            status = int(args._run(args))
+        sys.stdout.flush()  # a closed pipe is found here, not at the interpreter's exit
+        return status
     except InvalidArgument as exc:
         print(f"{prog}: error: {_one_line(str(exc))}", file=sys.stderr)
         return EXIT_INPUT_ERROR
@@ -147,6 +161,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"{prog}: interrupted; no partial output written", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader of stdout is gone (``| head -1``): not a bug
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
     except MemoryError:
         print(f"{prog}: error: out of memory (a size limit is missing: please report)",
               file=sys.stderr)

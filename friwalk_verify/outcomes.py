@@ -10,7 +10,7 @@ The one outcome vocabulary of the package (ground floor; imports nothing of ours
   LP results: ``optimal``, a check of the solution that failed, or the solver's own word);
 * :class:`PropertyOutcome` -- a ``ci`` property under its candidate's expectation (passed /
   failed / xfailed / xpassed / error, pytest's words);
-* the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_INTERRUPTED`);
+* the exit codes of the ``friwalk-verify`` command (:data:`EXIT_OK` ... :data:`EXIT_BROKEN_PIPE`);
 * the one serialisation of results: :func:`json_ready` and :func:`to_dict` (the fields of a
   frozen dataclass, enums by value, nested results by their own ``to_dict``), and the mixin
   :class:`Serialised` that gives a result class its ``to_dict()``.
@@ -38,6 +38,7 @@ __all__ = [
     "EXIT_INCONCLUSIVE",
     "EXIT_INTERNAL_ERROR",
     "EXIT_INTERRUPTED",
+    "EXIT_BROKEN_PIPE",
     "JSON_SCHEMA_VERSION",
     "SCHEMA_NAMES",
     "json_schema",
@@ -58,6 +59,9 @@ EXIT_INCONCLUSIVE = 3
 EXIT_INTERNAL_ERROR = 70
 #: Exit status: interrupted by the user (Ctrl-C; 128 + SIGINT, as a shell reports it).
 EXIT_INTERRUPTED = 130
+#: Exit status: the reader of stdout went away (``friwalk-verify ... | head -1``; 128 + SIGPIPE,
+#: as a shell reports a process that a closed pipe ended); nothing more is printed.
+EXIT_BROKEN_PIPE = 141
 
 #: Version of the JSON outputs of ``check``, ``simulate`` and ``ci`` (the ``schema_version``
 #: key; schemas shipped in the package, :func:`json_schema`).  A new optional key keeps it; a

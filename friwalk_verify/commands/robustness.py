@@ -63,7 +63,10 @@ def run(args: argparse.Namespace) -> int:
                             noise_l=args.noise_l, noise_theta=args.noise_theta,
                             curvature=args.curvature)
     names = () if args.margins.strip() == "none" else tuple(
-        m.strip() for m in args.margins.split(",") if m.strip())
+        m.strip() for m in args.margins.split(","))
+    if "" in names or len(set(names)) < len(names):  # '', 'delay,', 'delay,delay'
+        raise InvalidArgument("--margins", args.margins, "distinct margin names, comma "
+                              "separated, or 'none'")
     if args.seed < 0:
         raise InvalidArgument("seed", args.seed, "a non-negative integer")
     report = robustness(args.expression, settings, band_limit=args.band_limit, margins=names,
