@@ -280,6 +280,7 @@ def compare_approach(
         raise InvalidArgument("states", states.shape, "an array of shape (N, 2)")
     if np.any(states[:, 0] == 0.0) or not np.all(np.isfinite(states)):
         raise InvalidArgument("states", "l == 0 or non-finite", "finite states with l != 0")
+    opt = np.array([dubins_to_line(l, th).length for l, th in states])  # |l| <= 1000 first
     reach = float(np.max(np.abs(states[:, 0])))
     deltas_arr = np.array([check_approach_angle(float(d), name="delta", reach=reach)
                            for d in deltas])
@@ -289,7 +290,6 @@ def compare_approach(
         raise InvalidArgument("hybrid", hybrid, '"auto", "simulate" or "closed-form"')
     use_sim = hybrid != "closed-form"
 
-    opt = np.array([dubins_to_line(l, th).length for l, th in states])
     closed = np.full((deltas_arr.size, states.shape[0]), np.nan)
     for k, d in enumerate(deltas_arr):
         for i, (l, th) in enumerate(states):
