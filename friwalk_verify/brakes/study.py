@@ -251,11 +251,11 @@ def abstraction_study(
     """
     params = params or WalkerParameters()
     if not brake_frictions or len(brake_frictions) > 100 or any(
-        isinstance(b, bool) or not isinstance(b, int | float) or not 0.0 < b <= 1e4
-        for b in brake_frictions
+        isinstance(b, bool) or not isinstance(b, int | float) or not 1e-6 <= b <= 1e4
+        for b in brake_frictions  # below 1e-6 (1e-300) b + b_w rounds to b_w: rho/R = 1/0
     ):
         raise InvalidArgument("brake_frictions", brake_frictions,
-                              "1 to 100 numbers in (0, 1e4] N·m·s/rad")
+                              "1 to 100 numbers in [1e-6, 1e4] N·m·s/rad")
     check_integer("bisection_steps", bisection_steps, 1, 60)
     if not (isinstance(tolerance, int | float) and 0.0 < tolerance < 1.0):
         raise InvalidArgument("tolerance", tolerance, "a number in (0, 1)")

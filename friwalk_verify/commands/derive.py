@@ -49,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
                 "--out", None, "a proofs/ directory to compare with (derive --check compares with "
                 "the committed proofs/ of the friwalk-verify checkout, and there is none here): "
                 "run it from the checkout, or give --out DIR")
+        if args.out is not None and not Path(args.out).is_dir():  # was exit 1 after the work
+            raise InvalidArgument("--out", args.out, "an existing directory to compare with")
         args.out = args.out or "proofs"
     else:  # checked before the work; the default only inside the checkout
         from friwalk_verify.commands._output import output_directory
