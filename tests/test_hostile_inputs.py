@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import subprocess
 import sys
 import warnings
@@ -225,6 +226,84 @@ def test_robustness_margins_are_distinct_names(
     """``--margins ''`` ran as 'none' and ``delay,delay`` certified the delay margin twice."""
     err = _one_line_exit_2(["robustness", PAPER, "--margins", margins, "--no-curves"], capsys)
     assert "--margins=" in err and "distinct margin names" in err
+
+
+def test_a_vanishing_brake_friction_is_refused() -> None:
+    """``brakes --b-max 1e-300``: b + b_w rounded to b_w, rho/R = 1/0 (ZeroDivisionError)."""
+    from friwalk_verify.brakes.study import abstraction_study
+
+    with pytest.raises(InvalidArgument, match=r"^brake_frictions=\(1e-300,\)"):
+        abstraction_study(brake_frictions=(1e-300,))
+
+
+def test_derive_check_needs_an_existing_directory(capsys: pytest.CaptureFixture[str]) -> None:
+    """``derive --check --out /dev/null`` was exit 1 ('a difference') after 10 s of work."""
+    err = _one_line_exit_2(["derive", "--check", "--out", "/dev/null"], capsys)
+    assert "--out='/dev/null'" in err
+
+
+# -- verify, design and friwalk_verify.testing: truthy strings and missing types ---------------
+
+@pytest.mark.parametrize(("options", "name"), [
+    ({"gain": "no"}, "gain"),  # ran the gain search: "no" is truthy
+    ({"simulation": "yes"}, "simulation"),
+    ({"simulation": None}, "simulation"),
+    ({"progress": 1}, "progress"),  # called as progress(done, total) by the box cover
+])
+def test_verify_flags_are_booleans(options: dict, name: str) -> None:
+    from friwalk_verify import verify
+
+    with pytest.raises(InvalidArgument, match=f"^{name}="):
+        verify(PAPER, **options)
+
+
+@pytest.mark.parametrize(("options", "name"), [
+    ({"parameters": "x"}, "parameters"),  # ValueError from dict()
+    ({"family": "a*tanh(b*l)", "parameters": {"a": "12", "b": ("1", "2")}},
+     "parameters['a']"),  # the string '12' was the range 1:2
+    ({"family": "a*tanh(b*l)", "parameters": {"a": ("1",), "b": ("1", "2")}},
+     "parameters['a']"),  # IndexError
+    ({"in_process": "yes"}, "in_process"),
+    ({"all_bands": "x", "in_process": True}, "all_bands"),
+])
+def test_design_options_are_checked(options: dict, name: str) -> None:
+    from friwalk_verify import design
+
+    with pytest.raises(InvalidArgument, match=f"^{re.escape(name)}="):
+        design(**{"grid": (1, 1), "effort": 1, "reference": None, **options})
+
+
+@pytest.mark.parametrize("margin", ["0.1", math.nan, -1.0, 2.0, True, None])
+def test_assert_turn_demand_margin_checks_the_margin(margin: object) -> None:
+    """'0.1' was a TypeError; -1 passed every delta; NaN failed every delta."""
+    from friwalk_verify.testing import assert_turn_demand_margin
+
+    with pytest.raises(InvalidArgument, match="^margin="):
+        assert_turn_demand_margin(PAPER, margin)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("fraction", ["1", None, math.nan, 2.0, -1.0, True])
+def test_assert_batch_converges_checks_its_arguments(fraction: object) -> None:
+    from friwalk_verify.testing import assert_batch_converges, assert_trajectory_converges
+
+    batch = simulate_batch(delta=PAPER, sample=4)
+    with pytest.raises(InvalidArgument, match="^min_fraction="):
+        assert_batch_converges(batch, min_fraction=fraction)  # type: ignore[arg-type]
+    with pytest.raises(InvalidArgument, match="^batch=None"):  # AttributeError before
+        assert_batch_converges(None)
+    with pytest.raises(InvalidArgument, match="^trajectory=None"):
+        assert_trajectory_converges(None)
+
+
+def test_assert_batch_converges_counts_runs_not_the_fraction() -> None:
+    """It said '1 of 4 trajectories converged' when all 4 had (the fraction, 1.0)."""
+    from friwalk_verify.testing import assert_batch_converges
+
+    batch = simulate_batch(delta="-pi/2*tanh(l)", sample=4)  # diverges from l != 0
+    done = int(np.sum(batch.converged))
+    assert done < 4
+    with pytest.raises(AssertionError, match=f"^{done} of 4 trajectories converged"):
+        assert_batch_converges(batch)
 
 
 # -- warnings and closed pipes -----------------------------------------------------------------

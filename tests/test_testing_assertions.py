@@ -79,7 +79,8 @@ def test_trajectory_and_batch_assertions() -> None:
     batch = types.SimpleNamespace(converged_fraction=0.5, n=4,
                                   counterexamples=np.array([[3.0, 1.0], [-3.0, 2.0]]))
     assert assert_batch_converges(batch, min_fraction=0.5) is batch
-    with pytest.raises(AssertionError, match=r"0.5 of 4 trajectories converged, required 0.75; "
+    with pytest.raises(AssertionError, match=r"2 of 4 trajectories converged \(fraction 0.5\), "
+                       r"required 0.75; "
                        r"not converged from \(l, theta\) = \(3, 1\), \(-3, 2\)"):
         assert_batch_converges(batch, min_fraction=0.75)
 

@@ -205,8 +205,12 @@ def verify(
         effort = EFFORT
     elif isinstance(effort, bool) or not isinstance(effort, int) or not 1 <= effort <= MAX_EFFORT:
         raise InvalidArgument("effort", effort, f"an integer in [1, {MAX_EFFORT}]")
-    if not isinstance(closed_loop, bool):
-        raise InvalidArgument("closed_loop", closed_loop, "True or False")
+    for flag, value in (("closed_loop", closed_loop), ("simulation", simulation),
+                        ("gain", gain)):
+        if not isinstance(value, bool):  # gain="no" ran the gain search
+            raise InvalidArgument(flag, value, "True or False")
+    if progress is not None and not callable(progress):
+        raise InvalidArgument("progress", progress, "None or a callable progress(done, total)")
     cover_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
     if cover_timeout is None:
         raise InvalidArgument("closed_loop_timeout", None, "a number of seconds in (0, 86400]")

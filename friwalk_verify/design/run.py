@@ -47,12 +47,28 @@ BAND_ROUND = 2
 DEFAULT_EFFORT = 100
 
 
+def _check_parameters(parameters: Any) -> None:
+    """``None`` or a mapping of names to ``(lo, hi)`` pairs, else raise (a string ``"12"`` is
+    not the pair ``("1", "2")``)."""
+    from collections.abc import Mapping
+
+    if parameters is None:
+        return
+    if not isinstance(parameters, Mapping):
+        raise InvalidArgument("parameters", parameters, "a dict of name -> (lo, hi)")
+    for name, pair in parameters.items():
+        if (not isinstance(name, str) or isinstance(pair, str | bytes)
+                or not hasattr(pair, "__len__") or len(pair) != 2):
+            raise InvalidArgument(f"parameters[{name!r}]", pair, "a pair (lo, hi)")
+
+
 def make_family(family: str | Family, parameters: dict[str, tuple[str, str]] | None) -> Family:
     """A built-in family by name (``parameters`` narrow its ranges) or a user expression."""
     from friwalk_verify.design.families import FAMILIES
 
     if isinstance(family, Family):
         return family
+    _check_parameters(parameters)
     if not isinstance(family, str):
         raise InvalidArgument("family", family, "a family name or an expression text")
     if family in FAMILIES:
@@ -195,6 +211,9 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
         from friwalk_verify.model.expression import parse_expression
 
         parse_expression(reference)
+    for flag, value in (("all_bands", all_bands), ("in_process", in_process)):
+        if not isinstance(value, bool):
+            raise InvalidArgument(flag, value, "True or False")
     if in_process and (client is not None or scheduler is not None or workers is not None):
         raise InvalidArgument("in_process", in_process, "no scheduler, workers or client")
     if client is not None or in_process:

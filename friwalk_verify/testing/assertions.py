@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from friwalk_verify.errors import InvalidArgument, check_real
 from friwalk_verify.model.approach_function import check_approach_function
 
 __all__ = [
@@ -79,7 +80,9 @@ def assert_turn_demand_margin(delta: Any, margin: float, *,
                               params: Any = None, seed: int = 0) -> Any:
     """Assert ``1 - (certified max |u_eq|) >= margin``: the walker keeps ``margin`` of its
     turning authority on the manifold (eq. ``kin``); like :func:`assert_feasible` it runs the
-    feasibility certificate only, not the closed-loop cover."""
+    feasibility certificate only, not the closed-loop cover.  ``margin`` is a number in
+    ``[0, 1]``."""
+    margin = check_real("margin", margin, low=0.0, high=1.0, expected="a number in [0, 1]")
     report = _verify(delta, domain, curvature, params, seed, closed_loop=False)
     bound = float(report.turn_demand_bound)
     if not 1.0 - bound >= margin:
@@ -95,6 +98,8 @@ def assert_trajectory_converges(trajectory: Any) -> Any:
 
     Simulation is sampled evidence for this one initial state, never a proof.
     """
+    if not hasattr(trajectory, "converged"):
+        raise InvalidArgument("trajectory", trajectory, "a Trajectory (friwalk_verify.simulate)")
     if not bool(trajectory.converged):
         ys = np.asarray(trajectory.ys)
         start = ys[0] if len(ys) else (float("nan"), float("nan"))
@@ -107,12 +112,18 @@ def assert_trajectory_converges(trajectory: Any) -> Any:
 
 
 def assert_batch_converges(batch: Any, *, min_fraction: float = 1.0) -> Any:
-    """Assert at least ``min_fraction`` of a ``simulation.BatchResult`` converged."""
+    """Assert at least ``min_fraction`` (in ``[0, 1]``) of a ``simulation.BatchResult``
+    converged."""
+    if not all(hasattr(batch, key) for key in ("converged_fraction", "n", "counterexamples")):
+        raise InvalidArgument("batch", batch, "a BatchResult (friwalk_verify.simulate_batch)")
+    min_fraction = check_real("min_fraction", min_fraction, low=0.0, high=1.0,
+                              expected="a fraction in [0, 1]")
     fraction = float(batch.converged_fraction)
     if not fraction >= min_fraction:
         bad = np.asarray(batch.counterexamples).reshape(-1, 2)
         shown = ", ".join(f"({l:.4g}, {th:.4g})" for l, th in bad[:3])
         raise AssertionError(
-            f"{fraction:.4g} of {int(batch.n)} trajectories converged, required {min_fraction:g}"
+            f"{round(fraction * int(batch.n))} of {int(batch.n)} trajectories converged "
+            f"(fraction {fraction:.4g}), required {min_fraction:g}"
             + (f"; not converged from (l, theta) = {shown}" if shown else ""))
     return batch
