@@ -15,6 +15,7 @@ naming the line.
 from __future__ import annotations
 
 import math
+import os
 import re
 import tomllib
 from collections.abc import Mapping
@@ -217,7 +218,7 @@ class KeyLines:
             table = tuple(resolved)
 
 
-def read_toml_text(path: str | Path, *, name: str = "--config") -> str:
+def read_toml_text(path: str | os.PathLike[str], *, name: str = "--config") -> str:
     """The UTF-8 text of a TOML file, read with a bound of :data:`MAX_CONFIG_BYTES`.
 
     Raises :class:`ConfigError` (with the line) for invalid UTF-8, and

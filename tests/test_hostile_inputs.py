@@ -198,10 +198,9 @@ def test_optimal_pose_excludes_l_theta_and_sample(capsys: pytest.CaptureFixture[
 def test_a_curved_start_pose_is_bounded(pose: tuple[float, float, float]) -> None:
     """(1e300, 0, 0) overflowed in the projection (a RuntimeWarning, three stderr lines);
     a heading of 1e300 rad was solved as if it meant something."""
+    from friwalk_verify.hybrid.simulation import simulate_path
     from friwalk_verify.model.paths import generic_path
     from friwalk_verify.optimal.ocp_curved import solve_curved_approach_ocp
-
-    from friwalk_verify.hybrid.simulation import simulate_path
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")
