@@ -191,7 +191,7 @@ def check_approach_angle(angle: Any, *, name: str = "approach_angle",
     if not 0.0 < value < math.pi:
         raise InvalidArgument(name, angle, "an approach angle in (0, pi) rad")
     if reach is not None and (reach + 4.0) / math.sin(value) > MAX_APPROACH_LEG:
-        raise InvalidArgument(name, angle, f"sin({name}) >= {(reach + 4.0) / MAX_APPROACH_LEG:.3g} "
+        raise InvalidArgument(name, angle, f"sin({name}) >= {(reach + 4.0) / MAX_APPROACH_LEG:.4g} "
                               f"(the straight leg (max|l| + 4)/sin of the approach at most "
                               f"{MAX_APPROACH_LEG:g}, normalised)")
     return value

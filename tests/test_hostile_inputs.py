@@ -184,6 +184,15 @@ def test_sweep_checks_its_out_directory_before_the_work(
         sweep(config, out="/proc/x", workers=1)
 
 
+def test_ci_junit_and_json_are_two_files(tmp_path: Path,
+                                         capsys: pytest.CaptureFixture[str]) -> None:
+    """``ci --junit X --json X`` wrote both into X, the JSON over the XML, exit 0."""
+    same = str(tmp_path / "out")
+    err = _one_line_exit_2(["ci", "--config", str(ROOT / "examples" / "friwalk.toml"),
+                            "--junit", same, "--json", same], capsys)
+    assert "--json=" in err and not (tmp_path / "out").exists()
+
+
 # -- optimal and synthesize --------------------------------------------------------------------
 
 def test_optimal_pose_excludes_l_theta_and_sample(capsys: pytest.CaptureFixture[str]) -> None:

@@ -147,11 +147,15 @@ def run(args: argparse.Namespace) -> int:
     from friwalk_verify.ci.config import find_project_file, load_project
     from friwalk_verify.ci.junit import write_junit
     from friwalk_verify.ci.properties import evaluate_project
+    from friwalk_verify.errors import InvalidArgument
     from friwalk_verify.outcomes import EXIT_INCONCLUSIVE, EXIT_OK, EXIT_REFUTED, Status
 
     for flag, target in (("--junit", args.junit), ("--json", args.json)):
         if target is not None:  # checked before the work, not after it
             check_file_target(flag, target)
+    if args.junit and args.json and Path(args.junit).resolve() == Path(args.json).resolve():
+        raise InvalidArgument("--json", args.json, "a file other than --junit's (the second "
+                              "would overwrite the first)")
     path = Path(args.config) if args.config else find_project_file(Path("."))
     config = load_project(path)
     total = sum(len(c.requirements) for c in config.candidates)
