@@ -79,6 +79,23 @@ def test_simulate_batch_engine_options_are_validated(options: dict, name: str) -
         simulate_batch(delta=PAPER, sample=4, **options)
 
 
+def test_a_sampled_run_needs_one_controller_step() -> None:
+    """``--rate 1e-300``: h = 1.7e300 > max_time, and the run was 'converged' at tau = 0."""
+    with pytest.raises(InvalidArgument, match="^h=.*at most max_time = 42"):
+        simulate(delta=PAPER, l=1.0, theta=0.0, mode="sampled", sample_rate=1e-300)
+
+
+@pytest.mark.parametrize(("options", "name"), [
+    ({"max_time": 1e9}, "max_time"),  # MemoryError: a 1.09 TiB trace
+    ({"sample_rate": 1e-300}, "max_time"),  # no controller step, 'converged'
+])
+def test_a_curved_run_has_a_bounded_number_of_steps(options: dict, name: str) -> None:
+    from friwalk_verify.hybrid.simulation import simulate_path
+
+    with pytest.raises(InvalidArgument, match=f"^{name}=.*controller steps"):
+        simulate_path(delta=PAPER, **options)
+
+
 def test_the_accepted_engine_options_still_run() -> None:
     """The limits do not refuse what the package itself uses (the figures' 400 points)."""
     run = simulate(delta=PAPER, l=3.0, theta=0.5, points_per_segment=400, max_events=200)
@@ -182,6 +199,8 @@ def test_sweep_checks_its_out_directory_before_the_work(
     assert "--out='/proc/x'" in err
     with pytest.raises(InvalidArgument, match="^out='/proc/x'"):
         sweep(config, out="/proc/x", workers=1)
+    with pytest.raises(InvalidArgument, match="^progress=1"):  # TypeError after a chunk
+        sweep(config, progress=1, workers=1)  # type: ignore[arg-type]
 
 
 def test_ci_junit_and_json_are_two_files(tmp_path: Path,

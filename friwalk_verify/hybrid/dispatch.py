@@ -30,6 +30,9 @@ MAX_ABS_THETA = 1e3
 MAX_SAMPLE_RATE = 1e3
 MAX_SAMPLED_STEPS = 10_000_000
 MAX_STATES = 1_000_000
+#: Controller steps of a run on a curved path (``simulate_path``: a Python loop, 64 bytes of
+#: trace per step).
+MAX_PATH_STEPS = 1_000_000
 #: Exact mode: switch budget per run, samples per segment of a traced run, and their product.
 MAX_EVENTS = 100_000
 MAX_POINTS_PER_SEGMENT = 10_000
@@ -53,6 +56,10 @@ def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float,
         check_approach_angle(angle, reach=worst_l)
     if not max_time > 0:
         raise InvalidArgument("max_time", max_time, "a positive time (normalised)")
+    if mode == "sampled" and max_time < h:  # no controller step: "converged" at tau = 0
+        raise InvalidArgument("h", h, f"a controller step h = |v|/(f R) (normalised) of at "
+                              f"most max_time = {max_time:.6g}, one step at least: a higher "
+                              "sample_rate")
     if mode == "sampled" and max_time / h > MAX_SAMPLED_STEPS:  # one controller step per h
         raise InvalidArgument("max_time", max_time, f"at most {MAX_SAMPLED_STEPS:g} controller "
                               f"steps in sampled mode: max_time <= {MAX_SAMPLED_STEPS * h:g} "

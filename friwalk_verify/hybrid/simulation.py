@@ -268,6 +268,11 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
     pose = check_pose(PAPER_START_POSE if pose is None else pose)
     tmax = path.length / params.speed + 20.0 if max_time is None else check_max_time(
         max_time)
+    from friwalk_verify.hybrid.dispatch import MAX_PATH_STEPS
+
+    if not 1.0 <= tmax * float(sample_rate) <= MAX_PATH_STEPS:  # 1e9 s: a 1.09 TiB trace
+        raise InvalidArgument("max_time", tmax, f"1 to {MAX_PATH_STEPS:g} controller steps: "
+                              f"max_time * sample_rate in [1, {MAX_PATH_STEPS:g}] (s * Hz)")
     run = curved_sampled(path, fn, np.array([pose], dtype=float), params=params,
                          sample_rate=float(sample_rate), max_time=tmax)
     return summarise(run, params, window=window, band_limit=band_limit)

@@ -92,6 +92,8 @@ def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None
         raise InvalidArgument("config", config, "a SweepConfig or the path of a sweep file")
     check_timeout("timeout", timeout)
     check_integer("retries", retries, 0, 10)
+    if progress is not None and not callable(progress):  # a TypeError after the first chunk
+        raise InvalidArgument("progress", progress, "None or a callable progress(done, total)")
     if out is not None:  # checked before the work, not after it
         from friwalk_verify._atomic import check_directory_target
 
