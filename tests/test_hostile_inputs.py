@@ -85,6 +85,18 @@ def test_a_sampled_run_needs_one_controller_step() -> None:
         simulate(delta=PAPER, l=1.0, theta=0.0, mode="sampled", sample_rate=1e-300)
 
 
+def test_ci_does_not_pass_a_switching_rate_measured_without_a_controller_step(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``sample_rate = 1e-300`` measured a switching rate of 0 from no step at all: PASS."""
+    project = tmp_path / "friwalk.toml"
+    project.write_text('[[candidate]]\nname = "a"\ndelta = "pi/2*tanh(l)"\nrequire.switching_rate '
+                       '= { max = 1, sample_rate = 1e-300, samples = 2 }\n')
+    assert cli.main(["ci", "--config", str(project)]) == outcomes.EXIT_REFUTED
+    out = capsys.readouterr().out
+    assert "ERROR" in out and "PASS" not in out and "controller step" in out
+
+
 @pytest.mark.parametrize(("options", "name"), [
     ({"max_time": 1e9}, "max_time"),  # MemoryError: a 1.09 TiB trace
     ({"sample_rate": 1e-300}, "max_time"),  # no controller step, 'converged'
