@@ -62,8 +62,7 @@ EXIT_INCONCLUSIVE = 3
 EXIT_INTERNAL_ERROR = 70
 #: Exit status: interrupted by the user (Ctrl-C; 128 + SIGINT, as a shell reports it).
 EXIT_INTERRUPTED = 130
-#: Exit status: the reader of stdout went away (``friwalk-verify ... | head -1``; 128 + SIGPIPE,
-#: as a shell reports a process that a closed pipe ended); nothing more is printed.
+#: Exit status: the reader of stdout went away (``... | head -1``; 128 + SIGPIPE), silently.
 EXIT_BROKEN_PIPE = 141
 
 #: Version of the JSON outputs of ``check``, ``simulate`` and ``ci`` (the ``schema_version``
@@ -368,8 +367,7 @@ class Outcome(Serialised):
 
 
 def _summary(value: Any) -> str:
-    """``repr`` of a field's value, an array (numpy's or any with ``shape`` and ``dtype``) by
-    its type, dtype and shape."""
+    """``repr`` of a value; an array (anything with a ``shape`` and a ``dtype``) by those."""
     shape, dtype = getattr(value, "shape", None), getattr(value, "dtype", None)
     if isinstance(shape, tuple) and dtype is not None:
         return f"<{type(value).__name__} {dtype} {shape}>"
@@ -381,9 +379,8 @@ class ArrayFields:
     shape, not its values; every other field by its own ``repr``, and a field declared
     ``field(repr=False)`` not at all.
 
-    Declare the dataclass with ``repr=False``, so that the generated ``__repr__`` does not
-    replace this one (``tests/test_architecture.py`` checks every dataclass that shows an array
-    field).
+    Declare the dataclass ``repr=False`` (or the generated ``__repr__`` replaces this one);
+    ``tests/test_architecture.py`` checks it for every dataclass that shows an array field.
 
     Examples
     --------

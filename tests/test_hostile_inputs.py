@@ -367,3 +367,33 @@ def test_a_closed_stdout_is_exit_141_and_silent() -> None:
         os.close(write)
     assert proc.returncode == outcomes.EXIT_BROKEN_PIPE == 141, proc.stderr
     assert proc.stderr == ""
+
+
+def test_a_start_where_delta_is_not_real_is_refused_not_run_as_nan() -> None:
+    """``sqrt(l)`` from ``l = -1``: the law ``-sign(theta + delta(l))`` is undefined there; the
+    run traced NaN states for 200 time units and said "stopped at the time limit" (exit 1)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        assert np.isnan(np.sqrt(-1.0))  # second route: numpy's own square root
+    with pytest.raises(InvalidArgument, match=r"l=-1\.0: .*delta\(-1\) is not$"):
+        simulate(delta="sqrt(l)", l=-1.0, theta=0.0)
+    with pytest.raises(InvalidArgument, match=r"delta\(-1\) is not, at 2 of 3 starts"):
+        simulate_batch(delta="sqrt(l)", initial_states=[[1.0, 0.0], [-1.0, 0.0], [-2.0, 0.5]])
+    with pytest.raises(InvalidArgument, match=r"delta\(0\) is not"):  # 1/l: infinite at 0
+        simulate(delta="1/l", l=0.0, theta=0.3, mode="sampled")
+    run = simulate(delta="sqrt(l)", l=2.0, theta=0.0)  # real at the start and along the run
+    assert run.converged and abs(run.final[0]) < 1e-3
+
+
+def test_a_run_that_reaches_where_delta_is_not_real_says_so(
+    capsys: pytest.CaptureFixture[str]
+) -> None:
+    """From ``(0.5, -3)`` the walker turns into ``l < 0``, where ``sqrt(l)`` is not real: the
+    summary said "stopped at the time limit ... a longer --max-time may converge"."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        status = cli.main(["simulate", "--delta", "sqrt(l)", "--l", "0.5", "--theta", "-3"])
+    out = capsys.readouterr().out
+    assert status == outcomes.EXIT_REFUTED
+    assert "the state became NaN" in out and "time limit" not in out
+    assert "final: l = None, theta = None" in out

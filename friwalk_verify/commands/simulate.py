@@ -139,6 +139,10 @@ def _single_text(out: dict, end: float, limit: float | None = None) -> str:
     elif out["zeno"]:
         head = (f"converged: no  stopped at tau = {end:.6g} on the event limit: the switches "
                 f"accumulate (suspected Zeno behaviour)  switches: {out['switches']}")
+    elif out["final"]["l"] is None or out["final"]["theta"] is None:  # NaN: not a number
+        head = (f"converged: no  the state became NaN before tau = {end:.6g}: the run reached "
+                f"an l~ where delta is not a finite real number (the law is undefined "
+                f"there)  switches: {out['switches']}")
     elif limit is not None and end < limit * (1 - 1e-9):  # stopped short of the time limit
         head = (f"converged: no  stopped at tau = {end:.6g}, before the time limit "
                 f"{limit:.6g}: the sliding motion ends away from the path (an equilibrium of "

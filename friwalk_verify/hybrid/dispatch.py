@@ -66,6 +66,21 @@ def _check_limits(states: np.ndarray, max_time: float, mode: str, h: float,
                               "at this rate and speed")
 
 
+def _check_delta_at_starts(fn: ApproachFunction, states: np.ndarray) -> None:
+    """Refuse starts where ``delta(l)`` is not a finite real number: the law
+    ``u = -sign(theta + delta(l))`` is undefined there, and a run of NaN states would be
+    reported as a run that did not converge."""
+    with np.errstate(all="ignore"):
+        values = np.broadcast_to(np.asarray(fn.value(states[:, 0]), dtype=float),
+                                 states[:, 0].shape)
+    bad = ~np.isfinite(values)
+    if bad.any():
+        where = float(states[int(np.argmax(bad)), 0])
+        count = "" if len(states) == 1 else f", at {int(bad.sum())} of {len(states)} starts"
+        raise InvalidArgument("l", where, f"a start where delta is a finite real number; "
+                              f"delta({where:g}) is not{count}")
+
+
 def controller(approach_angle: Any, delta: Any, handover: Any
                ) -> tuple[float | None, ApproachFunction | None, float | None]:
     """The validated ``(approach angle, approach function, hand-over distance)`` of a run."""
@@ -122,6 +137,8 @@ def run_batch(states: np.ndarray, angle, fn, d_h, mode, h, eps, max_time, max_ev
     from friwalk_verify.hybrid import exact, sampled
 
     _check_limits(states, max_time, mode, h, angle)
+    if fn is not None and d_h is None:  # (with a hand-over, the approach angle acts first)
+        _check_delta_at_starts(fn, states)
 
     if mode == "exact":
         if fn is None:

@@ -104,7 +104,11 @@ class ManifoldTable(ArrayFields):
         base = np.unique(np.concatenate([-pos[::-1], [0.0], pos]))
         value = compiled(delta).value
         sin_d = lambda x: np.sin(value(x))  # noqa: E731
-        excess = lambda x: np.abs(equivalent_control(delta, x)) - 1.0  # noqa: E731
+
+        def excess(x: np.ndarray) -> np.ndarray:
+            with np.errstate(invalid="ignore"):  # NaN where delta is not real: no sign change
+                return np.abs(equivalent_control(delta, x)) - 1.0
+
         equilibria = sign_change_roots(sin_d, base)
         leaves = sign_change_roots(excess, base)
         low, high = _ball_edges(delta, ball)
