@@ -254,8 +254,23 @@ def test_synthesize_bounds_the_domain() -> None:
     """``synthesize --domain -1e300 1e300``: cvxpy's ValueError, exit 70."""
     from friwalk_verify.optimal.synthesis import synthesize_delta
 
-    with pytest.raises(InvalidArgument, match=r"^domain=.*\|lo\|, \|hi\| <= 1e\+06"):
+    with pytest.raises(InvalidArgument, match=r"^domain=.*\|lo\|, \|hi\| <= 1000$"):
         synthesize_delta(domain=(-1e300, 1e300), margin=0.1, verify=False)
+
+
+def test_a_domain_beyond_what_can_be_simulated_is_refused_before_any_work() -> None:
+    """``verify(domain=(-1e6, 1e6))`` ran over 600 s and 2.6 GB (the manifold partition grows
+    with the domain's width) with no budget checked; the limit is now simulate's |l| <= 1000,
+    so every start of a verified domain can also be simulated."""
+    from friwalk_verify.check.gain import DOMAIN_LIMIT
+    from friwalk_verify.check.verify import verify
+    from friwalk_verify.hybrid.dispatch import MAX_ABS_L
+
+    assert DOMAIN_LIMIT == MAX_ABS_L
+    with pytest.raises(InvalidArgument, match=r"^domain=.*<= 1000$"):
+        verify(PAPER, domain=(-1e6, 1e6), simulation=False, gain=False, effort=10)
+    with pytest.raises(InvalidArgument, match=r"\|l\| <= 1000"):  # the limit is simulate's too
+        simulate_batch(delta=PAPER, initial_states=[[1000.5, 0.0]])
 
 
 @pytest.mark.parametrize("margins", ["", ",", "delay,", "delay,delay"])

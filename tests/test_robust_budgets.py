@@ -163,13 +163,16 @@ def test_find_project_file_with_a_non_table_tool(tmp_path: Path) -> None:
     [
         (b'[[candidate]]\nname = "a\xff"\n', 2, "UTF-8"),
         (b'[[candidate]]\nname = "a"\ndelta = "l"\ndomain = [-1e7, 1]\n'
-         b'require.verified = true\n', 4, "<= 1e+06"),
+         b'require.verified = true\n', 4, "<= 1000"),
         (b'[[candidate]]\nname = "a"\ndelta = "l"\ncurvature = 2.0\n'
          b'require.verified = true\n', 4, "curvature*R*max|l| < 1"),
         (b'[[candidate]]\nname = "a"\ndelta = "l"\n'
          b'require.switching_rate = { max = 40.0, sample_rate = 1e5 }\n', 4, "<= 1000"),
         (b'[[candidate]]\nname = "a"\ndelta = "l"\ndomain = [-5000, 5000]\n'
-         b'require.converged_fraction = 0.9\n', 5, "initial |l| <= 1000"),
+         b'require.converged_fraction = 0.9\n', 4, "<= 1000 (normalised l)"),
+        (b'[[candidate]]\nname = "a"\ndelta = "l"\n'
+         b'require.converged_fraction = { min = 0.9, l_range = [-5000, 5000] }\n', 4,
+         "initial |l| <= 1000"),
         (b'[[candidate]]\nname = "a"\ndelta = "l"\ntimeout = -1\nrequire.verified = true\n',
          4, "timeout"),
         (b'[[candidate]]\nname = "a"\ndelta = "Min(l, 0**-1)"\nrequire.verified = true\n',

@@ -17,8 +17,12 @@ from friwalk_verify.errors import check_curvature, check_domain
 from friwalk_verify.model.approach_function import as_approach_function
 from friwalk_verify.outcomes import Outcome, Serialised, Status
 
-#: The largest |l| of a domain (as in :mod:`.verify`).
-DOMAIN_LIMIT = 1e6
+#: The largest |l| of a domain (as in :mod:`.verify` and ``synthesize``): simulate's bound
+#: on |l| (``hybrid.dispatch.MAX_ABS_L``), so that every start of a verified domain can be
+#: simulated.  The closed-loop certificate's manifold partition grows with the width of the
+#: domain (about 8 cells per unit of l~); at 1e6 it took over 600 s and 2.6 GB before any
+#: budget was checked.
+DOMAIN_LIMIT = 1e3
 
 __all__ = ["GainCertificate", "ProvedGain", "largest_proved_gain", "largest_feasible_gain",
            "gain_certificate"]

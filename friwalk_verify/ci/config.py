@@ -45,6 +45,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, Final
 
+from friwalk_verify.check.gain import DOMAIN_LIMIT
 from friwalk_verify.ci.config_file import (  # noqa: F401 (find_project_file: re-exported)
     ConfigError,
     find_project_file,
@@ -75,7 +76,7 @@ __all__ = [
 _PYPROJECT_TABLE: Final = ("tool", "friwalk-verify")
 _DEFAULT_SAMPLES: Final = 64
 _MAX_SAMPLES: Final = 100_000
-_MAX_ABS_DOMAIN: Final = 1e6  # as verify (check.verify)
+_MAX_ABS_DOMAIN: Final = DOMAIN_LIMIT  # what verify accepts (check.gain)
 _MAX_SAMPLE_RATE: Final = 1e3  # Hz, as the simulator (hybrid.dispatch.MAX_SAMPLE_RATE)
 _MAX_SIM_L: Final = 1e3  # as the simulator (hybrid.dispatch.MAX_ABS_L)
 _MAX_TIMEOUT: Final = 86_400.0  # s, as friwalk_verify.budget.MAX_TIMEOUT
