@@ -18,6 +18,7 @@ Ground floor: imports nothing of ours.
 from __future__ import annotations
 
 import math
+import numbers
 from typing import Any
 
 __all__ = [
@@ -110,6 +111,8 @@ def check_integer(name: str, value: Any, low: int, high: int | None = None, *,
     ...
     friwalk_verify.errors.InvalidArgument: max_pieces=0: expected an integer >= 1
     """
+    if isinstance(value, numbers.Integral) and not isinstance(value, bool):
+        value = int(value)  # numpy's integers too
     if (isinstance(value, bool) or not isinstance(value, int) or value < low
             or (high is not None and value > high)):
         raise InvalidArgument(name, value, expected or (
@@ -153,6 +156,8 @@ def check_domain(name: str, domain: Any, *, limit: float | None = None) -> tuple
     friwalk_verify.errors.InvalidArgument: domain=(1, 1): expected finite numbers with lo < hi
     """
     try:
+        if isinstance(domain, str | bytes) or any(isinstance(x, bool) for x in domain):
+            raise TypeError  # a text or a truth value is not a bound
         lo, hi = (float(x) for x in domain)
     except (TypeError, ValueError):
         raise InvalidArgument(name, domain, "a pair of numbers (lo, hi)") from None

@@ -412,3 +412,22 @@ def test_a_run_that_reaches_where_delta_is_not_real_says_so(
     assert status == outcomes.EXIT_REFUTED
     assert "the state became NaN" in out and "time limit" not in out
     assert "final: l = None, theta = None" in out
+
+
+def test_the_boundary_validators_take_numpy_integers_and_refuse_truth_values() -> None:
+    """``verify(seed=np.int64(1))`` was refused while ``simulate_batch(sample=np.int64(4))`` was
+    accepted; ``check_domain((True, 2))`` read True as 1; ``initial_states(l_range=(-1e300,
+    1e300))`` drew states that ``simulate`` refuses."""
+    from friwalk_verify.errors import check_domain, check_integer
+    from friwalk_verify.testing.strategies import initial_states
+
+    assert check_integer("seed", np.int64(7), 0) == 7 and type(check_integer(
+        "seed", np.int64(7), 0)) is int
+    for bad in (True, np.float64(1.0), 1.5):
+        with pytest.raises(InvalidArgument, match="integer"):
+            check_integer("seed", bad, 0)
+    for bad_domain in ((True, 2), "ab", (1, 2, 3)):
+        with pytest.raises(InvalidArgument, match="a pair of numbers"):
+            check_domain("domain", bad_domain)
+    with pytest.raises(InvalidArgument, match=r"<= 1000"):
+        initial_states(l_range=(-1e300, 1e300))

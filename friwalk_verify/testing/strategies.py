@@ -67,7 +67,9 @@ def initial_states(
     ...     assert 0.5 <= state[0] <= 2.0 and -math.pi <= state[1] < math.pi
     >>> test()
     """
-    l_lo, l_hi = check_domain("l_range", l_range)
+    from friwalk_verify.hybrid.dispatch import MAX_ABS_L
+
+    l_lo, l_hi = check_domain("l_range", l_range, limit=MAX_ABS_L)  # what simulate accepts
     t_lo, t_hi = check_domain("theta_range", theta_range)
     return st.tuples(
         st.floats(l_lo, l_hi, allow_nan=False),
