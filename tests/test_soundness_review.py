@@ -42,6 +42,11 @@ def test_sliding_time_matches_the_closed_form_of_atan() -> None:
     assert r.time[0] == pytest.approx(big_f(3.0) - big_f(1e-3), rel=1e-7)
 
 
+def test_a_start_at_the_origin_has_converged_at_time_zero() -> None:
+    r = simulate(Law("pi/2*tanh(l)"), np.array([0.0]), np.array([0.0]), edge=3.0)
+    assert r.why[0] == "ball" and r.time[0] == 0.0
+
+
 def test_the_route_sees_the_three_ways_not_to_converge() -> None:
     ends, last = {}, {}
     for text in ("pi/2*tanh(l) + 0.1", "-pi/2*tanh(2*l)", "2.5*tanh(5*l)"):

@@ -4,6 +4,8 @@ Run from the worktree root (about 25 min of CPU on 2 shared cores)::
 
     .venv/bin/python -m tools.soundness_review --out review.jsonl      # every design
     .venv/bin/python -m tools.soundness_review --out review.jsonl --table   # the Markdown table
+    .venv/bin/python -m tools.soundness_review --out review.jsonl --attack 200  # dense attack
+    .venv/bin/python -m tools.soundness_review --adversarial --out adversarial.jsonl
 
 Each design of :func:`designs` (seeded: ``--seed``, default 2025, 45 designs of 11 families, a
 few with curvature or another domain) gets the verdict of ``friwalk_verify.verify`` at a work
@@ -23,6 +25,9 @@ With ``--curvature K`` the route runs the constant-curvature paths κ = ±K·R (
 arcs are integrated by solve_ivp).  Everything the route says is **sampled evidence**; the
 verdict is the package's certificate.  Output: one JSON object per design (``--out``, appended,
 designs already there are skipped), and with ``--table`` a Markdown table of the file.
+``--adversarial`` runs the hand-picked :data:`ADVERSARIAL` designs instead; ``--attack N``
+re-runs every ``proved`` straight-path design of the file from an N x N grid of D and from
+the ends of its sliding stretches, on and next to M and A (:func:`attack_starts`).
 """
 
 from __future__ import annotations
@@ -39,7 +44,8 @@ import numpy as np
 
 from tools.soundness_route import Law, simulate
 
-__all__ = ["designs", "starts", "review", "replays", "table"]
+__all__ = ["designs", "ADVERSARIAL", "starts", "attack_starts", "attack", "review", "replays",
+           "table"]
 
 DOMAINS = [(-10.0, 10.0)] * 6 + [(-3.0, 3.0), (0.0, 5.0), (-20.0, 20.0), (-1.0, 8.0),
                                   (-5.0, 2.0)]
@@ -99,6 +105,32 @@ def designs(seed: int = 2025) -> list[dict[str, Any]]:
     return out
 
 
+#: Hand-picked designs aimed at the certificate's edges (not seeded): a zero of sin δ between
+#: D and the edge of R (arcs from D reach up to 2 radii beyond it), beyond R, non-monotone δ,
+#: one-sided domains, the feasibility limit of π/2·tanh(k l) (k* ≈ 1.196822, from a bounded
+#: scalar maximisation of (π/2) sech²x sin(π/2 tanh x)), steep designs, a tiny offset whose
+#: equilibrium lies inside the ball, a curvature near the unique-projection limit κ|l| < 1.
+ADVERSARIAL: list[dict[str, Any]] = [
+    {"family": "adversarial", "text": t, "domain": dom, "curvature": k} for t, dom, k in [
+        ("1.2*tanh(l)*(1 - l**2/121)", (-10.0, 10.0), None),      # sin δ = 0 at l = 11
+        ("1.2*tanh(l)*(1 - l**2/141.61)", (-10.0, 10.0), None),   # at l = 11.9
+        ("1.2*tanh(l)*(1 - l**2/156.25)", (-10.0, 10.0), None),   # at l = 12.5, outside R
+        ("2*l*exp(-l**2/4) + 0.3*tanh(l)", (-10.0, 10.0), None),  # δ' < 0 for |l| > 1.5
+        ("Abs(l)", (-3.0, 3.0), None),                             # not odd: l < 0 slides out
+        ("3.3*tanh(l)", (-10.0, 10.0), None),                      # |δ| > π far out
+        ("pi/2*tanh(l)", (2.0, 6.0), None),
+        ("1.5*atan(2*l)", (-10.0, -4.0), None),
+        ("pi/2*tanh(1.1956*l)", (-10.0, 10.0), None),              # max |u_eq| just below 1
+        ("pi/2*tanh(1.198*l)", (-10.0, 10.0), None),               # just above 1
+        ("1.5*tanh(20*l)", (-10.0, 10.0), None),
+        ("Min(Max(10*l, -pi/2), pi/2)", (-10.0, 10.0), None),
+        ("pi/2*tanh(l) + 1e-6", (-10.0, 10.0), None),              # l* ≈ -6.4e-7, in the ball
+        ("pi/2*tanh(l) + 0.001*sin(5*l)", (-10.0, 10.0), None),
+        ("pi/2*tanh(l)", (-10.0, 10.0), 0.25),                     # κ = 0.075, κ·12 = 0.9
+        ("pi/2*tanh(2*l)", (-3.0, 3.0), 0.1),                      # infeasible and curved
+    ]]
+
+
 def starts(law: Law, domain: tuple[float, float], *, seed: int, dense: bool = True):
     """Grid, seeded uniform, corners and edges, on / near the manifold and anti-manifold."""
     lo, hi = domain
@@ -126,6 +158,36 @@ def starts(law: Law, domain: tuple[float, float], *, seed: int, dense: bool = Tr
     return l0, th0
 
 
+def attack_starts(law: Law, domain: tuple[float, float], n: int = 200):
+    """A dense n x n grid of D, plus starts at and next to every end of a sliding stretch
+    (|u_eq| = 1 on M, sampled on a 1e-4 grid of D and bisected), on M, on A and off them."""
+    lo, hi = domain
+    gl, gt = np.meshgrid(np.linspace(lo, hi, n), np.linspace(-math.pi, math.pi, n,
+                                                           endpoint=False))
+    ls, ts = [gl.ravel()], [gt.ravel()]
+    g = np.arange(lo, hi, 1e-4)
+    q = np.abs(law.ueq(g)) - 1.0
+    ends = []
+    for i in np.flatnonzero(np.sign(q[1:]) != np.sign(q[:-1])):
+        a, b = g[i], g[i + 1]
+        for _ in range(60):
+            m = 0.5 * (a + b)
+            a, b = (m, b) if np.sign(abs(float(law.ueq(np.array(m)))) - 1) == np.sign(q[i]) \
+                else (a, m)
+        ends.append(0.5 * (a + b))
+    if ends:
+        near = np.concatenate([np.array(ends) + o for o in
+                               (0.0, 1e-9, -1e-9, 1e-6, -1e-6, 1e-3, -1e-3)])
+        near = near[(near >= lo) & (near <= hi)]
+        for base in (0.0, math.pi):
+            for off in (0.0, 1e-9, -1e-9, 1e-5, -1e-5, 0.01, -0.01):
+                ls.append(near)
+                ts.append(base - law.value(near) + off)
+    l0 = np.concatenate(ls)
+    th0 = np.mod(np.concatenate(ts) + math.pi, 2 * math.pi) - math.pi
+    return l0, th0, len(ends)
+
+
 def _region(domain):
     return min(domain[0], 0.0) - 2.0, max(domain[1], 0.0) + 2.0
 
@@ -147,11 +209,13 @@ def replays(text: str, cex: dict[str, Any], region, kappa: float = 0.0) -> tuple
         return ok and (stable or not claim), (
             f"sin δ changes sign at {ls:.9g}; start stays ({r.why[0]}); ±1e-3 on M end "
             f"{'/'.join(rn.why)} at {np.round(rn.last_l, 7).tolist()}")
-    r = simulate(law, np.array([cex["l"]]), np.array([cex["theta"]]), edge=edge)
-    if kind == "leaves region":
-        left = r.l_max[0] > region[1] or r.l_min[0] < region[0]
+    if kind == "leaves region":  # the run ends where it leaves R (|l| = edge of R)
+        r = simulate(law, np.array([cex["l"]]), np.array([cex["theta"]]),
+                     edge=max(abs(region[0]), abs(region[1])))
+        left = r.l_max[0] >= region[1] or r.l_min[0] <= region[0]
         ok = left and r.why[0] == "edge" and r.time[0] <= cex["time_bound"] + 1e-6
         return bool(ok), f"ends {r.why[0]}, max |l| {r.max_abs_l[0]:.4g}, τ {r.time[0]:.4g}"
+    r = simulate(law, np.array([cex["l"]]), np.array([cex["theta"]]), edge=edge)
     if kind == "periodic orbit":
         return bool(r.why[0] in ("cycle", "segments")), (
             f"ends {r.why[0]} after {r.segments[0]} segments, max |l| {r.max_abs_l[0]:.4g}")
@@ -182,7 +246,7 @@ def review(d: dict[str, Any], *, effort: int, seed: int) -> dict[str, Any]:
                            "counterexample": cl["counterexample"]}
     t1 = time.process_time()
     n = conv = 0
-    worst = 0.0
+    worst = reach = 0.0
     ends: dict[str, int] = {}
     over_r = 0.0
     anomalies: dict[str, int] = {}
@@ -193,8 +257,10 @@ def review(d: dict[str, Any], *, effort: int, seed: int) -> dict[str, Any]:
         n += l0.size
         ok = r.why == "ball"
         conv += int(ok.sum())
+        assert np.all(np.isfinite(r.time[ok])), "a converged run without a finite time"
         if ok.any():
             worst = max(worst, float(r.time[ok].max()))
+            reach = max(reach, float(r.reach[ok].max()))
         for w in r.why:
             ends[str(w)] = ends.get(str(w), 0) + 1
         over_r = max(over_r, float(np.max(r.l_max)) - region[1], region[0] - float(np.min(r.l_min)))
@@ -215,10 +281,12 @@ def review(d: dict[str, Any], *, effort: int, seed: int) -> dict[str, Any]:
         same = (a.why == b.why) & (np.abs(gap) < 1e-5)
         rec["ode_cross_check"] = f"{int(same.sum())} of 40"
     rec.update(route_cpu_s=round(time.process_time() - t1, 1), starts=n, converged=conv,
-               worst_time=round(worst, 3), ends=ends, anomalies=anomalies,
+               worst_time=round(worst, 3), worst_reach=round(reach, 3),
+               reaching_time_bound=cl["reaching_time_bound"], ends=ends, anomalies=anomalies,
                beyond_region=round(over_r, 6))
     if cl["status"] == "proved":
         in_time = cl["ball_time_bound"] is None or worst <= cl["ball_time_bound"] + 1e-6
+        in_time &= cl["reaching_time_bound"] is None or reach <= cl["reaching_time_bound"] + 1e-6
         rec["agree"] = bool(conv == n and in_time and over_r <= 1e-9)
     elif cl["status"] == "refuted":
         ok, why = replays(d["text"], cl["counterexample"], region)  # the straight path
@@ -228,22 +296,52 @@ def review(d: dict[str, Any], *, effort: int, seed: int) -> dict[str, Any]:
     return rec
 
 
+def attack(rec: dict[str, Any], n: int = 200) -> dict[str, Any]:
+    """The dense attack on one ``proved`` straight-path record: :func:`attack_starts`."""
+    law = Law(rec["text"])
+    region = tuple(rec["region"])
+    l0, th0, n_ends = attack_starts(law, tuple(rec["domain"]), n)
+    r = simulate(law, l0, th0, edge=max(abs(region[0]), abs(region[1])) + 3.0)
+    ok = r.why == "ball"
+    ends: dict[str, int] = {}
+    for w in r.why:
+        ends[str(w)] = ends.get(str(w), 0) + 1
+    worst = float(r.time[ok].max()) if ok.any() else 0.0
+    reach = float(r.reach[ok].max()) if ok.any() else 0.0
+    beyond = max(float(np.max(r.l_max)) - region[1], region[0] - float(np.min(r.l_min)))
+    bound = rec["ball_time_bound"]
+    rbound = rec["reaching_time_bound"]
+    agree = bool(ok.all() and beyond <= 1e-9 and (bound is None or worst <= bound + 1e-6)
+                 and (rbound is None or reach <= rbound + 1e-6))
+    bad = [[float(l0[i]), float(th0[i]), str(r.why[i])] for i in np.flatnonzero(~ok)[:5]]
+    return {"text": rec["text"], "domain": rec["domain"], "starts": int(l0.size),
+            "sliding_ends": n_ends, "converged": int(ok.sum()), "ends": ends,
+            "worst_time": round(worst, 3), "ball_time_bound": bound,
+            "worst_reach": round(reach, 3), "reaching_time_bound": rbound,
+            "beyond_region": round(beyond, 6), "agree": agree, "failing_starts": bad}
+
+
 def table(path: Path) -> str:
     """The Markdown table of a review file."""
     rows = [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
     out = ["| # | design | domain | K 1/m | effort | verdict | method | starts | converged |"
-           " worst τ (bound) | agrees |", "|" + " --- |" * 11]
+           " worst reach τ (bound) | worst ball τ (bound) | agrees |", "|" + " --- |" * 12]
     for i, r in enumerate(rows, 1):
         how = r["detail"].split(":")[0] if r["status"] != "refuted" else (
             "cex: " + r["counterexample"]["kind"])
-        bound = r["ball_time_bound"]
+        bound, rb = r["ball_time_bound"], r["reaching_time_bound"]
         worst = f"{r['worst_time']:.2f}" + (f" ({bound:.2f})" if bound else "")
+        reach = f"{r['worst_reach']:.2f}" + (f" ({rb:.2f})" if rb else "")
         agree = {True: "yes", False: "**NO**"}.get(r["agree"], r["agree"])
         dom = f"[{r['domain'][0]:g}, {r['domain'][1]:g}]"
         out.append(f"| {i} | `{r['text']}` | {dom} | {r['curvature'] or '-'} | {r['effort']} |"
-                   f" {r['verdict']} | {how[:40]} | {r['starts']} | {r['converged']} | {worst}"
+                   f" {r['verdict']} | {how[:40]} | {r['starts']} | {r['converged']} | {reach} | {worst}"
                    f" | {agree} |")
     return "\n".join(out)
+
+
+def _key(d: dict[str, Any]) -> tuple[str, tuple[float, ...], float | None]:
+    return d["text"], tuple(d["domain"]), d["curvature"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -253,17 +351,36 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--effort", type=int, default=2000)
     p.add_argument("--only", type=int, nargs="*", help="indices of designs to run")
     p.add_argument("--table", action="store_true")
+    p.add_argument("--adversarial", action="store_true", help="the hand-picked designs")
+    p.add_argument("--attack", type=int, default=0, metavar="N",
+                   help="re-run every proved design of --out from an N x N grid and the ends "
+                        "of its sliding stretches (into OUT.attack.jsonl)")
     a = p.parse_args(argv)
     if a.table:
         print(table(a.out))
         return 0
+    if a.attack:  # the dense attack on every proved straight-path design of --out
+        for line in a.out.read_text().splitlines():
+            rec = json.loads(line)
+            if rec["status"] == "proved" and not rec["curvature"]:
+                res = attack(rec, a.attack)
+                with a.out.with_suffix(".attack.jsonl").open("a") as fh:
+                    fh.write(json.dumps(res) + "\n")
+                print(res["text"], res["domain"], res["converged"], "/", res["starts"],
+                      "worst", res["worst_time"], "bound", res["ball_time_bound"], "agree:",
+                      res["agree"], flush=True)
+        return 0
     done = set()
     if a.out.exists():
-        done = {json.loads(x)["text"] for x in a.out.read_text().splitlines() if x.strip()}
-    for i, d in enumerate(designs(a.seed)):
-        if (a.only and i not in a.only) or d["text"] in done:
+        done = {_key(json.loads(x)) for x in a.out.read_text().splitlines() if x.strip()}
+    for i, d in enumerate(ADVERSARIAL if a.adversarial else designs(a.seed)):
+        if (a.only and i not in a.only) or _key(d) in done:
             continue
-        rec = review(d, effort=a.effort, seed=a.seed + i)
+        try:
+            rec = review(d, effort=a.effort, seed=a.seed + i)
+        except Exception as exc:  # a design the route cannot follow: say so, go on
+            print(i, d["text"], "route error:", type(exc).__name__, str(exc)[:200], flush=True)
+            continue
         with a.out.open("a") as fh:
             fh.write(json.dumps(rec) + "\n")
         print(i, rec["text"], rec["domain"], rec["verdict"], rec["cpu_s"], rec["converged"],

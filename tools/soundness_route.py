@@ -88,7 +88,9 @@ def wrap(x: np.ndarray) -> np.ndarray:
 
 @dataclass
 class Runs:
-    """Per start: ``why`` it ended, the time, the segments, the range of l and the last l."""
+    """Per start: ``why`` it ended, the time, the segments, the range of l and the last l;
+    ``reach`` the time at which the last sliding motion began (for a converged run: the time
+    to reach the manifold's basin of the origin for good)."""
 
     why: np.ndarray
     time: np.ndarray
@@ -96,6 +98,7 @@ class Runs:
     max_abs_l: np.ndarray
     l_max: np.ndarray
     l_min: np.ndarray
+    reach: np.ndarray
     last_l: np.ndarray
     anomalies: dict[str, int] = field(default_factory=dict)
 
@@ -321,6 +324,7 @@ class _Slides:
             f = np.where(side[:, None], f * np.abs(path), f)
             width = np.where(side, np.abs(s1 - s0), np.abs(l_end - l0))
             time = width / 6000.0 * (f * w).sum(axis=1)
+        time[l_end == l0] = 0.0  # no motion (a start in the ball, or on a zero of sin δ)
         time[why == "equilibrium"] = np.inf
         return why, l_end, time, u_exit
 
@@ -339,7 +343,8 @@ def simulate(law: Law, l0, th0, *, edge: float, ball: float = 1e-3, max_segments
     mode = np.where(np.abs(e) < 1e-12, 1, 0)  # 0 arc, 1 on M (decide), 2 done
     e = np.where(mode == 1, 0.0, e)
     runs = Runs(why=np.full(n, "", dtype=object), time=np.zeros(n), segments=np.zeros(n, int),
-                max_abs_l=np.abs(l), l_max=l.copy(), l_min=l.copy(), last_l=l.copy())
+                max_abs_l=np.abs(l), l_max=l.copy(), l_min=l.copy(), reach=np.zeros(n),
+                last_l=l.copy())
     bad = {"A landing with |u_eq| < 1": 0, "flip disagrees with sign(u_eq)": 0,
            "arc shorter than 1e-9": 0}
     slides = _Slides(law, edge, ball)
@@ -361,6 +366,7 @@ def simulate(law: Law, l0, th0, *, edge: float, ball: float = 1e-3, max_segments
             sl = on[feas]
             if sl.size:
                 why, le, tt, ux = slides.run(l[sl])
+                runs.reach[sl] = runs.time[sl]  # the start of the last slide: M reached
                 runs.time[sl] += tt
                 runs.segments[sl] += 1
                 runs.l_max[sl] = np.maximum(runs.l_max[sl], le)
