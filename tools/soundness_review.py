@@ -335,8 +335,8 @@ def table(path: Path) -> str:
         agree = {True: "yes", False: "**NO**"}.get(r["agree"], r["agree"])
         dom = f"[{r['domain'][0]:g}, {r['domain'][1]:g}]"
         out.append(f"| {i} | `{r['text']}` | {dom} | {r['curvature'] or '-'} | {r['effort']} |"
-                   f" {r['verdict']} | {how[:40]} | {r['starts']} | {r['converged']} | {reach} | {worst}"
-                   f" | {agree} |")
+                   f" {r['verdict']} | {how[:40]} | {r['starts']} | {r['converged']} | {reach}"
+                   f" | {worst} | {agree} |")
     return "\n".join(out)
 
 
