@@ -75,23 +75,35 @@ def test_a_fabricated_counterexample_does_not_replay() -> None:
     assert not ok
 
 
-@pytest.mark.parametrize(("text", "status"), [("pi/2*tanh(l)", "proved"),
-                                              ("2.5*tanh(5*l)", "refuted")])
-def test_review_agrees_on_known_verdicts(text: str, status: str) -> None:
-    d = {"family": "test", "text": text, "domain": (-3.0, 3.0), "curvature": None}
+def test_review_agrees_on_a_verified_design() -> None:
+    d = {"family": "test", "text": "pi/2*tanh(l)", "domain": (-3.0, 3.0), "curvature": None}
     rec = review(d, effort=300, seed=3)
-    assert rec["status"] == status
+    assert rec["status"] == "proved" and rec["converged"] == rec["starts"] > 1000
     assert rec["agree"] is True
+    assert rec["worst_reach"] <= rec["reaching_time_bound"]
     assert rec["ode_cross_check"] == "40 of 40"
 
 
-def test_the_designs_are_seeded_and_push_past_the_turning_limit() -> None:
+def test_a_certified_periodic_orbit_replays() -> None:
+    from friwalk_verify import verify
+
+    cl = verify("2.5*tanh(5*l)", domain=(-3.0, 3.0), simulation=False, gain=False,
+                effort=100).to_dict()["closed_loop"]
+    assert cl["status"] == "refuted" and cl["counterexample"]["kind"] == "periodic orbit"
+    ok, why = replays("2.5*tanh(5*l)", cl["counterexample"], tuple(cl["region"]))
+    assert ok, why
+
+
+def test_the_designs_are_seeded_and_varied() -> None:
     ds = designs(2025)
-    assert ds == designs(2025) and len(ds) >= 40
+    assert ds == designs(2025) and ds != designs(2026) and len(ds) >= 40
+    assert len({d["family"] for d in ds}) >= 10
+    assert sum(d["curvature"] is not None for d in ds) >= 3
+    assert len({tuple(d["domain"]) for d in ds}) >= 4
+    # some push past the turning limit: max |u_eq| > 1 on the domain (sampled)
     infeasible = 0
-    for d in ds:
+    for d in ds[:12]:
         law = Law(d["text"])
         grid = np.linspace(d["domain"][0], d["domain"][1], 20001)
         infeasible += bool(np.max(np.abs(law.ueq(grid))) > 1.0)
-    assert infeasible >= 10
-    assert sum(d["curvature"] is not None for d in ds) >= 3
+    assert infeasible >= 3

@@ -355,6 +355,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--attack", type=int, default=0, metavar="N",
                    help="re-run every proved design of --out from an N x N grid and the ends "
                         "of its sliding stretches (into OUT.attack.jsonl)")
+    p.add_argument("--graph-only", action="store_true",
+                   help="--attack only the designs proved with arc enclosures (not the lemma)")
     a = p.parse_args(argv)
     if a.table:
         print(table(a.out))
@@ -362,7 +364,8 @@ def main(argv: list[str] | None = None) -> int:
     if a.attack:  # the dense attack on every proved straight-path design of --out
         for line in a.out.read_text().splitlines():
             rec = json.loads(line)
-            if rec["status"] == "proved" and not rec["curvature"]:
+            if rec["status"] == "proved" and not rec["curvature"] and (
+                    rec["evaluations"] or not a.graph_only):
                 res = attack(rec, a.attack)
                 with a.out.with_suffix(".attack.jsonl").open("a") as fh:
                     fh.write(json.dumps(res) + "\n")
