@@ -25,7 +25,8 @@ With ``--curvature K`` the route runs the constant-curvature paths κ = ±K·R (
 arcs are integrated by solve_ivp).  Everything the route says is **sampled evidence**; the
 verdict is the package's certificate.  Output: one JSON object per design (``--out``, appended,
 designs already there are skipped), and with ``--table`` a Markdown table of the file.
-``--adversarial`` runs the hand-picked :data:`ADVERSARIAL` designs instead; ``--attack N``
+``--adversarial`` runs the hand-picked :data:`ADVERSARIAL` designs instead, ``--graph-batch``
+the 24 of :func:`graph_designs` (steep near the path, for the transition graph); ``--attack N``
 re-runs every ``proved`` straight-path design of the file from an N x N grid of D and from
 the ends of its sliding stretches, on and next to M and A (:func:`attack_starts`).
 """
@@ -44,8 +45,8 @@ import numpy as np
 
 from tools.soundness_route import Law, simulate
 
-__all__ = ["designs", "ADVERSARIAL", "starts", "attack_starts", "attack", "review", "replays",
-           "table"]
+__all__ = ["designs", "graph_designs", "ADVERSARIAL", "starts", "attack_starts", "attack",
+           "review", "replays", "table"]
 
 DOMAINS = [(-10.0, 10.0)] * 6 + [(-3.0, 3.0), (0.0, 5.0), (-20.0, 20.0), (-1.0, 8.0),
                                   (-5.0, 2.0)]
@@ -102,6 +103,29 @@ def designs(seed: int = 2025) -> list[dict[str, Any]]:
             f"{_f(u(0.6, 1.5))}*tanh({_f(math.exp(u(-1.2, 0.3)))}*l)", _f(u(0.03, 0.25)))
     for d in out:
         d["curvature"] = None if d["curvature"] is None else float(d["curvature"])
+    return out
+
+
+def graph_designs(seed: int = 7) -> list[dict[str, Any]]:
+    """A second seeded batch aimed at the transition graph: steep slopes near the path (an
+    infeasible stretch there), in the families where the graph verifies some designs."""
+    rng = np.random.default_rng(seed)
+    u = rng.uniform
+    out = []
+    for i in range(24):
+        fam = i % 4
+        if fam == 0:
+            text = f"{_f(u(1.0, 2.2))}*tanh({_f(u(1.2, 6.0))}*l)"
+        elif fam == 1:
+            text = f"{_f(u(0.8, 1.5))}*atan({_f(u(1.5, 6.0))}*l)"
+        elif fam == 2:
+            cap, a = u(1.0, 2.2), u(1.5, 6.0)
+            text = f"{_f(a)}*l/sqrt(1 + {_f((a / cap) ** 2)}*l**2)"
+        else:
+            text = (f"{_f(u(0.4, 1.0))}*tanh({_f(u(0.5, 2.0))}*l)"
+                    f" + {_f(u(0.3, 0.8))}*tanh({_f(u(3.0, 8.0))}*l)")
+        dom = DOMAINS[int(rng.integers(len(DOMAINS)))]
+        out.append({"family": "graph batch", "text": text, "domain": dom, "curvature": None})
     return out
 
 
@@ -247,6 +271,7 @@ def review(d: dict[str, Any], *, effort: int, seed: int) -> dict[str, Any]:
     t1 = time.process_time()
     n = conv = 0
     worst = reach = 0.0
+    arcs = 0
     ends: dict[str, int] = {}
     over_r = 0.0
     anomalies: dict[str, int] = {}
@@ -261,6 +286,7 @@ def review(d: dict[str, Any], *, effort: int, seed: int) -> dict[str, Any]:
         if ok.any():
             worst = max(worst, float(r.time[ok].max()))
             reach = max(reach, float(r.reach[ok].max()))
+            arcs = max(arcs, int(r.arcs[ok].max()))
         for w in r.why:
             ends[str(w)] = ends.get(str(w), 0) + 1
         over_r = max(over_r, float(np.max(r.l_max)) - region[1], region[0] - float(np.min(r.l_min)))
@@ -282,11 +308,13 @@ def review(d: dict[str, Any], *, effort: int, seed: int) -> dict[str, Any]:
         rec["ode_cross_check"] = f"{int(same.sum())} of 40"
     rec.update(route_cpu_s=round(time.process_time() - t1, 1), starts=n, converged=conv,
                worst_time=round(worst, 3), worst_reach=round(reach, 3),
-               reaching_time_bound=cl["reaching_time_bound"], ends=ends, anomalies=anomalies,
+               reaching_time_bound=cl["reaching_time_bound"], worst_arcs=arcs,
+               switch_bound=cl["switch_bound"], ends=ends, anomalies=anomalies,
                beyond_region=round(over_r, 6))
     if cl["status"] == "proved":
         in_time = cl["ball_time_bound"] is None or worst <= cl["ball_time_bound"] + 1e-6
         in_time &= cl["reaching_time_bound"] is None or reach <= cl["reaching_time_bound"] + 1e-6
+        in_time &= cl["switch_bound"] is None or arcs <= cl["switch_bound"]
         rec["agree"] = bool(conv == n and in_time and over_r <= 1e-9)
     elif cl["status"] == "refuted":
         ok, why = replays(d["text"], cl["counterexample"], region)  # the straight path
@@ -308,16 +336,19 @@ def attack(rec: dict[str, Any], n: int = 200) -> dict[str, Any]:
         ends[str(w)] = ends.get(str(w), 0) + 1
     worst = float(r.time[ok].max()) if ok.any() else 0.0
     reach = float(r.reach[ok].max()) if ok.any() else 0.0
+    arcs = int(r.arcs[ok].max()) if ok.any() else 0
     beyond = max(float(np.max(r.l_max)) - region[1], region[0] - float(np.min(r.l_min)))
     bound = rec["ball_time_bound"]
     rbound = rec["reaching_time_bound"]
     agree = bool(ok.all() and beyond <= 1e-9 and (bound is None or worst <= bound + 1e-6)
-                 and (rbound is None or reach <= rbound + 1e-6))
+                 and (rbound is None or reach <= rbound + 1e-6)
+                 and (rec["switch_bound"] is None or arcs <= rec["switch_bound"]))
     bad = [[float(l0[i]), float(th0[i]), str(r.why[i])] for i in np.flatnonzero(~ok)[:5]]
     return {"text": rec["text"], "domain": rec["domain"], "starts": int(l0.size),
             "sliding_ends": n_ends, "converged": int(ok.sum()), "ends": ends,
             "worst_time": round(worst, 3), "ball_time_bound": bound,
             "worst_reach": round(reach, 3), "reaching_time_bound": rbound,
+            "worst_arcs": arcs, "switch_bound": rec["switch_bound"],
             "beyond_region": round(beyond, 6), "agree": agree, "failing_starts": bad}
 
 
@@ -352,6 +383,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--only", type=int, nargs="*", help="indices of designs to run")
     p.add_argument("--table", action="store_true")
     p.add_argument("--adversarial", action="store_true", help="the hand-picked designs")
+    p.add_argument("--graph-batch", action="store_true",
+                   help="the second seeded batch, aimed at the transition graph")
     p.add_argument("--attack", type=int, default=0, metavar="N",
                    help="re-run every proved design of --out from an N x N grid and the ends "
                         "of its sliding stretches (into OUT.attack.jsonl)")
@@ -376,7 +409,9 @@ def main(argv: list[str] | None = None) -> int:
     done = set()
     if a.out.exists():
         done = {_key(json.loads(x)) for x in a.out.read_text().splitlines() if x.strip()}
-    for i, d in enumerate(ADVERSARIAL if a.adversarial else designs(a.seed)):
+    batch = ADVERSARIAL if a.adversarial else graph_designs() if a.graph_batch else designs(
+        a.seed)
+    for i, d in enumerate(batch):
         if (a.only and i not in a.only) or _key(d) in done:
             continue
         try:

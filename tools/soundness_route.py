@@ -90,7 +90,8 @@ def wrap(x: np.ndarray) -> np.ndarray:
 class Runs:
     """Per start: ``why`` it ended, the time, the segments, the range of l and the last l;
     ``reach`` the time at which the last sliding motion began (for a converged run: the time
-    to reach the manifold's basin of the origin for good)."""
+    to reach the manifold's basin of the origin for good); ``arcs`` the arcs followed (each
+    ends at a switching event)."""
 
     why: np.ndarray
     time: np.ndarray
@@ -99,6 +100,7 @@ class Runs:
     l_max: np.ndarray
     l_min: np.ndarray
     reach: np.ndarray
+    arcs: np.ndarray
     last_l: np.ndarray
     anomalies: dict[str, int] = field(default_factory=dict)
 
@@ -344,6 +346,7 @@ def simulate(law: Law, l0, th0, *, edge: float, ball: float = 1e-3, max_segments
     e = np.where(mode == 1, 0.0, e)
     runs = Runs(why=np.full(n, "", dtype=object), time=np.zeros(n), segments=np.zeros(n, int),
                 max_abs_l=np.abs(l), l_max=l.copy(), l_min=l.copy(), reach=np.zeros(n),
+                arcs=np.zeros(n, int),
                 last_l=l.copy())
     bad = {"A landing with |u_eq| < 1": 0, "flip disagrees with sign(u_eq)": 0,
            "arc shorter than 1e-9": 0}
@@ -392,6 +395,7 @@ def simulate(law: Law, l0, th0, *, edge: float, ball: float = 1e-3, max_segments
             bad["arc shorter than 1e-9"] += int(np.sum(t < 1e-9))
             runs.time[arc] += t
             runs.segments[arc] += 1
+            runs.arcs[arc] += 1
             runs.l_max[arc] = np.maximum(runs.l_max[arc], top)
             runs.l_min[arc] = np.minimum(runs.l_min[arc], bot)
             l[arc] = le
