@@ -47,6 +47,18 @@ def test_a_start_at_the_origin_has_converged_at_time_zero() -> None:
     assert r.why[0] == "ball" and r.time[0] == 0.0
 
 
+def test_a_start_at_the_end_of_a_sliding_stretch_does_not_chatter() -> None:
+    # 2.95 l / sqrt(1 + 4.06 l²) (verified by the transition graph) has |u_eq| = 1 at
+    # l ≈ 0.13628 and slides towards the path there; the route once chattered in arcs of
+    # 1e-21 at that point and gave up after 400 of them
+    law = Law("2.95*l/sqrt(1 + 4.06*l**2)")
+    l0 = np.array([0.13628005319806633] * 2)  # two starts of the dense attack that chattered
+    th0 = np.array([-0.38767573464444727, -0.3876757336444472])  # on M, and 1e-9 above it
+    assert abs(float(law.ueq(l0[:1])[0]) - 1.0) < 1e-8
+    r = simulate(law, l0, th0, edge=15.0)
+    assert list(r.why) == ["ball"] * 2 and r.segments.max() <= 3
+
+
 def test_the_route_sees_the_three_ways_not_to_converge() -> None:
     ends, last = {}, {}
     for text in ("pi/2*tanh(l) + 0.1", "-pi/2*tanh(2*l)", "2.5*tanh(5*l)"):

@@ -28,7 +28,8 @@ designs already there are skipped), and with ``--table`` a Markdown table of the
 ``--adversarial`` runs the hand-picked :data:`ADVERSARIAL` designs instead, ``--graph-batch``
 the 24 of :func:`graph_designs` (steep near the path, for the transition graph); ``--attack N``
 re-runs every ``proved`` straight-path design of the file from an N x N grid of D and from
-the ends of its sliding stretches, on and next to M and A (:func:`attack_starts`).
+the ends of its sliding stretches, on and next to M and A (:func:`attack_starts`);
+``--subdomains`` judges the ``proved_subdomain`` of every inconclusive design of the file.
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ import numpy as np
 from tools.soundness_route import Law, simulate
 
 __all__ = ["designs", "graph_designs", "ADVERSARIAL", "starts", "attack_starts", "attack",
-           "review", "replays", "table"]
+           "review", "replays", "subdomain_check", "table"]
 
 DOMAINS = [(-10.0, 10.0)] * 6 + [(-3.0, 3.0), (0.0, 5.0), (-20.0, 20.0), (-1.0, 8.0),
                                   (-5.0, 2.0)]
@@ -352,6 +353,30 @@ def attack(rec: dict[str, Any], n: int = 200) -> dict[str, Any]:
             "beyond_region": round(beyond, 6), "agree": agree, "failing_starts": bad}
 
 
+def subdomain_check(rec: dict[str, Any], *, seed: int) -> dict[str, Any]:
+    """An inconclusive record's ``proved_subdomain`` (a proof for its starts), judged by the
+    route from :func:`starts` of that subdomain (the verdict is re-run at the record's effort)."""
+    from friwalk_verify import verify
+
+    cl = verify(rec["text"], domain=tuple(rec["domain"]), curvature=rec["curvature"],
+                simulation=False, gain=False, effort=rec["effort"],
+                closed_loop_timeout=1800.0).to_dict()["closed_loop"]
+    sub = cl["proved_subdomain"]
+    out = {"text": rec["text"], "domain": rec["domain"], "status": cl["status"],
+           "proved_subdomain": sub}
+    if cl["status"] != "inconclusive" or sub is None or rec["curvature"]:
+        return out
+    law = Law(rec["text"])
+    region = tuple(rec["region"])
+    l0, th0 = starts(law, (sub[0], sub[1]), seed=seed)
+    r = simulate(law, l0, th0, edge=max(abs(region[0]), abs(region[1])) + 3.0)
+    ok = r.why == "ball"
+    out.update(starts=int(l0.size), converged=int(ok.sum()), agree=bool(ok.all()),
+               failing_starts=[[float(l0[i]), float(th0[i]), str(r.why[i])]
+                               for i in np.flatnonzero(~ok)[:5]])
+    return out
+
+
 def table(path: Path) -> str:
     """The Markdown table of a review file."""
     rows = [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
@@ -388,11 +413,25 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--attack", type=int, default=0, metavar="N",
                    help="re-run every proved design of --out from an N x N grid and the ends "
                         "of its sliding stretches (into OUT.attack.jsonl)")
+    p.add_argument("--subdomains", action="store_true",
+                   help="judge the proved_subdomain of every inconclusive design of --out "
+                        "(into OUT.subdomains.jsonl)")
     p.add_argument("--graph-only", action="store_true",
                    help="--attack only the designs proved with arc enclosures (not the lemma)")
     a = p.parse_args(argv)
     if a.table:
         print(table(a.out))
+        return 0
+    if a.subdomains:  # every inconclusive record's proved subdomain
+        for i, line in enumerate(a.out.read_text().splitlines()):
+            rec = json.loads(line)
+            if rec["status"] == "inconclusive":
+                res = subdomain_check(rec, seed=a.seed + i)
+                with a.out.with_suffix(".subdomains.jsonl").open("a") as fh:
+                    fh.write(json.dumps(res) + "\n")
+                print(res["text"], res["domain"], res["proved_subdomain"],
+                      res.get("converged"), "/", res.get("starts"), "agree:",
+                      res.get("agree"), flush=True)
         return 0
     if a.attack:  # the dense attack on every proved straight-path design of --out
         for line in a.out.read_text().splitlines():

@@ -22,6 +22,7 @@ Model (normalised Frenet model, paper eq. ``kin``; signs of docs/conventions.md)
   events a = 0 and a = -π, armed 1e-9 after a start on a surface.
 * **Landing.**  On M with |u_eq| < 1: sliding.  On M or on the anti-manifold A with
   |u_eq| > 1: a transversal crossing, the demand flips (it must equal sign(u_eq): checked).
+  A state on M within 1e-6 of |u_eq| = 1 is first moved 1e-7 along the sliding motion.
 * **Sliding** is one-dimensional: the motion l' = -sin δ(l) is followed on a grid of step
   1e-4 of l to its first event (the ball |l| <= ball, an exit point |u_eq| = 1, a zero of
   sin δ, or the edge), located by bisection; its time is the quadrature
@@ -349,7 +350,7 @@ def simulate(law: Law, l0, th0, *, edge: float, ball: float = 1e-3, max_segments
                 arcs=np.zeros(n, int),
                 last_l=l.copy())
     bad = {"A landing with |u_eq| < 1": 0, "flip disagrees with sign(u_eq)": 0,
-           "arc shorter than 1e-9": 0}
+           "arc shorter than 1e-9": 0, "nudged at the end of a sliding stretch": 0}
     slides = _Slides(law, edge, ball)
     exits: dict[int, list[float]] = {}
     arcs = _arcs_curved if law.kappa or ode else _arcs_straight
@@ -365,6 +366,14 @@ def simulate(law: Law, l0, th0, *, edge: float, ball: float = 1e-3, max_segments
         on = np.flatnonzero(active & (mode == 1))
         if on.size:
             q = law.ueq(l[on])
+            # at the very end of a sliding stretch (|u_eq| = 1 to 1e-6) the route moves on
+            # NUDGE along the sliding motion, as after an exit: else rounding chatters there
+            tip = np.abs(np.abs(q) - 1.0) < 1e-6
+            if tip.any():
+                at = on[tip]
+                l[at] = l[at] - np.sign(np.sin(law.value(l[at]))) * NUDGE
+                bad["nudged at the end of a sliding stretch"] += int(tip.sum())
+                q = law.ueq(l[on])
             feas = np.abs(q) < 1.0
             sl = on[feas]
             if sl.size:
