@@ -1,13 +1,17 @@
 r"""Independent soundness review of the closed-loop verdicts: seeded designs, verdict, second route.
 
-Run from the worktree root (about 25 min of CPU on 2 shared cores)::
+Run from the worktree root (CPU measured on the shared 2-core machine: the 45 designs about
+5 min, the graph batch and the adversarial set about 3 min each, ``--attack 250`` about a
+minute per design)::
 
     .venv/bin/python -m tools.soundness_review --out review.jsonl      # every design
     .venv/bin/python -m tools.soundness_review --out review.jsonl --table   # the Markdown table
-    .venv/bin/python -m tools.soundness_review --out review.jsonl --attack 200  # dense attack
+    .venv/bin/python -m tools.soundness_review --out review.jsonl --attack 250 --graph-only
+    .venv/bin/python -m tools.soundness_review --out review.jsonl --subdomains
     .venv/bin/python -m tools.soundness_review --adversarial --out adversarial.jsonl
+    .venv/bin/python -m tools.soundness_review --graph-batch --effort 2500 --out graph.jsonl
 
-Each design of :func:`designs` (seeded: ``--seed``, default 2025, 45 designs of 11 families, a
+Each design of :func:`designs` (seeded: ``--seed``, default 2025, 45 designs of 13 families, a
 few with curvature or another domain) gets the verdict of ``friwalk_verify.verify`` at a work
 budget ``--effort`` (default 2000) and then the second route of ``tools/soundness_route.py``,
 which shares no numerics with the certificate:
