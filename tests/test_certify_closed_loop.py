@@ -287,3 +287,30 @@ def test_effort_is_validated_at_the_boundary() -> None:
     for bad in (0, -1, 10**9, 2.5, True):
         with pytest.raises(InvalidArgument, match="effort"):
             verify("pi/2*tanh(l)", effort=bad, simulation=False)
+
+
+def test_the_backstop_is_checked_between_columns_of_the_start_cover(monkeypatch) -> None:
+    """A column decided by the one-revolution lemma counts no effort, so the column loop must
+    look at the deadline itself: ``pi/2*tanh(2*l)`` on [-1000, 1000] (4000 columns, about
+    0.2 s each) ran past a 30 s timeout for minutes.  No clock here: the deadline is moved
+    into the past after the third column, and the loop must stop deciding at once."""
+    from friwalk_verify.certify.closed_loop import certificate
+
+    real = certificate.decide_column
+    calls: list[tuple[float, float]] = []
+
+    def counted(cover, l_box, theta_boxes):
+        calls.append(l_box)
+        if len(calls) == 3:
+            cover.deadline = -math.inf  # as if the wall clock had run out
+        return real(cover, l_box, theta_boxes)
+
+    monkeypatch.setattr(certificate, "decide_column", counted)
+    expr = parse_expression("pi/2*tanh(2*l)")
+    cert = certify_closed_loop(expr, (-3.0, 3.0), timeout=3600.0, effort=2500, l_boxes=12)
+    assert len(calls) == 3  # not 12
+    assert cert.status is Status.INCONCLUSIVE and cert.backstop
+    assert "backstop" in cert.detail
+    monkeypatch.setattr(certificate, "decide_column", real)
+    assert certify_closed_loop(expr, (-3.0, 3.0), timeout=3600.0, effort=2500,
+                               l_boxes=12).status is Status.PROVED  # untouched: proved

@@ -49,7 +49,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "(default pi/2*tanh(l); 'none' for none)")
     parser.add_argument("--effort", type=int, default=None, metavar="N",
                         help="work budget of the closed-loop certificate's box cover per "
-                        "member, in arc enclosures, as check --effort (default 100)")
+                        "member, in arc enclosures as for check --effort, 0 to 100000 (0: "
+                        "the one-revolution lemma only; default 100)")
     parser.add_argument("--all-bands", action="store_true",
                         help="certify the band of every proved member (default: only of those "
                         "that could be chosen)")

@@ -245,10 +245,14 @@ def certify_closed_loop(
                   sin_delta=SidedFunction(sympy.sin(expr), var),
                   turn_demand=SidedFunction(turn_demand_expression(expr), var))
     nl = l_boxes or max(1, int(math.ceil((hi - lo) / 0.5)))
+    cut = False  # the backstop fired between columns: the remaining ones are not looked at
     try:
         for i in range(nl):
             l_box = (lo + (hi - lo) * i / nl, lo + (hi - lo) * (i + 1) / nl)
-            column = decide_column(cover, l_box, theta_boxes)
+            cut = cut or time.monotonic() > cover.deadline
+            # (the one-revolution lemma of a column counts no effort: without this check a
+            # wide domain ran on for minutes after the deadline, column after column)
+            column = False if cut else decide_column(cover, l_box, theta_boxes)
             for j in range(theta_boxes) if column is not True else ():
                 th_box = (-math.pi + TWO_PI * j / theta_boxes,
                           -math.pi + TWO_PI * (j + 1) / theta_boxes)
@@ -277,7 +281,7 @@ def certify_closed_loop(
             elapsed=time.monotonic() - start, **work, **common,
         )
     elapsed = time.monotonic() - start
-    backstop = time.monotonic() > cover.deadline and cover.evaluations < effort
+    backstop = cut or (time.monotonic() > cover.deadline and cover.evaluations < effort)
     work = {"evaluations": cover.evaluations, "reasons": dict(cover.failures),
             "backstop": backstop}
     if not cover.undecided:
