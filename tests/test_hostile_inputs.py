@@ -431,3 +431,20 @@ def test_the_boundary_validators_take_numpy_integers_and_refuse_truth_values() -
             check_domain("domain", bad_domain)
     with pytest.raises(InvalidArgument, match=r"<= 1000"):
         initial_states(l_range=(-1e300, 1e300))
+
+
+def test_a_delta_infinite_at_the_origin_leaks_no_warning_from_the_manifold_table(
+    capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``Min(1, -pi/l, -1e-300*l)`` is -inf at l = 0: the manifold table's scan of
+    ``sin(delta)`` printed "invalid value encountered in sin" on stderr (found by the property
+    test's strategies with a fresh seed)."""
+    from friwalk_verify.hybrid.path_following import ManifoldTable
+    from friwalk_verify.model.approach_function import ApproachFunction
+
+    fn = ApproachFunction.parse("Min(Min(1, -pi/l), -l*1e-300)")
+    with np.errstate(all="ignore"):
+        assert np.isneginf(fn.value(np.array([0.0]))[0])  # second route: the value itself
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        ManifoldTable.build(fn, ball=1e-3, extent=3.0)

@@ -103,10 +103,12 @@ class ManifoldTable(ArrayFields):
             math.ceil(extent)) + 1)[1:]])
         base = np.unique(np.concatenate([-pos[::-1], [0.0], pos]))
         value = compiled(delta).value
-        sin_d = lambda x: np.sin(value(x))  # noqa: E731
+        def sin_d(x: np.ndarray) -> np.ndarray:
+            with np.errstate(invalid="ignore"):  # NaN where delta is not finite: no sign change
+                return np.sin(value(x))
 
         def excess(x: np.ndarray) -> np.ndarray:
-            with np.errstate(invalid="ignore"):  # NaN where delta is not real: no sign change
+            with np.errstate(invalid="ignore"):  # likewise
                 return np.abs(equivalent_control(delta, x)) - 1.0
 
         equilibria = sign_change_roots(sin_d, base)
