@@ -38,6 +38,7 @@ import numpy as np
 from friwalk_verify.conventions import WalkerParameters
 from friwalk_verify.errors import InvalidArgument, check_finite, check_initial_states
 from friwalk_verify.hybrid.dispatch import (
+    MAX_PATH_STEPS,
     check_max_time,
     check_run_options,
     controller,
@@ -268,8 +269,6 @@ def simulate_path(*, delta: ApproachFunction | str, path: Any = None,
     pose = check_pose(PAPER_START_POSE if pose is None else pose)
     tmax = path.length / params.speed + 20.0 if max_time is None else check_max_time(
         max_time)
-    from friwalk_verify.hybrid.dispatch import MAX_PATH_STEPS
-
     if not 1.0 <= tmax * float(sample_rate) <= MAX_PATH_STEPS:  # 1e9 s: a 1.09 TiB trace
         raise InvalidArgument("max_time", tmax, f"1 to {MAX_PATH_STEPS:g} controller steps: "
                               f"max_time * sample_rate in [1, {MAX_PATH_STEPS:g}] (s * Hz)")
