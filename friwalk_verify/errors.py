@@ -9,7 +9,8 @@ The validators (``check_*``: return the cleaned value or raise) live here once: 
 (:func:`check_finite`), a bounded integer (:func:`check_integer`), a bounded real number
 (:func:`check_real`), an interval (:func:`check_domain`), a constant approach angle
 (:func:`check_approach_angle`, with :data:`MAX_APPROACH_LEG`), a curvature bound
-(:func:`check_curvature`) and a batch of initial states (:func:`check_initial_states`).  An
+(:func:`check_curvature`), a batch of initial states (:func:`check_initial_states`), a
+switch (:func:`check_flag`) and a progress callback (:func:`check_progress`).  An
 approach function is checked by
 :func:`friwalk_verify.model.approach_function.check_approach_function` (it parses, a layer up).
 Ground floor: imports nothing of ours.
@@ -31,6 +32,8 @@ __all__ = [
     "MAX_APPROACH_LEG",
     "check_curvature",
     "check_initial_states",
+    "check_flag",
+    "check_progress",
 ]
 
 
@@ -233,3 +236,26 @@ def check_initial_states(initial_states: Any) -> Any:
     if not np.all(np.isfinite(arr)):
         raise InvalidArgument("initial_states", "non-finite values", "finite numbers")
     return arr
+
+
+def check_flag(name: str, value: Any) -> bool:
+    """``True`` or ``False`` itself, else raise (``gain="no"`` is not false).
+
+    Examples
+    --------
+    >>> check_flag("gain", "no")
+    Traceback (most recent call last):
+    ...
+    friwalk_verify.errors.InvalidArgument: gain='no': expected True or False
+    """
+    if not isinstance(value, bool):
+        raise InvalidArgument(name, value, "True or False")
+    return value
+
+
+def check_progress(progress: Any) -> Any:
+    """``None`` or a callable ``progress(done, total)``, else raise (before the work, not at
+    its first report)."""
+    if progress is not None and not callable(progress):
+        raise InvalidArgument("progress", progress, "None or a callable progress(done, total)")
+    return progress

@@ -45,7 +45,14 @@ from friwalk_verify.check.gain import (
 from friwalk_verify.check.report import VerificationReport
 from friwalk_verify.check.stages import run_stages, undecided
 from friwalk_verify.conventions import WalkerParameters, normalise_curvature
-from friwalk_verify.errors import InvalidArgument, check_curvature, check_domain, check_integer
+from friwalk_verify.errors import (
+    InvalidArgument,
+    check_curvature,
+    check_domain,
+    check_flag,
+    check_integer,
+    check_progress,
+)
 from friwalk_verify.model.approach_function import ApproachFunction, check_approach_function
 from friwalk_verify.model.expression_tree import check_derivative_cost
 from friwalk_verify.model.numeric import check_working_precision
@@ -207,10 +214,8 @@ def verify(
         raise InvalidArgument("effort", effort, f"an integer in [1, {MAX_EFFORT}]")
     for flag, value in (("closed_loop", closed_loop), ("simulation", simulation),
                         ("gain", gain)):
-        if not isinstance(value, bool):  # gain="no" ran the gain search
-            raise InvalidArgument(flag, value, "True or False")
-    if progress is not None and not callable(progress):
-        raise InvalidArgument("progress", progress, "None or a callable progress(done, total)")
+        check_flag(flag, value)  # gain="no" ran the gain search
+    check_progress(progress)
     cover_timeout = check_timeout("closed_loop_timeout", closed_loop_timeout)
     if cover_timeout is None:
         raise InvalidArgument("closed_loop_timeout", None, "a number of seconds in (0, 86400]")

@@ -33,7 +33,7 @@ from friwalk_verify.design.families import Family, Parameter, value_text
 from friwalk_verify.design.families import family as builtin_family
 from friwalk_verify.design.requirements import DesignRequirements
 from friwalk_verify.design.result import OBJECTIVES, DesignResult, Member
-from friwalk_verify.errors import InvalidArgument
+from friwalk_verify.errors import InvalidArgument, check_flag
 
 __all__ = ["design", "make_family", "DEFAULT_GRID", "DEFAULT_EFFORT"]
 
@@ -211,9 +211,8 @@ def design(family: str | Family = "tanh", requirements: DesignRequirements | Non
         from friwalk_verify.model.expression import parse_expression
 
         parse_expression(reference)
-    for flag, value in (("all_bands", all_bands), ("in_process", in_process)):
-        if not isinstance(value, bool):
-            raise InvalidArgument(flag, value, "True or False")
+    check_flag("all_bands", all_bands)
+    check_flag("in_process", in_process)
     if in_process and (client is not None or scheduler is not None or workers is not None):
         raise InvalidArgument("in_process", in_process, "no scheduler, workers or client")
     if client is not None or in_process:

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from friwalk_verify.budget import check_timeout
-from friwalk_verify.errors import InvalidArgument, check_integer
+from friwalk_verify.errors import InvalidArgument, check_integer, check_progress
 from friwalk_verify.sweep.config import SweepConfig, load_sweep
 from friwalk_verify.sweep.engine import DEFAULT_RETRIES, execute, open_client
 from friwalk_verify.sweep.result import SweepResult
@@ -92,8 +92,7 @@ def sweep(config: SweepConfig | str | os.PathLike[str], *, scheduler: str | None
         raise InvalidArgument("config", config, "a SweepConfig or the path of a sweep file")
     check_timeout("timeout", timeout)
     check_integer("retries", retries, 0, 10)
-    if progress is not None and not callable(progress):  # a TypeError after the first chunk
-        raise InvalidArgument("progress", progress, "None or a callable progress(done, total)")
+    check_progress(progress)  # (a TypeError after the first chunk)
     if out is not None:  # checked before the work, not after it
         from friwalk_verify._atomic import check_directory_target
 
